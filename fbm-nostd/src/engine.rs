@@ -1,0 +1,95 @@
+//! The streaming engine: frames in one at a time, a [`Model`] out, in caller-owned storage.
+
+use crate::error::Error;
+use crate::infer::infer_from_ranges;
+use crate::model::Model;
+use crate::params::Params;
+use crate::ranges::{self, PairRanges, PairState, RangeConfig};
+use crate::steady::Tracker;
+
+/// Caller-owned buffers sized for `m` markers (see [`Storage::check`]).
+#[derive(Debug)]
+pub struct Storage<'a> {
+    /// Streaming state of every pair: `pairs(m)` entries, 112 bytes each.
+    pub pairs: &'a mut [PairState],
+    /// Final ranges: `pairs(m)` entries, 8 bytes each.
+    pub ranges: &'a mut [PairRanges],
+    /// Sort scratch for the GMM: `pairs(m)` entries, 4 bytes each.
+    pub scratch: &'a mut [f32],
+}
+
+impl Storage<'_> {
+    /// Bytes of storage per marker pair (state, ranges, scratch).
+    pub const BYTES_PER_PAIR: usize = core::mem::size_of::<PairState>()
+        + core::mem::size_of::<PairRanges>()
+        + core::mem::size_of::<f32>();
+
+    /// Checks that every buffer holds `pairs(m)` entries.
+    pub fn check(&self, m: usize) -> Result<(), Error> {
+        let need = crate::pairs(m);
+        for (what, got) in [
+            ("pairs", self.pairs.len()),
+            ("ranges", self.ranges.len()),
+            ("scratch", self.scratch.len()),
+        ] {
+            if got < need {
+                return Err(Error::BufferTooSmall { what, needed: need, got });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Streaming FBM inference for up to `M` markers.
+#[derive(Debug)]
+pub struct Engine<'a, const M: usize> {
+    params: Params,
+    cfg: RangeConfig,
+    tracker: Tracker<M>,
+    storage: Storage<'a>,
+}
+
+impl<'a, const M: usize> Engine<'a, M> {
+    /// An engine for `markers` markers; clears `storage`.
+    pub fn new(params: Params, markers: usize, storage: Storage<'a>) -> Result<Self, Error> {
+        params.validate()?;
+        storage.check(markers)?;
+        let tracker = Tracker::new(markers, params.min_visibility)?;
+        let n = crate::pairs(markers);
+        storage.pairs[..n].fill(PairState::EMPTY);
+        Ok(Self {
+            cfg: RangeConfig::new(&params),
+            params,
+            tracker,
+            storage,
+        })
+    }
+
+    /// Feeds one frame: one entry per marker, `None` (or a non-finite value) when missing.
+    pub fn push_frame(&mut self, frame: &[Option<[f32; 3]>]) -> Result<(), Error> {
+        let samples = self.tracker.push(frame)?;
+        let n = crate::pairs(samples.len());
+        ranges::update_pairs(&self.cfg, samples, &mut self.storage.pairs[..n], 0);
+        Ok(())
+    }
+
+    /// Frames pushed so far.
+    pub fn frames(&self) -> u32 {
+        self.tracker.summary().frames
+    }
+
+    /// Runs every later stage and returns the model.
+    pub fn finish(&mut self) -> Result<Model<M>, Error> {
+        let summary = self.tracker.summary();
+        let n = crate::pairs(summary.markers);
+        for (out, state) in self.storage.ranges[..n].iter_mut().zip(self.storage.pairs[..n].iter()) {
+            *out = ranges::finish_pair(&self.cfg, state);
+        }
+        infer_from_ranges(
+            summary,
+            &self.params,
+            &self.storage.ranges[..n],
+            &mut self.storage.scratch[..n],
+        )
+    }
+}

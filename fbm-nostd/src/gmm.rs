@@ -1,0 +1,232 @@
+//! Deterministic 1-D Gaussian mixture fitted by EM (paper §3.2, DESIGN §4).
+//!
+//! Initial means at the (2k+1)/2C quantiles of the sorted values, equal weights, a common
+//! initial variance; variance floor relative to the data; log-sum-exp with the maximum
+//! subtracted; a fixed iteration cap with an early stop on a tiny relative gain. Fixed
+//! summation order, no randomness: the same values give the same bits everywhere.
+
+use crate::error::Error;
+use crate::ranges::percentile_type7;
+
+/// Mixture components (the paper's peer, close, independent and opponent classes).
+pub const COMPONENTS: usize = 4;
+
+/// A fitted mixture, components sorted by mean.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Gmm {
+    /// Mixing weights.
+    pub weights: [f32; COMPONENTS],
+    /// Means.
+    pub means: [f32; COMPONENTS],
+    /// Standard deviations.
+    pub sds: [f32; COMPONENTS],
+    /// EM iterations run.
+    pub iterations: u16,
+    /// Final mean log-likelihood per value.
+    pub log_likelihood: f32,
+}
+
+const LN_SQRT_2PI: f32 = 0.918_938_5;
+/// Weight below which a component is considered empty.
+const MIN_WEIGHT: f32 = 1e-12;
+
+impl Gmm {
+    /// log(w_k · N(x; μ_k, σ_k)).
+    pub fn log_weighted_density(&self, k: usize, x: f32) -> f32 {
+        log_component(self.weights[k], self.means[k], self.sds[k], x)
+    }
+
+    /// w_k · N(x; μ_k, σ_k).
+    pub fn weighted_density(&self, k: usize, x: f32) -> f32 {
+        libm::expf(self.log_weighted_density(k, x))
+    }
+}
+
+fn log_component(w: f32, mean: f32, sd: f32, x: f32) -> f32 {
+    let z = (x - mean) / sd;
+    libm::logf(w.max(MIN_WEIGHT)) - libm::logf(sd) - LN_SQRT_2PI - 0.5 * z * z
+}
+
+/// Responsibilities of the components for `x` under (w, μ, σ); returns the log-likelihood.
+fn responsibilities(
+    w: &[f32; COMPONENTS],
+    mu: &[f32; COMPONENTS],
+    sd: &[f32; COMPONENTS],
+    x: f32,
+    r: &mut [f32; COMPONENTS],
+) -> f32 {
+    let mut lp = [0.0f32; COMPONENTS];
+    let mut max = f32::NEG_INFINITY;
+    for k in 0..COMPONENTS {
+        lp[k] = log_component(w[k], mu[k], sd[k], x);
+        max = max.max(lp[k]);
+    }
+    let mut sum = 0.0;
+    for k in 0..COMPONENTS {
+        r[k] = libm::expf(lp[k] - max);
+        sum += r[k];
+    }
+    for rk in r.iter_mut() {
+        *rk /= sum;
+    }
+    max + libm::logf(sum)
+}
+
+/// Fits the mixture to `values` (finite; sorted in place) with at most `max_iter` EM steps.
+pub fn fit(values: &mut [f32], max_iter: u16) -> Result<Gmm, Error> {
+    if values.is_empty() || values.iter().any(|v| !v.is_finite()) {
+        return Err(Error::NoCommonSamples);
+    }
+    values.sort_unstable_by(f32::total_cmp);
+    let n = values.len() as f32;
+    let mean = values.iter().sum::<f32>() / n;
+    let var = values.iter().map(|v| (v - mean) * (v - mean)).sum::<f32>() / n;
+    let floor = 1e-6 * var + 1e-20;
+    let count = values.len() as u32;
+    let mut w = [1.0 / COMPONENTS as f32; COMPONENTS];
+    let mut mu = [0.0f32; COMPONENTS];
+    for (k, m) in mu.iter_mut().enumerate() {
+        let q = (2 * k + 1) as f32 / (2 * COMPONENTS) as f32;
+        *m = percentile_type7(count, q, |i| values[i as usize]);
+    }
+    let mut sd = [libm::sqrtf((var / COMPONENTS as f32).max(floor)); COMPONENTS];
+    let mut last_ll = f32::NEG_INFINITY;
+    let mut iterations = 0;
+    let mut r = [0.0f32; COMPONENTS];
+    for _ in 0..max_iter {
+        iterations += 1;
+        // Pass 1: responsibilities, weights, means.
+        let mut rs = [0.0f32; COMPONENTS];
+        let mut sx = [0.0f32; COMPONENTS];
+        let mut ll = 0.0f32;
+        for &x in values.iter() {
+            ll += responsibilities(&w, &mu, &sd, x, &mut r);
+            for k in 0..COMPONENTS {
+                rs[k] += r[k];
+                sx[k] += r[k] * x;
+            }
+        }
+        let mut new_mu = mu;
+        for k in 0..COMPONENTS {
+            if rs[k] > MIN_WEIGHT * n {
+                new_mu[k] = sx[k] / rs[k];
+            }
+        }
+        // Pass 2: variances about the new means (same responsibilities, two-pass for accuracy).
+        let mut sq = [0.0f32; COMPONENTS];
+        for &x in values.iter() {
+            responsibilities(&w, &mu, &sd, x, &mut r);
+            for k in 0..COMPONENTS {
+                let d = x - new_mu[k];
+                sq[k] += r[k] * d * d;
+            }
+        }
+        for k in 0..COMPONENTS {
+            if rs[k] > MIN_WEIGHT * n {
+                w[k] = rs[k] / n;
+                sd[k] = libm::sqrtf((sq[k] / rs[k]).max(floor));
+            } else {
+                w[k] = MIN_WEIGHT;
+            }
+        }
+        mu = new_mu;
+        let ll = ll / n;
+        let gain = ll - last_ll;
+        last_ll = ll;
+        if gain.is_finite() && gain.abs() < 1e-7 * ll.abs().max(1.0) {
+            break;
+        }
+    }
+    Ok(sorted(Gmm {
+        weights: w,
+        means: mu,
+        sds: sd,
+        iterations,
+        log_likelihood: last_ll,
+    }))
+}
+
+/// Components in ascending order of mean (ties by weight, then by index: stable).
+fn sorted(g: Gmm) -> Gmm {
+    let mut idx = [0usize, 1, 2, 3];
+    // Insertion sort: four items, stable, no allocation.
+    for i in 1..COMPONENTS {
+        let mut j = i;
+        while j > 0 && g.means[idx[j - 1]] > g.means[idx[j]] {
+            idx.swap(j - 1, j);
+            j -= 1;
+        }
+    }
+    let mut out = g;
+    for (k, &i) in idx.iter().enumerate() {
+        out.weights[k] = g.weights[i];
+        out.means[k] = g.means[i];
+        out.sds[k] = g.sds[i];
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    extern crate std;
+    use std::vec::Vec;
+
+    /// Deterministic standard normal deviates (Box–Muller on a Weyl sequence).
+    fn normals(n: usize) -> Vec<f32> {
+        let mut out = Vec::with_capacity(n);
+        let mut s = 0.5f64;
+        let g = 0.618_033_988_749_894_9f64;
+        let mut t = 0.25f64;
+        let h = 0.754_877_666_246_692_7f64;
+        for _ in 0..n {
+            s = (s + g) % 1.0;
+            t = (t + h) % 1.0;
+            let r = (-2.0 * (s.max(1e-12)).ln()).sqrt();
+            out.push((r * (2.0 * std::f64::consts::PI * t).cos()) as f32);
+        }
+        out
+    }
+
+    #[test]
+    fn em_recovers_a_known_mixture() {
+        let z = normals(4000);
+        let truth = [(0.25, 1.0, 0.2), (0.25, 3.0, 0.3), (0.25, 6.0, 0.5), (0.25, 10.0, 0.4)];
+        let mut v = Vec::new();
+        let mut i = 0;
+        for &(w, m, s) in &truth {
+            for _ in 0..(w * 4000.0) as usize {
+                v.push(m + s * z[i]);
+                i += 1;
+            }
+        }
+        let g = fit(&mut v, 500).unwrap();
+        for k in 0..4 {
+            let (w, m, s) = truth[k];
+            assert!((g.weights[k] - w).abs() < 0.02, "w{k} {}", g.weights[k]);
+            assert!((g.means[k] - m).abs() < 0.05, "mu{k} {}", g.means[k]);
+            assert!((g.sds[k] - s).abs() < 0.05, "sd{k} {}", g.sds[k]);
+        }
+        assert!(g.iterations < 500);
+    }
+
+    #[test]
+    fn degenerate_inputs_do_not_panic() {
+        let mut one = [3.0f32];
+        let g = fit(&mut one, 50).unwrap();
+        assert!(g.means.iter().all(|m| m.is_finite()));
+        let mut same = [2.0f32; 40];
+        let g = fit(&mut same, 50).unwrap();
+        assert!(g.sds.iter().all(|s| s.is_finite() && *s > 0.0));
+        assert!(fit(&mut [], 10).is_err());
+        assert!(fit(&mut [1.0, f32::NAN], 10).is_err());
+    }
+
+    #[test]
+    fn deterministic_bits() {
+        let mut a: Vec<f32> = normals(999).iter().map(|x| x * 3.0 + 1.0).collect();
+        let mut b = a.clone();
+        b.reverse();
+        assert_eq!(fit(&mut a, 200).unwrap(), fit(&mut b, 200).unwrap());
+    }
+}

@@ -1,0 +1,236 @@
+//! Every stage after `ranges`: visibility filter, relationship thresholds, TDCB order,
+//! clustering and parents. The streaming engine and the host's exact mode both end here,
+//! so they differ only in how the ranges were computed.
+
+use crate::cluster::{self, Thresholds, NONE};
+use crate::error::Error;
+use crate::model::{MarkerStatus, Measure, Model, Segment, Warning};
+use crate::params::Params;
+use crate::parents::{self, Clusters};
+use crate::ranges::{percentile_type7, PairRanges, RangeMatrix};
+use crate::steady::MarkerSummary;
+use crate::threshold::{self, Relationship};
+use crate::{pairs, tdcb};
+
+/// Below this 90th percentile of R^E (mm) a recording counts as motionless.
+pub const MIN_MOTION_RANGE: f32 = 20.0;
+
+/// Runs the stages after `ranges`. `ranges` is the full pair table of `summary.markers`
+/// markers; `scratch` holds at least as many entries.
+pub fn infer_from_ranges<const M: usize>(
+    summary: &MarkerSummary<M>,
+    params: &Params,
+    ranges: &[PairRanges],
+    scratch: &mut [f32],
+) -> Result<Model<M>, Error> {
+    params.validate()?;
+    let m = summary.markers;
+    if m > M {
+        return Err(Error::TooManyMarkers { markers: m, capacity: M });
+    }
+    let r = RangeMatrix::new(m, ranges).ok_or(Error::BufferTooSmall {
+        what: "ranges",
+        needed: pairs(m),
+        got: ranges.len(),
+    })?;
+    if scratch.len() < pairs(m) {
+        return Err(Error::BufferTooSmall { what: "scratch", needed: pairs(m), got: scratch.len() });
+    }
+    if summary.frames == 0 {
+        return Err(Error::NoFrames);
+    }
+    let mut model = empty_model(summary);
+    let used = select_markers(summary, params, &mut model);
+    if used.len() < 3 {
+        return Err(Error::TooFewMarkers { usable: used.len() });
+    }
+    let (range_e, range_c) = relationships(summary, params, &r, &used, scratch, &mut model)?;
+    model.range_e = range_e;
+    model.range_c = range_c;
+    if used.iter().any(|&i| !summary.steady_known[i as usize]) {
+        return Err(Error::NoSteadyFrame);
+    }
+    if summary.steady_filled > 0 {
+        model.warn(Warning::SteadyFrameFilled { markers: summary.steady_filled });
+    }
+    let axis = tdcb::main_axis(params, &summary.steady_pose[..m], &used)?;
+    model.axis = axis;
+    if axis.up_from_data {
+        model.warn(Warning::UpFromData { axis: axis.up.axis });
+    }
+    if axis.horizontal && params.root_marker.is_none() {
+        model.warn(Warning::HorizontalBody);
+    }
+    let mut order = [0u16; M];
+    tdcb::order(&summary.steady_pose[..m], &used, &axis, params.buckets, &mut order[..used.len()]);
+    model.order.clear();
+    let _ = model.order.extend_from_slice(&order[..used.len()]);
+    let t = Thresholds { e: range_e.threshold, c: range_c.threshold };
+    build_tree(&mut model, &r, &t, params);
+    Ok(model)
+}
+
+fn empty_model<const M: usize>(summary: &MarkerSummary<M>) -> Model<M> {
+    let zero = Relationship {
+        gmm: crate::gmm::Gmm {
+            weights: [0.0; 4],
+            means: [0.0; 4],
+            sds: [0.0; 4],
+            iterations: 0,
+            log_likelihood: 0.0,
+        },
+        domain: crate::params::Domain::Log,
+        o12: 0.0,
+        threshold: 0.0,
+        floor: 0.0,
+    };
+    Model {
+        markers: summary.markers,
+        frames: summary.frames,
+        status: [MarkerStatus::Used; M],
+        present: summary.present,
+        order: heapless::Vec::new(),
+        segment_of: [NONE; M],
+        segments: heapless::Vec::new(),
+        steady_frame: summary.steady_frame,
+        axis: tdcb::Axis {
+            pc1: [0.0, 0.0, 1.0],
+            up: crate::params::SignedAxis::Z,
+            up_from_data: false,
+            horizontal: false,
+            top: 0,
+        },
+        range_e: zero,
+        range_c: zero,
+        warnings: heapless::Vec::new(),
+        warnings_dropped: 0,
+    }
+}
+
+/// Markers present often enough, in index order; the others get their status and warning.
+fn select_markers<const M: usize>(
+    s: &MarkerSummary<M>,
+    p: &Params,
+    model: &mut Model<M>,
+) -> heapless::Vec<u16, M> {
+    let mut used = heapless::Vec::new();
+    let need = p.min_visibility * s.frames as f32;
+    for k in 0..s.markers {
+        let present = s.present[k];
+        model.status[k] = if present == 0 {
+            MarkerStatus::NeverPresent
+        } else if (present as f32) < need {
+            model.warn(Warning::LowVisibility { marker: k as u16 });
+            MarkerStatus::LowVisibility { present }
+        } else {
+            let _ = used.push(k as u16);
+            MarkerStatus::Used
+        };
+    }
+    used
+}
+
+/// Copies the finite ranges of used pairs of one measure into `out`; returns (count, unknown).
+fn collect(r: &RangeMatrix, used: &[u16], measure: Measure, out: &mut [f32]) -> (usize, u32) {
+    let (mut n, mut unknown) = (0, 0);
+    for (x, &a) in used.iter().enumerate() {
+        for &b in &used[x + 1..] {
+            let v = r.get(a as usize, b as usize);
+            let v = if measure == Measure::Distance { v.e } else { v.c };
+            if v.is_finite() && n < out.len() {
+                out[n] = v;
+                n += 1;
+            } else if !v.is_finite() {
+                unknown += 1;
+            }
+        }
+    }
+    (n, unknown)
+}
+
+fn relationships<const M: usize>(
+    s: &MarkerSummary<M>,
+    p: &Params,
+    r: &RangeMatrix,
+    used: &[u16],
+    scratch: &mut [f32],
+    model: &mut Model<M>,
+) -> Result<(Relationship, Relationship), Error> {
+    let (n, unknown) = collect(r, used, Measure::Distance, scratch);
+    if n == 0 {
+        return Err(Error::NoCommonSamples);
+    }
+    if unknown > 0 {
+        model.warn(Warning::UnknownPairs { pairs: unknown });
+    }
+    let vals = &mut scratch[..n];
+    vals.sort_unstable_by(f32::total_cmp);
+    let p90 = percentile_type7(n as u32, 0.9, |i| vals[i as usize]);
+    if p90 < MIN_MOTION_RANGE {
+        return Err(Error::NoMotion { median_speed: median_speed(s, used, scratch), p90_range: p90 });
+    }
+    let e = threshold::relationship(vals, p.domain, p.s_r, p.em_iterations)?;
+    let (n, _) = collect(r, used, Measure::Coherence, scratch);
+    if n == 0 {
+        return Err(Error::NoCommonSamples);
+    }
+    let c = threshold::relationship(&mut scratch[..n], p.domain, p.s_g, p.em_iterations)?;
+    for (rel, measure) in [(&e, Measure::Distance), (&c, Measure::Coherence)] {
+        let g = &rel.gmm;
+        if g.means[1] - g.means[0] < g.sds[0].max(g.sds[1]) {
+            model.warn(Warning::GmmOverlap { measure });
+        }
+    }
+    Ok((e, c))
+}
+
+/// Median over used markers of the mean gradient length (mm per frame).
+fn median_speed<const M: usize>(s: &MarkerSummary<M>, used: &[u16], scratch: &mut [f32]) -> f32 {
+    let mut n = 0;
+    for &k in used {
+        let k = k as usize;
+        if s.speed_count[k] > 0 && n < scratch.len() {
+            scratch[n] = s.speed_sum[k] / s.speed_count[k] as f32;
+            n += 1;
+        }
+    }
+    let v = &mut scratch[..n];
+    v.sort_unstable_by(f32::total_cmp);
+    percentile_type7(n as u32, 0.5, |i| v[i as usize])
+}
+
+/// Clusters, parents and segment records.
+fn build_tree<const M: usize>(model: &mut Model<M>, r: &RangeMatrix, t: &Thresholds, p: &Params) {
+    let mut seeds = [0u16; M];
+    let k = cluster::cluster(&model.order, r, t, &mut model.segment_of[..model.markers], &mut seeds);
+    let (mut parent, mut votes, mut sums) = ([NONE; M], [0u16; M], [0.0f32; M]);
+    let order = model.order.clone();
+    let segment_of = model.segment_of;
+    let cl = Clusters { order: &order, cluster_of: &segment_of, seeds: &seeds[..k] };
+    model.segments.clear();
+    for c in 0..k {
+        let size = segment_of.iter().take(model.markers).filter(|&&s| s == c as u16).count();
+        let _ = model.segments.push(Segment {
+            seed: seeds[c],
+            parent: None,
+            extended: heapless::Vec::new(),
+            size: size as u16,
+        });
+    }
+    let mut dropped = [0u16; M];
+    parents::parents(&cl, r, t, p.candidates as usize, &mut parent, &mut votes, &mut sums, |c, link| {
+        if let Some(seg) = model.segments.get_mut(c) {
+            seg.parent = (link.parent != NONE).then_some(link.parent);
+            seg.extended = link.extended;
+            dropped[c] = link.dropped;
+        }
+    });
+    for c in 0..k {
+        if model.segments[c].size == 1 {
+            model.warn(Warning::SingleMarkerSegment { segment: c as u16 });
+        }
+        if dropped[c] > 0 {
+            model.warn(Warning::ExtendedTruncated { segment: c as u16 });
+        }
+    }
+}

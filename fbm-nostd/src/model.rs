@@ -1,0 +1,141 @@
+//! The inferred model, in bounded storage: segments, parents, extended sets, order,
+//! thresholds, GMM parameters, excluded markers and warnings.
+
+use crate::cluster::NONE;
+use crate::parents::MAX_EXTENDED;
+use crate::threshold::Relationship;
+use crate::tdcb::Axis;
+
+/// Most warnings kept (later ones are counted in `warnings_dropped`).
+pub const MAX_WARNINGS: usize = 24;
+
+/// Why a marker takes no part in inference.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MarkerStatus {
+    /// Clustered.
+    Used,
+    /// Never present.
+    NeverPresent,
+    /// Present in fewer than `min_visibility` of the frames.
+    LowVisibility {
+        /// Frames in which it is present.
+        present: u32,
+    },
+}
+
+/// Which range measure.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Measure {
+    /// R^E, distance constancy.
+    Distance,
+    /// R^C, gradient coherence.
+    Coherence,
+}
+
+/// Something a user should know about a result that is still valid.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Warning {
+    /// A marker was excluded for low visibility.
+    LowVisibility {
+        /// Marker index.
+        marker: u16,
+    },
+    /// A segment holds one marker.
+    SingleMarkerSegment {
+        /// Segment id.
+        segment: u16,
+    },
+    /// The body lies horizontally and no root marker was given.
+    HorizontalBody,
+    /// The up axis was taken from the data, not the file's convention.
+    UpFromData {
+        /// Axis used (0 = x, 1 = y, 2 = z).
+        axis: u8,
+    },
+    /// The first two GMM components overlap: the threshold is uncertain.
+    GmmOverlap {
+        /// Measure concerned.
+        measure: Measure,
+    },
+    /// Markers missing in the steady frame were filled from their nearest frame.
+    SteadyFrameFilled {
+        /// How many.
+        markers: u16,
+    },
+    /// Some pairs had too few common samples and got range +∞.
+    UnknownPairs {
+        /// How many.
+        pairs: u32,
+    },
+    /// An extended set was truncated to its capacity.
+    ExtendedTruncated {
+        /// Segment id.
+        segment: u16,
+    },
+}
+
+/// One body segment (a sibling cluster).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Segment {
+    /// Seed marker (first in TDCB order).
+    pub seed: u16,
+    /// Parent segment id, `None` for the root.
+    pub parent: Option<u16>,
+    /// Markers of the parent segment that also move with this one (multi-parent set).
+    pub extended: heapless::Vec<u16, MAX_EXTENDED>,
+    /// Number of markers.
+    pub size: u16,
+}
+
+/// The result of inference for up to `M` markers.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Model<const M: usize> {
+    /// Markers per frame.
+    pub markers: usize,
+    /// Frames processed.
+    pub frames: u32,
+    /// Status of each marker.
+    pub status: [MarkerStatus; M],
+    /// Frames in which each marker is present.
+    pub present: [u32; M],
+    /// Used markers in TDCB order.
+    pub order: heapless::Vec<u16, M>,
+    /// Segment id of each marker ([`NONE`] when not used).
+    pub segment_of: [u16; M],
+    /// Segments in cluster order (id = index; 0 is the top of the body).
+    pub segments: heapless::Vec<Segment, M>,
+    /// Steady-frame index.
+    pub steady_frame: u32,
+    /// Main axis, up direction and top marker.
+    pub axis: Axis,
+    /// Relationship model of R^E.
+    pub range_e: Relationship,
+    /// Relationship model of R^C.
+    pub range_c: Relationship,
+    /// Warnings.
+    pub warnings: heapless::Vec<Warning, MAX_WARNINGS>,
+    /// Warnings that did not fit.
+    pub warnings_dropped: u16,
+}
+
+impl<const M: usize> Model<M> {
+    /// Markers of segment `s` in TDCB order.
+    pub fn members(&self, s: u16) -> impl Iterator<Item = u16> + '_ {
+        self.order
+            .iter()
+            .copied()
+            .filter(move |&i| self.segment_of.get(i as usize) == Some(&s))
+    }
+
+    /// Segment of marker `i`, if used.
+    pub fn segment(&self, i: usize) -> Option<u16> {
+        self.segment_of.get(i).copied().filter(|&s| s != NONE)
+    }
+
+    /// Adds a warning, counting it if the list is full.
+    pub fn warn(&mut self, w: Warning) {
+        if self.warnings.push(w).is_err() {
+            self.warnings_dropped = self.warnings_dropped.saturating_add(1);
+        }
+    }
+}

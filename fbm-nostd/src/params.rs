@@ -1,0 +1,142 @@
+//! Inference parameters, validated once before any stage runs.
+
+use crate::error::Error;
+
+/// Domain in which the relationship GMM is fitted.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Domain {
+    /// The ranges themselves, as the paper does.
+    Linear,
+    /// Natural logarithms of the ranges (DESIGN §12 default).
+    Log,
+}
+
+/// A coordinate axis with a sign.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SignedAxis {
+    /// 0 = x, 1 = y, 2 = z.
+    pub axis: u8,
+    /// True for the negative direction.
+    pub negative: bool,
+}
+
+impl SignedAxis {
+    /// +X.
+    pub const X: Self = Self { axis: 0, negative: false };
+    /// +Y (TRC / OpenSim convention).
+    pub const Y: Self = Self { axis: 1, negative: false };
+    /// +Z (C3D convention).
+    pub const Z: Self = Self { axis: 2, negative: false };
+
+    /// The unit vector of this axis.
+    pub fn vector(self) -> [f32; 3] {
+        let mut v = [0.0; 3];
+        v[(self.axis % 3) as usize] = if self.negative { -1.0 } else { 1.0 };
+        v
+    }
+}
+
+/// How the recording's up direction is chosen.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Up {
+    /// The file's convention unless the data clearly say otherwise (see [`crate::tdcb`]).
+    Auto,
+    /// This axis, whatever the data say.
+    Fixed(SignedAxis),
+}
+
+/// Lower and upper percentile levels of one range measure, as fractions in [0, 1].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Levels {
+    /// Lower level, e.g. 0.005.
+    pub lo: f32,
+    /// Upper level, e.g. 0.995.
+    pub hi: f32,
+}
+
+/// Every tunable number of the pipeline. `Params::default()` is the documented default.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Params {
+    /// Percentile levels of R^E (paper: 0.5 and 99.5).
+    pub levels_e: Levels,
+    /// Percentile levels of R^C (paper: 1 and 99).
+    pub levels_c: Levels,
+    /// Threshold tuning of R^E (eq. 9).
+    pub s_r: f32,
+    /// Threshold tuning of R^C (eq. 9).
+    pub s_g: f32,
+    /// Parent candidates proposed per marker (f).
+    pub candidates: u8,
+    /// GMM fitting domain.
+    pub domain: Domain,
+    /// EM iteration cap.
+    pub em_iterations: u16,
+    /// Up direction rule.
+    pub up: Up,
+    /// Up axis of the file's convention (C3D +Z, TRC +Y), used by `Up::Auto`.
+    pub convention_up: SignedAxis,
+    /// Marker index forced as the top of the body (P0).
+    pub root_marker: Option<u16>,
+    /// Share of frames a marker must be present in to take part.
+    pub min_visibility: f32,
+    /// Number of top-down buckets of the TDCB order.
+    pub buckets: u8,
+    /// Fewest common samples for a finite range.
+    pub min_common: u32,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Self {
+            levels_e: Levels { lo: 0.005, hi: 0.995 },
+            levels_c: Levels { lo: 0.01, hi: 0.99 },
+            s_r: 1.0,
+            s_g: 1.0,
+            candidates: 2,
+            domain: Domain::Log,
+            em_iterations: 200,
+            up: Up::Auto,
+            convention_up: SignedAxis::Z,
+            root_marker: None,
+            min_visibility: 0.5,
+            buckets: 10,
+            min_common: 16,
+        }
+    }
+}
+
+impl Params {
+    /// Checks every field; the stages assume a validated set.
+    pub fn validate(&self) -> Result<(), Error> {
+        for l in [self.levels_e, self.levels_c] {
+            let ok = l.lo.is_finite()
+                && l.hi.is_finite()
+                && (0.0..=0.2).contains(&l.lo)
+                && (0.8..=1.0).contains(&l.hi);
+            if !ok {
+                return Err(Error::InvalidParameter(
+                    "percentile levels: lower in [0, 0.2], upper in [0.8, 1]",
+                ));
+            }
+        }
+        if !self.s_r.is_finite() || !self.s_g.is_finite() {
+            return Err(Error::InvalidParameter("s_r and s_g must be finite"));
+        }
+        if self.candidates == 0 || self.candidates > 8 {
+            return Err(Error::InvalidParameter("candidates must be in 1..=8"));
+        }
+        if self.em_iterations == 0 {
+            return Err(Error::InvalidParameter("em_iterations must be > 0"));
+        }
+        if !(0.0..=1.0).contains(&self.min_visibility) {
+            return Err(Error::InvalidParameter("min_visibility must be in [0, 1]"));
+        }
+        if self.buckets == 0 {
+            return Err(Error::InvalidParameter("buckets must be > 0"));
+        }
+        if self.min_common < 2 {
+            return Err(Error::InvalidParameter("min_common must be >= 2"));
+        }
+        Ok(())
+    }
+}

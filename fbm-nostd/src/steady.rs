@@ -1,0 +1,220 @@
+//! Per-marker pass over the frames: gradients, visibility, speed and the steady frame
+//! (paper §3.3, DESIGN §5), in one streaming pass with O(M) state.
+//!
+//! The steady frame is the frame with the smallest mean gradient length over the markers
+//! tracked in it, among frames where at least `min_visibility` of the markers are tracked
+//! (with complete data this is DESIGN's "smallest Σ L_k over frames with every marker").
+//! If no frame qualifies, the frame with the most tracked markers wins. Markers missing in
+//! the chosen frame take their nearest-in-time present sample, found on the fly.
+
+use crate::error::Error;
+use crate::ranges::MarkerSample;
+
+/// Summary of the marker pass, the input of every stage after `ranges`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MarkerSummary<const M: usize> {
+    /// Markers per frame.
+    pub markers: usize,
+    /// Frames seen.
+    pub frames: u32,
+    /// Frames in which each marker is present.
+    pub present: [u32; M],
+    /// Sum of gradient lengths per marker (mm).
+    pub speed_sum: [f32; M],
+    /// Number of gradients per marker.
+    pub speed_count: [u32; M],
+    /// Steady-frame index (0-based).
+    pub steady_frame: u32,
+    /// Steady pose (mm); markers never seen stay at the origin with `steady_known` false.
+    pub steady_pose: [[f32; 3]; M],
+    /// Whether the steady pose of a marker is known.
+    pub steady_known: [bool; M],
+    /// Markers whose steady position was filled from another frame.
+    pub steady_filled: u16,
+}
+
+/// Streaming per-marker tracker.
+#[derive(Clone, Debug)]
+pub struct Tracker<const M: usize> {
+    summary: MarkerSummary<M>,
+    samples: [MarkerSample; M],
+    need: u16,
+    best: Option<(bool, u16, f32)>,
+    gap: [u32; M],
+    pending: [bool; M],
+    last_pos: [[f32; 3]; M],
+    last_frame: [u32; M],
+    seen: [bool; M],
+}
+
+impl<const M: usize> Tracker<M> {
+    /// A tracker for `markers` markers, where a steady frame needs `min_visibility` of them.
+    pub fn new(markers: usize, min_visibility: f32) -> Result<Self, Error> {
+        if markers > M {
+            return Err(Error::TooManyMarkers {
+                markers,
+                capacity: M,
+            });
+        }
+        let need = libm::ceilf(min_visibility.clamp(0.0, 1.0) * markers as f32) as u16;
+        Ok(Self {
+            summary: MarkerSummary {
+                markers,
+                frames: 0,
+                present: [0; M],
+                speed_sum: [0.0; M],
+                speed_count: [0; M],
+                steady_frame: 0,
+                steady_pose: [[0.0; 3]; M],
+                steady_known: [false; M],
+                steady_filled: 0,
+            },
+            samples: [MarkerSample::MISSING; M],
+            need: need.max(1),
+            best: None,
+            gap: [u32::MAX; M],
+            pending: [false; M],
+            last_pos: [[0.0; 3]; M],
+            last_frame: [0; M],
+            seen: [false; M],
+        })
+    }
+
+    /// Takes one frame (one entry per marker, `None` = missing) and returns its samples.
+    pub fn push(&mut self, frame: &[Option<[f32; 3]>]) -> Result<&[MarkerSample], Error> {
+        let m = self.summary.markers;
+        if frame.len() != m {
+            return Err(Error::FrameWidth {
+                expected: m,
+                got: frame.len(),
+            });
+        }
+        let n = self.summary.frames;
+        let (mut tracked, mut sum) = (0u16, 0.0f32);
+        for (k, pos) in frame.iter().enumerate() {
+            let s = MarkerSample::next(&self.samples[k], *pos);
+            self.samples[k] = s;
+            if s.present {
+                self.summary.present[k] += 1;
+            }
+            if s.tracked {
+                tracked += 1;
+                sum += s.len;
+                self.summary.speed_sum[k] += s.len;
+                self.summary.speed_count[k] += 1;
+            }
+        }
+        let key = (tracked >= self.need, tracked, if tracked > 0 { sum / tracked as f32 } else { f32::INFINITY });
+        if tracked > 0 && self.better(key) {
+            self.best = Some(key);
+            self.select(n);
+        } else {
+            self.fill_after(n);
+        }
+        self.remember(n);
+        self.summary.frames = n.saturating_add(1);
+        Ok(&self.samples[..m])
+    }
+
+    fn better(&self, key: (bool, u16, f32)) -> bool {
+        let Some(best) = self.best else { return true };
+        match (key.0, best.0) {
+            (true, false) => true,
+            (false, true) => false,
+            (true, true) => key.2 < best.2,
+            (false, false) => key.1 > best.1 || (key.1 == best.1 && key.2 < best.2),
+        }
+    }
+
+    /// Frame `n` becomes the steady frame.
+    fn select(&mut self, n: u32) {
+        let s = &mut self.summary;
+        s.steady_frame = n;
+        s.steady_filled = 0;
+        for k in 0..s.markers {
+            let sample = &self.samples[k];
+            if sample.present {
+                s.steady_pose[k] = sample.pos;
+                s.steady_known[k] = true;
+                self.gap[k] = 0;
+                self.pending[k] = false;
+            } else {
+                self.pending[k] = true;
+                s.steady_filled += 1;
+                if self.seen[k] {
+                    s.steady_pose[k] = self.last_pos[k];
+                    s.steady_known[k] = true;
+                    self.gap[k] = n - self.last_frame[k];
+                } else {
+                    s.steady_known[k] = false;
+                    self.gap[k] = u32::MAX;
+                }
+            }
+        }
+    }
+
+    /// A marker missing in the steady frame takes its first later sample if that is nearer.
+    fn fill_after(&mut self, n: u32) {
+        let s = &mut self.summary;
+        for k in 0..s.markers {
+            if self.pending[k] && self.samples[k].present {
+                self.pending[k] = false;
+                let gap = n - s.steady_frame;
+                if gap < self.gap[k] {
+                    self.gap[k] = gap;
+                    s.steady_pose[k] = self.samples[k].pos;
+                    s.steady_known[k] = true;
+                }
+            }
+        }
+    }
+
+    fn remember(&mut self, n: u32) {
+        for k in 0..self.summary.markers {
+            if self.samples[k].present {
+                self.last_pos[k] = self.samples[k].pos;
+                self.last_frame[k] = n;
+                self.seen[k] = true;
+            }
+        }
+    }
+
+    /// The summary so far.
+    pub fn summary(&self) -> &MarkerSummary<M> {
+        &self.summary
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn steady_frame_is_the_stillest_and_gaps_are_filled_nearest() {
+        let mut t = Tracker::<2>::new(2, 0.5).unwrap();
+        // Marker 0 moves fast, then rests at frame 3..5; marker 1 is missing at frame 4.
+        let xs = [0.0, 10.0, 20.0, 30.0, 30.0, 31.0, 60.0];
+        for (f, &x) in xs.iter().enumerate() {
+            let m1 = if f == 4 { None } else { Some([f as f32 * 100.0, 0.0, 0.0]) };
+            t.push(&[Some([x, 0.0, 0.0]), m1]).unwrap();
+        }
+        let s = t.summary();
+        assert_eq!(s.frames, 7);
+        // Frame 4: marker 0 still (L = 0), marker 1 not tracked -> mean 0 with 1 of 2 tracked.
+        assert_eq!(s.steady_frame, 4);
+        assert_eq!(s.steady_filled, 1);
+        // Nearest sample of marker 1: frame 3 and frame 5 are equally near; earlier wins.
+        assert_eq!(s.steady_pose[1], [300.0, 0.0, 0.0]);
+        assert_eq!(s.present, [7, 6]);
+    }
+
+    #[test]
+    fn rejects_wrong_width_and_capacity() {
+        assert!(Tracker::<2>::new(3, 0.5).is_err());
+        let mut t = Tracker::<4>::new(3, 0.5).unwrap();
+        assert_eq!(
+            t.push(&[None, None]).unwrap_err(),
+            Error::FrameWidth { expected: 3, got: 2 }
+        );
+    }
+}

@@ -1,0 +1,302 @@
+//! Top-down / centre-boundary processing order (paper §3.3, DESIGN §5).
+//!
+//! PC1 of the steady pose is the main body axis. Its sign points up. `Up::Auto` takes the
+//! file's convention (C3D +Z, TRC +Y) unless the data clearly say otherwise: when PC1 is
+//! nearly perpendicular to the convention's axis (|PC1·up| < 0.3) while it lies along another
+//! axis (|PC1·b| ≥ 0.9) and the pose is flat along the convention's axis (extent < 25 % of
+//! the extent along b), the body stands along b and +b is up. A body that is still horizontal
+//! (a quadruped) is oriented by `root_marker` if given, else towards the end whose extreme
+//! markers are higher (heads are carried above tails), with a warning.
+
+use crate::error::Error;
+use crate::params::{Params, SignedAxis, Up};
+use nalgebra::{Matrix3, SymmetricEigen, Vector3};
+
+/// |PC1·up| below which the body counts as horizontal.
+pub const HORIZONTAL: f32 = 0.3;
+
+/// The main axis and how its direction was chosen.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Axis {
+    /// Unit PC1, pointing to the top of the body.
+    pub pc1: [f32; 3],
+    /// Up direction used.
+    pub up: SignedAxis,
+    /// The up direction came from the data, not the file's convention.
+    pub up_from_data: bool,
+    /// The body lies horizontally.
+    pub horizontal: bool,
+    /// The top marker P0.
+    pub top: u16,
+}
+
+fn dot(a: [f32; 3], b: [f32; 3]) -> f32 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+fn sub(a: [f32; 3], b: [f32; 3]) -> [f32; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+fn cross_norm(a: [f32; 3], b: [f32; 3]) -> f32 {
+    let c = [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ];
+    libm::sqrtf(dot(c, c))
+}
+
+/// First principal component of the points `pose[i]` for `i` in `used`.
+pub fn pc1(pose: &[[f32; 3]], used: &[u16]) -> Result<[f32; 3], Error> {
+    let n = used.len() as f32;
+    if used.is_empty() {
+        return Err(Error::NoSteadyFrame);
+    }
+    let mut c = [0.0f32; 3];
+    for &i in used {
+        for (d, cd) in c.iter_mut().enumerate() {
+            *cd += pose[i as usize][d];
+        }
+    }
+    let c = [c[0] / n, c[1] / n, c[2] / n];
+    let mut cov = Matrix3::<f32>::zeros();
+    for &i in used {
+        let v = sub(pose[i as usize], c);
+        for r in 0..3 {
+            for k in 0..3 {
+                cov[(r, k)] += v[r] * v[k] / n;
+            }
+        }
+    }
+    if cov.iter().any(|x| !x.is_finite()) {
+        return Err(Error::NoSteadyFrame);
+    }
+    let Some(eig) = SymmetricEigen::try_new(cov, f32::EPSILON, 256) else {
+        return Ok([0.0, 0.0, 1.0]);
+    };
+    let mut best = 0;
+    for k in 1..3 {
+        if eig.eigenvalues[k] > eig.eigenvalues[best] {
+            best = k;
+        }
+    }
+    let v: Vector3<f32> = eig.eigenvectors.column(best).into_owned();
+    let len = v.norm();
+    if !(len > 0.0) {
+        return Ok([0.0, 0.0, 1.0]);
+    }
+    Ok([v[0] / len, v[1] / len, v[2] / len])
+}
+
+fn extent(pose: &[[f32; 3]], used: &[u16], axis: usize) -> f32 {
+    let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
+    for &i in used {
+        let x = pose[i as usize][axis];
+        lo = lo.min(x);
+        hi = hi.max(x);
+    }
+    (hi - lo).max(0.0)
+}
+
+/// The up direction by the rule of this module's documentation.
+pub fn choose_up(p: &Params, axis: [f32; 3], pose: &[[f32; 3]], used: &[u16]) -> (SignedAxis, bool) {
+    let conv = match p.up {
+        Up::Fixed(a) => return (a, false),
+        Up::Auto => p.convention_up,
+    };
+    let ca = (conv.axis % 3) as usize;
+    if libm::fabsf(axis[ca]) >= HORIZONTAL {
+        return (conv, false);
+    }
+    let mut b = (ca + 1) % 3;
+    for k in 0..3 {
+        if k != ca && libm::fabsf(axis[k]) > libm::fabsf(axis[b]) {
+            b = k;
+        }
+    }
+    let flat = extent(pose, used, ca) < 0.25 * extent(pose, used, b);
+    if libm::fabsf(axis[b]) >= 0.9 && flat {
+        (SignedAxis { axis: b as u8, negative: false }, true)
+    } else {
+        (conv, false)
+    }
+}
+
+/// Mean height of the markers in the top (`top` = true) or bottom fifth along `axis`.
+fn end_height(pose: &[[f32; 3]], used: &[u16], axis: [f32; 3], up: [f32; 3], top: bool) -> f32 {
+    let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
+    for &i in used {
+        let t = dot(axis, pose[i as usize]);
+        lo = lo.min(t);
+        hi = hi.max(t);
+    }
+    let cut = 0.2 * (hi - lo);
+    let (mut sum, mut n) = (0.0f32, 0u32);
+    for &i in used {
+        let t = dot(axis, pose[i as usize]);
+        if (top && t >= hi - cut) || (!top && t <= lo + cut) {
+            sum += dot(up, pose[i as usize]);
+            n += 1;
+        }
+    }
+    sum / n.max(1) as f32
+}
+
+/// Orients PC1 and picks P0.
+pub fn main_axis(p: &Params, pose: &[[f32; 3]], used: &[u16]) -> Result<Axis, Error> {
+    let mut a = pc1(pose, used)?;
+    let (up, up_from_data) = choose_up(p, a, pose, used);
+    let u = up.vector();
+    let along = dot(a, u);
+    let horizontal = libm::fabsf(along) < HORIZONTAL;
+    let flip = if !horizontal {
+        along < 0.0
+    } else if let Some(r) = p.root_marker.filter(|r| used.contains(r)) {
+        let c = centroid(pose, used);
+        dot(a, sub(pose[r as usize], c)) < 0.0
+    } else {
+        end_height(pose, used, a, u, false) > end_height(pose, used, a, u, true)
+    };
+    if flip {
+        a = [-a[0], -a[1], -a[2]];
+    }
+    let top = match p.root_marker.filter(|r| used.contains(r)) {
+        Some(r) => r,
+        None => {
+            let mut best = used[0];
+            for &i in used {
+                if dot(a, pose[i as usize]) > dot(a, pose[best as usize]) {
+                    best = i;
+                }
+            }
+            best
+        }
+    };
+    Ok(Axis {
+        pc1: a,
+        up,
+        up_from_data,
+        horizontal,
+        top,
+    })
+}
+
+fn centroid(pose: &[[f32; 3]], used: &[u16]) -> [f32; 3] {
+    let mut c = [0.0f32; 3];
+    for &i in used {
+        for d in 0..3 {
+            c[d] += pose[i as usize][d];
+        }
+    }
+    let n = used.len().max(1) as f32;
+    [c[0] / n, c[1] / n, c[2] / n]
+}
+
+/// Writes the TDCB order of `used` into `order` (same length): bucket by D^TD, then D^CB,
+/// then marker index.
+pub fn order(pose: &[[f32; 3]], used: &[u16], axis: &Axis, buckets: u8, order: &mut [u16]) {
+    let p0 = pose[axis.top as usize];
+    let td = |i: u16| -dot(axis.pc1, sub(pose[i as usize], p0));
+    let cb = |i: u16| cross_norm(axis.pc1, sub(pose[i as usize], p0));
+    let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
+    for &i in used {
+        lo = lo.min(td(i));
+        hi = hi.max(td(i));
+    }
+    let width = (hi - lo) / buckets.max(1) as f32;
+    let bucket = |i: u16| -> u32 {
+        if width > 0.0 {
+            (((td(i) - lo) / width) as u32).min(buckets as u32 - 1)
+        } else {
+            0
+        }
+    };
+    let n = used.len().min(order.len());
+    order[..n].copy_from_slice(&used[..n]);
+    // Insertion sort: stable, bounded, no allocation; M is small.
+    for i in 1..n {
+        let mut j = i;
+        while j > 0 {
+            let (x, y) = (order[j - 1], order[j]);
+            let kx = (bucket(x), cb(x));
+            let ky = (bucket(y), cb(y));
+            let after = kx.0 > ky.0 || (kx.0 == ky.0 && (kx.1 > ky.1 || (kx.1 == ky.1 && x > y)));
+            if !after {
+                break;
+            }
+            order.swap(j - 1, j);
+            j -= 1;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A symmetric stick figure standing along +Z (so PC1 is exactly Z).
+    fn figure() -> [[f32; 3]; 10] {
+        [
+            [0.0, 0.0, 1700.0],    // 0 head
+            [-200.0, 0.0, 1450.0], // 1 left shoulder
+            [200.0, 0.0, 1450.0],  // 2 right shoulder
+            [-700.0, 0.0, 1400.0], // 3 left hand
+            [700.0, 0.0, 1400.0],  // 4 right hand
+            [0.0, 0.0, 1000.0],    // 5 pelvis
+            [-100.0, 0.0, 500.0],  // 6 left knee
+            [100.0, 0.0, 500.0],   // 7 right knee
+            [-100.0, 0.0, 50.0],   // 8 left foot
+            [100.0, 0.0, 50.0],    // 9 right foot
+        ]
+    }
+
+    #[test]
+    fn known_pose_gives_head_first_feet_last() {
+        let pose = figure();
+        let used: [u16; 10] = [9, 8, 7, 6, 5, 4, 3, 2, 1, 0];
+        let p = Params { up: Up::Fixed(SignedAxis::Z), ..Params::default() };
+        let axis = main_axis(&p, &pose, &used).unwrap();
+        assert!(axis.pc1[2] > 0.999, "{:?}", axis.pc1);
+        assert_eq!(axis.top, 0);
+        let mut o = [0u16; 10];
+        order(&pose, &used, &axis, 10, &mut o);
+        // D^TD = 1700 - z, buckets of 165 mm: head 0; shoulders (250) and hands (300) share
+        // bucket 1 and sort by D^CB (200 < 700), left before right on ties; pelvis 4;
+        // knees 7; feet 9.
+        assert_eq!(o, [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]);
+    }
+
+    #[test]
+    fn auto_up_follows_data_when_convention_is_flat() {
+        let pose = figure();
+        let used: [u16; 10] = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9];
+        // File says +Y up (TRC) but the figure stands along Z and is flat along Y.
+        let p = Params { up: Up::Auto, convention_up: SignedAxis::Y, ..Params::default() };
+        let axis = main_axis(&p, &pose, &used).unwrap();
+        assert!(axis.up_from_data);
+        assert_eq!(axis.up, SignedAxis::Z);
+        assert_eq!(axis.top, 0);
+        assert!(!axis.horizontal);
+    }
+
+    #[test]
+    fn horizontal_body_points_to_the_higher_end() {
+        // A dog along X, Z up: head end (x = 1600) higher than the tail end (x = 0).
+        let pose = [
+            [1600.0, 0.0, 700.0],
+            [1400.0, 0.0, 600.0],
+            [800.0, 0.0, 550.0],
+            [0.0, 0.0, 500.0],
+            [1400.0, 0.0, 0.0],
+            [200.0, 0.0, 0.0],
+        ];
+        let used: [u16; 6] = [0, 1, 2, 3, 4, 5];
+        let p = Params { convention_up: SignedAxis::Z, ..Params::default() };
+        let axis = main_axis(&p, &pose, &used).unwrap();
+        assert!(axis.horizontal);
+        assert!(!axis.up_from_data);
+        assert!(axis.pc1[0] > 0.0);
+        assert_eq!(axis.top, 0);
+    }
+}
