@@ -75,7 +75,11 @@ mod tests {
         let mut seeds = [0u16; 4];
         let n = cluster(&[0, 1, 2, 3], &r, &th, &mut of, &mut seeds);
         assert_eq!(n, 3);
-        assert_eq!(of, [0, 0, 1, 2], "2 is not related to seed 0: no linkage update");
+        assert_eq!(
+            of,
+            [0, 0, 1, 2],
+            "2 is not related to seed 0: no linkage update"
+        );
         assert_eq!(&seeds[..3], &[0, 2, 3]);
         // Both measures must pass.
         let th_c = Thresholds { e: 5.0, c: 0.5 };

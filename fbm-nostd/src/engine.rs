@@ -33,7 +33,11 @@ impl Storage<'_> {
             ("scratch", self.scratch.len()),
         ] {
             if got < need {
-                return Err(Error::BufferTooSmall { what, needed: need, got });
+                return Err(Error::BufferTooSmall {
+                    what,
+                    needed: need,
+                    got,
+                });
             }
         }
         Ok(())
@@ -82,7 +86,10 @@ impl<'a, const M: usize> Engine<'a, M> {
     pub fn finish(&mut self) -> Result<Model<M>, Error> {
         let summary = self.tracker.summary();
         let n = crate::pairs(summary.markers);
-        for (out, state) in self.storage.ranges[..n].iter_mut().zip(self.storage.pairs[..n].iter()) {
+        for (out, state) in self.storage.ranges[..n]
+            .iter_mut()
+            .zip(self.storage.pairs[..n].iter())
+        {
             *out = ranges::finish_pair(&self.cfg, state);
         }
         infer_from_ranges(

@@ -191,7 +191,12 @@ mod tests {
     #[test]
     fn em_recovers_a_known_mixture() {
         let z = normals(4000);
-        let truth = [(0.25, 1.0, 0.2), (0.25, 3.0, 0.3), (0.25, 6.0, 0.5), (0.25, 10.0, 0.4)];
+        let truth = [
+            (0.25, 1.0, 0.2),
+            (0.25, 3.0, 0.3),
+            (0.25, 6.0, 0.5),
+            (0.25, 10.0, 0.4),
+        ];
         let mut v = Vec::new();
         let mut i = 0;
         for &(w, m, s) in &truth {

@@ -26,7 +26,10 @@ pub fn infer_from_ranges<const M: usize>(
     params.validate()?;
     let m = summary.markers;
     if m > M {
-        return Err(Error::TooManyMarkers { markers: m, capacity: M });
+        return Err(Error::TooManyMarkers {
+            markers: m,
+            capacity: M,
+        });
     }
     let r = RangeMatrix::new(m, ranges).ok_or(Error::BufferTooSmall {
         what: "ranges",
@@ -34,7 +37,11 @@ pub fn infer_from_ranges<const M: usize>(
         got: ranges.len(),
     })?;
     if scratch.len() < pairs(m) {
-        return Err(Error::BufferTooSmall { what: "scratch", needed: pairs(m), got: scratch.len() });
+        return Err(Error::BufferTooSmall {
+            what: "scratch",
+            needed: pairs(m),
+            got: scratch.len(),
+        });
     }
     if summary.frames == 0 {
         return Err(Error::NoFrames);
@@ -51,7 +58,9 @@ pub fn infer_from_ranges<const M: usize>(
         return Err(Error::NoSteadyFrame);
     }
     if summary.steady_filled > 0 {
-        model.warn(Warning::SteadyFrameFilled { markers: summary.steady_filled });
+        model.warn(Warning::SteadyFrameFilled {
+            markers: summary.steady_filled,
+        });
     }
     let axis = tdcb::main_axis(params, &summary.steady_pose[..m], &used)?;
     model.axis = axis;
@@ -62,10 +71,19 @@ pub fn infer_from_ranges<const M: usize>(
         model.warn(Warning::HorizontalBody);
     }
     let mut order = [0u16; M];
-    tdcb::order(&summary.steady_pose[..m], &used, &axis, params.buckets, &mut order[..used.len()]);
+    tdcb::order(
+        &summary.steady_pose[..m],
+        &used,
+        &axis,
+        params.buckets,
+        &mut order[..used.len()],
+    );
     model.order.clear();
     let _ = model.order.extend_from_slice(&order[..used.len()]);
-    let t = Thresholds { e: range_e.threshold, c: range_c.threshold };
+    let t = Thresholds {
+        e: range_e.threshold,
+        c: range_c.threshold,
+    };
     build_tree(&mut model, &r, &t, params);
     Ok(model)
 }
@@ -136,7 +154,11 @@ fn collect(r: &RangeMatrix, used: &[u16], measure: Measure, out: &mut [f32]) -> 
     for (x, &a) in used.iter().enumerate() {
         for &b in &used[x + 1..] {
             let v = r.get(a as usize, b as usize);
-            let v = if measure == Measure::Distance { v.e } else { v.c };
+            let v = if measure == Measure::Distance {
+                v.e
+            } else {
+                v.c
+            };
             if v.is_finite() && n < out.len() {
                 out[n] = v;
                 n += 1;
@@ -167,7 +189,10 @@ fn relationships<const M: usize>(
     vals.sort_unstable_by(f32::total_cmp);
     let p90 = percentile_type7(n as u32, 0.9, |i| vals[i as usize]);
     if p90 < MIN_MOTION_RANGE {
-        return Err(Error::NoMotion { median_speed: median_speed(s, used, scratch), p90_range: p90 });
+        return Err(Error::NoMotion {
+            median_speed: median_speed(s, used, scratch),
+            p90_range: p90,
+        });
     }
     let e = threshold::relationship(vals, p.domain, p.s_r, p.em_iterations)?;
     let (n, _) = collect(r, used, Measure::Coherence, scratch);
@@ -202,14 +227,28 @@ fn median_speed<const M: usize>(s: &MarkerSummary<M>, used: &[u16], scratch: &mu
 /// Clusters, parents and segment records.
 fn build_tree<const M: usize>(model: &mut Model<M>, r: &RangeMatrix, t: &Thresholds, p: &Params) {
     let mut seeds = [0u16; M];
-    let k = cluster::cluster(&model.order, r, t, &mut model.segment_of[..model.markers], &mut seeds);
+    let k = cluster::cluster(
+        &model.order,
+        r,
+        t,
+        &mut model.segment_of[..model.markers],
+        &mut seeds,
+    );
     let (mut parent, mut votes, mut sums) = ([NONE; M], [0u16; M], [0.0f32; M]);
     let order = model.order.clone();
     let segment_of = model.segment_of;
-    let cl = Clusters { order: &order, cluster_of: &segment_of, seeds: &seeds[..k] };
+    let cl = Clusters {
+        order: &order,
+        cluster_of: &segment_of,
+        seeds: &seeds[..k],
+    };
     model.segments.clear();
     for c in 0..k {
-        let size = segment_of.iter().take(model.markers).filter(|&&s| s == c as u16).count();
+        let size = segment_of
+            .iter()
+            .take(model.markers)
+            .filter(|&&s| s == c as u16)
+            .count();
         let _ = model.segments.push(Segment {
             seed: seeds[c],
             parent: None,
@@ -218,13 +257,22 @@ fn build_tree<const M: usize>(model: &mut Model<M>, r: &RangeMatrix, t: &Thresho
         });
     }
     let mut dropped = [0u16; M];
-    parents::parents(&cl, r, t, p.candidates as usize, &mut parent, &mut votes, &mut sums, |c, link| {
-        if let Some(seg) = model.segments.get_mut(c) {
-            seg.parent = (link.parent != NONE).then_some(link.parent);
-            seg.extended = link.extended;
-            dropped[c] = link.dropped;
-        }
-    });
+    parents::parents(
+        &cl,
+        r,
+        t,
+        p.candidates as usize,
+        &mut parent,
+        &mut votes,
+        &mut sums,
+        |c, link| {
+            if let Some(seg) = model.segments.get_mut(c) {
+                seg.parent = (link.parent != NONE).then_some(link.parent);
+                seg.extended = link.extended;
+                dropped[c] = link.dropped;
+            }
+        },
+    );
     for c in 0..k {
         if model.segments[c].size == 1 {
             model.warn(Warning::SingleMarkerSegment { segment: c as u16 });

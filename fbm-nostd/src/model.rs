@@ -3,8 +3,8 @@
 
 use crate::cluster::NONE;
 use crate::parents::MAX_EXTENDED;
-use crate::threshold::Relationship;
 use crate::tdcb::Axis;
+use crate::threshold::Relationship;
 
 /// Most warnings kept (later ones are counted in `warnings_dropped`).
 pub const MAX_WARNINGS: usize = 24;

@@ -22,11 +22,20 @@ pub struct SignedAxis {
 
 impl SignedAxis {
     /// +X.
-    pub const X: Self = Self { axis: 0, negative: false };
+    pub const X: Self = Self {
+        axis: 0,
+        negative: false,
+    };
     /// +Y (TRC / OpenSim convention).
-    pub const Y: Self = Self { axis: 1, negative: false };
+    pub const Y: Self = Self {
+        axis: 1,
+        negative: false,
+    };
     /// +Z (C3D convention).
-    pub const Z: Self = Self { axis: 2, negative: false };
+    pub const Z: Self = Self {
+        axis: 2,
+        negative: false,
+    };
 
     /// The unit vector of this axis.
     pub fn vector(self) -> [f32; 3] {
@@ -88,7 +97,10 @@ pub struct Params {
 impl Default for Params {
     fn default() -> Self {
         Self {
-            levels_e: Levels { lo: 0.005, hi: 0.995 },
+            levels_e: Levels {
+                lo: 0.005,
+                hi: 0.995,
+            },
             levels_c: Levels { lo: 0.01, hi: 0.99 },
             s_r: 1.0,
             s_g: 1.0,

@@ -93,7 +93,12 @@ pub fn parents(
     sums: &mut [f32],
     mut on_link: impl FnMut(usize, Link),
 ) {
-    let n = cl.seeds.len().min(parent.len()).min(votes.len()).min(sums.len());
+    let n = cl
+        .seeds
+        .len()
+        .min(parent.len())
+        .min(votes.len())
+        .min(sums.len());
     let f = f.clamp(1, MAX_CANDIDATES);
     for p in parent[..n].iter_mut() {
         *p = NONE;
@@ -163,19 +168,42 @@ mod tests {
     fn run(m: usize, t: &[PairRanges], of: &[u16], seeds: &[u16], f: usize) -> std::vec::Vec<Link> {
         let order: std::vec::Vec<u16> = (0..m as u16).collect();
         let r = RangeMatrix::new(m, t).unwrap();
-        let cl = Clusters { order: &order, cluster_of: of, seeds };
+        let cl = Clusters {
+            order: &order,
+            cluster_of: of,
+            seeds,
+        };
         let th = Thresholds { e: 5.0, c: 5.0 };
         let n = seeds.len();
-        let (mut parent, mut votes, mut sums) = (std::vec![0; n], std::vec![0; n], std::vec![0.0; n]);
+        let (mut parent, mut votes, mut sums) =
+            (std::vec![0; n], std::vec![0; n], std::vec![0.0; n]);
         let mut links = std::vec![Link::default(); n];
-        parents(&cl, &r, &th, f, &mut parent, &mut votes, &mut sums, |c, l| links[c] = l);
+        parents(
+            &cl,
+            &r,
+            &th,
+            f,
+            &mut parent,
+            &mut votes,
+            &mut sums,
+            |c, l| links[c] = l,
+        );
         links
     }
 
     #[test]
     fn chain_builds_upwards_with_one_root() {
         // Clusters {0,1}, {2,3}, {4,5}: 3 is near 1 (joint), 4 is near 2.
-        let t = matrix(6, &[(0, 1, 1.0), (2, 3, 1.0), (4, 5, 1.0), (1, 3, 20.0), (2, 4, 20.0)]);
+        let t = matrix(
+            6,
+            &[
+                (0, 1, 1.0),
+                (2, 3, 1.0),
+                (4, 5, 1.0),
+                (1, 3, 20.0),
+                (2, 4, 20.0),
+            ],
+        );
         let links = run(6, &t, &[0, 0, 1, 1, 2, 2], &[0, 2, 4], 1);
         assert_eq!(links[2].parent, 1);
         assert_eq!(links[1].parent, 0);
@@ -186,11 +214,29 @@ mod tests {
     fn vote_ties_go_to_smaller_sum_then_lower_index() {
         // Cluster 2 = {4}: with f = 2, one vote for cluster 0 (marker 0, R 30) and one for
         // cluster 1 (marker 2, R 20): tie on votes, cluster 1 has the smaller sum.
-        let t = matrix(5, &[(0, 1, 1.0), (2, 3, 1.0), (4, 0, 30.0), (4, 2, 20.0), (2, 0, 10.0)]);
+        let t = matrix(
+            5,
+            &[
+                (0, 1, 1.0),
+                (2, 3, 1.0),
+                (4, 0, 30.0),
+                (4, 2, 20.0),
+                (2, 0, 10.0),
+            ],
+        );
         let links = run(5, &t, &[0, 0, 1, 1, 2], &[0, 2, 4], 2);
         assert_eq!(links[2].parent, 1);
         // Equal sums: lower index wins.
-        let t = matrix(5, &[(0, 1, 1.0), (2, 3, 1.0), (4, 0, 20.0), (4, 2, 20.0), (2, 0, 10.0)]);
+        let t = matrix(
+            5,
+            &[
+                (0, 1, 1.0),
+                (2, 3, 1.0),
+                (4, 0, 20.0),
+                (4, 2, 20.0),
+                (2, 0, 10.0),
+            ],
+        );
         let links = run(5, &t, &[0, 0, 1, 1, 2], &[0, 2, 4], 2);
         assert_eq!(links[2].parent, 0);
     }
@@ -213,7 +259,10 @@ mod tests {
             for (p, x) in t.iter_mut().enumerate() {
                 let h = ((p as u32).wrapping_mul(2_654_435_761) ^ seed.wrapping_mul(40503)) % 1000;
                 if h % 7 != 0 {
-                    *x = PairRanges { e: h as f32, c: h as f32 };
+                    *x = PairRanges {
+                        e: h as f32,
+                        c: h as f32,
+                    };
                 }
             }
             let k = 1 + (seed as usize % m);

@@ -104,7 +104,15 @@ impl<const M: usize> Tracker<M> {
                 self.summary.speed_count[k] += 1;
             }
         }
-        let key = (tracked >= self.need, tracked, if tracked > 0 { sum / tracked as f32 } else { f32::INFINITY });
+        let key = (
+            tracked >= self.need,
+            tracked,
+            if tracked > 0 {
+                sum / tracked as f32
+            } else {
+                f32::INFINITY
+            },
+        );
         if tracked > 0 && self.better(key) {
             self.best = Some(key);
             self.select(n);
@@ -195,7 +203,11 @@ mod tests {
         // Marker 0 moves fast, then rests at frame 3..5; marker 1 is missing at frame 4.
         let xs = [0.0, 10.0, 20.0, 30.0, 30.0, 31.0, 60.0];
         for (f, &x) in xs.iter().enumerate() {
-            let m1 = if f == 4 { None } else { Some([f as f32 * 100.0, 0.0, 0.0]) };
+            let m1 = if f == 4 {
+                None
+            } else {
+                Some([f as f32 * 100.0, 0.0, 0.0])
+            };
             t.push(&[Some([x, 0.0, 0.0]), m1]).unwrap();
         }
         let s = t.summary();
@@ -214,7 +226,10 @@ mod tests {
         let mut t = Tracker::<4>::new(3, 0.5).unwrap();
         assert_eq!(
             t.push(&[None, None]).unwrap_err(),
-            Error::FrameWidth { expected: 3, got: 2 }
+            Error::FrameWidth {
+                expected: 3,
+                got: 2
+            }
         );
     }
 }

@@ -100,7 +100,12 @@ fn extent(pose: &[[f32; 3]], used: &[u16], axis: usize) -> f32 {
 }
 
 /// The up direction by the rule of this module's documentation.
-pub fn choose_up(p: &Params, axis: [f32; 3], pose: &[[f32; 3]], used: &[u16]) -> (SignedAxis, bool) {
+pub fn choose_up(
+    p: &Params,
+    axis: [f32; 3],
+    pose: &[[f32; 3]],
+    used: &[u16],
+) -> (SignedAxis, bool) {
     let conv = match p.up {
         Up::Fixed(a) => return (a, false),
         Up::Auto => p.convention_up,
@@ -117,7 +122,13 @@ pub fn choose_up(p: &Params, axis: [f32; 3], pose: &[[f32; 3]], used: &[u16]) ->
     }
     let flat = extent(pose, used, ca) < 0.25 * extent(pose, used, b);
     if libm::fabsf(axis[b]) >= 0.9 && flat {
-        (SignedAxis { axis: b as u8, negative: false }, true)
+        (
+            SignedAxis {
+                axis: b as u8,
+                negative: false,
+            },
+            true,
+        )
     } else {
         (conv, false)
     }
@@ -255,7 +266,10 @@ mod tests {
     fn known_pose_gives_head_first_feet_last() {
         let pose = figure();
         let used: [u16; 10] = [9, 8, 7, 6, 5, 4, 3, 2, 1, 0];
-        let p = Params { up: Up::Fixed(SignedAxis::Z), ..Params::default() };
+        let p = Params {
+            up: Up::Fixed(SignedAxis::Z),
+            ..Params::default()
+        };
         let axis = main_axis(&p, &pose, &used).unwrap();
         assert!(axis.pc1[2] > 0.999, "{:?}", axis.pc1);
         assert_eq!(axis.top, 0);
@@ -272,7 +286,11 @@ mod tests {
         let pose = figure();
         let used: [u16; 10] = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9];
         // File says +Y up (TRC) but the figure stands along Z and is flat along Y.
-        let p = Params { up: Up::Auto, convention_up: SignedAxis::Y, ..Params::default() };
+        let p = Params {
+            up: Up::Auto,
+            convention_up: SignedAxis::Y,
+            ..Params::default()
+        };
         let axis = main_axis(&p, &pose, &used).unwrap();
         assert!(axis.up_from_data);
         assert_eq!(axis.up, SignedAxis::Z);
@@ -292,7 +310,10 @@ mod tests {
             [200.0, 0.0, 0.0],
         ];
         let used: [u16; 6] = [0, 1, 2, 3, 4, 5];
-        let p = Params { convention_up: SignedAxis::Z, ..Params::default() };
+        let p = Params {
+            convention_up: SignedAxis::Z,
+            ..Params::default()
+        };
         let axis = main_axis(&p, &pose, &used).unwrap();
         assert!(axis.horizontal);
         assert!(!axis.up_from_data);

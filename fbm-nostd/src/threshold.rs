@@ -32,8 +32,7 @@ pub fn crossing(g: &Gmm) -> f32 {
     let (v1, v2) = (1.0 / (s1 * s1), 1.0 / (s2 * s2));
     let a = 0.5 * (v2 - v1);
     let b = m1 * v1 - m2 * v2;
-    let c = 0.5 * (m2 * m2 * v2 - m1 * m1 * v1)
-        + (libm::logf(w1.max(1e-12)) - libm::logf(s1))
+    let c = 0.5 * (m2 * m2 * v2 - m1 * m1 * v1) + (libm::logf(w1.max(1e-12)) - libm::logf(s1))
         - (libm::logf(w2.max(1e-12)) - libm::logf(s2));
     let inside = |x: f32| x.is_finite() && x >= m1 && x <= m2;
     let mut best = f32::INFINITY;
@@ -153,7 +152,8 @@ mod tests {
         // Independent check in f64 by bisection.
         let f = |x: f64| {
             let n = |w: f64, m: f64, s: f64| {
-                w / (s * (2.0 * std::f64::consts::PI).sqrt()) * (-(x - m).powi(2) / (2.0 * s * s)).exp()
+                w / (s * (2.0 * std::f64::consts::PI).sqrt())
+                    * (-(x - m).powi(2) / (2.0 * s * s)).exp()
             };
             n(0.7, 1.0, 0.5) - n(0.3, 5.0, 2.0)
         };

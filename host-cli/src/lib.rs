@@ -1,1 +1,11 @@
-//! Host side of FBM.
+//! Host side of FBM: file readers and writers, the exact (reference) pipeline, the
+//! synthetic-rig generator, model files and scoring. The `fbm` binary is a thin CLI over it.
+
+pub mod budget;
+pub mod eval;
+pub mod io;
+pub mod model_json;
+pub mod pipeline;
+pub mod recording;
+pub mod synth;
+pub mod trc;

@@ -1,1 +1,377 @@
-fn main() {}
+//! `fbm`: infer a subject's kinematic structure from motion-capture marker trajectories.
+
+use anyhow::{bail, Context, Result};
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use fbm_host::eval;
+use fbm_host::io::{read_recording, write_atomic};
+use fbm_host::model_json::{to_json, tree_text, ModelJson};
+use fbm_host::pipeline::{self, Mode};
+use fbm_host::recording::Recording;
+use fbm_host::synth::{self, RigKind, SynthOptions, Truth};
+use fbm_host::{budget, trc};
+use fbm_nostd::params::{Domain, Params, SignedAxis, Up};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(
+    name = "fbm",
+    version,
+    about = "Functional Body Mesh: which markers ride on the same body part and how the parts connect, from raw marker trajectories"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Infer the model of a recording.
+    ///
+    /// Example: fbm infer walk.trc -o walk.model.json
+    Infer(InferArgs),
+    /// Print the core's memory budget for a marker count as JSON.
+    ///
+    /// Example: fbm budget --markers 53
+    Budget {
+        /// Number of markers.
+        #[arg(long)]
+        markers: usize,
+    },
+    /// Generate a synthetic articulated-rig recording with its ground truth.
+    ///
+    /// Example: fbm synth --rig human --frames 5000 --seed 3 -o rec.trc --truth truth.json
+    Synth(SynthArgs),
+    /// Score inference on a recording against ground truth (ARI, tree edges).
+    ///
+    /// Example: fbm eval rec.trc --truth truth.json
+    Eval {
+        /// Recording.
+        file: PathBuf,
+        /// Truth JSON (`segments`, `parents`, `ignore`).
+        #[arg(long)]
+        truth: PathBuf,
+        #[command(flatten)]
+        opts: ParamArgs,
+    },
+    /// Generate human and quadruped demo recordings, infer them and write everything to ./fbm-demo/.
+    ///
+    /// Example: fbm demo
+    Demo {
+        /// Output folder.
+        #[arg(long, default_value = "fbm-demo")]
+        out: PathBuf,
+    },
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum DomainArg {
+    Linear,
+    Log,
+}
+
+#[derive(Args, Clone)]
+struct ParamArgs {
+    /// Use the core's streaming estimators instead of exact percentiles.
+    #[arg(long)]
+    streaming: bool,
+    /// Threshold tuning of R^E (paper eq. 9; 1 = pure GMM).
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    s_r: f32,
+    /// Threshold tuning of R^C.
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    s_g: f32,
+    /// Parent candidates proposed per marker.
+    #[arg(long, default_value_t = 2)]
+    candidates: u8,
+    /// Domain of the GMM fit.
+    #[arg(long, value_enum, default_value = "log")]
+    gmm_domain: DomainArg,
+    /// Up axis: auto (the file's convention unless the data clearly say otherwise), x, y, z, -x, -y, -z.
+    #[arg(long, default_value = "auto", allow_hyphen_values = true)]
+    up: String,
+    /// Label of the marker at the top of the body.
+    #[arg(long)]
+    root_marker: Option<String>,
+    /// Share of frames (0–1) a marker must be present in.
+    #[arg(long, default_value_t = 0.5)]
+    min_visibility: f32,
+}
+
+#[derive(Args)]
+struct InferArgs {
+    /// Recording (.trc).
+    file: PathBuf,
+    /// Write the fbm-model/1 JSON here.
+    #[arg(short, long)]
+    output: Option<PathBuf>,
+    #[command(flatten)]
+    opts: ParamArgs,
+}
+
+#[derive(Args)]
+struct SynthArgs {
+    /// Rig.
+    #[arg(long, value_enum, default_value = "human")]
+    rig: RigKind,
+    /// Frames.
+    #[arg(long, default_value_t = 5000)]
+    frames: usize,
+    /// Frame rate, Hz.
+    #[arg(long, default_value_t = 100.0)]
+    rate: f64,
+    /// Noise (mm, standard deviation per coordinate).
+    #[arg(long, default_value_t = 1.0)]
+    noise: f64,
+    /// Share of samples missing, 0–0.95.
+    #[arg(long, default_value_t = 0.0)]
+    gaps: f64,
+    /// Soft-tissue wobble amplitude, mm.
+    #[arg(long, default_value_t = 2.0)]
+    soft: f64,
+    /// Random seed.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Up axis of the written coordinates: z or y.
+    #[arg(long, default_value = "y")]
+    up: String,
+    /// Output TRC.
+    #[arg(short, long)]
+    output: PathBuf,
+    /// Output truth JSON.
+    #[arg(long)]
+    truth: Option<PathBuf>,
+}
+
+fn parse_axis(s: &str) -> Result<SignedAxis> {
+    let (neg, a) = match s.strip_prefix('-') {
+        Some(r) => (true, r),
+        None => (false, s.strip_prefix('+').unwrap_or(s)),
+    };
+    let axis = match a.to_ascii_lowercase().as_str() {
+        "x" => 0,
+        "y" => 1,
+        "z" => 2,
+        _ => bail!("--up `{s}`: expected auto, x, y, z, -x, -y or -z"),
+    };
+    Ok(SignedAxis {
+        axis,
+        negative: neg,
+    })
+}
+
+impl ParamArgs {
+    fn params(&self, rec: &Recording) -> Result<Params> {
+        let mut p = Params {
+            s_r: self.s_r,
+            s_g: self.s_g,
+            candidates: self.candidates,
+            domain: match self.gmm_domain {
+                DomainArg::Linear => Domain::Linear,
+                DomainArg::Log => Domain::Log,
+            },
+            convention_up: rec.convention_up,
+            min_visibility: self.min_visibility,
+            ..Params::default()
+        };
+        if self.up != "auto" {
+            p.up = Up::Fixed(parse_axis(&self.up)?);
+        }
+        if let Some(r) = &self.root_marker {
+            let i = rec.labels.iter().position(|l| l == r).with_context(|| {
+                format!(
+                    "--root-marker `{r}` is not a marker of the recording (labels: {})",
+                    rec.labels.join(", ")
+                )
+            })?;
+            p.root_marker = Some(i as u16);
+        }
+        p.validate()
+            .map_err(|e| anyhow::anyhow!("invalid parameters: {e}"))?;
+        Ok(p)
+    }
+
+    fn mode(&self) -> Mode {
+        if self.streaming {
+            Mode::Streaming
+        } else {
+            Mode::Exact
+        }
+    }
+}
+
+/// Runs inference and returns the model document.
+fn run_infer(file: &Path, rec: &Recording, opts: &ParamArgs) -> Result<ModelJson> {
+    let p = opts.params(rec)?;
+    let mode = opts.mode();
+    let out = pipeline::infer(rec, &p, mode)
+        .with_context(|| format!("{}: inference failed", file.display()))?;
+    let name = file
+        .file_name()
+        .and_then(|n| n.to_str())
+        .unwrap_or("recording");
+    Ok(to_json(
+        &out.model,
+        rec,
+        name,
+        &p,
+        if mode == Mode::Exact {
+            "exact"
+        } else {
+            "streaming"
+        },
+    ))
+}
+
+fn json_bytes<T: serde::Serialize>(v: &T) -> Result<Vec<u8>> {
+    let mut b = serde_json::to_vec_pretty(v)?;
+    b.push(b'\n');
+    Ok(b)
+}
+
+fn synth_options(a: &SynthArgs) -> Result<SynthOptions> {
+    if a.rate <= 0.0 || a.frames == 0 {
+        bail!("--rate must be > 0 and --frames > 0");
+    }
+    Ok(SynthOptions {
+        rig: a.rig,
+        frames: a.frames,
+        rate: a.rate,
+        noise: a.noise,
+        gaps: a.gaps,
+        soft: a.soft,
+        seed: a.seed,
+        up: parse_axis(&a.up)?,
+    })
+}
+
+fn write_synth(
+    o: &SynthOptions,
+    trc_path: &Path,
+    truth_path: Option<&Path>,
+) -> Result<(Recording, Truth)> {
+    let (rec, truth) = synth::generate(o);
+    let name = trc_path
+        .file_name()
+        .and_then(|n| n.to_str())
+        .unwrap_or("synth.trc");
+    write_atomic(trc_path, trc::render(&rec, name).as_bytes())?;
+    if let Some(t) = truth_path {
+        write_atomic(t, &json_bytes(&truth)?)?;
+    }
+    Ok((rec, truth))
+}
+
+fn print_score(s: &eval::Score) {
+    println!(
+        "ARI {:.4}, tree edges {}/{} ({:.1} %), {} markers scored",
+        s.ari,
+        s.edges_found,
+        s.edges_total,
+        100.0 * s.edge_share(),
+        s.scored
+    );
+    for (name, n, seg, share) in &s.per_segment {
+        let seg = seg.map(|x| x.to_string()).unwrap_or_else(|| "-".into());
+        println!(
+            "  {name:<18} {n:>3} markers  -> segment {seg:>3} ({:.0} %)",
+            100.0 * share
+        );
+    }
+}
+
+fn demo(out: &Path) -> Result<()> {
+    let opts = ParamArgs {
+        streaming: false,
+        s_r: 1.0,
+        s_g: 1.0,
+        candidates: 2,
+        gmm_domain: DomainArg::Log,
+        up: "auto".into(),
+        root_marker: None,
+        min_visibility: 0.5,
+    };
+    for (rig, name) in [(RigKind::Human, "human"), (RigKind::Quadruped, "quadruped")] {
+        let o = SynthOptions {
+            rig,
+            frames: 6000,
+            noise: 1.0,
+            gaps: 0.05,
+            soft: 2.0,
+            seed: 7,
+            up: SignedAxis::Y,
+            ..SynthOptions::default()
+        };
+        let trc_path = out.join(format!("{name}.trc"));
+        let truth_path = out.join(format!("{name}.truth.json"));
+        let (rec, truth) = write_synth(&o, &trc_path, Some(&truth_path))?;
+        let model = run_infer(&trc_path, &rec, &opts)?;
+        let model_path = out.join(format!("{name}.model.json"));
+        write_atomic(&model_path, &json_bytes(&model)?)?;
+        print!("{}", tree_text(&model));
+        let s = eval::score(&model, &truth);
+        print_score(&s);
+        println!(
+            "  wrote {}, {} and {}\n",
+            trc_path.display(),
+            truth_path.display(),
+            model_path.display()
+        );
+    }
+    Ok(())
+}
+
+fn run(cli: Cli) -> Result<()> {
+    match cli.command {
+        Command::Infer(a) => {
+            let rec = read_recording(&a.file)?;
+            let model = run_infer(&a.file, &rec, &a.opts)?;
+            if let Some(o) = &a.output {
+                write_atomic(o, &json_bytes(&model)?)?;
+            }
+            print!("{}", tree_text(&model));
+        }
+        Command::Budget { markers } => {
+            println!(
+                "{}",
+                serde_json::to_string_pretty(&budget::budget(markers))?
+            );
+        }
+        Command::Synth(a) => {
+            let o = synth_options(&a)?;
+            let (rec, _) = write_synth(&o, &a.output, a.truth.as_deref())?;
+            eprintln!(
+                "wrote {} ({} markers, {} frames)",
+                a.output.display(),
+                rec.markers(),
+                rec.frames()
+            );
+        }
+        Command::Eval { file, truth, opts } => {
+            let rec = read_recording(&file)?;
+            let text = std::fs::read_to_string(&truth)
+                .with_context(|| format!("{}: cannot read the truth file", truth.display()))?;
+            let t: Truth = serde_json::from_str(&text).with_context(|| {
+                format!(
+                    "{}: not a truth JSON (segments, parents, ignore)",
+                    truth.display()
+                )
+            })?;
+            let model = run_infer(&file, &rec, &opts)?;
+            print!("{}", tree_text(&model));
+            print_score(&eval::score(&model, &t));
+        }
+        Command::Demo { out } => demo(&out)?,
+    }
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    match run(Cli::parse()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -72,7 +72,11 @@ pub fn distance(a: &MarkerSample, b: &MarkerSample) -> Option<f32> {
     if !(a.present && b.present) {
         return None;
     }
-    let d = norm([a.pos[0] - b.pos[0], a.pos[1] - b.pos[1], a.pos[2] - b.pos[2]]);
+    let d = norm([
+        a.pos[0] - b.pos[0],
+        a.pos[1] - b.pos[1],
+        a.pos[2] - b.pos[2],
+    ]);
     d.is_finite().then_some(d)
 }
 

@@ -26,7 +26,15 @@ impl QuantileConfig {
     /// Derives the marker quantiles and the last count served exactly by the tail buffers.
     pub fn new(levels: Levels) -> Self {
         let (lo, hi) = (levels.lo, levels.hi);
-        let q = [0.0, lo * 0.5, lo, (lo + hi) * 0.5, hi, (1.0 + hi) * 0.5, 1.0];
+        let q = [
+            0.0,
+            lo * 0.5,
+            lo,
+            (lo + hi) * 0.5,
+            hi,
+            (1.0 + hi) * 0.5,
+            1.0,
+        ];
         let mut cfg = Self {
             levels,
             q,
@@ -38,8 +46,16 @@ impl QuantileConfig {
 
     /// Largest n for which both levels need only ranks held in the tail buffers.
     fn find_exact_max(&self) -> u32 {
-        let bound = |p: f32| if p > 0.0 { (5.0 / p) as u32 + 2 } else { u32::MAX - 1 };
-        let mut n = bound(self.levels.lo).min(bound(1.0 - self.levels.hi)).min(1 << 24);
+        let bound = |p: f32| {
+            if p > 0.0 {
+                (5.0 / p) as u32 + 2
+            } else {
+                u32::MAX - 1
+            }
+        };
+        let mut n = bound(self.levels.lo)
+            .min(bound(1.0 - self.levels.hi))
+            .min(1 << 24);
         while n > 2 * TAIL as u32 + 1 && !self.tails_suffice(n) {
             n -= 1;
         }

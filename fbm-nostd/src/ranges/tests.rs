@@ -46,7 +46,10 @@ fn type7_matches_definition() {
 
 #[test]
 fn exact_while_tails_fit() {
-    let levels = Levels { lo: 0.005, hi: 0.995 };
+    let levels = Levels {
+        lo: 0.005,
+        hi: 0.995,
+    };
     let cfg = QuantileConfig::new(levels);
     assert_eq!(cfg.exact_max(), 1000);
     let v = stream(1000, 9);
@@ -70,7 +73,10 @@ fn cosine_levels_exact_up_to_500() {
 
 #[test]
 fn p2_tracks_sorted_percentiles_on_long_streams() {
-    let cfg = QuantileConfig::new(Levels { lo: 0.005, hi: 0.995 });
+    let cfg = QuantileConfig::new(Levels {
+        lo: 0.005,
+        hi: 0.995,
+    });
     for seed in 0..8 {
         let v = stream(20_000, seed);
         let mut q = DualQuantile::new();
@@ -96,15 +102,29 @@ fn samples_skip_missing_and_zero_gradients() {
     assert!(a1.moving);
     assert_eq!(a1.len, 5.0);
     let still = MarkerSample::next(&a1, Some([3.0, 4.0, 0.0]));
-    assert!(still.present && !still.moving, "zero displacement has no direction");
+    assert!(
+        still.present && !still.moving,
+        "zero displacement has no direction"
+    );
     let nan = MarkerSample::next(&a1, Some([f32::NAN, 0.0, 0.0]));
     assert!(!nan.present);
     let b1 = MarkerSample::next(&MarkerSample::MISSING, Some([3.0, 4.0, 12.0]));
     assert_eq!(distance(&a1, &b1), Some(12.0));
     assert_eq!(cosine(&a1, &b1), None, "b has no gradient");
     // Opposite gradients of lengths 2 and 4: w = 3, 1 - cos = 2.
-    let p = MarkerSample { grad: [2.0, 0.0, 0.0], len: 2.0, present: true, tracked: true, moving: true, pos: [0.0; 3] };
-    let q = MarkerSample { grad: [-4.0, 0.0, 0.0], len: 4.0, ..p };
+    let p = MarkerSample {
+        grad: [2.0, 0.0, 0.0],
+        len: 2.0,
+        present: true,
+        tracked: true,
+        moving: true,
+        pos: [0.0; 3],
+    };
+    let q = MarkerSample {
+        grad: [-4.0, 0.0, 0.0],
+        len: 4.0,
+        ..p
+    };
     assert_eq!(cosine(&p, &q), Some(6.0));
 }
 
@@ -120,7 +140,11 @@ fn chunked_updates_are_bit_identical() {
         for k in 0..m {
             let t = f as f32 * 0.05 + k as f32;
             let pos = (f + k) % 11 != 0;
-            let p = [libm::sinf(t) * 10.0 * k as f32, libm::cosf(t * 1.3), k as f32 * 3.0];
+            let p = [
+                libm::sinf(t) * 10.0 * k as f32,
+                libm::cosf(t * 1.3),
+                k as f32 * 3.0,
+            ];
             cur[k] = MarkerSample::next(&prev[k], pos.then_some(p));
         }
         update_pairs(&cfg, &cur, &mut whole, 0);

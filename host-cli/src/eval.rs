@@ -1,0 +1,163 @@
+//! Scores a model against ground truth: adjusted Rand index of the segments and the share
+//! of true tree edges recovered (undirected: FBM roots its tree at the top of the body).
+
+use crate::model_json::ModelJson;
+use crate::synth::Truth;
+use std::collections::{BTreeMap, BTreeSet};
+
+/// Scores of one model.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Score {
+    /// Adjusted Rand index over the scored labels (excluded markers count as singletons).
+    pub ari: f64,
+    /// True edges recovered.
+    pub edges_found: usize,
+    /// True edges.
+    pub edges_total: usize,
+    /// Labels scored.
+    pub scored: usize,
+    /// Per true segment: (name, markers, FBM segment holding most of them, share held there).
+    pub per_segment: Vec<(String, usize, Option<u16>, f64)>,
+}
+
+impl Score {
+    /// Share of true edges recovered.
+    pub fn edge_share(&self) -> f64 {
+        if self.edges_total == 0 {
+            1.0
+        } else {
+            self.edges_found as f64 / self.edges_total as f64
+        }
+    }
+}
+
+fn choose2(n: usize) -> f64 {
+    (n * n.saturating_sub(1)) as f64 / 2.0
+}
+
+/// Adjusted Rand index of two labelings of the same items (Hubert & Arabie 1985).
+pub fn adjusted_rand_index(a: &[usize], b: &[usize]) -> f64 {
+    let n = a.len();
+    let mut table: BTreeMap<(usize, usize), usize> = BTreeMap::new();
+    let (mut ra, mut rb) = (BTreeMap::new(), BTreeMap::new());
+    for (&x, &y) in a.iter().zip(b) {
+        *table.entry((x, y)).or_default() += 1;
+        *ra.entry(x).or_insert(0usize) += 1;
+        *rb.entry(y).or_insert(0usize) += 1;
+    }
+    let index: f64 = table.values().map(|&v| choose2(v)).sum();
+    let sa: f64 = ra.values().map(|&v| choose2(v)).sum();
+    let sb: f64 = rb.values().map(|&v| choose2(v)).sum();
+    let expected = sa * sb / choose2(n).max(1.0);
+    let max = 0.5 * (sa + sb);
+    if (max - expected).abs() < 1e-12 {
+        return 1.0;
+    }
+    (index - expected) / (max - expected)
+}
+
+/// Scores `model` against `truth` on the labels the truth lists (minus `ignore`).
+pub fn score(model: &ModelJson, truth: &Truth) -> Score {
+    let ignore: BTreeSet<&str> = truth.ignore.iter().map(String::as_str).collect();
+    let mut fbm_seg: BTreeMap<&str, u16> = BTreeMap::new();
+    for s in &model.segments {
+        for l in &s.markers {
+            fbm_seg.insert(l, s.id);
+        }
+    }
+    let mut a = Vec::new();
+    let mut b = Vec::new();
+    let mut singleton = 1_000_000;
+    let names: Vec<&String> = truth.segments.keys().collect();
+    let mut per_segment = Vec::new();
+    // Majority FBM segment of each true segment, and true segment of each FBM segment.
+    let mut votes: BTreeMap<u16, BTreeMap<usize, usize>> = BTreeMap::new();
+    for (ti, name) in names.iter().enumerate() {
+        let mut held: BTreeMap<u16, usize> = BTreeMap::new();
+        let mut n = 0;
+        for l in &truth.segments[*name] {
+            if ignore.contains(l.as_str()) || !model.markers.contains(l) {
+                continue;
+            }
+            n += 1;
+            a.push(ti);
+            match fbm_seg.get(l.as_str()) {
+                Some(&s) => {
+                    b.push(s as usize);
+                    *held.entry(s).or_default() += 1;
+                    *votes.entry(s).or_default().entry(ti).or_default() += 1;
+                }
+                None => {
+                    b.push(singleton);
+                    singleton += 1;
+                }
+            }
+        }
+        let best = held
+            .iter()
+            .max_by_key(|(s, c)| (**c, std::cmp::Reverse(**s)));
+        per_segment.push((
+            (*name).clone(),
+            n,
+            best.map(|(s, _)| *s),
+            best.map(|(_, c)| *c as f64 / n.max(1) as f64)
+                .unwrap_or(0.0),
+        ));
+    }
+    let to_true: BTreeMap<u16, usize> = votes
+        .iter()
+        .map(|(s, v)| {
+            (
+                *s,
+                *v.iter()
+                    .max_by_key(|(t, c)| (**c, std::cmp::Reverse(**t)))
+                    .map(|(t, _)| t)
+                    .unwrap_or(&0),
+            )
+        })
+        .collect();
+    let mut found_edges: BTreeSet<(usize, usize)> = BTreeSet::new();
+    for s in &model.segments {
+        if let (Some(p), Some(&tc)) = (s.parent, to_true.get(&s.id)) {
+            if let Some(&tp) = to_true.get(&p) {
+                if tc != tp {
+                    found_edges.insert((tc.min(tp), tc.max(tp)));
+                }
+            }
+        }
+    }
+    let idx = |n: &str| names.iter().position(|x| x.as_str() == n);
+    let mut found = 0;
+    let mut total = 0;
+    for (c, p) in &truth.parents {
+        if let (Some(x), Some(y)) = (idx(c), idx(p)) {
+            total += 1;
+            if found_edges.contains(&(x.min(y), x.max(y))) {
+                found += 1;
+            }
+        }
+    }
+    Score {
+        ari: adjusted_rand_index(&a, &b),
+        edges_found: found,
+        edges_total: total,
+        scored: a.len(),
+        per_segment,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ari_known_values() {
+        assert_eq!(adjusted_rand_index(&[0, 0, 1, 1], &[5, 5, 7, 7]), 1.0);
+        // sklearn.metrics.adjusted_rand_score([0,0,1,1],[0,0,1,2]) = 0.5714285714
+        let v = adjusted_rand_index(&[0, 0, 1, 1], &[0, 0, 1, 2]);
+        assert!((v - 0.571_428_571_4).abs() < 1e-9, "{v}");
+        // sklearn: adjusted_rand_score([0,0,0,1,1,1],[0,0,1,1,2,2]) = 0.2424242424
+        let v = adjusted_rand_index(&[0, 0, 0, 1, 1, 1], &[0, 0, 1, 1, 2, 2]);
+        assert!((v - 0.242_424_242_4).abs() < 1e-9, "{v}");
+    }
+}

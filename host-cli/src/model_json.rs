@@ -1,0 +1,359 @@
+//! The `fbm-model/1` JSON file (DESIGN §9) and the readable tree.
+//!
+//! Field names are a contract: tools read them. They change only with the format string.
+
+use crate::pipeline::HostModel;
+use crate::recording::Recording;
+use fbm_nostd::model::{MarkerStatus, Measure, Warning};
+use fbm_nostd::params::{Domain, Params, SignedAxis, Up};
+use fbm_nostd::threshold::Relationship;
+use serde::{Deserialize, Serialize};
+use std::fmt::Write as _;
+
+/// Format string of this version.
+pub const FORMAT: &str = "fbm-model/1";
+
+/// Where the model came from.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Source {
+    /// File name as given.
+    pub file: String,
+    /// Frames.
+    pub frames: u32,
+    /// Frame rate (Hz).
+    pub rate: f32,
+    /// Markers in the file.
+    pub markers: usize,
+}
+
+/// Parameters as written.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ParamsJson {
+    /// `exact` or `streaming`.
+    pub mode: String,
+    /// R^E percentile levels.
+    pub levels_e: [f32; 2],
+    /// R^C percentile levels.
+    pub levels_c: [f32; 2],
+    /// s_R.
+    pub s_r: f32,
+    /// s_G.
+    pub s_g: f32,
+    /// Candidates per marker.
+    pub candidates: u8,
+    /// `linear` or `log`.
+    pub gmm_domain: String,
+    /// EM iteration cap.
+    pub em_iterations: u16,
+    /// `auto` or a signed axis.
+    pub up: String,
+    /// Root marker label.
+    pub root_marker: Option<String>,
+    /// Minimum visibility.
+    pub min_visibility: f32,
+    /// TDCB buckets.
+    pub buckets: u8,
+}
+
+/// One measure's GMM.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GmmJson {
+    /// Mixing weights (components by ascending mean).
+    pub weights: [f32; 4],
+    /// Means in the fitting domain.
+    pub means: [f32; 4],
+    /// Standard deviations in the fitting domain.
+    pub sds: [f32; 4],
+    /// Crossing of components 1 and 2, mm.
+    pub o12: f32,
+    /// Fitting domain.
+    pub domain: String,
+    /// EM iterations run.
+    pub iterations: u16,
+}
+
+/// Both GMMs.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GmmPair {
+    /// R^E.
+    pub range_e: GmmJson,
+    /// R^C.
+    pub range_c: GmmJson,
+}
+
+/// Thresholds in mm.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ThresholdsJson {
+    /// T_R.
+    pub range_e: f32,
+    /// T_C.
+    pub range_c: f32,
+}
+
+/// Main axis.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct AxisJson {
+    /// PC1, pointing to the top of the body.
+    pub pc1: [f32; 3],
+    /// Up direction used, e.g. `+z`.
+    pub up: String,
+    /// Up was taken from the data rather than the file's convention.
+    pub up_from_data: bool,
+    /// The body lies horizontally.
+    pub horizontal: bool,
+    /// Top marker P0.
+    pub top: String,
+}
+
+/// One segment.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SegmentJson {
+    /// Id (cluster order, 0 = top of the body).
+    pub id: u16,
+    /// Marker labels in TDCB order.
+    pub markers: Vec<String>,
+    /// Parent id, `null` for the root.
+    pub parent: Option<u16>,
+    /// Extended (multi-parent) set: labels of parent markers moving with this segment.
+    pub extended: Vec<String>,
+    /// Joint with the parent (not computed yet: always `null`).
+    pub joint: Option<serde_json::Value>,
+}
+
+/// An excluded marker.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Excluded {
+    /// Label.
+    pub marker: String,
+    /// Why.
+    pub reason: String,
+}
+
+/// The whole file.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ModelJson {
+    /// Always [`FORMAT`].
+    pub format: String,
+    /// Input.
+    pub source: Source,
+    /// Parameters.
+    pub params: ParamsJson,
+    /// Labels in file order.
+    pub markers: Vec<String>,
+    /// Used labels in TDCB order.
+    pub order: Vec<String>,
+    /// Steady frame (0-based).
+    pub steady_frame: u32,
+    /// Main axis.
+    pub axis: AxisJson,
+    /// Thresholds.
+    pub thresholds: ThresholdsJson,
+    /// GMMs.
+    pub gmm: GmmPair,
+    /// Segments in cluster order.
+    pub segments: Vec<SegmentJson>,
+    /// Markers not used.
+    pub excluded: Vec<Excluded>,
+    /// Warnings, as sentences.
+    pub warnings: Vec<String>,
+}
+
+/// `+x`, `-z`, ….
+pub fn axis_name(a: SignedAxis) -> String {
+    format!(
+        "{}{}",
+        if a.negative { '-' } else { '+' },
+        ['x', 'y', 'z'][(a.axis % 3) as usize]
+    )
+}
+
+fn domain_name(d: Domain) -> String {
+    match d {
+        Domain::Linear => "linear".into(),
+        Domain::Log => "log".into(),
+    }
+}
+
+fn gmm_json(r: &Relationship) -> GmmJson {
+    GmmJson {
+        weights: r.gmm.weights,
+        means: r.gmm.means,
+        sds: r.gmm.sds,
+        o12: r.o12,
+        domain: domain_name(r.domain),
+        iterations: r.gmm.iterations,
+    }
+}
+
+fn params_json(p: &Params, mode: &str, labels: &[String]) -> ParamsJson {
+    ParamsJson {
+        mode: mode.into(),
+        levels_e: [p.levels_e.lo, p.levels_e.hi],
+        levels_c: [p.levels_c.lo, p.levels_c.hi],
+        s_r: p.s_r,
+        s_g: p.s_g,
+        candidates: p.candidates,
+        gmm_domain: domain_name(p.domain),
+        em_iterations: p.em_iterations,
+        up: match p.up {
+            Up::Auto => "auto".into(),
+            Up::Fixed(a) => axis_name(a),
+        },
+        root_marker: p.root_marker.and_then(|i| labels.get(i as usize).cloned()),
+        min_visibility: p.min_visibility,
+        buckets: p.buckets,
+    }
+}
+
+/// A warning as a sentence with labels.
+pub fn warning_text(w: &Warning, labels: &[String]) -> String {
+    let l = |i: u16| labels.get(i as usize).map(String::as_str).unwrap_or("?");
+    match *w {
+        Warning::LowVisibility { marker } => format!("marker {} excluded: present in too few frames", l(marker)),
+        Warning::SingleMarkerSegment { segment } => format!("segment {segment} has a single marker"),
+        Warning::HorizontalBody => "the body lies horizontally and no --root-marker was given: the top of the body was taken as the higher end".into(),
+        Warning::UpFromData { axis } => format!("up axis taken from the data (+{}), not the file's convention", ['x', 'y', 'z'][axis as usize % 3]),
+        Warning::GmmOverlap { measure } => format!(
+            "the first two GMM components of {} overlap: the threshold is uncertain",
+            if measure == Measure::Distance { "R^E" } else { "R^C" }
+        ),
+        Warning::SteadyFrameFilled { markers } => format!("{markers} markers missing in the steady frame were filled from their nearest frame"),
+        Warning::UnknownPairs { pairs } => format!("{pairs} marker pairs share fewer than 16 samples and were treated as unrelated"),
+        Warning::ExtendedTruncated { segment } => format!("extended set of segment {segment} was truncated"),
+    }
+}
+
+/// Builds the JSON document of a model.
+pub fn to_json(
+    model: &HostModel,
+    rec: &Recording,
+    file: &str,
+    p: &Params,
+    mode: &str,
+) -> ModelJson {
+    let labels = &rec.labels;
+    let name = |i: u16| labels[i as usize].clone();
+    let segments = model
+        .segments
+        .iter()
+        .enumerate()
+        .map(|(id, s)| SegmentJson {
+            id: id as u16,
+            markers: model.members(id as u16).map(name).collect(),
+            parent: s.parent,
+            extended: s.extended.iter().map(|&i| name(i)).collect(),
+            joint: None,
+        })
+        .collect();
+    let excluded = (0..model.markers)
+        .filter_map(|k| {
+            let reason = match model.status[k] {
+                MarkerStatus::Used => return None,
+                MarkerStatus::NeverPresent => "never present".to_string(),
+                MarkerStatus::LowVisibility { present } => format!(
+                    "present in {:.1} % of frames (< {:.0} %)",
+                    100.0 * present as f32 / model.frames.max(1) as f32,
+                    100.0 * p.min_visibility
+                ),
+            };
+            Some(Excluded {
+                marker: labels[k].clone(),
+                reason,
+            })
+        })
+        .collect();
+    let mut warnings: Vec<String> = model
+        .warnings
+        .iter()
+        .map(|w| warning_text(w, labels))
+        .collect();
+    if model.warnings_dropped > 0 {
+        warnings.push(format!("{} more warnings not kept", model.warnings_dropped));
+    }
+    ModelJson {
+        format: FORMAT.into(),
+        source: Source {
+            file: file.into(),
+            frames: model.frames,
+            rate: rec.rate,
+            markers: rec.markers(),
+        },
+        params: params_json(p, mode, labels),
+        markers: labels.clone(),
+        order: model.order.iter().map(|&i| name(i)).collect(),
+        steady_frame: model.steady_frame,
+        axis: AxisJson {
+            pc1: model.axis.pc1,
+            up: axis_name(model.axis.up),
+            up_from_data: model.axis.up_from_data,
+            horizontal: model.axis.horizontal,
+            top: name(model.axis.top),
+        },
+        thresholds: ThresholdsJson {
+            range_e: model.range_e.threshold,
+            range_c: model.range_c.threshold,
+        },
+        gmm: GmmPair {
+            range_e: gmm_json(&model.range_e),
+            range_c: gmm_json(&model.range_c),
+        },
+        segments,
+        excluded,
+        warnings,
+    }
+}
+
+/// The readable tree: segments indented under their parents.
+pub fn tree_text(m: &ModelJson) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "{}: {} markers, {} frames at {} Hz, {} segments (T_R = {:.2} mm, T_C = {:.2} mm, {} GMM)",
+        m.source.file,
+        m.source.markers,
+        m.source.frames,
+        m.source.rate,
+        m.segments.len(),
+        m.thresholds.range_e,
+        m.thresholds.range_c,
+        m.params.gmm_domain
+    );
+    // Iterative depth-first walk (bounded by the number of segments).
+    let mut stack: Vec<(u16, usize)> = m
+        .segments
+        .iter()
+        .filter(|x| x.parent.is_none())
+        .map(|x| (x.id, 0))
+        .collect();
+    let mut guard = 0;
+    while let Some((id, depth)) = stack.pop() {
+        guard += 1;
+        if guard > m.segments.len() {
+            break;
+        }
+        let seg = &m.segments[id as usize];
+        let ext = if seg.extended.is_empty() {
+            String::new()
+        } else {
+            format!("  (+ {})", seg.extended.join(" "))
+        };
+        let _ = writeln!(
+            s,
+            "{}[{}] {}{}",
+            "  ".repeat(depth + 1),
+            seg.id,
+            seg.markers.join(" "),
+            ext
+        );
+        for c in m.segments.iter().rev().filter(|x| x.parent == Some(id)) {
+            stack.push((c.id, depth + 1));
+        }
+    }
+    for e in &m.excluded {
+        let _ = writeln!(s, "  excluded: {} ({})", e.marker, e.reason);
+    }
+    for w in &m.warnings {
+        let _ = writeln!(s, "  warning: {w}");
+    }
+    s
+}

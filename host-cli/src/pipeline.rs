@@ -1,0 +1,130 @@
+//! Runs the core on a [`Recording`]: the exact (reference) mode with true percentiles, and
+//! the streaming mode with the core's estimators, both on all cores. Both share the core's
+//! per-marker pass and every stage after the ranges.
+
+use crate::recording::Recording;
+use anyhow::Result;
+use fbm_nostd::infer::infer_from_ranges;
+use fbm_nostd::params::Params;
+use fbm_nostd::ranges::{self, percentile_type7, MarkerSample, PairRanges, PairState, RangeConfig};
+use fbm_nostd::steady::{MarkerSummary, Tracker};
+use fbm_nostd::{pair_at, pairs, Model};
+use rayon::prelude::*;
+
+/// Most markers the host handles in one recording.
+pub const HOST_CAPACITY: usize = 512;
+
+/// The host's model type.
+pub type HostModel = Model<HOST_CAPACITY>;
+
+/// How the ranges are computed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Mode {
+    /// True type-7 percentiles of every pair's samples (reference).
+    Exact,
+    /// The core's bounded-memory estimators, as a device computes them.
+    Streaming,
+}
+
+/// Everything inference produced: the model and the ranges it was built on.
+#[derive(Debug)]
+pub struct Outcome {
+    /// The model.
+    pub model: Box<HostModel>,
+    /// R^E and R^C of every pair.
+    pub ranges: Vec<PairRanges>,
+}
+
+/// The per-marker pass of the core over the whole recording: every frame's samples.
+pub fn marker_pass(
+    rec: &Recording,
+    params: &Params,
+) -> Result<(Box<MarkerSummary<HOST_CAPACITY>>, Vec<MarkerSample>)> {
+    let mut tracker = Box::new(Tracker::<HOST_CAPACITY>::new(
+        rec.markers(),
+        params.min_visibility,
+    )?);
+    let mut all = Vec::with_capacity(rec.samples.len());
+    for frame in rec.iter_frames() {
+        all.extend_from_slice(tracker.push(frame)?);
+    }
+    Ok((Box::new(tracker.summary().clone()), all))
+}
+
+/// Type-7 percentiles of `v` (reordered) at `lo` and `hi`.
+fn percentiles(v: &mut [f32], lo: f32, hi: f32) -> (f32, f32) {
+    v.sort_unstable_by(f32::total_cmp);
+    let at = |i: u32| v[i as usize];
+    (
+        percentile_type7(v.len() as u32, lo, at),
+        percentile_type7(v.len() as u32, hi, at),
+    )
+}
+
+/// Exact ranges of pair (a, b) from every frame's samples, with `buf` as O(N) scratch.
+fn exact_pair(
+    samples: &[MarkerSample],
+    m: usize,
+    a: usize,
+    b: usize,
+    p: &Params,
+    buf: &mut Vec<f32>,
+) -> PairRanges {
+    let mut measure = |f: fn(&MarkerSample, &MarkerSample) -> Option<f32>,
+                       lv: fbm_nostd::params::Levels| {
+        buf.clear();
+        buf.extend(samples.chunks_exact(m).filter_map(|fr| f(&fr[a], &fr[b])));
+        let n = buf.len() as u32;
+        let lh = (n > 0).then(|| percentiles(buf, lv.lo, lv.hi));
+        ranges::range_of(lh, n, p.min_common)
+    };
+    PairRanges {
+        e: measure(ranges::distance, p.levels_e),
+        c: measure(ranges::cosine, p.levels_c),
+    }
+}
+
+/// Exact ranges of every pair, pairs spread over all cores.
+pub fn exact_ranges(samples: &[MarkerSample], m: usize, p: &Params) -> Vec<PairRanges> {
+    (0..pairs(m))
+        .into_par_iter()
+        .map_init(Vec::new, |buf, k| {
+            let (a, b) = pair_at(m, k);
+            exact_pair(samples, m, a, b, p, buf)
+        })
+        .collect()
+}
+
+/// Streaming ranges: the pair table split in chunks, each chunk fed every frame in order
+/// (bit-identical to one engine feeding the whole table).
+pub fn streaming_ranges(samples: &[MarkerSample], m: usize, p: &Params) -> Vec<PairRanges> {
+    let cfg = RangeConfig::new(p);
+    let mut table = vec![PairState::EMPTY; pairs(m)];
+    let chunk = pairs(m).div_ceil(rayon::current_num_threads() * 4).max(1);
+    table
+        .par_chunks_mut(chunk)
+        .enumerate()
+        .for_each(|(c, part)| {
+            for frame in samples.chunks_exact(m) {
+                ranges::update_pairs(&cfg, frame, part, c * chunk);
+            }
+        });
+    table.iter().map(|s| ranges::finish_pair(&cfg, s)).collect()
+}
+
+/// Runs inference on a recording.
+pub fn infer(rec: &Recording, params: &Params, mode: Mode) -> Result<Outcome> {
+    let (summary, samples) = marker_pass(rec, params)?;
+    let m = rec.markers();
+    let ranges = if m < 2 {
+        Vec::new()
+    } else {
+        match mode {
+            Mode::Exact => exact_ranges(&samples, m, params),
+            Mode::Streaming => streaming_ranges(&samples, m, params),
+        }
+    };
+    let mut scratch = vec![0.0f32; ranges.len()];
+    let model = Box::new(infer_from_ranges(&summary, params, &ranges, &mut scratch)?);
+    Ok(Outcome { model, ranges })
+}

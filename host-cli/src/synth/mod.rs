@@ -1,0 +1,357 @@
+//! Deterministic synthetic recordings of articulated rigs with known structure.
+//!
+//! A rest period (still pose, noise only), then every joint moves with two incommensurate
+//! sines per axis within its range of motion, the root sways and turns; Gaussian noise on
+//! every coordinate, soft-tissue wobble of each marker in its segment frame, and gaps of
+//! random length. The truth lists segments, parents, joint markers (`ignore`) and each
+//! joint centre's trajectory.
+
+pub mod rigs;
+
+use crate::recording::Recording;
+use fbm_nostd::params::SignedAxis;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, Normal};
+use rigs::Rig;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::f64::consts::PI;
+
+/// Which rig to generate.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, Serialize, Deserialize)]
+pub enum RigKind {
+    /// 14 segments, 52 markers.
+    Human,
+    /// 16 segments, 51 markers.
+    Quadruped,
+    /// 4 segments, 13 markers.
+    Arm,
+}
+
+impl RigKind {
+    /// The rig definition.
+    pub fn rig(self) -> Rig {
+        match self {
+            RigKind::Human => rigs::human(),
+            RigKind::Quadruped => rigs::quadruped(),
+            RigKind::Arm => rigs::arm(),
+        }
+    }
+}
+
+/// Generator settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SynthOptions {
+    /// Rig.
+    pub rig: RigKind,
+    /// Frames.
+    pub frames: usize,
+    /// Frame rate (Hz).
+    pub rate: f64,
+    /// Gaussian noise per coordinate (mm, standard deviation).
+    pub noise: f64,
+    /// Share of samples missing per marker.
+    pub gaps: f64,
+    /// Soft-tissue wobble amplitude (mm).
+    pub soft: f64,
+    /// Random seed.
+    pub seed: u64,
+    /// Up axis of the written coordinates (+Z or +Y).
+    pub up: SignedAxis,
+}
+
+impl Default for SynthOptions {
+    fn default() -> Self {
+        Self {
+            rig: RigKind::Human,
+            frames: 5000,
+            rate: 100.0,
+            noise: 1.0,
+            gaps: 0.0,
+            soft: 2.0,
+            seed: 1,
+            up: SignedAxis::Z,
+        }
+    }
+}
+
+/// A joint's ground truth.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct JointTruth {
+    /// Parent segment.
+    pub parent: String,
+    /// Joint centre per frame (mm, in the recording's axes).
+    pub trajectory: Vec<[f32; 3]>,
+}
+
+/// Ground truth of a recording, the format of `--truth` files.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Truth {
+    /// Segment name → marker labels.
+    pub segments: BTreeMap<String, Vec<String>>,
+    /// Child segment → parent segment.
+    pub parents: BTreeMap<String, String>,
+    /// Labels not to score (markers at joints, props).
+    #[serde(default)]
+    pub ignore: Vec<String>,
+    /// Child segment → its joint with the parent.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub joints: BTreeMap<String, JointTruth>,
+}
+
+type Mat = [[f64; 3]; 3];
+
+fn mul(a: &Mat, b: &Mat) -> Mat {
+    let mut r = [[0.0; 3]; 3];
+    for i in 0..3 {
+        for j in 0..3 {
+            r[i][j] = (0..3).map(|k| a[i][k] * b[k][j]).sum();
+        }
+    }
+    r
+}
+
+fn apply(a: &Mat, v: [f64; 3]) -> [f64; 3] {
+    [0, 1, 2].map(|i| a[i][0] * v[0] + a[i][1] * v[1] + a[i][2] * v[2])
+}
+
+/// Rotation by XYZ Euler angles in degrees (x first).
+fn rot(deg: [f64; 3]) -> Mat {
+    let [x, y, z] = deg.map(|d| d * PI / 180.0);
+    let rx = [
+        [1.0, 0.0, 0.0],
+        [0.0, x.cos(), -x.sin()],
+        [0.0, x.sin(), x.cos()],
+    ];
+    let ry = [
+        [y.cos(), 0.0, y.sin()],
+        [0.0, 1.0, 0.0],
+        [-y.sin(), 0.0, y.cos()],
+    ];
+    let rz = [
+        [z.cos(), -z.sin(), 0.0],
+        [z.sin(), z.cos(), 0.0],
+        [0.0, 0.0, 1.0],
+    ];
+    mul(&rz, &mul(&ry, &rx))
+}
+
+fn add(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+
+/// Two sines with random frequencies and phases: a smooth signal in [-1, 1].
+#[derive(Clone, Copy)]
+struct Wave {
+    f: [f64; 2],
+    p: [f64; 2],
+}
+
+impl Wave {
+    fn new(rng: &mut ChaCha8Rng, lo: f64, hi: f64) -> Self {
+        Self {
+            f: [rng.random_range(lo..hi), rng.random_range(hi..2.5 * hi)],
+            p: [
+                rng.random_range(0.0..2.0 * PI),
+                rng.random_range(0.0..2.0 * PI),
+            ],
+        }
+    }
+    fn at(&self, t: f64) -> f64 {
+        0.65 * (2.0 * PI * self.f[0] * t + self.p[0]).sin()
+            + 0.35 * (2.0 * PI * self.f[1] * t + self.p[1]).sin()
+    }
+}
+
+/// Motion envelope: 0 during the rest period, a smooth ramp to 1 over one second.
+fn envelope(t: f64, rest: f64) -> f64 {
+    let x = ((t - rest) / 1.0).clamp(0.0, 1.0);
+    x * x * (3.0 - 2.0 * x)
+}
+
+/// Generates the recording and its truth.
+pub fn generate(o: &SynthOptions) -> (Recording, Truth) {
+    let rig = o.rig.rig();
+    let mut rng = ChaCha8Rng::seed_from_u64(o.seed);
+    let joint_waves: Vec<[Wave; 3]> = rig
+        .segments
+        .iter()
+        .map(|_| [0; 3].map(|_| Wave::new(&mut rng, 0.12, 0.45)))
+        .collect();
+    let root_waves: [Wave; 4] = [0; 4].map(|_| Wave::new(&mut rng, 0.04, 0.15));
+    let markers: Vec<(usize, &rigs::MarkerDef)> = rig
+        .segments
+        .iter()
+        .enumerate()
+        .flat_map(|(s, seg)| seg.markers.iter().map(move |m| (s, m)))
+        .collect();
+    let soft_waves: Vec<[Wave; 3]> = markers
+        .iter()
+        .map(|_| [0; 3].map(|_| Wave::new(&mut rng, 0.8, 2.0)))
+        .collect();
+    let noise = Normal::new(0.0, o.noise.max(0.0)).expect("a non-negative sd is valid");
+    let rest = (1.0f64).max(0.1 * o.frames as f64 / o.rate);
+    let m = markers.len();
+    let to_out = |p: [f64; 3]| -> [f32; 3] {
+        if o.up.axis == 1 {
+            [p[0] as f32, p[2] as f32, -p[1] as f32]
+        } else {
+            [p[0] as f32, p[1] as f32, p[2] as f32]
+        }
+    };
+    let mut samples = Vec::with_capacity(o.frames * m);
+    let mut joints: Vec<Vec<[f32; 3]>> = vec![Vec::with_capacity(o.frames); rig.segments.len()];
+    for f in 0..o.frames {
+        let t = f as f64 / o.rate;
+        let env = envelope(t, rest);
+        let mut frames_r: Vec<Mat> = Vec::with_capacity(rig.segments.len());
+        let mut frames_p: Vec<[f64; 3]> = Vec::with_capacity(rig.segments.len());
+        for (s, seg) in rig.segments.iter().enumerate() {
+            let w = &joint_waves[s];
+            let angles = [0, 1, 2].map(|d| seg.rest[d] + seg.rom[d] * env * w[d].at(t));
+            let local = rot(angles);
+            let (r, p) = match seg.parent {
+                None => {
+                    let (amp, yaw) = rig.root_motion;
+                    let shift = [0, 1, 2].map(|d| amp[d] * env * root_waves[d].at(t));
+                    let yaw_r = rot([0.0, 0.0, yaw * env * root_waves[3].at(t)]);
+                    (mul(&yaw_r, &local), add(seg.joint, shift))
+                }
+                Some(pi) => (
+                    mul(&frames_r[pi], &local),
+                    add(frames_p[pi], apply(&frames_r[pi], seg.joint)),
+                ),
+            };
+            joints[s].push(to_out(p));
+            frames_r.push(r);
+            frames_p.push(p);
+        }
+        for (k, (s, mk)) in markers.iter().enumerate() {
+            let wob = [0, 1, 2].map(|d| o.soft * env * soft_waves[k][d].at(t));
+            let p = add(frames_p[*s], apply(&frames_r[*s], add(mk.offset, wob)));
+            let p = [0, 1, 2].map(|d| p[d] + noise.sample(&mut rng));
+            samples.push(Some(to_out(p)));
+        }
+    }
+    punch_gaps(&mut samples, m, o, &mut rng);
+    let rec = Recording {
+        labels: markers.iter().map(|(_, mk)| mk.label.clone()).collect(),
+        rate: o.rate as f32,
+        samples,
+        convention_up: o.up,
+    };
+    (rec, truth_of(&rig, joints))
+}
+
+/// Removes runs of random length until `gaps` of each marker's samples are missing.
+fn punch_gaps(samples: &mut [Option<[f32; 3]>], m: usize, o: &SynthOptions, rng: &mut ChaCha8Rng) {
+    let n = o.frames;
+    if n == 0 || o.gaps <= 0.0 {
+        return;
+    }
+    let target = ((o.gaps.min(0.95)) * n as f64) as usize;
+    for k in 0..m {
+        let mut missing = 0;
+        let mut guard = 0;
+        while missing < target && guard < 100_000 {
+            guard += 1;
+            let len = 1 + (rng.random::<f64>().powi(2) * 60.0) as usize;
+            let start = rng.random_range(0..n);
+            for f in start..(start + len).min(n) {
+                let s = &mut samples[f * m + k];
+                if s.is_some() && missing < target {
+                    *s = None;
+                    missing += 1;
+                }
+            }
+        }
+    }
+}
+
+fn truth_of(rig: &Rig, joints: Vec<Vec<[f32; 3]>>) -> Truth {
+    let mut t = Truth::default();
+    for (s, seg) in rig.segments.iter().enumerate() {
+        let labels = seg
+            .markers
+            .iter()
+            .filter(|m| !m.at_joint)
+            .map(|m| m.label.clone())
+            .collect();
+        t.segments.insert(seg.name.clone(), labels);
+        t.ignore.extend(
+            seg.markers
+                .iter()
+                .filter(|m| m.at_joint)
+                .map(|m| m.label.clone()),
+        );
+        if let Some(p) = seg.parent {
+            let parent = rig.segments[p].name.clone();
+            t.parents.insert(seg.name.clone(), parent.clone());
+            t.joints.insert(
+                seg.name.clone(),
+                JointTruth {
+                    parent,
+                    trajectory: joints[s].clone(),
+                },
+            );
+        }
+    }
+    t
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn deterministic_and_rigid() {
+        let o = SynthOptions {
+            frames: 300,
+            noise: 0.0,
+            soft: 0.0,
+            ..SynthOptions::default()
+        };
+        let (a, ta) = generate(&o);
+        let (b, _) = generate(&o);
+        assert_eq!(a, b);
+        assert_eq!(a.markers(), 52);
+        assert_eq!(ta.segments.len(), 14);
+        assert_eq!(ta.parents.len(), 13);
+        // Without noise and soft tissue, markers of one segment keep their distances.
+        let idx = |l: &str| a.labels.iter().position(|x| x == l).unwrap();
+        let d = |f: usize, i: usize, j: usize| {
+            let (p, q) = (a.frame(f)[i].unwrap(), a.frame(f)[j].unwrap());
+            ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt()
+        };
+        let (i, j) = (idx("LTHA"), idx("LTHC"));
+        let d0 = d(0, i, j);
+        for f in (0..300).step_by(17) {
+            assert!((d(f, i, j) - d0).abs() < 0.01);
+        }
+    }
+
+    #[test]
+    fn gaps_reach_their_share_and_y_up_rotates() {
+        let o = SynthOptions {
+            frames: 1000,
+            gaps: 0.2,
+            up: SignedAxis::Y,
+            rig: RigKind::Arm,
+            ..SynthOptions::default()
+        };
+        let (r, _) = generate(&o);
+        let missing = r.samples.iter().filter(|s| s.is_none()).count();
+        let share = missing as f64 / r.samples.len() as f64;
+        assert!((share - 0.2).abs() < 0.01, "{share}");
+        // The base sits 1.4 m up: along +Y when Y is up.
+        let top = r
+            .frame(0)
+            .iter()
+            .flatten()
+            .map(|p| p[1])
+            .fold(f32::MIN, f32::max);
+        assert!(top > 1300.0, "{top}");
+        assert!(r.frame(0).iter().flatten().all(|p| p[2].abs() < 500.0));
+    }
+}
