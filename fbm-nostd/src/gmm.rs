@@ -73,22 +73,43 @@ fn responsibilities(
 }
 
 /// Fits the mixture to `values` (finite; sorted in place) with at most `max_iter` EM steps.
+///
+/// EM runs from two fixed starts and the fit with the higher likelihood wins (the first on a
+/// tie): means at the (2k+1)/2C quantiles of the values (DESIGN §4), and means equally spaced
+/// over the span of the values. The quantile start puts every mean among the many
+/// different-segment pairs when same-segment pairs are only a few per cent of all pairs, and
+/// EM then stays in that local optimum; the span start sees the small tight class.
 pub fn fit(values: &mut [f32], max_iter: u16) -> Result<Gmm, Error> {
     if values.is_empty() || values.iter().any(|v| !v.is_finite()) {
         return Err(Error::NoCommonSamples);
     }
     values.sort_unstable_by(f32::total_cmp);
+    let count = values.len() as u32;
+    let mut quantile_means = [0.0f32; COMPONENTS];
+    let mut span_means = [0.0f32; COMPONENTS];
+    let (lo, hi) = (values[0], values[values.len() - 1]);
+    for k in 0..COMPONENTS {
+        let q = (2 * k + 1) as f32 / (2 * COMPONENTS) as f32;
+        quantile_means[k] = percentile_type7(count, q, |i| values[i as usize]);
+        span_means[k] = lo + q * (hi - lo);
+    }
+    let a = fit_from(values, quantile_means, max_iter);
+    let b = fit_from(values, span_means, max_iter);
+    Ok(if b.log_likelihood > a.log_likelihood {
+        b
+    } else {
+        a
+    })
+}
+
+/// EM from the given initial means (equal weights, common variance var/C).
+fn fit_from(values: &[f32], init: [f32; COMPONENTS], max_iter: u16) -> Gmm {
     let n = values.len() as f32;
     let mean = values.iter().sum::<f32>() / n;
     let var = values.iter().map(|v| (v - mean) * (v - mean)).sum::<f32>() / n;
     let floor = 1e-6 * var + 1e-20;
-    let count = values.len() as u32;
     let mut w = [1.0 / COMPONENTS as f32; COMPONENTS];
-    let mut mu = [0.0f32; COMPONENTS];
-    for (k, m) in mu.iter_mut().enumerate() {
-        let q = (2 * k + 1) as f32 / (2 * COMPONENTS) as f32;
-        *m = percentile_type7(count, q, |i| values[i as usize]);
-    }
+    let mut mu = init;
     let mut sd = [libm::sqrtf((var / COMPONENTS as f32).max(floor)); COMPONENTS];
     let mut last_ll = f32::NEG_INFINITY;
     let mut iterations = 0;
@@ -137,13 +158,19 @@ pub fn fit(values: &mut [f32], max_iter: u16) -> Result<Gmm, Error> {
             break;
         }
     }
-    Ok(sorted(Gmm {
+    // The likelihood of the final parameters, so both starts are compared on equal terms.
+    let final_ll = values
+        .iter()
+        .map(|&x| responsibilities(&w, &mu, &sd, x, &mut r))
+        .sum::<f32>()
+        / n;
+    sorted(Gmm {
         weights: w,
         means: mu,
         sds: sd,
         iterations,
-        log_likelihood: last_ll,
-    }))
+        log_likelihood: final_ll,
+    })
 }
 
 /// Components in ascending order of mean (ties by weight, then by index: stable).
@@ -188,31 +215,58 @@ mod tests {
         out
     }
 
+    fn mixture(truth: &[(f32, f32, f32)], n: usize) -> Vec<f32> {
+        let z = normals(n);
+        let mut v = Vec::new();
+        let mut i = 0;
+        for &(w, m, s) in truth {
+            for _ in 0..(w * n as f32) as usize {
+                v.push(m + s * z[i]);
+                i += 1;
+            }
+        }
+        v
+    }
+
+    fn assert_recovers(truth: &[(f32, f32, f32)], g: &Gmm) {
+        for k in 0..4 {
+            let (w, m, s) = truth[k];
+            assert!(
+                (g.weights[k] - w).abs() < 0.02,
+                "w{k} {} vs {w}",
+                g.weights[k]
+            );
+            assert!((g.means[k] - m).abs() < 0.05, "mu{k} {} vs {m}", g.means[k]);
+            assert!((g.sds[k] - s).abs() < 0.05, "sd{k} {} vs {s}", g.sds[k]);
+        }
+    }
+
     #[test]
     fn em_recovers_a_known_mixture() {
-        let z = normals(4000);
         let truth = [
             (0.25, 1.0, 0.2),
             (0.25, 3.0, 0.3),
             (0.25, 6.0, 0.5),
             (0.25, 10.0, 0.4),
         ];
-        let mut v = Vec::new();
-        let mut i = 0;
-        for &(w, m, s) in &truth {
-            for _ in 0..(w * 4000.0) as usize {
-                v.push(m + s * z[i]);
-                i += 1;
-            }
-        }
-        let g = fit(&mut v, 500).unwrap();
-        for k in 0..4 {
-            let (w, m, s) = truth[k];
-            assert!((g.weights[k] - w).abs() < 0.02, "w{k} {}", g.weights[k]);
-            assert!((g.means[k] - m).abs() < 0.05, "mu{k} {}", g.means[k]);
-            assert!((g.sds[k] - s).abs() < 0.05, "sd{k} {}", g.sds[k]);
-        }
+        let g = fit(&mut mixture(&truth, 4000), 500).unwrap();
+        assert_recovers(&truth, &g);
         assert!(g.iterations < 500);
+    }
+
+    #[test]
+    fn em_finds_a_small_tight_first_class() {
+        // Like log-ranges: 5 % same-segment pairs in a tight class below the rest.
+        let truth = [
+            (0.05, 2.3, 0.04),
+            (0.35, 5.0, 0.6),
+            (0.4, 6.2, 0.35),
+            (0.2, 6.8, 0.2),
+        ];
+        let g = fit(&mut mixture(&truth, 4000), 200).unwrap();
+        assert!((g.weights[0] - 0.05).abs() < 0.005, "{g:?}");
+        assert!((g.means[0] - 2.3).abs() < 0.01, "{g:?}");
+        assert!((g.sds[0] - 0.04).abs() < 0.01, "{g:?}");
     }
 
     #[test]

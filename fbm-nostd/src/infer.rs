@@ -5,7 +5,7 @@
 use crate::cluster::{self, Thresholds, NONE};
 use crate::error::Error;
 use crate::model::{MarkerStatus, Measure, Model, Segment, Warning};
-use crate::params::Params;
+use crate::params::{CoherenceRule, Params};
 use crate::parents::{self, Clusters};
 use crate::ranges::{percentile_type7, PairRanges, RangeMatrix};
 use crate::steady::MarkerSummary;
@@ -62,7 +62,8 @@ pub fn infer_from_ranges<const M: usize>(
             markers: summary.steady_filled,
         });
     }
-    let axis = tdcb::main_axis(params, &summary.steady_pose[..m], &used)?;
+    let floor_sd = summary.floor.map(|w| w.sd());
+    let axis = tdcb::main_axis(params, &summary.steady_pose[..m], &used, &floor_sd)?;
     model.axis = axis;
     if axis.up_from_data {
         model.warn(Warning::UpFromData { axis: axis.up.axis });
@@ -99,7 +100,9 @@ fn empty_model<const M: usize>(summary: &MarkerSummary<M>) -> Model<M> {
         },
         domain: crate::params::Domain::Log,
         o12: 0.0,
+        gap: None,
         threshold: 0.0,
+        eq9: 0.0,
         floor: 0.0,
     };
     Model {
@@ -194,12 +197,32 @@ fn relationships<const M: usize>(
             p90_range: p90,
         });
     }
-    let e = threshold::relationship(vals, p.domain, p.s_r, p.em_iterations)?;
+    let e = threshold::relationship(
+        vals,
+        p.domain,
+        p.s_r,
+        p.crossing,
+        p.natural_break,
+        p.em_iterations,
+    )?;
     let (n, _) = collect(r, used, Measure::Coherence, scratch);
     if n == 0 {
         return Err(Error::NoCommonSamples);
     }
-    let c = threshold::relationship(&mut scratch[..n], p.domain, p.s_g, p.em_iterations)?;
+    let mut c = threshold::relationship(
+        &mut scratch[..n],
+        p.domain,
+        p.s_g,
+        p.crossing,
+        p.natural_break,
+        p.em_iterations,
+    )?;
+    if p.coherence_rule == CoherenceRule::Calibrated {
+        let k = same_by_distance(r, used, e.threshold, scratch);
+        if let Some(bound) = threshold::log_upper_fence(&mut scratch[..k]) {
+            c.threshold = c.threshold.max(bound);
+        }
+    }
     for (rel, measure) in [(&e, Measure::Distance), (&c, Measure::Coherence)] {
         let g = &rel.gmm;
         if g.means[1] - g.means[0] < g.sds[0].max(g.sds[1]) {
@@ -207,6 +230,21 @@ fn relationships<const M: usize>(
         }
     }
     Ok((e, c))
+}
+
+/// Writes into `out` the finite R^C of used pairs whose R^E is within `t_e`; returns how many.
+fn same_by_distance(r: &RangeMatrix, used: &[u16], t_e: f32, out: &mut [f32]) -> usize {
+    let mut n = 0;
+    for (x, &a) in used.iter().enumerate() {
+        for &b in &used[x + 1..] {
+            let v = r.get(a as usize, b as usize);
+            if v.e <= t_e && v.c.is_finite() && n < out.len() {
+                out[n] = v.c;
+                n += 1;
+            }
+        }
+    }
+    n
 }
 
 /// Median over used markers of the mean gradient length (mm per frame).

@@ -11,6 +11,26 @@ pub enum Domain {
     Log,
 }
 
+/// How the threshold T_C of R^C is set.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CoherenceRule {
+    /// Eq. 9 on the R^C mixture alone, as the paper.
+    Eq9,
+    /// Eq. 9, raised to cover the R^C of the pairs that R^E calls same-segment (their
+    /// log-mean + 3 SD), so gradient noise does not split rigid segments (DESIGN §12 note).
+    Calibrated,
+}
+
+/// Which intersection of the first two GMM components is o(g1, g2) in eq. 9.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Crossing {
+    /// w1·N1 = w2·N2, the paper's classification boundary (eq. 8).
+    Weighted,
+    /// N1 = N2: the same boundary without the class sizes, which depend on how many markers
+    /// each segment carries rather than on how rigid it is.
+    Balanced,
+}
+
 /// A coordinate axis with a sign.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct SignedAxis {
@@ -80,6 +100,12 @@ pub struct Params {
     pub domain: Domain,
     /// EM iteration cap.
     pub em_iterations: u16,
+    /// Rule for T_C.
+    pub coherence_rule: CoherenceRule,
+    /// Kind of o(g1, g2).
+    pub crossing: Crossing,
+    /// Move the boundary into a clear empty gap above the first class when there is one.
+    pub natural_break: bool,
     /// Up direction rule.
     pub up: Up,
     /// Up axis of the file's convention (C3D +Z, TRC +Y), used by `Up::Auto`.
@@ -107,6 +133,9 @@ impl Default for Params {
             candidates: 2,
             domain: Domain::Log,
             em_iterations: 200,
+            coherence_rule: CoherenceRule::Calibrated,
+            crossing: Crossing::Balanced,
+            natural_break: true,
             up: Up::Auto,
             convention_up: SignedAxis::Z,
             root_marker: None,

@@ -31,6 +31,38 @@ pub struct MarkerSummary<const M: usize> {
     pub steady_known: [bool; M],
     /// Markers whose steady position was filled from another frame.
     pub steady_filled: u16,
+    /// Per-frame lowest marker along +x, +y, +z, −x, −y, −z: running statistics.
+    pub floor: [Welford; 6],
+}
+
+/// Running mean and variance (Welford), in f32 with a fixed update order.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Welford {
+    /// Samples.
+    pub n: u32,
+    /// Mean.
+    pub mean: f32,
+    /// Sum of squared deviations.
+    pub m2: f32,
+}
+
+impl Welford {
+    /// Adds a sample.
+    pub fn push(&mut self, x: f32) {
+        self.n = self.n.saturating_add(1);
+        let d = x - self.mean;
+        self.mean += d / self.n as f32;
+        self.m2 += d * (x - self.mean);
+    }
+
+    /// Population standard deviation (+∞ without samples).
+    pub fn sd(&self) -> f32 {
+        if self.n == 0 {
+            f32::INFINITY
+        } else {
+            libm::sqrtf((self.m2 / self.n as f32).max(0.0))
+        }
+    }
 }
 
 /// Streaming per-marker tracker.
@@ -68,6 +100,7 @@ impl<const M: usize> Tracker<M> {
                 steady_pose: [[0.0; 3]; M],
                 steady_known: [false; M],
                 steady_filled: 0,
+                floor: [Welford::default(); 6],
             },
             samples: [MarkerSample::MISSING; M],
             need: need.max(1),
@@ -90,18 +123,29 @@ impl<const M: usize> Tracker<M> {
             });
         }
         let n = self.summary.frames;
-        let (mut tracked, mut sum) = (0u16, 0.0f32);
+        let (mut tracked, mut sum, mut present) = (0u16, 0.0f32, 0u16);
+        let mut low = [f32::INFINITY; 6];
         for (k, pos) in frame.iter().enumerate() {
             let s = MarkerSample::next(&self.samples[k], *pos);
             self.samples[k] = s;
             if s.present {
                 self.summary.present[k] += 1;
+                present += 1;
+                for d in 0..3 {
+                    low[d] = low[d].min(s.pos[d]);
+                    low[d + 3] = low[d + 3].min(-s.pos[d]);
+                }
             }
             if s.tracked {
                 tracked += 1;
                 sum += s.len;
                 self.summary.speed_sum[k] += s.len;
                 self.summary.speed_count[k] += 1;
+            }
+        }
+        if present >= self.need {
+            for (w, &x) in self.summary.floor.iter_mut().zip(low.iter()) {
+                w.push(x);
             }
         }
         let key = (

@@ -1,12 +1,15 @@
 //! Top-down / centre-boundary processing order (paper §3.3, DESIGN §5).
 //!
-//! PC1 of the steady pose is the main body axis. Its sign points up. `Up::Auto` takes the
-//! file's convention (C3D +Z, TRC +Y) unless the data clearly say otherwise: when PC1 is
-//! nearly perpendicular to the convention's axis (|PC1·up| < 0.3) while it lies along another
-//! axis (|PC1·b| ≥ 0.9) and the pose is flat along the convention's axis (extent < 25 % of
-//! the extent along b), the body stands along b and +b is up. A body that is still horizontal
-//! (a quadruped) is oriented by `root_marker` if given, else towards the end whose extreme
-//! markers are higher (heads are carried above tails), with a warning.
+//! PC1 of the steady pose is the main body axis; its sign points up. `Up::Auto` takes the
+//! file's convention (C3D +Z, TRC +Y) unless the data clearly say otherwise. The evidence is
+//! the floor: subjects stand on it, so along the true up direction the lowest marker of each
+//! frame stays at nearly the same height, while along a horizontal direction the most extreme
+//! marker follows every turn, step and reach. For each of the six signed axes the core keeps
+//! the standard deviation of the per-frame lowest marker; another axis replaces the
+//! convention only when its deviation is less than half the convention's.
+//! A body that is then horizontal (|PC1·up| < 0.3, a quadruped) is oriented by `root_marker`
+//! if given, else towards the end whose extreme markers are higher (heads are carried above
+//! tails), with a warning.
 
 use crate::error::Error;
 use crate::params::{Params, SignedAxis, Up};
@@ -89,46 +92,32 @@ pub fn pc1(pose: &[[f32; 3]], used: &[u16]) -> Result<[f32; 3], Error> {
     Ok([v[0] / len, v[1] / len, v[2] / len])
 }
 
-fn extent(pose: &[[f32; 3]], used: &[u16], axis: usize) -> f32 {
-    let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
-    for &i in used {
-        let x = pose[i as usize][axis];
-        lo = lo.min(x);
-        hi = hi.max(x);
-    }
-    (hi - lo).max(0.0)
+/// Index of a signed axis in the floor statistics (+x, +y, +z, −x, −y, −z).
+fn floor_index(a: SignedAxis) -> usize {
+    (a.axis % 3) as usize + if a.negative { 3 } else { 0 }
 }
 
-/// The up direction by the rule of this module's documentation.
-pub fn choose_up(
-    p: &Params,
-    axis: [f32; 3],
-    pose: &[[f32; 3]],
-    used: &[u16],
-) -> (SignedAxis, bool) {
+/// The up direction by the rule of this module's documentation; `floor_sd[i]` is the standard
+/// deviation of the per-frame lowest marker along signed axis `i`. True when the data overrode
+/// the convention.
+pub fn choose_up(p: &Params, floor_sd: &[f32; 6]) -> (SignedAxis, bool) {
     let conv = match p.up {
         Up::Fixed(a) => return (a, false),
         Up::Auto => p.convention_up,
     };
-    let ca = (conv.axis % 3) as usize;
-    if libm::fabsf(axis[ca]) >= HORIZONTAL {
-        return (conv, false);
-    }
-    let mut b = (ca + 1) % 3;
-    for k in 0..3 {
-        if k != ca && libm::fabsf(axis[k]) > libm::fabsf(axis[b]) {
-            b = k;
+    let mut best = conv;
+    for i in 0..6u8 {
+        let a = SignedAxis {
+            axis: i % 3,
+            negative: i >= 3,
+        };
+        if floor_sd[i as usize] < floor_sd[floor_index(best)] {
+            best = a;
         }
     }
-    let flat = extent(pose, used, ca) < 0.25 * extent(pose, used, b);
-    if libm::fabsf(axis[b]) >= 0.9 && flat {
-        (
-            SignedAxis {
-                axis: b as u8,
-                negative: false,
-            },
-            true,
-        )
+    let clear = floor_sd[floor_index(best)] < 0.5 * floor_sd[floor_index(conv)];
+    if best != conv && clear {
+        (best, true)
     } else {
         (conv, false)
     }
@@ -155,9 +144,14 @@ fn end_height(pose: &[[f32; 3]], used: &[u16], axis: [f32; 3], up: [f32; 3], top
 }
 
 /// Orients PC1 and picks P0.
-pub fn main_axis(p: &Params, pose: &[[f32; 3]], used: &[u16]) -> Result<Axis, Error> {
+pub fn main_axis(
+    p: &Params,
+    pose: &[[f32; 3]],
+    used: &[u16],
+    floor_sd: &[f32; 6],
+) -> Result<Axis, Error> {
     let mut a = pc1(pose, used)?;
-    let (up, up_from_data) = choose_up(p, a, pose, used);
+    let (up, up_from_data) = choose_up(p, floor_sd);
     let u = up.vector();
     let along = dot(a, u);
     let horizontal = libm::fabsf(along) < HORIZONTAL;
@@ -270,7 +264,7 @@ mod tests {
             up: Up::Fixed(SignedAxis::Z),
             ..Params::default()
         };
-        let axis = main_axis(&p, &pose, &used).unwrap();
+        let axis = main_axis(&p, &pose, &used, &[1.0; 6]).unwrap();
         assert!(axis.pc1[2] > 0.999, "{:?}", axis.pc1);
         assert_eq!(axis.top, 0);
         let mut o = [0u16; 10];
@@ -282,20 +276,30 @@ mod tests {
     }
 
     #[test]
-    fn auto_up_follows_data_when_convention_is_flat() {
-        let pose = figure();
-        let used: [u16; 10] = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9];
-        // File says +Y up (TRC) but the figure stands along Z and is flat along Y.
+    fn auto_up_follows_a_clearly_steadier_floor() {
         let p = Params {
             up: Up::Auto,
             convention_up: SignedAxis::Y,
             ..Params::default()
         };
-        let axis = main_axis(&p, &pose, &used).unwrap();
-        assert!(axis.up_from_data);
-        assert_eq!(axis.up, SignedAxis::Z);
-        assert_eq!(axis.top, 0);
-        assert!(!axis.horizontal);
+        // Lowest marker along +z barely moves; along +y (the convention) it moves a lot.
+        let sd = [300.0, 200.0, 20.0, 300.0, 250.0, 90.0];
+        assert_eq!(choose_up(&p, &sd), (SignedAxis::Z, true));
+        // Not clearly steadier (more than half the convention's deviation): keep +y.
+        let sd = [300.0, 30.0, 20.0, 300.0, 250.0, 90.0];
+        assert_eq!(choose_up(&p, &sd), (SignedAxis::Y, false));
+        // A fixed axis is never overridden.
+        let fixed = Params {
+            up: Up::Fixed(SignedAxis {
+                axis: 0,
+                negative: true,
+            }),
+            ..p
+        };
+        assert_eq!(
+            choose_up(&fixed, &[300.0, 200.0, 20.0, 300.0, 250.0, 90.0]).1,
+            false
+        );
     }
 
     #[test]
@@ -314,7 +318,7 @@ mod tests {
             convention_up: SignedAxis::Z,
             ..Params::default()
         };
-        let axis = main_axis(&p, &pose, &used).unwrap();
+        let axis = main_axis(&p, &pose, &used, &[1.0; 6]).unwrap();
         assert!(axis.horizontal);
         assert!(!axis.up_from_data);
         assert!(axis.pc1[0] > 0.0);

@@ -6,7 +6,7 @@
 
 use crate::error::Error;
 use crate::gmm::{self, Gmm};
-use crate::params::Domain;
+use crate::params::{Crossing, Domain};
 use crate::ranges::percentile_type7;
 
 /// The relationship model of one measure.
@@ -18,10 +18,28 @@ pub struct Relationship {
     pub domain: Domain,
     /// Crossing of components 1 and 2, in mm.
     pub o12: f32,
-    /// Threshold T, in mm.
+    /// Middle of a clear empty gap above the first class, in mm, when one was found.
+    pub gap: Option<f32>,
+    /// Threshold T, in mm (after any calibration).
     pub threshold: f32,
+    /// Threshold of eq. 9 alone, in mm.
+    pub eq9: f32,
     /// Values below this were raised to it before taking logs (log domain), in mm.
     pub floor: f32,
+}
+
+/// o(g1, g2) of the chosen kind: [`crossing`] of the weighted components, or of the
+/// components with equal weights (the likelihood-ratio boundary).
+pub fn o12(g: &Gmm, kind: Crossing) -> f32 {
+    match kind {
+        Crossing::Weighted => crossing(g),
+        Crossing::Balanced => {
+            let mut eq = *g;
+            eq.weights[0] = 0.5;
+            eq.weights[1] = 0.5;
+            crossing(&eq)
+        }
+    }
 }
 
 /// Root of w1·N1(x) = w2·N2(x) in [μ1, μ2]: closed form, else a 256-step scan, else μ2.
@@ -70,6 +88,29 @@ pub fn crossing(g: &Gmm) -> f32 {
     m2
 }
 
+/// Widest empty gap between consecutive sorted values that starts in [μ1, (μ1 + μ2)/2),
+/// if it is at least 4 σ1 wide: its middle, in the fitting domain.
+///
+/// Same-segment ranges are not quite Gaussian: a few pairs (more soft tissue, a joint close
+/// by) sit 4–5 σ1 above μ1, past any crossing of the fitted components, while the next class
+/// starts far above. When the data show such an empty gap, the boundary belongs in it.
+pub fn natural_break(sorted: &[f32], g: &Gmm) -> Option<f32> {
+    let (m1, s1) = (g.means[0], g.sds[0]);
+    let mid = 0.5 * (m1 + g.means[1]);
+    let mut best: Option<(f32, f32)> = None;
+    for w in sorted.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        if a < m1 || a >= mid {
+            continue;
+        }
+        if best.is_none_or(|(x, y)| b - a > y - x) {
+            best = Some((a, b));
+        }
+    }
+    best.filter(|(a, b)| b - a >= 4.0 * s1)
+        .map(|(a, b)| 0.5 * (a + b))
+}
+
 /// Eq. 9 in the fitting domain for s ≥ 0; for s < 0 a fraction (1 + s) of μ1 (s ≥ −1).
 pub fn eq9(mu1: f32, o12: f32, s: f32) -> f32 {
     if s > 0.0 {
@@ -87,6 +128,8 @@ pub fn relationship(
     values: &mut [f32],
     domain: Domain,
     s: f32,
+    kind: Crossing,
+    use_break: bool,
     max_iter: u16,
 ) -> Result<Relationship, Error> {
     if values.is_empty() {
@@ -101,22 +144,30 @@ pub fn relationship(
         }
     }
     let g = gmm::fit(values, max_iter)?;
-    let o = crossing(&g);
+    let o = o12(&g, kind);
     let back = |x: f32| match domain {
         Domain::Linear => x,
         Domain::Log => libm::expf(x),
     };
+    let gap = if use_break {
+        natural_break(values, &g)
+    } else {
+        None
+    };
+    let boundary = gap.map_or(o, |b| b.max(o));
     let threshold = if s < 0.0 {
         // A fraction of [0, μ1] in millimetres, whatever the domain.
-        eq9(back(g.means[0]), back(o), s)
+        eq9(back(g.means[0]), back(boundary), s)
     } else {
-        back(eq9(g.means[0], o, s))
+        back(eq9(g.means[0], boundary, s))
     };
     Ok(Relationship {
         gmm: g,
         domain,
         o12: back(o),
+        gap: gap.map(back),
         threshold,
+        eq9: threshold,
         floor,
     })
 }
@@ -170,10 +221,41 @@ mod tests {
     }
 
     #[test]
+    fn natural_break_finds_a_clear_gap_only() {
+        let g = two(0.1, 2.0, 0.05, 0.9, 4.0, 0.6);
+        // A tight class with a tail at 2.2, then nothing until 3.0.
+        let v = [1.95, 2.0, 2.0, 2.05, 2.2, 3.0, 3.2, 3.5, 4.0, 4.5];
+        assert!((natural_break(&v, &g).unwrap() - 2.6).abs() < 1e-6);
+        // Gaps no wider than 4 σ1 are no evidence.
+        let dense = [1.95, 2.0, 2.05, 2.2, 2.35, 2.5, 2.65, 2.8, 2.95, 3.1];
+        assert_eq!(natural_break(&dense, &g), None);
+    }
+
+    #[test]
+    fn balanced_crossing_ignores_weights() {
+        let light = two(0.05, 0.0, 1.0, 0.95, 10.0, 1.0);
+        assert!((o12(&light, Crossing::Balanced) - 5.0).abs() < 1e-4);
+        // Weighted: the light first component loses earlier, ln(19)/10 below the midpoint.
+        let w = o12(&light, Crossing::Weighted);
+        assert!((w - (5.0 - libm::logf(19.0) / 10.0)).abs() < 1e-4, "{w}");
+    }
+
+    #[test]
     fn no_crossing_falls_back_to_mu2() {
         // Component 2 dominates everywhere in [μ1, μ2].
         let g = two(0.001, 0.0, 1.0, 0.999, 0.5, 3.0);
         assert_eq!(crossing(&g), 0.5);
+    }
+
+    #[test]
+    fn log_upper_fence_is_tukeys_far_out_fence() {
+        let mut same = [5.0f32; 6];
+        assert!((log_upper_fence(&mut same).unwrap() - 5.0).abs() < 1e-4);
+        assert_eq!(log_upper_fence(&mut [5.0, 6.0, 7.0]), None);
+        // ln values 0..=4 (e^k): Q1 = 1, Q3 = 3, fence e^(3 + 6) = e^9; an outlier does not move it.
+        let mut v = [0.0f32, 1.0, 2.0, 3.0, 4.0].map(libm::expf);
+        let f = log_upper_fence(&mut v).unwrap();
+        assert!((libm::logf(f) - 9.0).abs() < 1e-4, "{f}");
     }
 
     #[test]
@@ -185,4 +267,20 @@ mod tests {
         assert_eq!(eq9(2.0, 6.0, -0.25), 1.5);
         assert_eq!(eq9(2.0, 6.0, -3.0), 0.0, "s clamped at -1");
     }
+}
+
+/// Tukey's far-out fence of ln(values), exp(Q3 + 3·IQR): an upper bound of one class that a
+/// few stray values do not move (None below 4 values). Reorders `values`.
+pub fn log_upper_fence(values: &mut [f32]) -> Option<f32> {
+    let n = values.len();
+    if n < 4 {
+        return None;
+    }
+    for v in values.iter_mut() {
+        *v = libm::logf(v.max(1e-12));
+    }
+    values.sort_unstable_by(f32::total_cmp);
+    let q = |p: f32| percentile_type7(n as u32, p, |i| values[i as usize]);
+    let (q1, q3) = (q(0.25), q(0.75));
+    Some(libm::expf(q3 + 3.0 * (q3 - q1)))
 }

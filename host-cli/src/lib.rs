@@ -1,6 +1,7 @@
 //! Host side of FBM: file readers and writers, the exact (reference) pipeline, the
 //! synthetic-rig generator, model files and scoring. The `fbm` binary is a thin CLI over it.
 
+pub mod accuracy;
 pub mod budget;
 pub mod eval;
 pub mod io;

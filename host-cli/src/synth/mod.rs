@@ -21,7 +21,7 @@ use std::f64::consts::PI;
 /// Which rig to generate.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, Serialize, Deserialize)]
 pub enum RigKind {
-    /// 14 segments, 52 markers.
+    /// 15 segments, 54 markers.
     Human,
     /// 16 segments, 51 markers.
     Quadruped,
@@ -202,6 +202,7 @@ pub fn generate(o: &SynthOptions) -> (Recording, Truth) {
     };
     let mut samples = Vec::with_capacity(o.frames * m);
     let mut joints: Vec<Vec<[f32; 3]>> = vec![Vec::with_capacity(o.frames); rig.segments.len()];
+    let mut floor_z: Option<f64> = None;
     for f in 0..o.frames {
         let t = f as f64 / o.rate;
         let env = envelope(t, rest);
@@ -223,15 +224,30 @@ pub fn generate(o: &SynthOptions) -> (Recording, Truth) {
                     add(frames_p[pi], apply(&frames_r[pi], seg.joint)),
                 ),
             };
-            joints[s].push(to_out(p));
             frames_r.push(r);
             frames_p.push(p);
         }
-        for (k, (s, mk)) in markers.iter().enumerate() {
-            let wob = [0, 1, 2].map(|d| o.soft * env * soft_waves[k][d].at(t));
-            let p = add(frames_p[*s], apply(&frames_r[*s], add(mk.offset, wob)));
-            let p = [0, 1, 2].map(|d| p[d] + noise.sample(&mut rng));
+        let clean: Vec<[f64; 3]> = markers
+            .iter()
+            .enumerate()
+            .map(|(k, (s, mk))| {
+                let wob = [0, 1, 2].map(|d| o.soft * env * soft_waves[k][d].at(t));
+                add(frames_p[*s], apply(&frames_r[*s], add(mk.offset, wob)))
+            })
+            .collect();
+        let lowest = clean.iter().map(|p| p[2]).fold(f64::INFINITY, f64::min);
+        let floor = *floor_z.get_or_insert(lowest);
+        let lift = if rig.grounded { floor - lowest } else { 0.0 };
+        for p in &clean {
+            let p = [
+                p[0] + noise.sample(&mut rng),
+                p[1] + noise.sample(&mut rng),
+                p[2] + lift + noise.sample(&mut rng),
+            ];
             samples.push(Some(to_out(p)));
+        }
+        for (s, p) in frames_p.iter().enumerate() {
+            joints[s].push(to_out([p[0], p[1], p[2] + lift]));
         }
     }
     punch_gaps(&mut samples, m, o, &mut rng);
@@ -315,9 +331,9 @@ mod tests {
         let (a, ta) = generate(&o);
         let (b, _) = generate(&o);
         assert_eq!(a, b);
-        assert_eq!(a.markers(), 52);
-        assert_eq!(ta.segments.len(), 14);
-        assert_eq!(ta.parents.len(), 13);
+        assert_eq!(a.markers(), 54);
+        assert_eq!(ta.segments.len(), 15);
+        assert_eq!(ta.parents.len(), 14);
         // Without noise and soft tissue, markers of one segment keep their distances.
         let idx = |l: &str| a.labels.iter().position(|x| x == l).unwrap();
         let d = |f: usize, i: usize, j: usize| {

@@ -35,6 +35,9 @@ pub struct Rig {
     pub segments: Vec<SegmentDef>,
     /// Root translation amplitude (mm) and yaw amplitude (deg).
     pub root_motion: ([f64; 3], f64),
+    /// The body stands on a floor: each frame is shifted vertically so its lowest marker
+    /// stays at the rest pose's lowest height.
+    pub grounded: bool,
 }
 
 struct Builder {
@@ -86,7 +89,7 @@ impl Builder {
     }
 }
 
-/// A human with 14 segments and 52 markers (4 of them at joints).
+/// A human with 15 segments and 54 markers (6 of them at joints).
 pub fn human() -> Rig {
     let mut b = Builder { segs: Vec::new() };
     let pelvis = b.seg(
@@ -111,6 +114,9 @@ pub fn human() -> Rig {
     b.m(thorax, "T10", [-120.0, 0.0, 200.0]);
     b.m(thorax, "CLAV", [70.0, 0.0, 380.0]);
     b.m(thorax, "STRN", [110.0, 20.0, 230.0]);
+    // Acromion markers ride on the thorax 45 mm above the shoulder centres.
+    b.joint_marker(thorax, "LSHO", [0.0, 210.0, 440.0]);
+    b.joint_marker(thorax, "RSHO", [0.0, -210.0, 440.0]);
     let head = b.seg(
         "head",
         Some(thorax),
@@ -181,6 +187,7 @@ pub fn human() -> Rig {
     Rig {
         segments: b.segs,
         root_motion: ([150.0, 150.0, 40.0], 60.0),
+        grounded: true,
     }
 }
 
@@ -278,6 +285,7 @@ pub fn quadruped() -> Rig {
     Rig {
         segments: b.segs,
         root_motion: ([200.0, 150.0, 30.0], 45.0),
+        grounded: true,
     }
 }
 
@@ -318,5 +326,6 @@ pub fn arm() -> Rig {
     Rig {
         segments: b.segs,
         root_motion: ([0.0; 3], 0.0),
+        grounded: false,
     }
 }

@@ -1,0 +1,54 @@
+//! Accuracy with default parameters over many generated rigs (issue: ARI ≥ 0.95 and ≥ 95 %
+//! of tree edges on every case, no per-file tuning).
+
+use fbm_host::accuracy::{grid, rig_name, run_case};
+use fbm_host::pipeline::Mode;
+use fbm_host::synth::RigKind;
+use fbm_nostd::params::Params;
+
+#[test]
+fn default_parameters_recover_every_rig() {
+    let cases = grid(
+        &[RigKind::Human, RigKind::Quadruped],
+        &[0.5, 1.0, 2.0],
+        &[0.0, 0.1, 0.2],
+        1..4,
+        5000,
+    );
+    let mut worst_ari: f64 = 1.0;
+    let mut worst_edges: f64 = 1.0;
+    let mut failures = Vec::new();
+    for case in &cases {
+        let row = run_case(case, &Params::default(), Mode::Exact).expect("inference runs");
+        let s = &case.synth;
+        println!(
+            "{:<9} noise {:.1} gaps {:.2} seed {}: ARI {:.4} edges {}/{} segments {}",
+            rig_name(s.rig),
+            s.noise,
+            s.gaps,
+            s.seed,
+            row.score.ari,
+            row.score.edges_found,
+            row.score.edges_total,
+            row.segments
+        );
+        worst_ari = worst_ari.min(row.score.ari);
+        worst_edges = worst_edges.min(row.score.edge_share());
+        if row.score.ari < 0.95 || row.score.edge_share() < 0.95 {
+            failures.push(format!(
+                "{s:?}: ARI {:.3}, edges {:.3}",
+                row.score.ari,
+                row.score.edge_share()
+            ));
+        }
+    }
+    println!(
+        "{} cases: worst ARI {worst_ari:.4}, worst edge share {worst_edges:.4}",
+        cases.len()
+    );
+    assert!(
+        failures.is_empty(),
+        "cases below the goal:\n{}",
+        failures.join("\n")
+    );
+}
