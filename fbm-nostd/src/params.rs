@@ -152,11 +152,11 @@ impl Params {
         for l in [self.levels_e, self.levels_c] {
             let ok = l.lo.is_finite()
                 && l.hi.is_finite()
-                && (0.0..=0.2).contains(&l.lo)
-                && (0.8..=1.0).contains(&l.hi);
+                && (0.001..=0.1).contains(&l.lo)
+                && (0.9..=0.999).contains(&l.hi);
             if !ok {
                 return Err(Error::InvalidParameter(
-                    "percentile levels: lower in [0, 0.2], upper in [0.8, 1]",
+                    "percentile levels: lower in [0.001, 0.1], upper in [0.9, 0.999]",
                 ));
             }
         }

@@ -66,9 +66,9 @@ fn exact_while_tails_fit() {
 }
 
 #[test]
-fn cosine_levels_exact_up_to_500() {
+fn cosine_levels_exact_up_to_1000() {
     let cfg = QuantileConfig::new(Levels { lo: 0.01, hi: 0.99 });
-    assert_eq!(cfg.exact_max(), 500);
+    assert_eq!(cfg.exact_max(), 1000);
 }
 
 #[test]
@@ -162,3 +162,4 @@ fn chunked_updates_are_bit_identical() {
 fn pair_state_fits_budget() {
     assert_eq!(core::mem::size_of::<PairState>(), 112);
 }
+
