@@ -5,25 +5,52 @@ use fbm_host::synth::{generate, RigKind, SynthOptions};
 use fbm_nostd::params::Params;
 
 fn main() {
-    let frames: usize = std::env::args().nth(1).and_then(|a| a.parse().ok()).unwrap_or(10_000);
-    let o = SynthOptions { rig: RigKind::Human, frames, noise: 1.0, gaps: 0.1, seed: 1, ..SynthOptions::default() };
+    let frames: usize = std::env::args()
+        .nth(1)
+        .and_then(|a| a.parse().ok())
+        .unwrap_or(10_000);
+    let o = SynthOptions {
+        rig: RigKind::Human,
+        frames,
+        noise: 1.0,
+        gaps: 0.1,
+        seed: 1,
+        ..SynthOptions::default()
+    };
     let (rec, truth) = generate(&o);
-    let p = Params { convention_up: rec.convention_up, ..Params::default() };
+    let p = Params {
+        convention_up: rec.convention_up,
+        ..Params::default()
+    };
     let (_, samples) = pipeline::marker_pass(&rec, &p).unwrap();
     let m = rec.markers();
     let ex = pipeline::exact_ranges(&samples, m, &p);
     let st = pipeline::streaming_ranges(&samples, m, &p);
-    let seg = |l: &str| truth.segments.iter().find(|(_, v)| v.iter().any(|x| x == l)).map(|(k, _)| k.clone());
+    let seg = |l: &str| {
+        truth
+            .segments
+            .iter()
+            .find(|(_, v)| v.iter().any(|x| x == l))
+            .map(|(k, _)| k.clone())
+    };
     let mut by: std::collections::BTreeMap<&str, (Vec<f64>, Vec<f64>)> = Default::default();
     for a in 0..m {
         for b in a + 1..m {
             let k = fbm_nostd::pair_index(m, a, b);
-            let class = if seg(&rec.labels[a]).is_some() && seg(&rec.labels[a]) == seg(&rec.labels[b]) { "same" } else { "other" };
+            let class =
+                if seg(&rec.labels[a]).is_some() && seg(&rec.labels[a]) == seg(&rec.labels[b]) {
+                    "same"
+                } else {
+                    "other"
+                };
             let e = by.entry(class).or_default();
             e.0.push(((st[k].e - ex[k].e) / ex[k].e).abs() as f64);
             e.1.push(((st[k].c - ex[k].c) / ex[k].c).abs() as f64);
             if class == "same" && ((st[k].c - ex[k].c) / ex[k].c).abs() > 0.1 {
-                println!("{} {} exact {} streaming {}", rec.labels[a], rec.labels[b], ex[k].c, st[k].c);
+                println!(
+                    "{} {} exact {} streaming {}",
+                    rec.labels[a], rec.labels[b], ex[k].c, st[k].c
+                );
             }
         }
     }

@@ -51,24 +51,36 @@ fn exact_while_tails_fit() {
         hi: 0.995,
     };
     let cfg = QuantileConfig::new(levels);
-    assert_eq!(cfg.exact_max(), 1000);
-    let v = stream(1000, 9);
+    assert_eq!(cfg.exact_max(), 1200);
+    let v = stream(1200, 9);
     let mut q = DualQuantile::new();
     for (i, &x) in v.iter().enumerate() {
         q.push(&cfg, x);
         let n = i + 1;
-        if n % 37 == 0 || n == 1000 || n < 15 {
+        if n % 37 == 0 || n == 1200 || n < 30 {
             let (lo, hi) = q.estimate(&cfg).unwrap();
-            assert_eq!(lo, sorted_percentile(&v[..n], 0.005), "lo at n={n}");
-            assert_eq!(hi, sorted_percentile(&v[..n], 0.995), "hi at n={n}");
+            let w = &v[..n];
+            let span = w.iter().cloned().fold(f32::MIN, f32::max)
+                - w.iter().cloned().fold(f32::MAX, f32::min);
+            // Held values are 16-bit fractions of [min, max], re-quantised when the span
+            // grows: a few quanta of span / 65 535 at most.
+            let tol = span / 8192.0 + 1e-5;
+            assert!(
+                (lo - sorted_percentile(w, 0.005)).abs() <= tol,
+                "lo at n={n}"
+            );
+            assert!(
+                (hi - sorted_percentile(w, 0.995)).abs() <= tol,
+                "hi at n={n}"
+            );
         }
     }
 }
 
 #[test]
-fn cosine_levels_exact_up_to_1000() {
+fn cosine_levels_exact_up_to_600() {
     let cfg = QuantileConfig::new(Levels { lo: 0.01, hi: 0.99 });
-    assert_eq!(cfg.exact_max(), 1000);
+    assert_eq!(cfg.exact_max(), 600);
 }
 
 #[test]
@@ -162,4 +174,3 @@ fn chunked_updates_are_bit_identical() {
 fn pair_state_fits_budget() {
     assert_eq!(core::mem::size_of::<PairState>(), 112);
 }
-
