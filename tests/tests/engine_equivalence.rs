@@ -1,0 +1,41 @@
+//! The host's multi-threaded streaming replay equals one core engine fed frame by frame, bit
+//! for bit; and the budget the CLI reports is what the core's types take.
+
+use fbm_host::budget::budget;
+use fbm_host::pipeline::{infer, Mode, HOST_CAPACITY};
+use fbm_host::synth::{generate, RigKind, SynthOptions};
+use fbm_nostd::engine::{Engine, Storage};
+use fbm_nostd::ranges::{PairRanges, PairState};
+use fbm_nostd::{pairs, Params};
+
+#[test]
+fn threaded_streaming_equals_the_engine() {
+    for rig in [RigKind::Human, RigKind::Quadruped] {
+        let (rec, _) = generate(&SynthOptions { rig, frames: 3000, gaps: 0.1, seed: 5, ..SynthOptions::default() });
+        let p = Params { convention_up: rec.convention_up, ..Params::default() };
+        let host = infer(&rec, &p, Mode::Streaming).unwrap();
+        let n = pairs(rec.markers());
+        let (mut table, mut ranges, mut scratch) = (vec![PairState::EMPTY; n], vec![PairRanges::UNKNOWN; n], vec![0.0; n]);
+        let storage = Storage { pairs: &mut table, ranges: &mut ranges, scratch: &mut scratch };
+        let mut engine = Box::new(Engine::<HOST_CAPACITY>::new(p, rec.markers(), storage).unwrap());
+        for f in rec.iter_frames() {
+            engine.push_frame(f).unwrap();
+        }
+        let device = engine.finish().unwrap();
+        assert_eq!(*host.model, device, "models differ");
+        drop(engine);
+        let same_bits = host.ranges.iter().zip(&ranges).all(|(a, b)| a.e.to_bits() == b.e.to_bits() && a.c.to_bits() == b.c.to_bits());
+        assert!(same_bits, "ranges differ");
+    }
+}
+
+#[test]
+fn budget_for_53_markers_fits_the_design() {
+    let b = budget(53);
+    println!("{b:?}");
+    assert_eq!(b.bytes_per_pair, std::mem::size_of::<PairState>());
+    assert!(b.bytes_per_pair <= 112);
+    assert_eq!(b.pairs, 1378);
+    assert_eq!(b.pair_table_bytes, 1378 * b.bytes_per_pair);
+    assert!(b.total_bytes < 192 * 1024, "{} bytes", b.total_bytes);
+}
