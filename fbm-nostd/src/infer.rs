@@ -104,6 +104,7 @@ fn empty_model<const M: usize>(summary: &MarkerSummary<M>) -> Model<M> {
         threshold: 0.0,
         eq9: 0.0,
         floor: 0.0,
+        median: 0.0,
     };
     Model {
         markers: summary.markers,
@@ -220,7 +221,9 @@ fn relationships<const M: usize>(
     if p.coherence_rule == CoherenceRule::Calibrated {
         let k = same_by_distance(r, used, e.threshold, scratch);
         if let Some(bound) = threshold::log_upper_fence(&mut scratch[..k]) {
-            c.threshold = c.threshold.max(bound);
+            // Never above the median pair: a few scattered same-segment values must not
+            // switch the coherence test off.
+            c.threshold = c.threshold.max(bound.min(c.median));
         }
     }
     for (rel, measure) in [(&e, Measure::Distance), (&c, Measure::Coherence)] {

@@ -147,6 +147,19 @@ impl Default for Params {
 }
 
 impl Params {
+    /// These parameters with the paper's method as written (Skurowski & Pawlyta 2016 §3.2):
+    /// GMM on the ranges themselves, o(g1, g2) of the weighted components, no gap search,
+    /// T_C by eq. 9 alone.
+    pub fn paper(self) -> Self {
+        Self {
+            domain: Domain::Linear,
+            crossing: Crossing::Weighted,
+            natural_break: false,
+            coherence_rule: CoherenceRule::Eq9,
+            ..self
+        }
+    }
+
     /// Checks every field; the stages assume a validated set.
     pub fn validate(&self) -> Result<(), Error> {
         for l in [self.levels_e, self.levels_c] {

@@ -26,6 +26,8 @@ pub struct Relationship {
     pub eq9: f32,
     /// Values below this were raised to it before taking logs (log domain), in mm.
     pub floor: f32,
+    /// Median of the fitted ranges, in mm.
+    pub median: f32,
 }
 
 /// o(g1, g2) of the chosen kind: [`crossing`] of the weighted components, or of the
@@ -169,6 +171,7 @@ pub fn relationship(
         threshold,
         eq9: threshold,
         floor,
+        median,
     })
 }
 

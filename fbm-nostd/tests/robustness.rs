@@ -13,7 +13,11 @@ fn run(frames: &[Vec<Option<[f32; 3]>>], markers: usize) -> Result<usize, Error>
     let mut table = vec![PairState::EMPTY; n];
     let mut ranges = vec![PairRanges::UNKNOWN; n];
     let mut scratch = vec![0.0f32; n];
-    let storage = Storage { pairs: &mut table, ranges: &mut ranges, scratch: &mut scratch };
+    let storage = Storage {
+        pairs: &mut table,
+        ranges: &mut ranges,
+        scratch: &mut scratch,
+    };
     let mut e = Engine::<M>::new(Params::default(), markers, storage)?;
     for f in frames {
         e.push_frame(f)?;
@@ -53,7 +57,13 @@ fn no_frames_and_one_frame_are_errors() {
 
 #[test]
 fn identical_positions_are_no_motion() {
-    let frames: Vec<_> = (0..200).map(|_| (0..6).map(|k| Some([k as f32 * 100.0, 0.0, 1000.0])).collect()).collect();
+    let frames: Vec<_> = (0..200)
+        .map(|_| {
+            (0..6)
+                .map(|k| Some([k as f32 * 100.0, 0.0, 1000.0]))
+                .collect()
+        })
+        .collect();
     assert!(matches!(run(&frames, 6), Err(Error::NoMotion { .. })));
 }
 
@@ -65,7 +75,13 @@ fn all_missing_markers_are_too_few() {
 
 #[test]
 fn more_markers_than_capacity_is_an_error() {
-    assert_eq!(run(&[], M + 1), Err(Error::TooManyMarkers { markers: M + 1, capacity: M }));
+    assert_eq!(
+        run(&[], M + 1),
+        Err(Error::TooManyMarkers {
+            markers: M + 1,
+            capacity: M
+        })
+    );
 }
 
 #[test]
@@ -73,7 +89,11 @@ fn short_storage_is_an_error() {
     let mut table = vec![PairState::EMPTY; 2];
     let mut ranges = vec![PairRanges::UNKNOWN; 3];
     let mut scratch = vec![0.0f32; 3];
-    let storage = Storage { pairs: &mut table, ranges: &mut ranges, scratch: &mut scratch };
+    let storage = Storage {
+        pairs: &mut table,
+        ranges: &mut ranges,
+        scratch: &mut scratch,
+    };
     assert!(matches!(
         Engine::<M>::new(Params::default(), 3, storage),
         Err(Error::BufferTooSmall { what: "pairs", .. })
@@ -83,7 +103,13 @@ fn short_storage_is_an_error() {
 #[test]
 fn wrong_frame_width_is_an_error() {
     let frames = vec![vec![Some([0.0, 0.0, 0.0]); 4]];
-    assert_eq!(run(&frames, 5), Err(Error::FrameWidth { expected: 5, got: 4 }));
+    assert_eq!(
+        run(&frames, 5),
+        Err(Error::FrameWidth {
+            expected: 5,
+            got: 4
+        })
+    );
 }
 
 /// A moving 8-marker recording (two rigid bars hinged together) with corrupted samples, so
@@ -95,8 +121,16 @@ fn corrupted(n: usize, hits: &[(usize, usize, f32)]) -> Vec<Vec<Option<[f32; 3]>
             (0..M)
                 .map(|k| {
                     let r = 100.0 + 40.0 * (k % 4) as f32;
-                    let ang = if k < 4 { 0.3 * libm::sinf(a) } else { 1.2 * libm::sinf(a * 1.7) };
-                    Some([r * libm::cosf(ang) + k as f32, r * libm::sinf(ang), 1000.0 + (k / 4) as f32 * 300.0])
+                    let ang = if k < 4 {
+                        0.3 * libm::sinf(a)
+                    } else {
+                        1.2 * libm::sinf(a * 1.7)
+                    };
+                    Some([
+                        r * libm::cosf(ang) + k as f32,
+                        r * libm::sinf(ang),
+                        1000.0 + (k / 4) as f32 * 300.0,
+                    ])
                 })
                 .collect()
         })

@@ -1,53 +1,97 @@
-//! Accuracy sweeps over synthetic rigs: generate, infer, score against the generator's truth.
-//! Used by the end-to-end tests (with bounds) and by `fbm sweep` (tables in `docs/`).
+//! Accuracy sweeps over synthetic rigs and real recordings: generate (or read), infer, score
+//! against the truth. Used by the end-to-end tests (with bounds) and by `fbm sweep`, which
+//! writes the tables in `docs/`.
 
 use crate::eval::{score, Score};
 use crate::model_json::to_json;
-use crate::pipeline::{self, Mode};
-use crate::synth::{self, RigKind, SynthOptions};
+use crate::pipeline::{self, HostModel, Mode};
+use crate::recording::Recording;
+use crate::synth::{self, RigKind, SynthOptions, Truth};
 use anyhow::Result;
-use fbm_nostd::params::Params;
+use fbm_nostd::infer::infer_from_ranges;
+use fbm_nostd::params::{CoherenceRule, Crossing, Domain, Params};
+use fbm_nostd::ranges::PairRanges;
 
-/// One generated case.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Case {
-    /// Generator settings.
-    pub synth: SynthOptions,
+/// A named set of method choices compared in the sweep.
+#[derive(Clone, Copy, Debug)]
+pub struct Variant {
+    /// Short name for tables.
+    pub name: &'static str,
+    /// Parameters (the file convention is filled in per recording).
+    pub params: Params,
 }
 
-/// The result of one case under one parameter set.
-#[derive(Clone, Debug)]
-pub struct Row {
-    /// The case.
-    pub case: Case,
-    /// Scores.
-    pub score: Score,
-    /// Segments found.
-    pub segments: usize,
+/// The variants of `docs/accuracy.md`: the paper, DESIGN §12's log-domain change, this
+/// project's default, and the default with each of its changes undone.
+pub fn variants() -> Vec<Variant> {
+    let d = Params::default();
+    vec![
+        Variant {
+            name: "paper (linear, weighted o12, eq. 9)",
+            params: d.paper(),
+        },
+        Variant {
+            name: "paper + log domain",
+            params: Params {
+                domain: Domain::Log,
+                ..d.paper()
+            },
+        },
+        Variant {
+            name: "fbm default",
+            params: d,
+        },
+        Variant {
+            name: "default, linear domain",
+            params: Params {
+                domain: Domain::Linear,
+                ..d
+            },
+        },
+        Variant {
+            name: "default, weighted o12",
+            params: Params {
+                crossing: Crossing::Weighted,
+                ..d
+            },
+        },
+        Variant {
+            name: "default, no natural break",
+            params: Params {
+                natural_break: false,
+                ..d
+            },
+        },
+        Variant {
+            name: "default, T_C by eq. 9",
+            params: Params {
+                coherence_rule: CoherenceRule::Eq9,
+                ..d
+            },
+        },
+    ]
 }
 
-/// The standard grid: every rig × noise × gap share × seed, 5 000 frames at 100 Hz.
+/// The standard grid: every rig × noise × gap share × seed.
 pub fn grid(
     rigs: &[RigKind],
     noise: &[f64],
     gaps: &[f64],
     seeds: std::ops::Range<u64>,
     frames: usize,
-) -> Vec<Case> {
+) -> Vec<SynthOptions> {
     let mut out = Vec::new();
     for &rig in rigs {
         for &n in noise {
             for &g in gaps {
                 for seed in seeds.clone() {
-                    out.push(Case {
-                        synth: SynthOptions {
-                            rig,
-                            frames,
-                            noise: n,
-                            gaps: g,
-                            seed,
-                            ..SynthOptions::default()
-                        },
+                    out.push(SynthOptions {
+                        rig,
+                        frames,
+                        noise: n,
+                        gaps: g,
+                        seed,
+                        ..SynthOptions::default()
                     });
                 }
             }
@@ -56,20 +100,57 @@ pub fn grid(
     out
 }
 
-/// Runs one case with `params` (the file's convention comes from the generator's axes).
-pub fn run_case(case: &Case, params: &Params, mode: Mode) -> Result<Row> {
-    let (rec, truth) = synth::generate(&case.synth);
-    let p = Params {
-        convention_up: rec.convention_up,
-        ..*params
-    };
-    let out = pipeline::infer(&rec, &p, mode)?;
-    let json = to_json(&out.model, &rec, "synthetic", &p, "sweep");
-    Ok(Row {
-        case: *case,
-        segments: json.segments.len(),
-        score: score(&json, &truth),
-    })
+/// Ranges and marker pass of a recording, computed once and scored under many variants.
+pub struct Prepared {
+    rec: Recording,
+    summary: Box<fbm_nostd::steady::MarkerSummary<{ pipeline::HOST_CAPACITY }>>,
+    ranges: Vec<PairRanges>,
+}
+
+impl Prepared {
+    /// Runs the marker pass and the ranges of `mode` (they do not depend on the variants).
+    pub fn new(rec: Recording, mode: Mode) -> Result<Self> {
+        let p = Params::default();
+        let (summary, samples) = pipeline::marker_pass(&rec, &p)?;
+        let m = rec.markers();
+        let ranges = match mode {
+            Mode::Exact => pipeline::exact_ranges(&samples, m, &p),
+            Mode::Streaming => pipeline::streaming_ranges(&samples, m, &p),
+        };
+        Ok(Self {
+            rec,
+            summary,
+            ranges,
+        })
+    }
+
+    /// The model under `params` (with the recording's convention).
+    pub fn model(&self, params: &Params) -> Result<Box<HostModel>> {
+        let p = Params {
+            convention_up: self.rec.convention_up,
+            ..*params
+        };
+        let mut scratch = vec![0.0; self.ranges.len()];
+        Ok(Box::new(infer_from_ranges(
+            &self.summary,
+            &p,
+            &self.ranges,
+            &mut scratch,
+        )?))
+    }
+
+    /// Scores the model under `params` against `truth`.
+    pub fn score(&self, params: &Params, truth: &Truth) -> Result<(Score, usize)> {
+        let m = self.model(params)?;
+        let json = to_json(&m, &self.rec, "recording", params, "sweep");
+        Ok((score(&json, truth), json.segments.len()))
+    }
+}
+
+/// Scores of one generated case under default parameters (exact mode).
+pub fn run_case(o: &SynthOptions) -> Result<(Score, usize)> {
+    let (rec, truth) = synth::generate(o);
+    Prepared::new(rec, Mode::Exact)?.score(&Params::default(), &truth)
 }
 
 /// Name of a rig.
@@ -79,4 +160,64 @@ pub fn rig_name(r: RigKind) -> &'static str {
         RigKind::Quadruped => "quadruped",
         RigKind::Arm => "arm",
     }
+}
+
+/// Per-pair relative error of streaming against exact ranges, and agreement of segments.
+#[derive(Clone, Copy, Debug)]
+pub struct StreamingErrors {
+    /// Median relative error of R^E.
+    pub median_e: f64,
+    /// 95th percentile relative error of R^E.
+    pub p95_e: f64,
+    /// Median relative error of R^C.
+    pub median_c: f64,
+    /// 95th percentile relative error of R^C.
+    pub p95_c: f64,
+    /// Adjusted Rand index between the exact and the streaming segmentation.
+    pub ari: f64,
+}
+
+fn quantile(v: &mut [f64], p: f64) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    v.sort_by(f64::total_cmp);
+    let h = (v.len() - 1) as f64 * p;
+    let i = h.floor() as usize;
+    if i + 1 >= v.len() {
+        v[i]
+    } else {
+        v[i] + (h - i as f64) * (v[i + 1] - v[i])
+    }
+}
+
+/// Streaming against exact on one generated recording.
+pub fn streaming_errors(o: &SynthOptions) -> Result<StreamingErrors> {
+    let (rec, _) = synth::generate(o);
+    let exact = Prepared::new(rec.clone(), Mode::Exact)?;
+    let stream = Prepared::new(rec, Mode::Streaming)?;
+    let rel = |f: fn(&PairRanges) -> f32| -> Vec<f64> {
+        exact
+            .ranges
+            .iter()
+            .zip(&stream.ranges)
+            .filter(|(x, _)| f(x).is_finite() && f(x) > 0.0)
+            .map(|(x, s)| ((f(s) - f(x)) as f64 / f(x) as f64).abs())
+            .collect()
+    };
+    let (mut e, mut c) = (rel(|r| r.e), rel(|r| r.c));
+    let p = Params::default();
+    let (a, b) = (exact.model(&p)?, stream.model(&p)?);
+    let seg = |m: &HostModel| {
+        (0..m.markers)
+            .map(|i| m.segment(i).map_or(usize::MAX - i, |s| s as usize))
+            .collect::<Vec<_>>()
+    };
+    Ok(StreamingErrors {
+        median_e: quantile(&mut e, 0.5),
+        p95_e: quantile(&mut e, 0.95),
+        median_c: quantile(&mut c, 0.5),
+        p95_c: quantile(&mut c, 0.95),
+        ari: crate::eval::adjusted_rand_index(&seg(&a), &seg(&b)),
+    })
 }

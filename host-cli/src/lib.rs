@@ -3,6 +3,7 @@
 
 pub mod accuracy;
 pub mod budget;
+pub mod docs;
 pub mod eval;
 pub mod io;
 pub mod model_json;

@@ -9,7 +9,7 @@ use fbm_host::pipeline::{self, Mode};
 use fbm_host::recording::Recording;
 use fbm_host::synth::{self, RigKind, SynthOptions, Truth};
 use fbm_host::{budget, trc};
-use fbm_nostd::params::{Domain, Params, SignedAxis, Up};
+use fbm_nostd::params::{CoherenceRule, Crossing, Domain, Params, SignedAxis, Up};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -54,6 +54,23 @@ enum Command {
         #[command(flatten)]
         opts: ParamArgs,
     },
+    /// Regenerate the measured tables in docs/ (accuracy of each method, streaming errors).
+    ///
+    /// Example: fbm sweep --docs docs --data ../shared/data
+    Sweep {
+        /// Folder of the documents.
+        #[arg(long, default_value = "docs")]
+        docs: PathBuf,
+        /// Folder of real recordings with `<file>.truth.json` label maps.
+        #[arg(long, default_value = "../shared/data")]
+        data: PathBuf,
+        /// Frames per generated case.
+        #[arg(long, default_value_t = 5000)]
+        frames: usize,
+        /// Seeds per noise × gap cell.
+        #[arg(long, default_value_t = 3)]
+        seeds: u64,
+    },
     /// Generate human and quadruped demo recordings, infer them and write everything to ./fbm-demo/.
     ///
     /// Example: fbm demo
@@ -68,6 +85,18 @@ enum Command {
 enum DomainArg {
     Linear,
     Log,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum CrossingArg {
+    Weighted,
+    Balanced,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum CoherenceArg {
+    Eq9,
+    Calibrated,
 }
 
 #[derive(Args, Clone)]
@@ -87,6 +116,18 @@ struct ParamArgs {
     /// Domain of the GMM fit.
     #[arg(long, value_enum, default_value = "log")]
     gmm_domain: DomainArg,
+    /// o(g1, g2) of eq. 9: crossing of the weighted components (paper) or of equal-weight ones.
+    #[arg(long, value_enum, default_value = "balanced")]
+    crossing: CrossingArg,
+    /// Do not move the boundary into a clear empty gap above the first class.
+    #[arg(long)]
+    no_natural_break: bool,
+    /// T_C by eq. 9 alone (paper) or raised to cover the R^C of pairs R^E calls same-segment.
+    #[arg(long, value_enum, default_value = "calibrated")]
+    coherence_rule: CoherenceArg,
+    /// The paper's method as written: linear GMM, weighted crossing, no gap, T_C by eq. 9.
+    #[arg(long)]
+    paper: bool,
     /// Up axis: auto (the file's convention unless the data clearly say otherwise), x, y, z, -x, -y, -z.
     #[arg(long, default_value = "auto", allow_hyphen_values = true)]
     up: String,
@@ -170,10 +211,22 @@ impl ParamArgs {
                 DomainArg::Linear => Domain::Linear,
                 DomainArg::Log => Domain::Log,
             },
+            crossing: match self.crossing {
+                CrossingArg::Weighted => Crossing::Weighted,
+                CrossingArg::Balanced => Crossing::Balanced,
+            },
+            natural_break: !self.no_natural_break,
+            coherence_rule: match self.coherence_rule {
+                CoherenceArg::Eq9 => CoherenceRule::Eq9,
+                CoherenceArg::Calibrated => CoherenceRule::Calibrated,
+            },
             convention_up: rec.convention_up,
             min_visibility: self.min_visibility,
             ..Params::default()
         };
+        if self.paper {
+            p = p.paper();
+        }
         if self.up != "auto" {
             p.up = Up::Fixed(parse_axis(&self.up)?);
         }
@@ -287,6 +340,10 @@ fn demo(out: &Path) -> Result<()> {
         s_g: 1.0,
         candidates: 2,
         gmm_domain: DomainArg::Log,
+        crossing: CrossingArg::Balanced,
+        no_natural_break: false,
+        coherence_rule: CoherenceArg::Calibrated,
+        paper: false,
         up: "auto".into(),
         root_marker: None,
         min_visibility: 0.5,
@@ -362,6 +419,19 @@ fn run(cli: Cli) -> Result<()> {
             print_score(&eval::score(&model, &t));
         }
         Command::Demo { out } => demo(&out)?,
+        Command::Sweep {
+            docs,
+            data,
+            frames,
+            seeds,
+        } => {
+            fbm_host::docs::sweep(&docs, &data, frames, seeds)?;
+            eprintln!(
+                "wrote {} and {}",
+                docs.join("accuracy.md").display(),
+                docs.join("streaming.md").display()
+            );
+        }
     }
     Ok(())
 }

@@ -5,7 +5,7 @@
 use crate::pipeline::HostModel;
 use crate::recording::Recording;
 use fbm_nostd::model::{MarkerStatus, Measure, Warning};
-use fbm_nostd::params::{Domain, Params, SignedAxis, Up};
+use fbm_nostd::params::{CoherenceRule, Crossing, Domain, Params, SignedAxis, Up};
 use fbm_nostd::threshold::Relationship;
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
@@ -43,6 +43,12 @@ pub struct ParamsJson {
     pub candidates: u8,
     /// `linear` or `log`.
     pub gmm_domain: String,
+    /// `weighted` or `balanced`.
+    pub crossing: String,
+    /// Gap search on.
+    pub natural_break: bool,
+    /// `eq9` or `calibrated`.
+    pub coherence_rule: String,
     /// EM iteration cap.
     pub em_iterations: u16,
     /// `auto` or a signed axis.
@@ -66,6 +72,10 @@ pub struct GmmJson {
     pub sds: [f32; 4],
     /// Crossing of components 1 and 2, mm.
     pub o12: f32,
+    /// Middle of a clear empty gap above the first class (mm), when one moved the boundary.
+    pub gap: Option<f32>,
+    /// Threshold before calibration (mm).
+    pub eq9: f32,
     /// Fitting domain.
     pub domain: String,
     /// EM iterations run.
@@ -180,6 +190,8 @@ fn gmm_json(r: &Relationship) -> GmmJson {
         means: r.gmm.means,
         sds: r.gmm.sds,
         o12: r.o12,
+        gap: r.gap,
+        eq9: r.eq9,
         domain: domain_name(r.domain),
         iterations: r.gmm.iterations,
     }
@@ -194,6 +206,15 @@ fn params_json(p: &Params, mode: &str, labels: &[String]) -> ParamsJson {
         s_g: p.s_g,
         candidates: p.candidates,
         gmm_domain: domain_name(p.domain),
+        crossing: match p.crossing {
+            Crossing::Weighted => "weighted".into(),
+            Crossing::Balanced => "balanced".into(),
+        },
+        natural_break: p.natural_break,
+        coherence_rule: match p.coherence_rule {
+            CoherenceRule::Eq9 => "eq9".into(),
+            CoherenceRule::Calibrated => "calibrated".into(),
+        },
         em_iterations: p.em_iterations,
         up: match p.up {
             Up::Auto => "auto".into(),

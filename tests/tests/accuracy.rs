@@ -2,9 +2,7 @@
 //! of tree edges on every case, no per-file tuning).
 
 use fbm_host::accuracy::{grid, rig_name, run_case};
-use fbm_host::pipeline::Mode;
 use fbm_host::synth::RigKind;
-use fbm_nostd::params::Params;
 
 #[test]
 fn default_parameters_recover_every_rig() {
@@ -18,27 +16,26 @@ fn default_parameters_recover_every_rig() {
     let mut worst_ari: f64 = 1.0;
     let mut worst_edges: f64 = 1.0;
     let mut failures = Vec::new();
-    for case in &cases {
-        let row = run_case(case, &Params::default(), Mode::Exact).expect("inference runs");
-        let s = &case.synth;
+    for s in &cases {
+        let (score, segments) = run_case(s).expect("inference runs");
         println!(
             "{:<9} noise {:.1} gaps {:.2} seed {}: ARI {:.4} edges {}/{} segments {}",
             rig_name(s.rig),
             s.noise,
             s.gaps,
             s.seed,
-            row.score.ari,
-            row.score.edges_found,
-            row.score.edges_total,
-            row.segments
+            score.ari,
+            score.edges_found,
+            score.edges_total,
+            segments
         );
-        worst_ari = worst_ari.min(row.score.ari);
-        worst_edges = worst_edges.min(row.score.edge_share());
-        if row.score.ari < 0.95 || row.score.edge_share() < 0.95 {
+        worst_ari = worst_ari.min(score.ari);
+        worst_edges = worst_edges.min(score.edge_share());
+        if score.ari < 0.95 || score.edge_share() < 0.95 {
             failures.push(format!(
                 "{s:?}: ARI {:.3}, edges {:.3}",
-                row.score.ari,
-                row.score.edge_share()
+                score.ari,
+                score.edge_share()
             ));
         }
     }

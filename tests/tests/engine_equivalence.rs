@@ -11,12 +11,29 @@ use fbm_nostd::{pairs, Params};
 #[test]
 fn threaded_streaming_equals_the_engine() {
     for rig in [RigKind::Human, RigKind::Quadruped] {
-        let (rec, _) = generate(&SynthOptions { rig, frames: 3000, gaps: 0.1, seed: 5, ..SynthOptions::default() });
-        let p = Params { convention_up: rec.convention_up, ..Params::default() };
+        let (rec, _) = generate(&SynthOptions {
+            rig,
+            frames: 3000,
+            gaps: 0.1,
+            seed: 5,
+            ..SynthOptions::default()
+        });
+        let p = Params {
+            convention_up: rec.convention_up,
+            ..Params::default()
+        };
         let host = infer(&rec, &p, Mode::Streaming).unwrap();
         let n = pairs(rec.markers());
-        let (mut table, mut ranges, mut scratch) = (vec![PairState::EMPTY; n], vec![PairRanges::UNKNOWN; n], vec![0.0; n]);
-        let storage = Storage { pairs: &mut table, ranges: &mut ranges, scratch: &mut scratch };
+        let (mut table, mut ranges, mut scratch) = (
+            vec![PairState::EMPTY; n],
+            vec![PairRanges::UNKNOWN; n],
+            vec![0.0; n],
+        );
+        let storage = Storage {
+            pairs: &mut table,
+            ranges: &mut ranges,
+            scratch: &mut scratch,
+        };
         let mut engine = Box::new(Engine::<HOST_CAPACITY>::new(p, rec.markers(), storage).unwrap());
         for f in rec.iter_frames() {
             engine.push_frame(f).unwrap();
@@ -24,7 +41,11 @@ fn threaded_streaming_equals_the_engine() {
         let device = engine.finish().unwrap();
         assert_eq!(*host.model, device, "models differ");
         drop(engine);
-        let same_bits = host.ranges.iter().zip(&ranges).all(|(a, b)| a.e.to_bits() == b.e.to_bits() && a.c.to_bits() == b.c.to_bits());
+        let same_bits = host
+            .ranges
+            .iter()
+            .zip(&ranges)
+            .all(|(a, b)| a.e.to_bits() == b.e.to_bits() && a.c.to_bits() == b.c.to_bits());
         assert!(same_bits, "ranges differ");
     }
 }

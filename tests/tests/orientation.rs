@@ -13,14 +13,29 @@ fn auto_up_finds_the_recorded_up_axis_under_either_convention() {
     for rig in [RigKind::Human, RigKind::Quadruped] {
         for recorded in [SignedAxis::Y, SignedAxis::Z] {
             for convention in [SignedAxis::Y, SignedAxis::Z] {
-                let o = SynthOptions { rig, frames: 4000, gaps: 0.05, seed: 11, up: recorded, ..SynthOptions::default() };
+                let o = SynthOptions {
+                    rig,
+                    frames: 4000,
+                    gaps: 0.05,
+                    seed: 11,
+                    up: recorded,
+                    ..SynthOptions::default()
+                };
                 let (rec, truth) = generate(&o);
-                let p = Params { convention_up: convention, ..Params::default() };
+                let p = Params {
+                    convention_up: convention,
+                    ..Params::default()
+                };
                 let out = infer(&rec, &p, Mode::Exact).expect("inference runs");
                 let m = &out.model;
                 println!(
                     "{} recorded {:?}-up, convention {:?}: up {:?} (from data: {}), horizontal {}",
-                    rig_name(rig), recorded.axis, convention.axis, m.axis.up, m.axis.up_from_data, m.axis.horizontal
+                    rig_name(rig),
+                    recorded.axis,
+                    convention.axis,
+                    m.axis.up,
+                    m.axis.up_from_data,
+                    m.axis.horizontal
                 );
                 assert_eq!(m.axis.up, recorded, "up axis");
                 assert_eq!(m.axis.up_from_data, recorded != convention);
@@ -28,7 +43,12 @@ fn auto_up_finds_the_recorded_up_axis_under_either_convention() {
                     assert!(!m.axis.horizontal);
                 }
                 let s = score(&to_json(m, &rec, "x", &p, "exact"), &truth);
-                assert!(s.ari > 0.95 && s.edge_share() > 0.95, "ARI {} edges {}", s.ari, s.edge_share());
+                assert!(
+                    s.ari > 0.95 && s.edge_share() > 0.95,
+                    "ARI {} edges {}",
+                    s.ari,
+                    s.edge_share()
+                );
                 // The top of the body comes first: the head for both rigs.
                 let top = &rec.labels[m.axis.top as usize];
                 assert!(truth.segments["head"].contains(top), "top marker {top}");
@@ -39,12 +59,26 @@ fn auto_up_finds_the_recorded_up_axis_under_either_convention() {
 
 #[test]
 fn a_fixed_up_axis_is_used_as_given() {
-    let (rec, _) = generate(&SynthOptions { frames: 2000, up: SignedAxis::Z, ..SynthOptions::default() });
-    let down = SignedAxis { axis: 2, negative: true };
-    let p = Params { up: fbm_nostd::params::Up::Fixed(down), ..Params::default() };
+    let (rec, _) = generate(&SynthOptions {
+        frames: 2000,
+        up: SignedAxis::Z,
+        ..SynthOptions::default()
+    });
+    let down = SignedAxis {
+        axis: 2,
+        negative: true,
+    };
+    let p = Params {
+        up: fbm_nostd::params::Up::Fixed(down),
+        ..Params::default()
+    };
     let m = infer(&rec, &p, Mode::Exact).unwrap().model;
     assert_eq!(m.axis.up, down);
     assert!(!m.axis.up_from_data);
     // Upside down, the feet are the top of the body.
-    assert!(rec.labels[m.axis.top as usize].ends_with("TOE") || rec.labels[m.axis.top as usize].ends_with("HEE") || rec.labels[m.axis.top as usize].ends_with("MT5"));
+    assert!(
+        rec.labels[m.axis.top as usize].ends_with("TOE")
+            || rec.labels[m.axis.top as usize].ends_with("HEE")
+            || rec.labels[m.axis.top as usize].ends_with("MT5")
+    );
 }

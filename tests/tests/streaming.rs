@@ -1,64 +1,11 @@
 //! Streaming (bounded-memory estimators) against exact percentiles: per-pair relative error of
 //! R^E and R^C, and agreement of the segmentations.
 
-use fbm_host::accuracy::rig_name;
-use fbm_host::eval::adjusted_rand_index;
-use fbm_host::pipeline::{self, Mode};
-use fbm_host::synth::{generate, RigKind, SynthOptions};
-use fbm_nostd::params::Params;
+use fbm_host::accuracy::{rig_name, streaming_errors};
+use fbm_host::synth::{RigKind, SynthOptions};
 
-fn quantile(v: &mut [f64], p: f64) -> f64 {
-    v.sort_by(f64::total_cmp);
-    let h = (v.len() - 1) as f64 * p;
-    let i = h.floor() as usize;
-    if i + 1 >= v.len() {
-        v[i]
-    } else {
-        v[i] + (h - i as f64) * (v[i + 1] - v[i])
-    }
-}
-
-struct Errors {
-    median_e: f64,
-    p95_e: f64,
-    median_c: f64,
-    p95_c: f64,
-    ari: f64,
-}
-
-fn compare(o: &SynthOptions) -> Errors {
-    let (rec, _) = generate(o);
-    let p = Params {
-        convention_up: rec.convention_up,
-        ..Params::default()
-    };
-    let (_, samples) = pipeline::marker_pass(&rec, &p).unwrap();
-    let m = rec.markers();
-    let exact = pipeline::exact_ranges(&samples, m, &p);
-    let stream = pipeline::streaming_ranges(&samples, m, &p);
-    let rel = |f: fn(&fbm_nostd::ranges::PairRanges) -> f32| -> Vec<f64> {
-        exact
-            .iter()
-            .zip(&stream)
-            .filter(|(x, _)| f(x).is_finite() && f(x) > 0.0)
-            .map(|(x, s)| ((f(s) - f(x)) as f64 / f(x) as f64).abs())
-            .collect()
-    };
-    let (mut e, mut c) = (rel(|r| r.e), rel(|r| r.c));
-    let a = pipeline::infer(&rec, &p, Mode::Exact).unwrap();
-    let b = pipeline::infer(&rec, &p, Mode::Streaming).unwrap();
-    let seg = |m: &pipeline::HostModel| {
-        (0..m.markers)
-            .map(|i| m.segment(i).map_or(usize::MAX - i, |s| s as usize))
-            .collect::<Vec<_>>()
-    };
-    Errors {
-        median_e: quantile(&mut e, 0.5),
-        p95_e: quantile(&mut e, 0.95),
-        median_c: quantile(&mut c, 0.5),
-        p95_c: quantile(&mut c, 0.95),
-        ari: adjusted_rand_index(&seg(&a.model), &seg(&b.model)),
-    }
+fn compare(o: &SynthOptions) -> fbm_host::accuracy::StreamingErrors {
+    streaming_errors(o).expect("inference runs")
 }
 
 #[test]
