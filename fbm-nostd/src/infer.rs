@@ -15,6 +15,11 @@ use crate::{pairs, tdcb};
 /// Below this 90th percentile of R^E (mm) a recording counts as motionless.
 pub const MIN_MOTION_RANGE: f32 = 20.0;
 
+/// Ranges below this (mm) come from computed points (model outputs rigid to float precision):
+/// no measured marker pair is that steady. They are clustered but left out of the mixture
+/// fits, where a class at zero would pin the thresholds to it.
+pub const MIN_MEASURED_RANGE: f32 = 0.05;
+
 /// Runs the stages after `ranges`. `ranges` is the full pair table of `summary.markers`
 /// markers; `scratch` holds at least as many entries.
 pub fn infer_from_ranges<const M: usize>(
@@ -82,9 +87,11 @@ pub fn infer_from_ranges<const M: usize>(
     model.order.clear();
     let _ = model.order.extend_from_slice(&order[..used.len()]);
     let t = Thresholds {
-        e: range_e.threshold,
-        c: range_c.threshold,
+        e: params.t_r.unwrap_or(range_e.threshold),
+        c: params.t_c.unwrap_or(range_c.threshold),
     };
+    model.range_e.threshold = t.e;
+    model.range_c.threshold = t.c;
     build_tree(&mut model, &r, &t, params);
     Ok(model)
 }

@@ -106,6 +106,10 @@ pub struct Params {
     pub crossing: Crossing,
     /// Move the boundary into a clear empty gap above the first class when there is one.
     pub natural_break: bool,
+    /// Fixed T_R in mm, overriding the mixture rule (an operator's choice).
+    pub t_r: Option<f32>,
+    /// Fixed T_C in mm, overriding the mixture rule.
+    pub t_c: Option<f32>,
     /// Up direction rule.
     pub up: Up,
     /// Up axis of the file's convention (C3D +Z, TRC +Y), used by `Up::Auto`.
@@ -136,6 +140,8 @@ impl Default for Params {
             coherence_rule: CoherenceRule::Calibrated,
             crossing: Crossing::Balanced,
             natural_break: true,
+            t_r: None,
+            t_c: None,
             up: Up::Auto,
             convention_up: SignedAxis::Z,
             root_marker: None,
@@ -172,6 +178,15 @@ impl Params {
                     "percentile levels: lower in [0.001, 0.1], upper in [0.9, 0.999]",
                 ));
             }
+        }
+        if [self.t_r, self.t_c]
+            .iter()
+            .flatten()
+            .any(|t| !(t.is_finite() && *t >= 0.0))
+        {
+            return Err(Error::InvalidParameter(
+                "fixed thresholds must be finite and >= 0 mm",
+            ));
         }
         if !self.s_r.is_finite() || !self.s_g.is_finite() {
             return Err(Error::InvalidParameter("s_r and s_g must be finite"));

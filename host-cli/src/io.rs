@@ -17,8 +17,9 @@ pub fn read_recording(path: &Path) -> Result<Recording> {
         .to_ascii_lowercase();
     match ext.as_str() {
         "trc" => crate::trc::read(path),
+        "c3d" => crate::c3d::read(path),
         _ => bail!(
-            "{}: unknown format `.{ext}`; this build reads .trc files (C3D and CSV readers are on the way)",
+            "{}: unknown format `.{ext}`; fbm reads .c3d and .trc files",
             path.display()
         ),
     }

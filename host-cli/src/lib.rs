@@ -3,6 +3,7 @@
 
 pub mod accuracy;
 pub mod budget;
+pub mod c3d;
 pub mod docs;
 pub mod eval;
 pub mod io;

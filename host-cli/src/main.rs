@@ -128,6 +128,12 @@ struct ParamArgs {
     /// The paper's method as written: linear GMM, weighted crossing, no gap, T_C by eq. 9.
     #[arg(long)]
     paper: bool,
+    /// Fixed T_R in mm instead of the mixture rule (an operator's choice).
+    #[arg(long)]
+    t_r: Option<f32>,
+    /// Fixed T_C in mm instead of the mixture rule.
+    #[arg(long)]
+    t_c: Option<f32>,
     /// Up axis: auto (the file's convention unless the data clearly say otherwise), x, y, z, -x, -y, -z.
     #[arg(long, default_value = "auto", allow_hyphen_values = true)]
     up: String,
@@ -216,6 +222,8 @@ impl ParamArgs {
                 CrossingArg::Balanced => Crossing::Balanced,
             },
             natural_break: !self.no_natural_break,
+            t_r: self.t_r,
+            t_c: self.t_c,
             coherence_rule: match self.coherence_rule {
                 CoherenceArg::Eq9 => CoherenceRule::Eq9,
                 CoherenceArg::Calibrated => CoherenceRule::Calibrated,
@@ -344,6 +352,8 @@ fn demo(out: &Path) -> Result<()> {
         no_natural_break: false,
         coherence_rule: CoherenceArg::Calibrated,
         paper: false,
+        t_r: None,
+        t_c: None,
         up: "auto".into(),
         root_marker: None,
         min_visibility: 0.5,

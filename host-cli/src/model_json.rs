@@ -266,7 +266,7 @@ pub fn to_json(
             joint: None,
         })
         .collect();
-    let excluded = (0..model.markers)
+    let excluded: Vec<Excluded> = (0..model.markers)
         .filter_map(|k| {
             let reason = match model.status[k] {
                 MarkerStatus::Used => return None,

@@ -13,6 +13,8 @@ pub struct Recording {
     pub samples: Vec<Option<[f32; 3]>>,
     /// Up axis of the file format's convention (TRC +Y, C3D +Z).
     pub convention_up: SignedAxis,
+    /// Channels of the file that are not markers and were left out: (label, reason).
+    pub dropped: Vec<(String, String)>,
 }
 
 impl Recording {

@@ -92,6 +92,7 @@ pub fn parse(text: &str, name: &str) -> Result<Recording> {
         rate,
         samples,
         convention_up: SignedAxis::Y,
+        dropped: Vec::new(),
     })
 }
 
@@ -153,6 +154,7 @@ mod tests {
                 Some([0.0, 0.0, 1.0]),
             ],
             convention_up: SignedAxis::Y,
+            dropped: Vec::new(),
         };
         let text = render(&rec, "x.trc");
         assert_eq!(parse(&text, "x.trc").unwrap(), rec);

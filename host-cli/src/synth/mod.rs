@@ -256,6 +256,7 @@ pub fn generate(o: &SynthOptions) -> (Recording, Truth) {
         rate: o.rate as f32,
         samples,
         convention_up: o.up,
+        dropped: Vec::new(),
     };
     (rec, truth_of(&rig, joints))
 }

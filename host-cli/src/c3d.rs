@@ -1,0 +1,340 @@
+//! C3D reader of the project's own (c3d.org user guide). `c3dio` mis-walks real parameter
+//! sections (see `../shared/C3D.md`: junk after the last parameter, zero-dimension parameters,
+//! no `LABELS2`, a residual sign bug), and the format is small: this reader decodes Intel, DEC
+//! and MIPS files, integer and float storage, more than 65 535 frames (from the data size and
+//! `POINT:FRAMES`/`TRIAL`), more than 255 points (`LABELS2…`), `POINT:UNITS` m/cm/mm.
+//! A sample is missing when a coordinate is NaN or it is exactly (0, 0, 0), the rule that
+//! matched the specification on every sample of 24 real files. Non-marker point channels
+//! (labels listed in `POINT:ANGLES`, `FORCES`, `MOMENTS`, `POWERS`, `SCALARS`, `REACTIONS`,
+//! unlabelled `*NN` channels) are dropped and reported.
+
+use crate::recording::Recording;
+use anyhow::{bail, Context, Result};
+use fbm_nostd::params::SignedAxis;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// Byte order and float format of a file (parameter section byte 4).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Processor {
+    /// Little-endian IEEE (84).
+    Intel,
+    /// Little-endian integers, VAX F-floats (85).
+    Dec,
+    /// Big-endian IEEE (86).
+    Mips,
+}
+
+impl Processor {
+    fn u16(self, b: &[u8]) -> u16 {
+        match self {
+            Processor::Mips => u16::from_be_bytes([b[0], b[1]]),
+            _ => u16::from_le_bytes([b[0], b[1]]),
+        }
+    }
+
+    fn i16(self, b: &[u8]) -> i16 {
+        self.u16(b) as i16
+    }
+
+    fn f32(self, b: &[u8]) -> f32 {
+        match self {
+            Processor::Intel => f32::from_le_bytes([b[0], b[1], b[2], b[3]]),
+            Processor::Mips => f32::from_be_bytes([b[0], b[1], b[2], b[3]]),
+            Processor::Dec => {
+                // VAX F-float: two little-endian words, high word first; exponent bias 128.
+                let hi = u16::from_le_bytes([b[0], b[1]]) as u32;
+                let lo = u16::from_le_bytes([b[2], b[3]]) as u32;
+                if hi & 0x7f80 == 0 {
+                    0.0
+                } else {
+                    f32::from_bits((hi << 16) | lo) / 4.0
+                }
+            }
+        }
+    }
+}
+
+/// A parameter's raw value.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Param {
+    /// Element type: −1 char, 1 byte, 2 int16, 4 float.
+    pub kind: i8,
+    /// Dimensions.
+    pub dims: Vec<usize>,
+    /// Raw bytes.
+    pub data: Vec<u8>,
+}
+
+/// Parsed parameter section: (GROUP, NAME) upper-case → value.
+pub type Params = BTreeMap<(String, String), Param>;
+
+fn strings(p: &Param) -> Vec<String> {
+    if p.kind != -1 {
+        return Vec::new();
+    }
+    let len = p.dims.first().copied().unwrap_or(0).max(1);
+    if p.dims.len() <= 1 {
+        return vec![String::from_utf8_lossy(&p.data)
+            .trim_matches(|c: char| c == ' ' || c == '\0')
+            .to_string()];
+    }
+    p.data
+        .chunks(len)
+        .map(|c| {
+            String::from_utf8_lossy(c)
+                .trim_matches(|c: char| c == ' ' || c == '\0')
+                .to_string()
+        })
+        .collect()
+}
+
+fn number(p: &Param, proc: Processor) -> Option<f32> {
+    match p.kind {
+        1 => p.data.first().map(|&b| b as f32),
+        2 if p.data.len() >= 2 => Some(proc.u16(&p.data) as f32),
+        4 if p.data.len() >= 4 => Some(proc.f32(&p.data)),
+        _ => None,
+    }
+}
+
+/// Walks the parameter records; ends at a zero-length name or a zero offset, as ezc3d does.
+fn parse_params(b: &[u8], start: usize, proc: Processor, name: &str) -> Result<Params> {
+    let mut groups: BTreeMap<i8, String> = BTreeMap::new();
+    let mut raw: Vec<(i8, String, Param)> = Vec::new();
+    let mut at = start + 4;
+    while at + 2 <= b.len() {
+        let nlen = (b[at] as i8).unsigned_abs() as usize;
+        let gid = b[at + 1] as i8;
+        if nlen == 0 || gid == 0 {
+            break;
+        }
+        let name_end = at + 2 + nlen;
+        if name_end + 2 > b.len() {
+            bail!("{name}: parameter section truncated; the file is damaged");
+        }
+        let pname = String::from_utf8_lossy(&b[at + 2..name_end])
+            .trim()
+            .to_ascii_uppercase();
+        let offset = proc.i16(&b[name_end..name_end + 2]);
+        let body = name_end + 2;
+        if gid < 0 {
+            groups.insert(-gid, pname);
+        } else if body + 2 <= b.len() {
+            let kind = b[body] as i8;
+            let nd = b[body + 1] as usize;
+            let dims: Vec<usize> = b
+                .get(body + 2..body + 2 + nd)
+                .unwrap_or(&[])
+                .iter()
+                .map(|&d| d as usize)
+                .collect();
+            let count: usize = if dims.is_empty() {
+                1
+            } else {
+                dims.iter().product()
+            };
+            let size = count * kind.unsigned_abs() as usize;
+            let data_at = body + 2 + nd;
+            let data = b
+                .get(data_at..data_at + size)
+                .map(<[u8]>::to_vec)
+                .unwrap_or_default();
+            raw.push((gid, pname, Param { kind, dims, data }));
+        }
+        if offset <= 0 {
+            break;
+        }
+        at = name_end + offset as usize;
+    }
+    Ok(raw
+        .into_iter()
+        .filter_map(|(g, n, p)| groups.get(&g).map(|gn| ((gn.clone(), n), p)))
+        .collect())
+}
+
+/// Point groups whose labels are not markers.
+const NON_MARKER_GROUPS: [&str; 6] = [
+    "ANGLES",
+    "FORCES",
+    "MOMENTS",
+    "POWERS",
+    "SCALARS",
+    "REACTIONS",
+];
+
+/// Plug-in Gait writes each bone as four points `XXXO`, `XXXA`, `XXXL`, `XXXP` (origin and
+/// three axis points) and the centre of mass as `CentreOfMass…`: computed, not measured.
+fn is_model_output(label: &str, all: &[String]) -> bool {
+    if label.starts_with("CentreOfMass") {
+        return true;
+    }
+    let (stem, last) = match label.char_indices().last() {
+        Some((i, c)) if label.len() == 4 => (&label[..i], c),
+        _ => return false,
+    };
+    "OALP".contains(last)
+        && "OALP".chars().all(|c| {
+            all.iter()
+                .any(|l| l.len() == 4 && l.starts_with(stem) && l.ends_with(c))
+        })
+}
+
+/// Parses C3D bytes; `name` is used in messages.
+pub fn parse(b: &[u8], name: &str) -> Result<Recording> {
+    if b.len() < 512 || b[1] != 0x50 {
+        bail!("{name}: not a C3D file (byte 2 of the header must be 0x50)");
+    }
+    let pblock = (b[0] as usize).max(1);
+    let ps = (pblock - 1) * 512;
+    if ps + 4 > b.len() {
+        bail!("{name}: the parameter section lies past the end of the file; the file is truncated");
+    }
+    let proc = match b[ps + 3] {
+        84 => Processor::Intel,
+        85 => Processor::Dec,
+        86 => Processor::Mips,
+        other => {
+            bail!("{name}: unknown processor type {other} (84 Intel, 85 DEC, 86 MIPS expected)")
+        }
+    };
+    let params = parse_params(b, ps, proc, name)?;
+    let get = |g: &str, n: &str| params.get(&(g.to_string(), n.to_string()));
+    let mut points = proc.u16(&b[2..4]) as usize;
+    if let Some(u) = get("POINT", "USED").and_then(|p| number(p, proc)) {
+        points = u as usize;
+    }
+    let analog_words = proc.u16(&b[4..6]) as usize;
+    let (first, last) = (proc.u16(&b[6..8]) as usize, proc.u16(&b[8..10]) as usize);
+    let scale = get("POINT", "SCALE")
+        .and_then(|p| number(p, proc))
+        .unwrap_or_else(|| proc.f32(&b[12..16]));
+    let data_block = get("POINT", "DATA_START")
+        .and_then(|p| number(p, proc))
+        .map_or(proc.u16(&b[16..18]) as usize, |v| v as usize);
+    let rate = get("POINT", "RATE")
+        .and_then(|p| number(p, proc))
+        .unwrap_or_else(|| proc.f32(&b[20..24]));
+    if !(rate > 0.0) {
+        bail!("{name}: frame rate {rate} is not positive; the header or POINT:RATE is damaged");
+    }
+    let float = scale < 0.0;
+    let word = if float { 4 } else { 2 };
+    let frame_bytes = (4 * points + analog_words) * word;
+    let data_at = data_block.saturating_sub(1) * 512;
+    if data_at > b.len() || frame_bytes == 0 {
+        bail!("{name}: no point data (data section at block {data_block}, {points} points)");
+    }
+    let fit = (b.len() - data_at) / frame_bytes;
+    let mut frames = (last + 1).saturating_sub(first);
+    if let Some(f) = get("POINT", "FRAMES").and_then(|p| number(p, proc)) {
+        frames = frames.max(f as usize);
+    }
+    if let (Some(s), Some(e)) = (
+        get("TRIAL", "ACTUAL_START_FIELD"),
+        get("TRIAL", "ACTUAL_END_FIELD"),
+    ) {
+        let long = |p: &Param| {
+            (p.data.len() >= 4).then(|| {
+                proc.u16(&p.data[0..2]) as usize | ((proc.u16(&p.data[2..4]) as usize) << 16)
+            })
+        };
+        if let (Some(s), Some(e)) = (long(s), long(e)) {
+            frames = frames.max((e + 1).saturating_sub(s));
+        }
+    }
+    if frames > fit {
+        bail!("{name}: the header announces {frames} frames but the file holds {fit}; the file is truncated");
+    }
+    let mut labels: Vec<String> = get("POINT", "LABELS").map(strings).unwrap_or_default();
+    for k in 2.. {
+        match get("POINT", &format!("LABELS{k}")) {
+            Some(p) => labels.extend(strings(p)),
+            None => break,
+        }
+    }
+    labels.resize(points, String::new());
+    let units = get("POINT", "UNITS")
+        .map(strings)
+        .and_then(|v| v.into_iter().next())
+        .unwrap_or_else(|| "mm".into());
+    let to_mm = match units.to_ascii_lowercase().as_str() {
+        "m" => 1000.0,
+        "cm" => 10.0,
+        "mm" | "" => 1.0,
+        other => bail!("{name}: unknown POINT:UNITS `{other}` (m, cm or mm expected)"),
+    };
+    let coord_scale = if float { to_mm } else { scale * to_mm };
+    let non_marker: std::collections::BTreeSet<String> = NON_MARKER_GROUPS
+        .iter()
+        .filter_map(|g| get("POINT", g))
+        .flat_map(strings)
+        .filter(|s| !s.is_empty())
+        .collect();
+    let mut keep = Vec::new();
+    let mut dropped = Vec::new();
+    let mut seen: BTreeMap<String, usize> = BTreeMap::new();
+    for (i, l) in labels.iter().enumerate() {
+        let reason = if non_marker.contains(l) {
+            Some("a computed quantity (listed in a POINT group of non-marker channels)")
+        } else if l.is_empty() || l.starts_with('*') {
+            Some("an unlabelled channel")
+        } else if is_model_output(l, &labels) {
+            Some("a model output (Plug-in Gait bone point or centre of mass)")
+        } else {
+            None
+        };
+        match reason {
+            Some(r) => dropped.push((
+                if l.is_empty() {
+                    format!("#{}", i + 1)
+                } else {
+                    l.clone()
+                },
+                r.to_string(),
+            )),
+            None => {
+                // Duplicate labels are made unique.
+                let n = seen.entry(l.clone()).or_insert(0);
+                *n += 1;
+                let label = if *n > 1 {
+                    format!("{l}#{n}")
+                } else {
+                    l.clone()
+                };
+                keep.push((i, label));
+            }
+        }
+    }
+    let mut samples = Vec::with_capacity(frames * keep.len());
+    let read = |at: usize| -> f32 {
+        if float {
+            proc.f32(&b[at..at + 4])
+        } else {
+            proc.i16(&b[at..at + 2]) as f32
+        }
+    };
+    for f in 0..frames {
+        let base = data_at + f * frame_bytes;
+        for (i, _) in &keep {
+            let at = base + 4 * i * word;
+            let xyz = [read(at), read(at + word), read(at + 2 * word)];
+            let missing = xyz.iter().any(|c| !c.is_finite()) || xyz == [0.0, 0.0, 0.0];
+            samples.push((!missing).then(|| xyz.map(|c| c * coord_scale)));
+        }
+    }
+    Ok(Recording {
+        labels: keep.into_iter().map(|(_, l)| l).collect(),
+        rate,
+        samples,
+        convention_up: SignedAxis::Z,
+        dropped,
+    })
+}
+
+/// Reads a C3D file.
+pub fn read(path: &Path) -> Result<Recording> {
+    let b =
+        std::fs::read(path).with_context(|| format!("{}: cannot read the file", path.display()))?;
+    parse(&b, &path.display().to_string())
+}
