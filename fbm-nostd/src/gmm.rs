@@ -175,7 +175,10 @@ fn fit_from(values: &[f32], init: [f32; COMPONENTS], max_iter: u16) -> Gmm {
 
 /// Components in ascending order of mean (ties by weight, then by index: stable).
 fn sorted(g: Gmm) -> Gmm {
-    let mut idx = [0usize, 1, 2, 3];
+    let mut idx = [0usize; COMPONENTS];
+    for (k, i) in idx.iter_mut().enumerate() {
+        *i = k;
+    }
     // Insertion sort: four items, stable, no allocation.
     for i in 1..COMPONENTS {
         let mut j = i;

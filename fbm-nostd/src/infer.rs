@@ -99,9 +99,9 @@ pub fn infer_from_ranges<const M: usize>(
 fn empty_model<const M: usize>(summary: &MarkerSummary<M>) -> Model<M> {
     let zero = Relationship {
         gmm: crate::gmm::Gmm {
-            weights: [0.0; 4],
-            means: [0.0; 4],
-            sds: [0.0; 4],
+            weights: [0.0; crate::gmm::COMPONENTS],
+            means: [0.0; crate::gmm::COMPONENTS],
+            sds: [0.0; crate::gmm::COMPONENTS],
             iterations: 0,
             log_likelihood: 0.0,
         },

@@ -65,11 +65,11 @@ pub struct ParamsJson {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct GmmJson {
     /// Mixing weights (components by ascending mean).
-    pub weights: [f32; 4],
+    pub weights: Vec<f32>,
     /// Means in the fitting domain.
-    pub means: [f32; 4],
+    pub means: Vec<f32>,
     /// Standard deviations in the fitting domain.
-    pub sds: [f32; 4],
+    pub sds: Vec<f32>,
     /// Crossing of components 1 and 2, mm.
     pub o12: f32,
     /// Middle of a clear empty gap above the first class (mm), when one moved the boundary.
@@ -186,9 +186,9 @@ fn domain_name(d: Domain) -> String {
 
 fn gmm_json(r: &Relationship) -> GmmJson {
     GmmJson {
-        weights: r.gmm.weights,
-        means: r.gmm.means,
-        sds: r.gmm.sds,
+        weights: r.gmm.weights.to_vec(),
+        means: r.gmm.means.to_vec(),
+        sds: r.gmm.sds.to_vec(),
         o12: r.o12,
         gap: r.gap,
         eq9: r.eq9,
