@@ -232,8 +232,7 @@ mod tests {
     }
 
     fn assert_recovers(truth: &[(f32, f32, f32)], g: &Gmm) {
-        for k in 0..4 {
-            let (w, m, s) = truth[k];
+        for (k, &(w, m, s)) in truth.iter().enumerate() {
             assert!(
                 (g.weights[k] - w).abs() < 0.02,
                 "w{k} {} vs {w}",

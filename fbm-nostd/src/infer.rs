@@ -291,41 +291,37 @@ fn build_tree<const M: usize>(model: &mut Model<M>, r: &RangeMatrix, t: &Thresho
         seeds: &seeds[..k],
     };
     model.segments.clear();
-    for c in 0..k {
+    for (c, &seed) in seeds.iter().enumerate().take(k) {
         let size = segment_of
             .iter()
             .take(model.markers)
             .filter(|&&s| s == c as u16)
             .count();
         let _ = model.segments.push(Segment {
-            seed: seeds[c],
+            seed,
             parent: None,
             extended: heapless::Vec::new(),
             size: size as u16,
         });
     }
     let mut dropped = [0u16; M];
-    parents::parents(
-        &cl,
-        r,
-        t,
-        p.candidates as usize,
-        &mut parent,
-        &mut votes,
-        &mut sums,
-        |c, link| {
-            if let Some(seg) = model.segments.get_mut(c) {
-                seg.parent = (link.parent != NONE).then_some(link.parent);
-                seg.extended = link.extended;
-                dropped[c] = link.dropped;
-            }
-        },
-    );
-    for c in 0..k {
+    let scratch = parents::Scratch {
+        parent: &mut parent,
+        votes: &mut votes,
+        sums: &mut sums,
+    };
+    parents::parents(&cl, r, t, p.candidates as usize, scratch, |c, link| {
+        if let Some(seg) = model.segments.get_mut(c) {
+            seg.parent = (link.parent != NONE).then_some(link.parent);
+            seg.extended = link.extended;
+            dropped[c] = link.dropped;
+        }
+    });
+    for (c, &d) in dropped.iter().enumerate().take(k) {
         if model.segments[c].size == 1 {
             model.warn(Warning::SingleMarkerSegment { segment: c as u16 });
         }
-        if dropped[c] > 0 {
+        if d > 0 {
             model.warn(Warning::ExtendedTruncated { segment: c as u16 });
         }
     }

@@ -8,7 +8,10 @@
 //! [`infer::infer_from_ranges`] runs every stage after `ranges` on ranges computed elsewhere
 //! (the host's exact mode).
 #![no_std]
-#![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
+)]
 
 pub mod cluster;
 pub mod engine;

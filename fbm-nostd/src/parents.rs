@@ -81,18 +81,31 @@ fn candidates(
     best
 }
 
-/// Runs the vote for every cluster; writes `links[c]` for `c < seeds.len()`.
-/// `votes` and `sums` are scratch of at least `seeds.len()` entries.
+/// Caller-owned working storage of the vote, each at least one entry per cluster.
+#[derive(Debug)]
+pub struct Scratch<'a> {
+    /// Parent of each cluster as it is decided.
+    pub parent: &'a mut [u16],
+    /// Votes per cluster.
+    pub votes: &'a mut [u16],
+    /// Summed R^E of the votes per cluster.
+    pub sums: &'a mut [f32],
+}
+
+/// Runs the vote for every cluster and hands each cluster's [`Link`] to `on_link`.
 pub fn parents(
     cl: &Clusters,
     r: &RangeMatrix,
     t: &Thresholds,
     f: usize,
-    parent: &mut [u16],
-    votes: &mut [u16],
-    sums: &mut [f32],
+    scratch: Scratch,
     mut on_link: impl FnMut(usize, Link),
 ) {
+    let Scratch {
+        parent,
+        votes,
+        sums,
+    } = scratch;
     let n = cl
         .seeds
         .len()
@@ -178,16 +191,12 @@ mod tests {
         let (mut parent, mut votes, mut sums) =
             (std::vec![0; n], std::vec![0; n], std::vec![0.0; n]);
         let mut links = std::vec![Link::default(); n];
-        parents(
-            &cl,
-            &r,
-            &th,
-            f,
-            &mut parent,
-            &mut votes,
-            &mut sums,
-            |c, l| links[c] = l,
-        );
+        let scratch = Scratch {
+            parent: &mut parent,
+            votes: &mut votes,
+            sums: &mut sums,
+        };
+        parents(&cl, &r, &th, f, scratch, |c, l| links[c] = l);
         links
     }
 
@@ -258,7 +267,7 @@ mod tests {
             let mut t = std::vec![PairRanges::UNKNOWN; crate::pairs(m)];
             for (p, x) in t.iter_mut().enumerate() {
                 let h = ((p as u32).wrapping_mul(2_654_435_761) ^ seed.wrapping_mul(40503)) % 1000;
-                if h % 7 != 0 {
+                if !h.is_multiple_of(7) {
                     *x = PairRanges {
                         e: h as f32,
                         c: h as f32,

@@ -86,7 +86,7 @@ pub fn pc1(pose: &[[f32; 3]], used: &[u16]) -> Result<[f32; 3], Error> {
     }
     let v: Vector3<f32> = eig.eigenvectors.column(best).into_owned();
     let len = v.norm();
-    if !(len > 0.0) {
+    if len.is_nan() || len <= 0.0 {
         return Ok([0.0, 0.0, 1.0]);
     }
     Ok([v[0] / len, v[1] / len, v[2] / len])
@@ -296,10 +296,7 @@ mod tests {
             }),
             ..p
         };
-        assert_eq!(
-            choose_up(&fixed, &[300.0, 200.0, 20.0, 300.0, 250.0, 90.0]).1,
-            false
-        );
+        assert!(!choose_up(&fixed, &[300.0, 200.0, 20.0, 300.0, 250.0, 90.0]).1);
     }
 
     #[test]

@@ -175,6 +175,22 @@ pub fn relationship(
     })
 }
 
+/// Tukey's far-out fence of ln(values), exp(Q3 + 3·IQR): an upper bound of one class that a
+/// few stray values do not move (None below 4 values). Reorders `values`.
+pub fn log_upper_fence(values: &mut [f32]) -> Option<f32> {
+    let n = values.len();
+    if n < 4 {
+        return None;
+    }
+    for v in values.iter_mut() {
+        *v = libm::logf(v.max(1e-12));
+    }
+    values.sort_unstable_by(f32::total_cmp);
+    let q = |p: f32| percentile_type7(n as u32, p, |i| values[i as usize]);
+    let (q1, q3) = (q(0.25), q(0.75));
+    Some(libm::expf(q3 + 3.0 * (q3 - q1)))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -270,20 +286,4 @@ mod tests {
         assert_eq!(eq9(2.0, 6.0, -0.25), 1.5);
         assert_eq!(eq9(2.0, 6.0, -3.0), 0.0, "s clamped at -1");
     }
-}
-
-/// Tukey's far-out fence of ln(values), exp(Q3 + 3·IQR): an upper bound of one class that a
-/// few stray values do not move (None below 4 values). Reorders `values`.
-pub fn log_upper_fence(values: &mut [f32]) -> Option<f32> {
-    let n = values.len();
-    if n < 4 {
-        return None;
-    }
-    for v in values.iter_mut() {
-        *v = libm::logf(v.max(1e-12));
-    }
-    values.sort_unstable_by(f32::total_cmp);
-    let q = |p: f32| percentile_type7(n as u32, p, |i| values[i as usize]);
-    let (q1, q3) = (q(0.25), q(0.75));
-    Some(libm::expf(q3 + 3.0 * (q3 - q1)))
 }

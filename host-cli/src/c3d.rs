@@ -215,7 +215,7 @@ pub fn parse(b: &[u8], name: &str) -> Result<Recording> {
     let rate = get("POINT", "RATE")
         .and_then(|p| number(p, proc))
         .unwrap_or_else(|| proc.f32(&b[20..24]));
-    if !(rate > 0.0) {
+    if rate.is_nan() || rate <= 0.0 {
         bail!("{name}: frame rate {rate} is not positive; the header or POINT:RATE is damaged");
     }
     let float = scale < 0.0;

@@ -348,13 +348,13 @@ impl DualQuantile {
         };
         m.n[0] = 1;
         m.n[N - 1] = n;
-        for i in 1..N - 1 {
+        for (i, &qi) in q.iter().enumerate().take(N - 1).skip(1) {
             let lo = m.n[i - 1] + 1;
             let hi = n.saturating_sub((N - 1 - i) as u32).max(lo);
-            m.n[i] = desired(q[i], n).min(hi).max(lo);
+            m.n[i] = desired(qi, n).min(hi).max(lo);
         }
-        for i in 0..N {
-            m.h[i] = self.height_at_rank(m.n[i], body);
+        for (h, &rank) in m.h.iter_mut().zip(m.n.iter()) {
+            *h = self.height_at_rank(rank, body);
         }
         for i in 1..N {
             m.h[i] = m.h[i].max(m.h[i - 1]);
