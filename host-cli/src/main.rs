@@ -318,7 +318,8 @@ fn write_synth(
         .unwrap_or("synth.trc");
     write_atomic(trc_path, trc::render(&rec, name).as_bytes())?;
     if let Some(t) = truth_path {
-        write_atomic(t, &json_bytes(&truth)?)?;
+        // Compact: joint trajectories are thousands of numbers.
+        write_atomic(t, &serde_json::to_vec(&truth)?)?;
     }
     Ok((rec, truth))
 }

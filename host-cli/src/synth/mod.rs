@@ -309,7 +309,11 @@ fn truth_of(rig: &Rig, joints: Vec<Vec<[f32; 3]>>) -> Truth {
                 seg.name.clone(),
                 JointTruth {
                     parent,
-                    trajectory: joints[s].clone(),
+                    // 0.01 mm is far below any noise level and keeps truth files small.
+                    trajectory: joints[s]
+                        .iter()
+                        .map(|p| p.map(|c| (c * 100.0).round() / 100.0))
+                        .collect(),
                 },
             );
         }

@@ -1,0 +1,44 @@
+//! The committed fixtures (fixtures/regenerate.sh), read through the TRC reader: both modes
+//! recover their truth and agree on the segments.
+
+use fbm_host::docs::read_truth;
+use fbm_host::eval::score;
+use fbm_host::io::read_recording;
+use fbm_host::model_json::to_json;
+use fbm_host::pipeline::{infer, Mode};
+use fbm_nostd::Params;
+use std::path::Path;
+
+#[test]
+fn fixtures_recover_their_truth_in_both_modes() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../fixtures");
+    for name in ["human", "quadruped", "arm"] {
+        let rec = read_recording(&dir.join(format!("{name}.trc"))).unwrap();
+        let truth = read_truth(&dir.join(format!("{name}.truth.json"))).unwrap();
+        let p = Params {
+            convention_up: rec.convention_up,
+            ..Params::default()
+        };
+        let mut segments = Vec::new();
+        for mode in [Mode::Exact, Mode::Streaming] {
+            let out = infer(&rec, &p, mode).unwrap();
+            let json = to_json(&out.model, &rec, name, &p, "test");
+            let s = score(&json, &truth);
+            println!(
+                "{name} {mode:?}: ARI {:.4}, edges {}/{}",
+                s.ari, s.edges_found, s.edges_total
+            );
+            assert!(s.ari >= 0.95 && s.edge_share() >= 0.95, "{name} {mode:?}");
+            segments.push(
+                json.segments
+                    .iter()
+                    .map(|s| s.markers.clone())
+                    .collect::<Vec<_>>(),
+            );
+        }
+        assert_eq!(
+            segments[0], segments[1],
+            "{name}: exact and streaming segments differ"
+        );
+    }
+}
