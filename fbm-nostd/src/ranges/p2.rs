@@ -59,8 +59,10 @@ const _: () = assert!(OFFSET_AT + (K - 2) <= BYTES);
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct QuantileConfig {
     levels: Levels,
-    q: [f32; K],
-    body: [f32; B],
+    /// Late-phase marker levels, 0.32 fixed point.
+    q: [u64; K],
+    /// Early body marker levels, 0.32 fixed point.
+    body: [u64; B],
     exact_max: u32,
 }
 
@@ -90,8 +92,8 @@ impl QuantileConfig {
         q[K - 1] = 1.0;
         let mut cfg = Self {
             levels: Levels { lo, hi: 1.0 - t },
-            q,
-            body,
+            q: q.map(fixed),
+            body: body.map(fixed),
             exact_max: 0,
         };
         cfg.exact_max = cfg.find_exact_max();
@@ -142,15 +144,27 @@ pub fn percentile_type7(n: u32, p: f32, sorted: impl Fn(u32) -> f32) -> f32 {
     }
 }
 
-/// Nearest integer of a non-negative value.
-fn round_u32(x: f32) -> u32 {
-    (x + 0.5) as u32
+/// One in the 32.32 fixed point of marker positions. Positions are integer arithmetic: exact,
+/// and free of float-to-integer conversions, which cost more than the rest of a step.
+const ONE: u64 = 1 << 32;
+
+/// A quantile level as a 0.32 fixed-point fraction.
+fn fixed(q: f32) -> u64 {
+    (q.clamp(0.0, 1.0) * 4_294_967_296.0) as u64
 }
 
-/// Desired position of a marker at quantile `q` after `count` samples, rounded.
-fn desired(q: f32, count: u32) -> u32 {
-    round_u32(1.0 + (count - 1) as f32 * q)
+/// Desired position 1 + (count − 1)·q of a marker at fixed-point level `q`, 32.32.
+fn want(q: u64, count: u32) -> u64 {
+    ONE + count.saturating_sub(1) as u64 * q
 }
+
+/// Desired position, rounded to the nearest rank.
+fn desired(q: u64, count: u32) -> u32 {
+    ((want(q, count) + ONE / 2) >> 32) as u32
+}
+
+/// Counts stop here (2³¹ samples, eight months at 100 Hz): positions stay within 32.32.
+const MAX_COUNT: u32 = 1 << 31;
 
 /// Lower and upper percentile of one stream of samples (56 bytes).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -166,12 +180,24 @@ impl Default for DualQuantile {
     }
 }
 
-/// Marker set in working form: `h[0]` is the minimum and `h[N-1]` the maximum.
+/// Marker set in working form: `h[0]` is the minimum and `h[N-1]` the maximum. Interior
+/// heights are decoded from their fractions only when a step needs them (most samples move
+/// no height), and only changed fractions are written back.
 struct Markers<const N: usize> {
     h: [f32; N],
     n: [u32; N],
-    /// Heights as decoded, to re-encode only what changed.
-    decoded: [f32; N],
+    /// Stored fractions of the interior markers.
+    frac: [u16; N],
+    /// Minimum and span the fractions are relative to.
+    min0: f32,
+    span0: f32,
+    /// Bit i: `h[i]` is decoded / was changed.
+    have: u32,
+    dirty: u32,
+    /// The extremes changed (or the set is new): every fraction is rewritten.
+    rescale: bool,
+    /// Desired positions after the last step, 32.32 fixed point (0 = not computed).
+    want: [u64; N],
 }
 
 impl DualQuantile {
@@ -190,6 +216,9 @@ impl DualQuantile {
 
     /// Adds one finite sample.
     pub fn push(&mut self, cfg: &QuantileConfig, x: f32) {
+        if self.count >= MAX_COUNT {
+            return;
+        }
         if self.count < cfg.exact_max {
             self.push_early(cfg, x);
         } else {
@@ -216,7 +245,7 @@ impl DualQuantile {
                 percentile_type7(n, cfg.levels.hi, at),
             ))
         } else {
-            let m = Markers::<K>::decode(&self.b, self.count, &cfg.q, FRAC_AT, OFFSET_AT);
+            let mut m = Markers::<K>::decode(&self.b, self.count, &cfg.q, FRAC_AT, OFFSET_AT);
             Some((
                 m.at_desired(&cfg.q, self.count, LO),
                 m.at_desired(&cfg.q, self.count, HI),
@@ -284,7 +313,7 @@ impl DualQuantile {
             );
         } else if self.count as usize == 2 * TAIL {
             // Every rank is held: start the body estimator at exact heights.
-            let m = self.markers_from_ranks::<B>(&cfg.body, None);
+            let mut m = self.markers_from_ranks::<B>(&cfg.body, None);
             m.encode(
                 &mut self.b,
                 self.count,
@@ -337,29 +366,26 @@ impl DualQuantile {
     /// given, the early body markers).
     fn markers_from_ranks<const N: usize>(
         &self,
-        q: &[f32; N],
+        q: &[u64; N],
         body: Option<&Markers<B>>,
     ) -> Markers<N> {
-        let n = self.count;
-        let mut m = Markers {
-            h: [0.0; N],
-            n: [0; N],
-            decoded: [f32::NAN; N],
-        };
-        m.n[0] = 1;
-        m.n[N - 1] = n;
+        let count = self.count;
+        let mut n = [0u32; N];
+        n[0] = 1;
+        n[N - 1] = count;
         for (i, &qi) in q.iter().enumerate().take(N - 1).skip(1) {
-            let lo = m.n[i - 1] + 1;
-            let hi = n.saturating_sub((N - 1 - i) as u32).max(lo);
-            m.n[i] = desired(qi, n).min(hi).max(lo);
+            let lo = n[i - 1] + 1;
+            let hi = count.saturating_sub((N - 1 - i) as u32).max(lo);
+            n[i] = desired(qi, count).min(hi).max(lo);
         }
-        for (h, &rank) in m.h.iter_mut().zip(m.n.iter()) {
+        let mut h = [0.0f32; N];
+        for (h, &rank) in h.iter_mut().zip(n.iter()) {
             *h = self.height_at_rank(rank, body);
         }
         for i in 1..N {
-            m.h[i] = m.h[i].max(m.h[i - 1]);
+            h[i] = h[i].max(h[i - 1]);
         }
-        m
+        Markers::fresh(h, n)
     }
 
     fn height_at_rank(&self, rank: u32, body: Option<&Markers<B>>) -> f32 {
@@ -389,7 +415,11 @@ impl DualQuantile {
     }
 
     fn switch_to_late(&self, cfg: &QuantileConfig) -> Markers<K> {
-        let body = Markers::<B>::decode(&self.b, self.count, &cfg.body, BODY_FRAC_AT, BODY_OFF_AT);
+        let mut body =
+            Markers::<B>::decode(&self.b, self.count, &cfg.body, BODY_FRAC_AT, BODY_OFF_AT);
+        for i in 1..B - 1 {
+            body.height(i);
+        }
         self.markers_from_ranks::<K>(&cfg.q, Some(&body))
     }
 }
@@ -407,47 +437,84 @@ fn frac_at(b: &[u8; BYTES], at: usize) -> f32 {
 }
 
 fn set_frac(b: &mut [u8; BYTES], at: usize, f: f32) {
-    let q = (f * 65535.0 + 0.5).clamp(0.0, 65535.0) as u16;
+    let q = (f * 65535.0 + 0.5).max(0.0).min(65535.0) as u16;
     b[at..at + 2].copy_from_slice(&q.to_le_bytes());
 }
 
 impl<const N: usize> Markers<N> {
-    /// Reads a marker set stored as min/max at bytes 0..8, fractions at `frac_at` and
-    /// position offsets at `off_at`.
-    fn decode(b: &[u8; BYTES], count: u32, q: &[f32; N], frac: usize, off: usize) -> Self {
+    /// A set with every height given (a new layout).
+    fn fresh(h: [f32; N], n: [u32; N]) -> Self {
+        Self {
+            h,
+            n,
+            frac: [0; N],
+            min0: h[0],
+            span0: 0.0,
+            have: u32::MAX,
+            dirty: 0,
+            rescale: true,
+            want: [0; N],
+        }
+    }
+
+    /// Reads a marker set stored as min/max at bytes 0..8, fractions at `frac` and position
+    /// offsets at `off`.
+    fn decode(b: &[u8; BYTES], count: u32, q: &[u64; N], frac: usize, off: usize) -> Self {
         let (min, max) = (f32_at(b, 0), f32_at(b, 4));
         let mut m = Markers {
             h: [0.0; N],
             n: [0; N],
-            decoded: [0.0; N],
+            frac: [0; N],
+            min0: min,
+            span0: max - min,
+            have: 1 | (1 << (N - 1)),
+            dirty: 0,
+            rescale: false,
+            want: [0; N],
         };
         m.h[0] = min;
         m.h[N - 1] = max;
-        for i in 1..N - 1 {
-            m.h[i] = min + (max - min) * frac_at(b, frac + 2 * (i - 1));
-        }
-        m.decoded = m.h;
         m.n[0] = 1;
         m.n[N - 1] = count;
         for i in 1..N - 1 {
-            let pos = desired(q[i], count) as i64 + b[off + i - 1] as i8 as i64;
-            let lo = m.n[i - 1] as i64 + 1;
-            let hi = (count as i64 - (N - 1 - i) as i64).max(lo);
+            let at = frac + 2 * (i - 1);
+            m.frac[i] = u16::from_le_bytes([b[at], b[at + 1]]);
+            let pos = desired(q[i], count) as i32 + b[off + i - 1] as i8 as i32;
+            let lo = m.n[i - 1] as i32 + 1;
+            let hi = (count as i32 - (N - 1 - i) as i32).max(lo);
             m.n[i] = pos.min(hi).max(lo) as u32;
         }
         m
     }
 
+    /// Height of marker `i`, decoded on first use.
+    fn height(&mut self, i: usize) -> f32 {
+        if self.have & (1 << i) == 0 {
+            self.h[i] = self.min0 + self.span0 * (self.frac[i] as f32 / 65535.0);
+            self.have |= 1 << i;
+        }
+        self.h[i]
+    }
+
+    fn set_height(&mut self, i: usize, v: f32) {
+        self.h[i] = v;
+        self.have |= 1 << i;
+        self.dirty |= 1 << i;
+    }
+
     /// Writes the set back (see [`Markers::decode`]).
-    fn encode(&self, b: &mut [u8; BYTES], count: u32, q: &[f32; N], frac: usize, off: usize) {
+    fn encode(&mut self, b: &mut [u8; BYTES], count: u32, q: &[u64; N], frac: usize, off: usize) {
+        if self.rescale {
+            for i in 1..N - 1 {
+                self.height(i);
+            }
+        }
         let (min, max) = (self.h[0], self.h[N - 1]);
-        let same_span = min.to_bits() == self.decoded[0].to_bits()
-            && max.to_bits() == self.decoded[N - 1].to_bits();
         set_f32(b, 0, min);
         set_f32(b, 4, max);
         let span = max - min;
         for i in 1..N - 1 {
-            if !(same_span && self.h[i].to_bits() == self.decoded[i].to_bits()) {
+            if self.rescale || self.dirty & (1 << i) != 0 {
                 let f = if span > 0.0 {
                     (self.h[i] - min) / span
                 } else {
@@ -455,42 +522,55 @@ impl<const N: usize> Markers<N> {
                 };
                 set_frac(b, frac + 2 * (i - 1), f);
             }
-            let d = (self.n[i] as i64 - desired(q[i], count) as i64).clamp(-128, 127);
+            let target = if self.want[i] == 0 {
+                desired(q[i], count)
+            } else {
+                ((self.want[i] + ONE / 2) >> 32) as u32
+            };
+            let d = (self.n[i] as i32 - target as i32).max(-128).min(127);
             b[off + i - 1] = d as i8 as u8;
         }
     }
 
     /// P² step: sample `x` becomes the `count`-th.
-    fn push(&mut self, q: &[f32; N], count: u32, x: f32) {
-        let h = &mut self.h;
-        let k = if x < h[0] {
-            h[0] = x;
+    fn push(&mut self, q: &[u64; N], count: u32, x: f32) {
+        let k = if x < self.h[0] {
+            self.h[0] = x;
+            self.rescale = true;
             0
-        } else if x >= h[N - 1] {
-            h[N - 1] = x;
+        } else if x >= self.h[N - 1] {
+            self.h[N - 1] = x;
+            self.rescale = true;
             N - 2
         } else {
-            let mut k = 0;
-            while k < N - 2 && x >= h[k + 1] {
-                k += 1;
+            // Largest k with h[k] <= x (heights are non-decreasing).
+            let (mut lo, mut hi) = (0, N - 1);
+            while hi - lo > 1 {
+                let mid = (lo + hi) / 2;
+                if self.height(mid) <= x {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
             }
-            k
+            lo
         };
         for i in k + 1..N - 1 {
             self.n[i] += 1;
         }
         self.n[N - 1] = count;
         for i in 1..N - 1 {
-            self.adjust(q, count, i);
+            self.want[i] = want(q[i], count);
+            self.adjust(i);
         }
     }
 
     /// Piecewise-parabolic height through markers i−1, i, i+1 at offset `d` from marker i
     /// (P²'s model); linear where that is not monotone.
-    fn interpolate(&self, i: usize, d: f32) -> f32 {
+    fn interpolate(&mut self, i: usize, d: f32) -> f32 {
         let n = self.n[i] as f32;
         let (np, nn) = (self.n[i - 1] as f32, self.n[i + 1] as f32);
-        let (hp, hi, hn) = (self.h[i - 1], self.h[i], self.h[i + 1]);
+        let (hp, hi, hn) = (self.height(i - 1), self.height(i), self.height(i + 1));
         let parabolic = hi
             + d / (nn - np)
                 * ((n - np + d) * (hn - hi) / (nn - n) + (nn - n - d) * (hi - hp) / (n - np));
@@ -504,24 +584,25 @@ impl<const N: usize> Markers<N> {
     }
 
     /// Moves marker `i` one step towards its desired position when it is off by ≥ 1.
-    fn adjust(&mut self, q: &[f32; N], count: u32, i: usize) {
+    fn adjust(&mut self, i: usize) {
         let n = self.n[i];
-        let d = 1.0 + (count - 1) as f32 * q[i] - n as f32;
-        let s = if d >= 1.0 && self.n[i + 1] > n + 1 {
+        let (w, at) = (self.want[i], (n as u64) << 32);
+        let s = if w >= at + ONE && self.n[i + 1] > n + 1 {
             1
-        } else if d <= -1.0 && self.n[i - 1] + 1 < n {
+        } else if w + ONE <= at && self.n[i - 1] + 1 < n {
             -1
         } else {
             return;
         };
-        self.h[i] = self.interpolate(i, s as f32);
-        self.n[i] = (n as i64 + s) as u32;
+        let h = self.interpolate(i, s as f32);
+        self.set_height(i, h);
+        self.n[i] = (n as i32 + s) as u32;
     }
 
     /// Height of marker `i`'s curve at its exact desired position: the marker sits up to a
     /// rank away from it, and in a tail one rank is a wide step.
-    fn at_desired(&self, q: &[f32; N], count: u32, i: usize) -> f32 {
-        let d = 1.0 + (count - 1) as f32 * q[i] - self.n[i] as f32;
+    fn at_desired(&mut self, q: &[u64; N], count: u32, i: usize) -> f32 {
+        let d = (want(q[i], count) as i64 - ((self.n[i] as i64) << 32)) as f32 / 4_294_967_296.0;
         self.interpolate(i, d.clamp(-1.0, 1.0))
     }
 }
