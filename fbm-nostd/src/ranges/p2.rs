@@ -437,7 +437,7 @@ fn frac_at(b: &[u8; BYTES], at: usize) -> f32 {
 }
 
 fn set_frac(b: &mut [u8; BYTES], at: usize, f: f32) {
-    let q = (f * 65535.0 + 0.5).max(0.0).min(65535.0) as u16;
+    let q = (f * 65535.0 + 0.5).clamp(0.0, 65535.0) as u16;
     b[at..at + 2].copy_from_slice(&q.to_le_bytes());
 }
 
@@ -527,7 +527,7 @@ impl<const N: usize> Markers<N> {
             } else {
                 ((self.want[i] + ONE / 2) >> 32) as u32
             };
-            let d = (self.n[i] as i32 - target as i32).max(-128).min(127);
+            let d = (self.n[i] as i32 - target as i32).clamp(-128, 127);
             b[off + i - 1] = d as i8 as u8;
         }
     }
@@ -559,8 +559,8 @@ impl<const N: usize> Markers<N> {
             self.n[i] += 1;
         }
         self.n[N - 1] = count;
-        for i in 1..N - 1 {
-            self.want[i] = want(q[i], count);
+        for (i, &qi) in q.iter().enumerate().take(N - 1).skip(1) {
+            self.want[i] = want(qi, count);
             self.adjust(i);
         }
     }
