@@ -324,9 +324,15 @@ fn write_synth(
     Ok((rec, truth))
 }
 
-fn print_score(s: &eval::Score) {
-    println!(
-        "ARI {:.4}, tree edges {}/{} ({:.1} %), {} markers scored",
+/// Writes to stdout; a closed pipe (`fbm … | head`) ends the output quietly.
+fn emit(text: &str) {
+    use std::io::Write;
+    let _ = std::io::stdout().lock().write_all(text.as_bytes());
+}
+
+fn score_text(s: &eval::Score) -> String {
+    let mut out = format!(
+        "ARI {:.4}, tree edges {}/{} ({:.1} %), {} markers scored\n",
         s.ari,
         s.edges_found,
         s.edges_total,
@@ -335,11 +341,12 @@ fn print_score(s: &eval::Score) {
     );
     for (name, n, seg, share) in &s.per_segment {
         let seg = seg.map(|x| x.to_string()).unwrap_or_else(|| "-".into());
-        println!(
-            "  {name:<18} {n:>3} markers  -> segment {seg:>3} ({:.0} %)",
+        out += &format!(
+            "  {name:<18} {n:>3} markers  -> segment {seg:>3} ({:.0} %)\n",
             100.0 * share
         );
     }
+    out
 }
 
 fn demo(out: &Path) -> Result<()> {
@@ -376,15 +383,14 @@ fn demo(out: &Path) -> Result<()> {
         let model = run_infer(&trc_path, &rec, &opts)?;
         let model_path = out.join(format!("{name}.model.json"));
         write_atomic(&model_path, &json_bytes(&model)?)?;
-        print!("{}", tree_text(&model));
-        let s = eval::score(&model, &truth);
-        print_score(&s);
-        println!(
-            "  wrote {}, {} and {}\n",
+        emit(&tree_text(&model));
+        emit(&score_text(&eval::score(&model, &truth)));
+        emit(&format!(
+            "  wrote {}, {} and {}\n\n",
             trc_path.display(),
             truth_path.display(),
             model_path.display()
-        );
+        ));
     }
     Ok(())
 }
@@ -397,13 +403,13 @@ fn run(cli: Cli) -> Result<()> {
             if let Some(o) = &a.output {
                 write_atomic(o, &json_bytes(&model)?)?;
             }
-            print!("{}", tree_text(&model));
+            emit(&tree_text(&model));
         }
         Command::Budget { markers } => {
-            println!(
-                "{}",
+            emit(&format!(
+                "{}\n",
                 serde_json::to_string_pretty(&budget::budget(markers))?
-            );
+            ));
         }
         Command::Synth(a) => {
             let o = synth_options(&a)?;
@@ -426,8 +432,8 @@ fn run(cli: Cli) -> Result<()> {
                 )
             })?;
             let model = run_infer(&file, &rec, &opts)?;
-            print!("{}", tree_text(&model));
-            print_score(&eval::score(&model, &t));
+            emit(&tree_text(&model));
+            emit(&score_text(&eval::score(&model, &t)));
         }
         Command::Demo { out } => demo(&out)?,
         Command::Sweep {
