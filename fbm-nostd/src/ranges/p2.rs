@@ -302,18 +302,18 @@ impl DualQuantile {
             self.insert_tails(x, held);
         }
         self.count += 1;
-        if let Some(mut m) = body {
-            m.push(&cfg.body, self.count, x);
-            m.encode(
-                &mut self.b,
-                self.count,
-                &cfg.body,
-                BODY_FRAC_AT,
-                BODY_OFF_AT,
-            );
-        } else if self.count as usize == 2 * TAIL {
+        let body = match body {
+            Some(mut m) => {
+                m.push(&cfg.body, self.count, x);
+                Some(m)
+            }
             // Every rank is held: start the body estimator at exact heights.
-            let mut m = self.markers_from_ranks::<B>(&cfg.body, None);
+            None if self.count as usize == 2 * TAIL => {
+                Some(self.markers_from_ranks::<B>(&cfg.body, None))
+            }
+            None => None,
+        };
+        if let Some(mut m) = body {
             m.encode(
                 &mut self.b,
                 self.count,
