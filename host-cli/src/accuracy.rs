@@ -63,6 +63,14 @@ pub fn variants() -> Vec<Variant> {
             },
         },
         Variant {
+            name: "default, weighted o12, no natural break",
+            params: Params {
+                crossing: Crossing::Weighted,
+                natural_break: false,
+                ..d
+            },
+        },
+        Variant {
             name: "default, T_C by eq. 9",
             params: Params {
                 coherence_rule: CoherenceRule::Eq9,
