@@ -349,23 +349,15 @@ fn score_text(s: &eval::Score) -> String {
     out
 }
 
+/// The defaults of every parameter flag, as clap declares them.
+#[derive(Parser)]
+struct Defaults {
+    #[command(flatten)]
+    opts: ParamArgs,
+}
+
 fn demo(out: &Path) -> Result<()> {
-    let opts = ParamArgs {
-        streaming: false,
-        s_r: 1.0,
-        s_g: 1.0,
-        candidates: 2,
-        gmm_domain: DomainArg::Log,
-        crossing: CrossingArg::Balanced,
-        no_natural_break: false,
-        coherence_rule: CoherenceArg::Calibrated,
-        paper: false,
-        t_r: None,
-        t_c: None,
-        up: "auto".into(),
-        root_marker: None,
-        min_visibility: 0.5,
-    };
+    let opts = Defaults::parse_from(["fbm"]).opts;
     for (rig, name) in [(RigKind::Human, "human"), (RigKind::Quadruped, "quadruped")] {
         let o = SynthOptions {
             rig,

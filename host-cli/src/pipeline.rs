@@ -112,8 +112,13 @@ pub fn streaming_ranges(samples: &[MarkerSample], m: usize, p: &Params) -> Vec<P
     table.iter().map(|s| ranges::finish_pair(&cfg, s)).collect()
 }
 
-/// Runs inference on a recording.
-pub fn infer(rec: &Recording, params: &Params, mode: Mode) -> Result<Outcome> {
+/// The marker pass and the ranges of every pair: everything before the stages of
+/// `infer_from_ranges`.
+pub fn prepare(
+    rec: &Recording,
+    params: &Params,
+    mode: Mode,
+) -> Result<(Box<MarkerSummary<HOST_CAPACITY>>, Vec<PairRanges>)> {
     let (summary, samples) = marker_pass(rec, params)?;
     let m = rec.markers();
     let ranges = if m < 2 {
@@ -124,6 +129,12 @@ pub fn infer(rec: &Recording, params: &Params, mode: Mode) -> Result<Outcome> {
             Mode::Streaming => streaming_ranges(&samples, m, params),
         }
     };
+    Ok((summary, ranges))
+}
+
+/// Runs inference on a recording.
+pub fn infer(rec: &Recording, params: &Params, mode: Mode) -> Result<Outcome> {
+    let (summary, ranges) = prepare(rec, params, mode)?;
     let mut scratch = vec![0.0f32; ranges.len()];
     let model = Box::new(infer_from_ranges(&summary, params, &ranges, &mut scratch)?);
     Ok(Outcome { model, ranges })
