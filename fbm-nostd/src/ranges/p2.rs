@@ -229,7 +229,7 @@ impl DualQuantile {
             };
             self.count = self.count.saturating_add(1);
             m.push(&cfg.q, self.count, x);
-            m.encode(&mut self.b, self.count, &cfg.q, FRAC_AT, OFFSET_AT);
+            m.encode(&mut self.b, FRAC_AT, OFFSET_AT);
         }
     }
 
@@ -314,13 +314,7 @@ impl DualQuantile {
             None => None,
         };
         if let Some(mut m) = body {
-            m.encode(
-                &mut self.b,
-                self.count,
-                &cfg.body,
-                BODY_FRAC_AT,
-                BODY_OFF_AT,
-            );
+            m.encode(&mut self.b, BODY_FRAC_AT, BODY_OFF_AT);
         }
     }
 
@@ -385,7 +379,7 @@ impl DualQuantile {
         for i in 1..N {
             h[i] = h[i].max(h[i - 1]);
         }
-        Markers::fresh(h, n)
+        Markers::fresh(h, n, q, count)
     }
 
     fn height_at_rank(&self, rank: u32, body: Option<&Markers<B>>) -> f32 {
@@ -442,8 +436,8 @@ fn set_frac(b: &mut [u8; BYTES], at: usize, f: f32) {
 }
 
 impl<const N: usize> Markers<N> {
-    /// A set with every height given (a new layout).
-    fn fresh(h: [f32; N], n: [u32; N]) -> Self {
+    /// A set with every height given (a new layout) after `count` samples.
+    fn fresh(h: [f32; N], n: [u32; N], q: &[u64; N], count: u32) -> Self {
         Self {
             h,
             n,
@@ -453,7 +447,7 @@ impl<const N: usize> Markers<N> {
             have: u32::MAX,
             dirty: 0,
             rescale: true,
-            want: [0; N],
+            want: q.map(|q| want(q, count)),
         }
     }
 
@@ -479,10 +473,17 @@ impl<const N: usize> Markers<N> {
         for i in 1..N - 1 {
             let at = frac + 2 * (i - 1);
             m.frac[i] = u16::from_le_bytes([b[at], b[at + 1]]);
-            let pos = desired(q[i], count) as i32 + b[off + i - 1] as i8 as i32;
-            let lo = m.n[i - 1] as i32 + 1;
-            let hi = (count as i32 - (N - 1 - i) as i32).max(lo);
-            m.n[i] = pos.min(hi).max(lo) as u32;
+        }
+        let mut prev = 1i32;
+        for i in 1..N - 1 {
+            let mut pos = desired(q[i], count) as i32 + b[off + i - 1] as i8 as i32;
+            let hi = count as i32 - (N - 1 - i) as i32;
+            if pos <= prev || pos > hi {
+                // Only after an offset saturated: keep the positions strictly increasing.
+                pos = pos.min(hi.max(prev + 1)).max(prev + 1);
+            }
+            m.n[i] = pos as u32;
+            prev = pos;
         }
         m
     }
@@ -503,7 +504,7 @@ impl<const N: usize> Markers<N> {
     }
 
     /// Writes the set back (see [`Markers::decode`]).
-    fn encode(&mut self, b: &mut [u8; BYTES], count: u32, q: &[u64; N], frac: usize, off: usize) {
+    fn encode(&mut self, b: &mut [u8; BYTES], frac: usize, off: usize) {
         if self.rescale {
             for i in 1..N - 1 {
                 self.height(i);
@@ -513,20 +514,21 @@ impl<const N: usize> Markers<N> {
         set_f32(b, 0, min);
         set_f32(b, 4, max);
         let span = max - min;
-        for i in 1..N - 1 {
-            if self.rescale || self.dirty & (1 << i) != 0 {
-                let f = if span > 0.0 {
-                    (self.h[i] - min) / span
-                } else {
-                    0.0
-                };
-                set_frac(b, frac + 2 * (i - 1), f);
+        let rewrite = if self.rescale { u32::MAX } else { self.dirty };
+        if rewrite != 0 {
+            for i in 1..N - 1 {
+                if rewrite & (1 << i) != 0 {
+                    let f = if span > 0.0 {
+                        (self.h[i] - min) / span
+                    } else {
+                        0.0
+                    };
+                    set_frac(b, frac + 2 * (i - 1), f);
+                }
             }
-            let target = if self.want[i] == 0 {
-                desired(q[i], count)
-            } else {
-                ((self.want[i] + ONE / 2) >> 32) as u32
-            };
+        }
+        for i in 1..N - 1 {
+            let target = ((self.want[i] + ONE / 2) >> 32) as u32;
             let d = (self.n[i] as i32 - target as i32).clamp(-128, 127);
             b[off + i - 1] = d as i8 as u8;
         }
