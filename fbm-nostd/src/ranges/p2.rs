@@ -561,8 +561,10 @@ impl<const N: usize> Markers<N> {
             self.n[i] += 1;
         }
         self.n[N - 1] = count;
-        for (i, &qi) in q.iter().enumerate().take(N - 1).skip(1) {
-            self.want[i] = want(qi, count);
+        // An index loop: the iterator-adapter form cost ~10 % of all instructions here.
+        #[allow(clippy::needless_range_loop)]
+        for i in 1..N - 1 {
+            self.want[i] = want(q[i], count);
             self.adjust(i);
         }
     }
