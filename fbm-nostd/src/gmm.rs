@@ -42,34 +42,63 @@ impl Gmm {
     }
 }
 
-fn log_component(w: f32, mean: f32, sd: f32, x: f32) -> f32 {
-    let z = (x - mean) / sd;
-    libm::logf(w.max(MIN_WEIGHT)) - libm::logf(sd) - LN_SQRT_2PI - 0.5 * z * z
+/// log(w) − log(σ) − log √(2π): the part of a component's log density that does not depend on x.
+fn log_scale(w: f32, sd: f32) -> f32 {
+    libm::logf(w.max(MIN_WEIGHT)) - libm::logf(sd) - LN_SQRT_2PI
 }
 
-/// Responsibilities of the components for `x` under (w, μ, σ); returns the log-likelihood.
-fn responsibilities(
-    w: &[f32; COMPONENTS],
-    mu: &[f32; COMPONENTS],
-    sd: &[f32; COMPONENTS],
-    x: f32,
-    r: &mut [f32; COMPONENTS],
-) -> f32 {
-    let mut lp = [0.0f32; COMPONENTS];
-    let mut max = f32::NEG_INFINITY;
-    for k in 0..COMPONENTS {
-        lp[k] = log_component(w[k], mu[k], sd[k], x);
-        max = max.max(lp[k]);
+fn log_component(w: f32, mean: f32, sd: f32, x: f32) -> f32 {
+    let z = (x - mean) / sd;
+    log_scale(w, sd) - 0.5 * z * z
+}
+
+/// One EM iterate with its per-component constants computed once.
+struct Iterate {
+    mu: [f32; COMPONENTS],
+    sd: [f32; COMPONENTS],
+    scale: [f32; COMPONENTS],
+}
+
+impl Iterate {
+    #[allow(clippy::needless_range_loop)]
+    fn new(w: &[f32; COMPONENTS], mu: &[f32; COMPONENTS], sd: &[f32; COMPONENTS]) -> Self {
+        let mut scale = [0.0f32; COMPONENTS];
+        for k in 0..COMPONENTS {
+            scale[k] = log_scale(w[k], sd[k]);
+        }
+        Self {
+            mu: *mu,
+            sd: *sd,
+            scale,
+        }
     }
-    let mut sum = 0.0;
-    for k in 0..COMPONENTS {
-        r[k] = libm::expf(lp[k] - max);
-        sum += r[k];
+
+    /// Responsibilities of the components for `x`; returns (max log term, Σ exp) so that the
+    /// log-likelihood of x is max + ln Σ. (Index loops over parallel arrays.)
+    #[allow(clippy::needless_range_loop)]
+    fn responsibilities(&self, x: f32, r: &mut [f32; COMPONENTS]) -> (f32, f32) {
+        let mut lp = [0.0f32; COMPONENTS];
+        let mut max = f32::NEG_INFINITY;
+        for k in 0..COMPONENTS {
+            let z = (x - self.mu[k]) / self.sd[k];
+            lp[k] = self.scale[k] - 0.5 * z * z;
+            max = max.max(lp[k]);
+        }
+        let mut sum = 0.0;
+        for k in 0..COMPONENTS {
+            r[k] = libm::expf(lp[k] - max);
+            sum += r[k];
+        }
+        for rk in r.iter_mut() {
+            *rk /= sum;
+        }
+        (max, sum)
     }
-    for rk in r.iter_mut() {
-        *rk /= sum;
+
+    fn log_likelihood(&self, x: f32, r: &mut [f32; COMPONENTS]) -> f32 {
+        let (max, sum) = self.responsibilities(x, r);
+        max + libm::logf(sum)
     }
-    max + libm::logf(sum)
 }
 
 /// Fits the mixture to `values` (finite; sorted in place) with at most `max_iter` EM steps.
@@ -120,8 +149,9 @@ fn fit_from(values: &[f32], init: [f32; COMPONENTS], max_iter: u16) -> Gmm {
         let mut rs = [0.0f32; COMPONENTS];
         let mut sx = [0.0f32; COMPONENTS];
         let mut ll = 0.0f32;
+        let it = Iterate::new(&w, &mu, &sd);
         for &x in values.iter() {
-            ll += responsibilities(&w, &mu, &sd, x, &mut r);
+            ll += it.log_likelihood(x, &mut r);
             for k in 0..COMPONENTS {
                 rs[k] += r[k];
                 sx[k] += r[k] * x;
@@ -136,7 +166,7 @@ fn fit_from(values: &[f32], init: [f32; COMPONENTS], max_iter: u16) -> Gmm {
         // Pass 2: variances about the new means (same responsibilities, two-pass for accuracy).
         let mut sq = [0.0f32; COMPONENTS];
         for &x in values.iter() {
-            responsibilities(&w, &mu, &sd, x, &mut r);
+            it.responsibilities(x, &mut r);
             for k in 0..COMPONENTS {
                 let d = x - new_mu[k];
                 sq[k] += r[k] * d * d;
@@ -159,9 +189,10 @@ fn fit_from(values: &[f32], init: [f32; COMPONENTS], max_iter: u16) -> Gmm {
         }
     }
     // The likelihood of the final parameters, so both starts are compared on equal terms.
+    let it = Iterate::new(&w, &mu, &sd);
     let final_ll = values
         .iter()
-        .map(|&x| responsibilities(&w, &mu, &sd, x, &mut r))
+        .map(|&x| it.log_likelihood(x, &mut r))
         .sum::<f32>()
         / n;
     sorted(Gmm {

@@ -453,6 +453,7 @@ impl<const N: usize> Markers<N> {
 
     /// Reads a marker set stored as min/max at bytes 0..8, fractions at `frac` and position
     /// offsets at `off`.
+    #[inline(always)]
     fn decode(b: &[u8; BYTES], count: u32, q: &[u64; N], frac: usize, off: usize) -> Self {
         let (min, max) = (f32_at(b, 0), f32_at(b, 4));
         let mut m = Markers {
