@@ -72,7 +72,7 @@ impl fmt::Display for Error {
             ),
             Error::NoCommonSamples => write!(
                 f,
-                "no pair of markers is visible together often enough (16 common samples needed)"
+                "no pair of markers is visible together often enough (16 common samples needed); fill gaps or check that the markers were recorded in the same take"
             ),
             Error::NoMotion {
                 median_speed,

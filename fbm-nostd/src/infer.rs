@@ -15,9 +15,10 @@ use crate::{pairs, tdcb};
 /// Below this 90th percentile of R^E (mm) a recording counts as motionless.
 pub const MIN_MOTION_RANGE: f32 = 20.0;
 
-/// Ranges below this (mm) come from computed points (model outputs rigid to float precision):
-/// no measured marker pair is that steady. They are clustered but left out of the mixture
-/// fits, where a class at zero would pin the thresholds to it.
+/// R^E below this (mm) comes from computed points (model outputs rigid to float precision):
+/// no measured marker pair keeps its distance that steady. Such pairs are clustered but left
+/// out of the R^E mixture fit, where a class at zero would pin T_R to it. (R^C of real rigid
+/// pairs can be that small, so R^C is fitted whole.)
 pub const MIN_MEASURED_RANGE: f32 = 0.05;
 
 /// Runs the stages after `ranges`. `ranges` is the full pair table of `summary.markers`
@@ -170,11 +171,11 @@ fn collect(r: &RangeMatrix, used: &[u16], measure: Measure, out: &mut [f32]) -> 
             } else {
                 v.c
             };
-            if v.is_finite() && n < out.len() {
+            if !v.is_finite() {
+                unknown += 1;
+            } else if n < out.len() {
                 out[n] = v;
                 n += 1;
-            } else if !v.is_finite() {
-                unknown += 1;
             }
         }
     }
@@ -206,7 +207,7 @@ fn relationships<const M: usize>(
         });
     }
     let e = threshold::relationship(
-        vals,
+        measured(vals)?,
         p.domain,
         p.s_r,
         p.crossing,
@@ -257,6 +258,16 @@ fn same_by_distance(r: &RangeMatrix, used: &[u16], t_e: f32, out: &mut [f32]) ->
     n
 }
 
+/// The sorted R^E values from [`MIN_MEASURED_RANGE`] up: what the R^E mixture is fitted to.
+fn measured(sorted: &mut [f32]) -> Result<&mut [f32], Error> {
+    let first = sorted.partition_point(|&v| v < MIN_MEASURED_RANGE);
+    let rest = &mut sorted[first..];
+    if rest.is_empty() {
+        return Err(Error::NoCommonSamples);
+    }
+    Ok(rest)
+}
+
 /// Median over used markers of the mean gradient length (mm per frame).
 fn median_speed<const M: usize>(s: &MarkerSummary<M>, used: &[u16], scratch: &mut [f32]) -> f32 {
     let mut n = 0;
@@ -269,6 +280,9 @@ fn median_speed<const M: usize>(s: &MarkerSummary<M>, used: &[u16], scratch: &mu
     }
     let v = &mut scratch[..n];
     v.sort_unstable_by(f32::total_cmp);
+    if n == 0 {
+        return 0.0;
+    }
     percentile_type7(n as u32, 0.5, |i| v[i as usize])
 }
 

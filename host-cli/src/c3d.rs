@@ -329,6 +329,7 @@ pub fn parse(b: &[u8], name: &str) -> Result<Recording> {
         samples,
         convention_up: SignedAxis::Z,
         dropped,
+        units,
     })
 }
 

@@ -67,6 +67,7 @@ fn samples(data: &[Vec<String>], first: usize, m: usize, scale: f32) -> Vec<Opti
 fn parse_plain(text: &str, name: &str) -> Result<Recording> {
     let mut rate = None;
     let mut scale = 1.0;
+    let mut units = String::from("mm");
     let mut body = String::new();
     for line in text.lines() {
         if let Some(c) = line.trim_start().strip_prefix('#') {
@@ -79,7 +80,10 @@ fn parse_plain(text: &str, name: &str) -> Result<Recording> {
                                 .with_context(|| format!("{name}: `# rate:` is not a number"))?,
                         )
                     }
-                    "units" => scale = scale_of(v, name)?,
+                    "units" => {
+                        scale = scale_of(v, name)?;
+                        units = v.trim().to_string();
+                    }
                     _ => {}
                 }
             }
@@ -126,6 +130,7 @@ fn parse_plain(text: &str, name: &str) -> Result<Recording> {
         rate,
         convention_up: SignedAxis::Z,
         dropped: Vec::new(),
+        units,
     })
 }
 
@@ -194,6 +199,7 @@ fn parse_nexus(text: &str, name: &str) -> Result<Recording> {
         rate,
         convention_up: SignedAxis::Z,
         dropped: Vec::new(),
+        units: units.trim().to_string(),
     })
 }
 
@@ -267,6 +273,7 @@ mod tests {
             ],
             convention_up: SignedAxis::Z,
             dropped: vec![],
+            units: "mm".into(),
         };
         assert_eq!(parse(&render(&rec), "x.csv").unwrap(), rec);
     }

@@ -7,6 +7,7 @@ pub mod c3d;
 pub mod csvfile;
 pub mod docs;
 pub mod eval;
+pub mod info;
 pub mod io;
 pub mod model_json;
 pub mod pipeline;

@@ -6,7 +6,7 @@ use fbm_host::eval;
 use fbm_host::io::{read_recording, write_atomic};
 use fbm_host::model_json::{to_json, tree_text, ModelJson};
 use fbm_host::pipeline::{self, Mode};
-use fbm_host::recording::Recording;
+use fbm_host::recording::{parse_frames, Recording, Selection};
 use fbm_host::synth::{self, RigKind, SynthOptions, Truth};
 use fbm_host::{budget, trc};
 use fbm_nostd::params::{CoherenceRule, Crossing, Domain, Params, SignedAxis, Up};
@@ -30,6 +30,18 @@ enum Command {
     ///
     /// Example: fbm infer walk.trc -o walk.model.json
     Infer(InferArgs),
+    /// Describe a recording: frames, rate, units, markers and their visibility, excluded channels.
+    ///
+    /// Example: fbm info walk.c3d --format json
+    Info {
+        /// Recording.
+        file: PathBuf,
+        #[command(flatten)]
+        select: SelectArgs,
+        /// Output format.
+        #[arg(long, value_enum, default_value = "text")]
+        format: Format,
+    },
     /// Print the core's memory budget for a marker count as JSON.
     ///
     /// Example: fbm budget --markers 53
@@ -48,6 +60,8 @@ enum Command {
     Eval {
         /// Recording.
         file: PathBuf,
+        #[command(flatten)]
+        select: SelectArgs,
         /// Truth JSON (`segments`, `parents`, `ignore`).
         #[arg(long)]
         truth: PathBuf,
@@ -145,10 +159,45 @@ struct ParamArgs {
     min_visibility: f32,
 }
 
+#[derive(Args, Clone, Default)]
+struct SelectArgs {
+    /// Use only markers whose labels match these glob patterns (comma-separated), e.g. "L*,RASI".
+    #[arg(long, value_delimiter = ',')]
+    markers: Vec<String>,
+    /// Leave out markers whose labels match these glob patterns (comma-separated).
+    #[arg(long, value_delimiter = ',')]
+    exclude: Vec<String>,
+    /// Use frames A..B only (1-based, inclusive; either side may be left out).
+    #[arg(long)]
+    frames: Option<String>,
+}
+
+impl SelectArgs {
+    /// Reads `file` and applies the selection.
+    fn load(&self, file: &Path) -> Result<Recording> {
+        let rec = read_recording(file)?;
+        let sel = Selection {
+            markers: self.markers.clone(),
+            exclude: self.exclude.clone(),
+            frames: self.frames.as_deref().map(parse_frames).transpose()?,
+        };
+        rec.select(&sel)
+            .with_context(|| format!("{}", file.display()))
+    }
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum Format {
+    Text,
+    Json,
+}
+
 #[derive(Args)]
 struct InferArgs {
-    /// Recording (.trc).
+    /// Recording (.c3d, .trc, .csv/.tsv).
     file: PathBuf,
+    #[command(flatten)]
+    select: SelectArgs,
     /// Write the fbm-model/1 JSON here.
     #[arg(short, long)]
     output: Option<PathBuf>,
@@ -389,8 +438,20 @@ fn demo(out: &Path) -> Result<()> {
 
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
+        Command::Info {
+            file,
+            select,
+            format,
+        } => {
+            let rec = select.load(&file)?;
+            let i = fbm_host::info::info(&rec, &file.display().to_string());
+            emit(&match format {
+                Format::Text => fbm_host::info::text(&i),
+                Format::Json => format!("{}\n", serde_json::to_string_pretty(&i)?),
+            });
+        }
         Command::Infer(a) => {
-            let rec = read_recording(&a.file)?;
+            let rec = a.select.load(&a.file)?;
             let model = run_infer(&a.file, &rec, &a.opts)?;
             if let Some(o) = &a.output {
                 write_atomic(o, &json_bytes(&model)?)?;
@@ -413,8 +474,13 @@ fn run(cli: Cli) -> Result<()> {
                 rec.frames()
             );
         }
-        Command::Eval { file, truth, opts } => {
-            let rec = read_recording(&file)?;
+        Command::Eval {
+            file,
+            select,
+            truth,
+            opts,
+        } => {
+            let rec = select.load(&file)?;
             let text = std::fs::read_to_string(&truth)
                 .with_context(|| format!("{}: cannot read the truth file", truth.display()))?;
             let t: Truth = serde_json::from_str(&text).with_context(|| {

@@ -15,6 +15,8 @@ pub struct Recording {
     pub convention_up: SignedAxis,
     /// Channels of the file that are not markers and were left out: (label, reason).
     pub dropped: Vec<(String, String)>,
+    /// Coordinate units the file declared (samples are always converted to mm).
+    pub units: String,
 }
 
 impl Recording {
@@ -37,5 +39,130 @@ impl Recording {
     /// Iterates over frames.
     pub fn iter_frames(&self) -> impl Iterator<Item = &[Option<[f32; 3]>]> {
         self.samples.chunks_exact(self.markers().max(1))
+    }
+}
+
+/// Which markers and frames of a recording to use (`--markers`, `--exclude`, `--frames`).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Selection {
+    /// Keep only labels matching one of these glob patterns (all when empty).
+    pub markers: Vec<String>,
+    /// Drop labels matching one of these glob patterns.
+    pub exclude: Vec<String>,
+    /// First and last frame, 1-based and inclusive.
+    pub frames: Option<(usize, usize)>,
+}
+
+/// Parses `A..B` (1-based, inclusive; either side may be left out).
+pub fn parse_frames(s: &str) -> anyhow::Result<(usize, usize)> {
+    let (a, b) = s
+        .split_once("..")
+        .ok_or_else(|| anyhow::anyhow!("--frames `{s}`: expected A..B, e.g. 100..2500"))?;
+    let num = |x: &str, d: usize| -> anyhow::Result<usize> {
+        if x.trim().is_empty() {
+            Ok(d)
+        } else {
+            x.trim()
+                .parse()
+                .map_err(|_| anyhow::anyhow!("--frames `{s}`: `{x}` is not a frame number"))
+        }
+    };
+    let (a, b) = (num(a, 1)?, num(b, usize::MAX)?);
+    if a == 0 || a > b {
+        anyhow::bail!("--frames `{s}`: frames are numbered from 1 and A must not exceed B");
+    }
+    Ok((a, b))
+}
+
+impl Recording {
+    /// The recording restricted to `sel`; markers left out are listed in `dropped`.
+    pub fn select(&self, sel: &Selection) -> anyhow::Result<Recording> {
+        let compile = |v: &[String]| -> anyhow::Result<Vec<glob::Pattern>> {
+            v.iter()
+                .map(|p| {
+                    glob::Pattern::new(p).map_err(|e| anyhow::anyhow!("marker pattern `{p}`: {e}"))
+                })
+                .collect()
+        };
+        let (keep_p, drop_p) = (compile(&sel.markers)?, compile(&sel.exclude)?);
+        let mut dropped = self.dropped.clone();
+        let mut cols = Vec::new();
+        for (i, l) in self.labels.iter().enumerate() {
+            if !keep_p.is_empty() && !keep_p.iter().any(|p| p.matches(l)) {
+                dropped.push((l.clone(), "not selected by --markers".into()));
+            } else if drop_p.iter().any(|p| p.matches(l)) {
+                dropped.push((l.clone(), "excluded by --exclude".into()));
+            } else {
+                cols.push(i);
+            }
+        }
+        let n = self.frames();
+        let (a, b) = sel.frames.unwrap_or((1, n));
+        if a > n {
+            anyhow::bail!("--frames starts at {a} but the recording has {n} frames");
+        }
+        let b = b.min(n);
+        let mut samples = Vec::with_capacity((b + 1 - a) * cols.len());
+        for f in a - 1..b {
+            let frame = self.frame(f);
+            samples.extend(cols.iter().map(|&c| frame[c]));
+        }
+        Ok(Recording {
+            labels: cols.iter().map(|&c| self.labels[c].clone()).collect(),
+            rate: self.rate,
+            samples,
+            convention_up: self.convention_up,
+            dropped,
+            units: self.units.clone(),
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn selection_by_pattern_and_frames() {
+        let rec = Recording {
+            labels: vec!["LASI".into(), "RASI".into(), "LKNE".into()],
+            rate: 100.0,
+            samples: (0..12).map(|i| Some([i as f32, 0.0, 0.0])).collect(),
+            convention_up: SignedAxis::Z,
+            dropped: vec![],
+            units: "mm".into(),
+        };
+        let sel = Selection {
+            markers: vec!["*ASI".into(), "LKNE".into()],
+            exclude: vec!["R*".into()],
+            frames: Some((2, 3)),
+        };
+        let r = rec.select(&sel).unwrap();
+        assert_eq!(r.labels, vec!["LASI", "LKNE"]);
+        assert_eq!(
+            r.samples,
+            vec![
+                Some([3.0, 0.0, 0.0]),
+                Some([5.0, 0.0, 0.0]),
+                Some([6.0, 0.0, 0.0]),
+                Some([8.0, 0.0, 0.0])
+            ]
+        );
+        assert_eq!(
+            r.dropped,
+            vec![("RASI".to_string(), "excluded by --exclude".to_string())]
+        );
+        assert_eq!(parse_frames("..10").unwrap(), (1, 10));
+        assert!(
+            parse_frames("5..2").is_err()
+                && parse_frames("0..2").is_err()
+                && parse_frames("x").is_err()
+        );
+        assert!(rec
+            .select(&Selection {
+                frames: Some((9, 10)),
+                ..Selection::default()
+            })
+            .is_err());
     }
 }

@@ -93,6 +93,7 @@ pub fn parse(text: &str, name: &str) -> Result<Recording> {
         samples,
         convention_up: SignedAxis::Y,
         dropped: Vec::new(),
+        units: units.trim().to_string(),
     })
 }
 
@@ -155,6 +156,7 @@ mod tests {
             ],
             convention_up: SignedAxis::Y,
             dropped: Vec::new(),
+            units: "mm".into(),
         };
         let text = render(&rec, "x.trc");
         assert_eq!(parse(&text, "x.trc").unwrap(), rec);

@@ -159,3 +159,120 @@ fn an_unknown_root_marker_lists_the_labels() {
     let err = String::from_utf8_lossy(&r.stderr);
     assert!(err.contains("NOPE") && err.contains("BAS1"), "{err}");
 }
+
+/// Writes `text` to a fresh temporary file.
+fn write_tmp(name: &str, text: &str) -> PathBuf {
+    let p = tmp(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+/// A plain-layout CSV of `m` markers over `n` frames; `pos(f, k)` gives each sample.
+fn csv(m: usize, n: usize, rate: &str, pos: impl Fn(usize, usize) -> Option<[f32; 3]>) -> String {
+    let mut s = format!("# rate: {rate}\nframe,time");
+    for k in 0..m {
+        s += &format!(",M{k}_x,M{k}_y,M{k}_z");
+    }
+    s.push('\n');
+    for f in 0..n {
+        s += &format!("{},{}", f + 1, f as f32 / 100.0);
+        for k in 0..m {
+            match pos(f, k) {
+                Some(p) => s += &format!(",{},{},{}", p[0], p[1], p[2]),
+                None => s += ",,,",
+            }
+        }
+        s.push('\n');
+    }
+    s
+}
+
+/// Runs `fbm infer FILE -o OUT EXTRA…` and checks it failed with a message naming the file and
+/// containing `expect`, leaving no output file.
+fn assert_refused(file: &Path, extra: &[&str], expect: &str) {
+    let out = tmp(&format!(
+        "{}.model.json",
+        file.file_name().unwrap().to_string_lossy()
+    ));
+    let mut args = vec!["infer", file.to_str().unwrap(), "-o", out.to_str().unwrap()];
+    args.extend_from_slice(extra);
+    let r = fbm(&args);
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert!(!r.status.success(), "{} was accepted", file.display());
+    assert!(
+        err.contains(&*file.to_string_lossy()) && err.contains(expect),
+        "{err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(!out.exists(), "an output file was written");
+}
+
+#[test]
+fn bad_inputs_are_refused_with_a_reason() {
+    assert_refused(&write_tmp("walk.xyz", "hello"), &[], "unknown format");
+    assert_refused(&write_tmp("empty.trc", ""), &[], "not a TRC file");
+    let header_only = "PathFileType\t4\t(X/Y/Z)\tx\nDataRate\tUnits\n100\tmm\nFrame#\tTime\tA\t\t\n\t\tX1\tY1\tZ1\n";
+    assert_refused(&write_tmp("header.trc", header_only), &[], "no data rows");
+    let moving = |f: usize, k: usize| {
+        Some([
+            100.0 * k as f32 + (f as f32 * 0.1).sin() * 50.0 * (k % 3) as f32,
+            k as f32 * 30.0,
+            1000.0,
+        ])
+    };
+    assert_refused(
+        &write_tmp("two.csv", &csv(2, 200, "100", moving)),
+        &[],
+        "only 2 usable markers",
+    );
+    assert_refused(
+        &write_tmp(
+            "still.csv",
+            &csv(6, 300, "100", |_, k| Some([k as f32 * 100.0, 0.0, 900.0])),
+        ),
+        &[],
+        "structure inference needs motion",
+    );
+    assert_refused(
+        &write_tmp("rate.csv", &csv(6, 50, "0", moving)),
+        &[],
+        "not positive",
+    );
+    // Markers take turns: no two are ever present together.
+    let turns =
+        |f: usize, k: usize| (f % 8 == k).then_some([k as f32 * 100.0 + f as f32, 0.0, 900.0]);
+    assert_refused(
+        &write_tmp("turns.csv", &csv(8, 400, "100", turns)),
+        &["--min-visibility", "0"],
+        "visible together",
+    );
+    let short = fixture("arm.trc");
+    assert_refused(&short, &["--frames", "700..900"], "has 600 frames");
+}
+
+#[test]
+fn info_reports_visibility_and_selection_in_json() {
+    let r = fbm(&[
+        "info",
+        fixture("quadruped.trc").to_str().unwrap(),
+        "--format",
+        "json",
+        "--exclude",
+        "TAI*",
+    ]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let i: serde_json::Value = serde_json::from_slice(&r.stdout).unwrap();
+    assert_eq!(i["frames"], 800);
+    assert_eq!(i["rate"], 100.0);
+    assert_eq!(i["units"], "mm");
+    assert_eq!(i["markers"].as_array().unwrap().len(), 48);
+    let ex = i["excluded"].as_array().unwrap();
+    assert_eq!(ex.len(), 3);
+    assert!(ex.iter().all(|e| e["reason"] == "excluded by --exclude"));
+    // 10 % gaps were generated: every visibility is 0.9.
+    assert!(i["markers"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .all(|m| (m["visibility"].as_f64().unwrap() - 0.9).abs() < 1e-6));
+}

@@ -1,0 +1,107 @@
+//! `fbm info`: what a recording holds, before any inference.
+
+use crate::recording::Recording;
+use serde::Serialize;
+use std::fmt::Write as _;
+
+/// One marker column.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct MarkerInfo {
+    /// Label.
+    pub label: String,
+    /// Frames in which it is present.
+    pub present: usize,
+    /// Share of frames in which it is present.
+    pub visibility: f64,
+}
+
+/// A channel left out, and why.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ExcludedInfo {
+    /// Label.
+    pub label: String,
+    /// Why.
+    pub reason: String,
+}
+
+/// The summary of a recording.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Info {
+    /// File as given.
+    pub file: String,
+    /// Frames.
+    pub frames: usize,
+    /// Frame rate (Hz).
+    pub rate: f32,
+    /// Units the file declared (coordinates are used in mm).
+    pub units: String,
+    /// Up axis of the file's convention.
+    pub convention_up: String,
+    /// Marker columns.
+    pub markers: Vec<MarkerInfo>,
+    /// Channels left out.
+    pub excluded: Vec<ExcludedInfo>,
+}
+
+/// Summarises `rec`.
+pub fn info(rec: &Recording, file: &str) -> Info {
+    let (n, m) = (rec.frames(), rec.markers());
+    let mut present = vec![0usize; m];
+    for frame in rec.iter_frames() {
+        for (k, s) in frame.iter().enumerate() {
+            present[k] += s.is_some() as usize;
+        }
+    }
+    Info {
+        file: file.into(),
+        frames: n,
+        rate: rec.rate,
+        units: rec.units.clone(),
+        convention_up: crate::model_json::axis_name(rec.convention_up),
+        markers: rec
+            .labels
+            .iter()
+            .zip(&present)
+            .map(|(l, &p)| MarkerInfo {
+                label: l.clone(),
+                present: p,
+                visibility: p as f64 / n.max(1) as f64,
+            })
+            .collect(),
+        excluded: rec
+            .dropped
+            .iter()
+            .map(|(l, r)| ExcludedInfo {
+                label: l.clone(),
+                reason: r.clone(),
+            })
+            .collect(),
+    }
+}
+
+/// The summary as text.
+pub fn text(i: &Info) -> String {
+    let mut s = format!(
+        "{}: {} frames at {} Hz ({:.2} s), units {}, convention {} up, {} markers\n",
+        i.file,
+        i.frames,
+        i.rate,
+        i.frames as f32 / i.rate,
+        i.units,
+        i.convention_up,
+        i.markers.len()
+    );
+    for m in &i.markers {
+        let _ = writeln!(
+            s,
+            "  {:<24} {:>6.1} % visible ({} frames)",
+            m.label,
+            100.0 * m.visibility,
+            m.present
+        );
+    }
+    for e in &i.excluded {
+        let _ = writeln!(s, "  excluded: {} ({})", e.label, e.reason);
+    }
+    s
+}
