@@ -10,6 +10,7 @@ use fbm_host::recording::{parse_frames, Recording, Selection};
 use fbm_host::synth::{self, RigKind, SynthOptions, Truth};
 use fbm_host::{budget, trc};
 use fbm_nostd::params::{CoherenceRule, Crossing, Domain, Params, SignedAxis, Up};
+use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -20,6 +21,9 @@ use std::process::ExitCode;
     about = "Functional Body Mesh: which markers ride on the same body part and how the parts connect, from raw marker trajectories"
 )]
 struct Cli {
+    /// No progress bars (they are also off when stderr is not a terminal).
+    #[arg(long, short, global = true)]
+    quiet: bool,
     #[command(subcommand)]
     command: Command,
 }
@@ -84,6 +88,13 @@ enum Command {
         /// Seeds per noise × gap cell.
         #[arg(long, default_value_t = 3)]
         seeds: u64,
+    },
+    /// Print a shell completion script.
+    ///
+    /// Example: fbm completions bash > /etc/bash_completion.d/fbm
+    Completions {
+        /// Shell.
+        shell: clap_complete::Shell,
     },
     /// Generate human and quadruped demo recordings, infer them and write everything to ./fbm-demo/.
     ///
@@ -310,11 +321,26 @@ impl ParamArgs {
     }
 }
 
+/// A progress bar on stderr: drawn only on a terminal and without `--quiet`.
+fn progress(quiet: bool, what: &str) -> ProgressBar {
+    if quiet {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::new(0);
+    let style = ProgressStyle::with_template("{msg} [{bar:40}] {percent:>3} % ({eta} left)")
+        .unwrap_or_else(|_| ProgressStyle::default_bar())
+        .progress_chars("=> ");
+    bar.set_style(style);
+    bar.set_message(what.to_string());
+    bar
+}
+
 /// Runs inference and returns the model document.
-fn run_infer(file: &Path, rec: &Recording, opts: &ParamArgs) -> Result<ModelJson> {
+fn run_infer(file: &Path, rec: &Recording, opts: &ParamArgs, quiet: bool) -> Result<ModelJson> {
     let p = opts.params(rec)?;
     let mode = opts.mode();
-    let out = pipeline::infer(rec, &p, mode)
+    let bar = progress(quiet, "ranges");
+    let out = pipeline::infer_with(rec, &p, mode, &bar)
         .with_context(|| format!("{}: inference failed", file.display()))?;
     let name = file
         .file_name()
@@ -421,7 +447,7 @@ fn demo(out: &Path) -> Result<()> {
         let trc_path = out.join(format!("{name}.trc"));
         let truth_path = out.join(format!("{name}.truth.json"));
         let (rec, truth) = write_synth(&o, &trc_path, Some(&truth_path))?;
-        let model = run_infer(&trc_path, &rec, &opts)?;
+        let model = run_infer(&trc_path, &rec, &opts, true)?;
         let model_path = out.join(format!("{name}.model.json"));
         write_atomic(&model_path, &json_bytes(&model)?)?;
         emit(&tree_text(&model));
@@ -437,6 +463,7 @@ fn demo(out: &Path) -> Result<()> {
 }
 
 fn run(cli: Cli) -> Result<()> {
+    let quiet = cli.quiet;
     match cli.command {
         Command::Info {
             file,
@@ -452,7 +479,7 @@ fn run(cli: Cli) -> Result<()> {
         }
         Command::Infer(a) => {
             let rec = a.select.load(&a.file)?;
-            let model = run_infer(&a.file, &rec, &a.opts)?;
+            let model = run_infer(&a.file, &rec, &a.opts, quiet)?;
             if let Some(o) = &a.output {
                 write_atomic(o, &json_bytes(&model)?)?;
             }
@@ -489,11 +516,15 @@ fn run(cli: Cli) -> Result<()> {
                     truth.display()
                 )
             })?;
-            let model = run_infer(&file, &rec, &opts)?;
+            let model = run_infer(&file, &rec, &opts, quiet)?;
             emit(&tree_text(&model));
             emit(&score_text(&eval::score(&model, &t)));
         }
         Command::Demo { out } => demo(&out)?,
+        Command::Completions { shell } => {
+            let mut cmd = <Cli as clap::CommandFactory>::command();
+            clap_complete::generate(shell, &mut cmd, "fbm", &mut std::io::stdout());
+        }
         Command::Sweep {
             docs,
             data,

@@ -9,6 +9,7 @@ use fbm_nostd::params::Params;
 use fbm_nostd::ranges::{self, percentile_type7, MarkerSample, PairRanges, PairState, RangeConfig};
 use fbm_nostd::steady::{MarkerSummary, Tracker};
 use fbm_nostd::{pair_at, pairs, Model};
+use indicatif::ProgressBar;
 use rayon::prelude::*;
 
 /// Most markers the host handles in one recording.
@@ -86,11 +87,24 @@ fn exact_pair(
 
 /// Exact ranges of every pair, pairs spread over all cores.
 pub fn exact_ranges(samples: &[MarkerSample], m: usize, p: &Params) -> Vec<PairRanges> {
+    exact_ranges_with(samples, m, p, &ProgressBar::hidden())
+}
+
+/// [`exact_ranges`], advancing `bar` by one per pair.
+pub fn exact_ranges_with(
+    samples: &[MarkerSample],
+    m: usize,
+    p: &Params,
+    bar: &ProgressBar,
+) -> Vec<PairRanges> {
+    bar.set_length(pairs(m) as u64);
     (0..pairs(m))
         .into_par_iter()
         .map_init(Vec::new, |buf, k| {
             let (a, b) = pair_at(m, k);
-            exact_pair(samples, m, a, b, p, buf)
+            let r = exact_pair(samples, m, a, b, p, buf);
+            bar.inc(1);
+            r
         })
         .collect()
 }
@@ -98,15 +112,29 @@ pub fn exact_ranges(samples: &[MarkerSample], m: usize, p: &Params) -> Vec<PairR
 /// Streaming ranges: the pair table split in chunks, each chunk fed every frame in order
 /// (bit-identical to one engine feeding the whole table).
 pub fn streaming_ranges(samples: &[MarkerSample], m: usize, p: &Params) -> Vec<PairRanges> {
+    streaming_ranges_with(samples, m, p, &ProgressBar::hidden())
+}
+
+/// [`streaming_ranges`], advancing `bar` in pair-frames.
+pub fn streaming_ranges_with(
+    samples: &[MarkerSample],
+    m: usize,
+    p: &Params,
+    bar: &ProgressBar,
+) -> Vec<PairRanges> {
     let cfg = RangeConfig::new(p);
     let mut table = vec![PairState::EMPTY; pairs(m)];
     let chunk = pairs(m).div_ceil(rayon::current_num_threads() * 4).max(1);
+    bar.set_length((pairs(m) * samples.len() / m.max(1)) as u64);
     table
         .par_chunks_mut(chunk)
         .enumerate()
         .for_each(|(c, part)| {
-            for frame in samples.chunks_exact(m) {
+            for (f, frame) in samples.chunks_exact(m).enumerate() {
                 ranges::update_pairs(&cfg, frame, part, c * chunk);
+                if f % 256 == 255 {
+                    bar.inc(256 * part.len() as u64);
+                }
             }
         });
     table.iter().map(|s| ranges::finish_pair(&cfg, s)).collect()
@@ -119,22 +147,43 @@ pub fn prepare(
     params: &Params,
     mode: Mode,
 ) -> Result<(Box<MarkerSummary<HOST_CAPACITY>>, Vec<PairRanges>)> {
+    prepare_with(rec, params, mode, &ProgressBar::hidden())
+}
+
+/// [`prepare`], showing the ranges' progress on `bar`.
+pub fn prepare_with(
+    rec: &Recording,
+    params: &Params,
+    mode: Mode,
+    bar: &ProgressBar,
+) -> Result<(Box<MarkerSummary<HOST_CAPACITY>>, Vec<PairRanges>)> {
     let (summary, samples) = marker_pass(rec, params)?;
     let m = rec.markers();
     let ranges = if m < 2 {
         Vec::new()
     } else {
         match mode {
-            Mode::Exact => exact_ranges(&samples, m, params),
-            Mode::Streaming => streaming_ranges(&samples, m, params),
+            Mode::Exact => exact_ranges_with(&samples, m, params, bar),
+            Mode::Streaming => streaming_ranges_with(&samples, m, params, bar),
         }
     };
+    bar.finish_and_clear();
     Ok((summary, ranges))
 }
 
 /// Runs inference on a recording.
 pub fn infer(rec: &Recording, params: &Params, mode: Mode) -> Result<Outcome> {
-    let (summary, ranges) = prepare(rec, params, mode)?;
+    infer_with(rec, params, mode, &ProgressBar::hidden())
+}
+
+/// [`infer`], showing the ranges' progress on `bar`.
+pub fn infer_with(
+    rec: &Recording,
+    params: &Params,
+    mode: Mode,
+    bar: &ProgressBar,
+) -> Result<Outcome> {
+    let (summary, ranges) = prepare_with(rec, params, mode, bar)?;
     let mut scratch = vec![0.0f32; ranges.len()];
     let model = Box::new(infer_from_ranges(&summary, params, &ranges, &mut scratch)?);
     Ok(Outcome { model, ranges })

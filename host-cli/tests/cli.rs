@@ -276,3 +276,21 @@ fn info_reports_visibility_and_selection_in_json() {
         .iter()
         .all(|m| (m["visibility"].as_f64().unwrap() - 0.9).abs() < 1e-6));
 }
+
+#[test]
+fn piped_runs_print_no_progress_and_completions_exist() {
+    let r = fbm(&["infer", fixture("arm.trc").to_str().unwrap()]);
+    assert!(r.status.success());
+    assert!(
+        r.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&r.stderr)
+    );
+    for shell in ["bash", "zsh", "fish"] {
+        let r = fbm(&["completions", shell]);
+        assert!(
+            r.status.success() && String::from_utf8_lossy(&r.stdout).contains("infer"),
+            "{shell}"
+        );
+    }
+}
