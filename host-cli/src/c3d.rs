@@ -222,8 +222,11 @@ pub fn parse(b: &[u8], name: &str) -> Result<Recording> {
     let word = if float { 4 } else { 2 };
     let frame_bytes = (4 * points + analog_words) * word;
     let data_at = data_block.saturating_sub(1) * 512;
-    if data_at > b.len() || frame_bytes == 0 {
-        bail!("{name}: no point data (data section at block {data_block}, {points} points)");
+    if data_at > b.len() {
+        bail!("{name}: the point data (block {data_block}) lie past the end of the file; the file is truncated");
+    }
+    if frame_bytes == 0 {
+        bail!("{name}: the file holds no point channels");
     }
     let fit = (b.len() - data_at) / frame_bytes;
     let mut frames = (last + 1).saturating_sub(first);

@@ -294,3 +294,27 @@ fn piped_runs_print_no_progress_and_completions_exist() {
         );
     }
 }
+
+#[test]
+fn truncated_and_corrupt_c3d_are_refused() {
+    let real = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../shared/data/Biomechanical-ToolKit-BTKData/PiG_Motion-FlatFoot-Full.c3d");
+    let Ok(bytes) = std::fs::read(&real) else {
+        println!(
+            "NOTICE: {} not found; C3D error test skipped",
+            real.display()
+        );
+        return;
+    };
+    let cut = tmp("cut.c3d");
+    std::fs::write(&cut, &bytes[..bytes.len() / 2]).unwrap();
+    assert_refused(&cut, &[], "truncated");
+    let mut bad = bytes.clone();
+    bad[1] = 0;
+    let bad_path = tmp("bad.c3d");
+    std::fs::write(&bad_path, &bad).unwrap();
+    assert_refused(&bad_path, &[], "not a C3D file");
+    let stub = tmp("stub.c3d");
+    std::fs::write(&stub, &bytes[..600]).unwrap();
+    assert_refused(&stub, &[], "truncated");
+}
