@@ -4,6 +4,7 @@
 pub mod accuracy;
 pub mod budget;
 pub mod c3d;
+pub mod check;
 pub mod csvfile;
 pub mod docs;
 pub mod eval;

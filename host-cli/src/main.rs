@@ -46,6 +46,24 @@ enum Command {
         #[arg(long, value_enum, default_value = "text")]
         format: Format,
     },
+    /// Feed a recording to the streaming core frame by frame, as a device would; the model
+    /// written is the reference a device's result must equal byte for byte.
+    ///
+    /// Example: fbm replay walk.trc -o walk.replay.json
+    Replay(InferArgs),
+    /// Infer and compare with an expected model; exits non-zero and lists the differences.
+    ///
+    /// Example: fbm check fixtures/human.trc --expected fixtures/human.exact.json
+    Check {
+        #[command(flatten)]
+        args: InferArgs,
+        /// Expected fbm-model/1 JSON.
+        #[arg(long)]
+        expected: PathBuf,
+        /// Compare against the frame-by-frame replay (as `fbm replay`).
+        #[arg(long)]
+        replay: bool,
+    },
     /// Print the core's memory budget for a marker count as JSON.
     ///
     /// Example: fbm budget --markers 53
@@ -335,6 +353,18 @@ fn progress(quiet: bool, what: &str) -> ProgressBar {
     bar
 }
 
+/// Replays the recording through the engine and returns the model document.
+fn run_replay(file: &Path, rec: &Recording, opts: &ParamArgs) -> Result<ModelJson> {
+    let p = opts.params(rec)?;
+    let out = pipeline::replay(rec, &p)
+        .with_context(|| format!("{}: inference failed", file.display()))?;
+    let name = file
+        .file_name()
+        .and_then(|n| n.to_str())
+        .unwrap_or("recording");
+    Ok(to_json(&out.model, rec, name, &p, "streaming"))
+}
+
 /// Runs inference and returns the model document.
 fn run_infer(file: &Path, rec: &Recording, opts: &ParamArgs, quiet: bool) -> Result<ModelJson> {
     let p = opts.params(rec)?;
@@ -484,6 +514,49 @@ fn run(cli: Cli) -> Result<()> {
                 write_atomic(o, &json_bytes(&model)?)?;
             }
             emit(&tree_text(&model));
+        }
+        Command::Replay(a) => {
+            let rec = a.select.load(&a.file)?;
+            let model = run_replay(&a.file, &rec, &a.opts)?;
+            if let Some(o) = &a.output {
+                write_atomic(o, &json_bytes(&model)?)?;
+            }
+            emit(&tree_text(&model));
+        }
+        Command::Check {
+            args,
+            expected,
+            replay,
+        } => {
+            let rec = args.select.load(&args.file)?;
+            let model = if replay {
+                run_replay(&args.file, &rec, &args.opts)?
+            } else {
+                run_infer(&args.file, &rec, &args.opts, quiet)?
+            };
+            let text = std::fs::read_to_string(&expected).with_context(|| {
+                format!("{}: cannot read the expected model", expected.display())
+            })?;
+            let want: serde_json::Value = serde_json::from_str(&text)
+                .with_context(|| format!("{}: not JSON", expected.display()))?;
+            // Through text, as the golden file was: f32 values compare by their printed form.
+            let got: serde_json::Value = serde_json::from_slice(&json_bytes(&model)?)?;
+            let diff = fbm_host::check::differences(&want, &got, 40);
+            if !diff.is_empty() {
+                bail!(
+                    "{}: the model differs from {} in {}{} places:\n  {}\nIf the change is intended, regenerate the golden files (bash fixtures/regenerate.sh) and review the diff.",
+                    args.file.display(),
+                    expected.display(),
+                    diff.len(),
+                    if diff.len() == 40 { "+" } else { "" },
+                    diff.join("\n  ")
+                );
+            }
+            emit(&format!(
+                "{}: matches {}\n",
+                args.file.display(),
+                expected.display()
+            ));
         }
         Command::Budget { markers } => {
             emit(&format!(

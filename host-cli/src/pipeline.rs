@@ -188,3 +188,30 @@ pub fn infer_with(
     let model = Box::new(infer_from_ranges(&summary, params, &ranges, &mut scratch)?);
     Ok(Outcome { model, ranges })
 }
+
+/// The core engine fed frame by frame, exactly as a device is: the reference a device's
+/// model must equal.
+pub fn replay(rec: &Recording, params: &Params) -> Result<Outcome> {
+    let n = pairs(rec.markers());
+    let (mut table, mut ranges, mut scratch) = (
+        vec![PairState::EMPTY; n],
+        vec![PairRanges::UNKNOWN; n],
+        vec![0.0f32; n],
+    );
+    let storage = fbm_nostd::engine::Storage {
+        pairs: &mut table,
+        ranges: &mut ranges,
+        scratch: &mut scratch,
+    };
+    let mut engine = Box::new(fbm_nostd::Engine::<HOST_CAPACITY>::new(
+        *params,
+        rec.markers(),
+        storage,
+    )?);
+    for frame in rec.iter_frames() {
+        engine.push_frame(frame)?;
+    }
+    let model = Box::new(engine.finish()?);
+    drop(engine);
+    Ok(Outcome { model, ranges })
+}

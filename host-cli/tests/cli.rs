@@ -318,3 +318,47 @@ fn truncated_and_corrupt_c3d_are_refused() {
     std::fs::write(&stub, &bytes[..600]).unwrap();
     assert_refused(&stub, &[], "truncated");
 }
+
+#[test]
+fn golden_models_match_and_a_change_is_explained() {
+    for r in ["human", "quadruped", "arm"] {
+        let rec = fixture(&format!("{r}.trc"));
+        let (exact, streaming) = (
+            fixture(&format!("{r}.exact.json")),
+            fixture(&format!("{r}.streaming.json")),
+        );
+        for (extra, golden) in [
+            (vec![], &exact),
+            (vec!["--replay"], &streaming),
+            (vec!["--streaming"], &streaming),
+        ] {
+            let mut args = vec![
+                "check",
+                rec.to_str().unwrap(),
+                "--expected",
+                golden.to_str().unwrap(),
+            ];
+            args.extend(extra.iter().copied());
+            let out = fbm(&args);
+            assert!(
+                out.status.success(),
+                "{r} {extra:?}: {}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+        }
+    }
+    let mut golden: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(fixture("arm.exact.json")).unwrap()).unwrap();
+    golden["thresholds"]["range_e"] = serde_json::json!(99.5);
+    let edited = tmp("arm.edited.json");
+    std::fs::write(&edited, serde_json::to_vec(&golden).unwrap()).unwrap();
+    let out = fbm(&[
+        "check",
+        fixture("arm.trc").to_str().unwrap(),
+        "--expected",
+        edited.to_str().unwrap(),
+    ]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains(".thresholds.range_e: expected 99.5"), "{err}");
+}
