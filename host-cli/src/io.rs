@@ -18,7 +18,7 @@ pub fn read_recording(path: &Path) -> Result<Recording> {
     match ext.as_str() {
         "trc" => crate::trc::read(path),
         "c3d" => crate::c3d::read(path),
-        "csv" | "tsv" | "txt" => crate::csvfile::read(path),
+        "csv" | "tsv" => crate::csvfile::read(path),
         _ => bail!(
             "{}: unknown format `.{ext}`; fbm reads .c3d, .trc and .csv/.tsv files",
             path.display()

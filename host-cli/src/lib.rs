@@ -2,6 +2,7 @@
 //! synthetic-rig generator, model files and scoring. The `fbm` binary is a thin CLI over it.
 
 pub mod accuracy;
+pub mod batch;
 pub mod budget;
 pub mod c3d;
 pub mod check;

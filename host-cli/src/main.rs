@@ -64,6 +64,18 @@ enum Command {
         #[arg(long)]
         replay: bool,
     },
+    /// Infer every recording in a folder (all cores) and write one summary row per file.
+    ///
+    /// Example: fbm batch ../shared/data -o summary.csv
+    Batch {
+        /// Folder (searched recursively for .c3d, .trc, .csv, .tsv).
+        dir: PathBuf,
+        /// Summary CSV.
+        #[arg(short, long)]
+        output: PathBuf,
+        #[command(flatten)]
+        opts: ParamArgs,
+    },
     /// Print the core's memory budget for a marker count as JSON.
     ///
     /// Example: fbm budget --markers 53
@@ -556,6 +568,31 @@ fn run(cli: Cli) -> Result<()> {
                 "{}: matches {}\n",
                 args.file.display(),
                 expected.display()
+            ));
+        }
+        Command::Batch { dir, output, opts } => {
+            if !dir.is_dir() {
+                bail!(
+                    "{}: not a folder; give the folder holding the recordings",
+                    dir.display()
+                );
+            }
+            let probe = Recording {
+                labels: vec![],
+                rate: 1.0,
+                samples: vec![],
+                convention_up: SignedAxis::Z,
+                dropped: vec![],
+                units: String::new(),
+            };
+            let rows = fbm_host::batch::batch(&dir, &opts.params(&probe)?, opts.mode());
+            write_atomic(&output, fbm_host::batch::csv_text(&rows)?.as_bytes())?;
+            let failed = rows.iter().filter(|r| !r.error.is_empty()).count();
+            emit(&format!(
+                "{} recordings, {} failed; summary in {}\n",
+                rows.len(),
+                failed,
+                output.display()
             ));
         }
         Command::Budget { markers } => {

@@ -362,3 +362,30 @@ fn golden_models_match_and_a_change_is_explained() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains(".thresholds.range_e: expected 99.5"), "{err}");
 }
+
+#[test]
+fn batch_summarises_every_recording_of_a_folder() {
+    let dir = tmp("batch");
+    std::fs::create_dir_all(dir.join("sub")).unwrap();
+    std::fs::copy(fixture("arm.trc"), dir.join("arm.trc")).unwrap();
+    std::fs::copy(fixture("arm.truth.json"), dir.join("arm.trc.truth.json")).unwrap();
+    std::fs::write(dir.join("sub/broken.trc"), "not a trc").unwrap();
+    std::fs::write(dir.join("notes.md"), "ignored").unwrap();
+    let out = dir.join("summary.csv");
+    let r = fbm(&["batch", dir.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let text = std::fs::read_to_string(&out).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), 3, "{text}");
+    assert!(lines[0].starts_with("file,markers,frames,rate,segments"));
+    assert!(
+        lines[1].starts_with("arm.trc,13,600,100.0,4,") && lines[1].contains(",1.0,"),
+        "{}",
+        lines[1]
+    );
+    assert!(
+        lines[2].starts_with("sub/broken.trc,0,") && lines[2].contains("not a TRC file"),
+        "{}",
+        lines[2]
+    );
+}
