@@ -5,6 +5,7 @@ pub mod accuracy;
 pub mod batch;
 pub mod budget;
 pub mod c3d;
+pub mod c3d_write;
 pub mod check;
 pub mod csvfile;
 pub mod docs;

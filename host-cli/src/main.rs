@@ -272,7 +272,7 @@ struct SynthArgs {
     /// Up axis of the written coordinates: z or y.
     #[arg(long, default_value = "y")]
     up: String,
-    /// Output TRC.
+    /// Output recording (.trc, .c3d or .csv, by extension).
     #[arg(short, long)]
     output: PathBuf,
     /// Output truth JSON.
@@ -433,7 +433,21 @@ fn write_synth(
         .file_name()
         .and_then(|n| n.to_str())
         .unwrap_or("synth.trc");
-    write_atomic(trc_path, trc::render(&rec, name).as_bytes())?;
+    let ext = trc_path
+        .extension()
+        .and_then(|e| e.to_str())
+        .unwrap_or("trc")
+        .to_ascii_lowercase();
+    let bytes = match ext.as_str() {
+        "c3d" => fbm_host::c3d_write::render(&rec, fbm_host::c3d_write::Encoding::DEFAULT),
+        "csv" => fbm_host::csvfile::render(&rec).into_bytes(),
+        "trc" => trc::render(&rec, name).into_bytes(),
+        _ => bail!(
+            "{}: unknown output format `.{ext}`; use .trc, .c3d or .csv",
+            trc_path.display()
+        ),
+    };
+    write_atomic(trc_path, &bytes)?;
     if let Some(t) = truth_path {
         // Compact: joint trajectories are thousands of numbers.
         write_atomic(t, &serde_json::to_vec(&truth)?)?;

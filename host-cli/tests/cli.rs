@@ -321,8 +321,14 @@ fn truncated_and_corrupt_c3d_are_refused() {
 
 #[test]
 fn golden_models_match_and_a_change_is_explained() {
-    for r in ["human", "quadruped", "arm"] {
-        let rec = fixture(&format!("{r}.trc"));
+    for r in [
+        "human.trc",
+        "quadruped.trc",
+        "arm.trc",
+        "quadruped.c3d",
+        "quadruped.csv",
+    ] {
+        let rec = fixture(r);
         let (exact, streaming) = (
             fixture(&format!("{r}.exact.json")),
             fixture(&format!("{r}.streaming.json")),
@@ -347,8 +353,22 @@ fn golden_models_match_and_a_change_is_explained() {
             );
         }
     }
+    // The same quadruped through three readers: the same segments.
+    let segments = |f: &str| -> serde_json::Value {
+        let v: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(fixture(f)).unwrap()).unwrap();
+        v["segments"].clone()
+    };
+    assert_eq!(
+        segments("quadruped.trc.exact.json"),
+        segments("quadruped.c3d.exact.json")
+    );
+    assert_eq!(
+        segments("quadruped.trc.exact.json"),
+        segments("quadruped.csv.exact.json")
+    );
     let mut golden: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(fixture("arm.exact.json")).unwrap()).unwrap();
+        serde_json::from_slice(&std::fs::read(fixture("arm.trc.exact.json")).unwrap()).unwrap();
     golden["thresholds"]["range_e"] = serde_json::json!(99.5);
     let edited = tmp("arm.edited.json");
     std::fs::write(&edited, serde_json::to_vec(&golden).unwrap()).unwrap();

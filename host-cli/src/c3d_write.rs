@@ -1,0 +1,222 @@
+//! C3D writer of the project's own: Intel, DEC or MIPS, float or integer storage; missing
+//! samples written as (0, 0, 0) with residual −1 (what Vicon, Qualisys and ezc3d use); more
+//! than 255 points in `LABELS2…`; more than 65 535 frames in `TRIAL:ACTUAL_*_FIELD`.
+//! `c3dio` writes files other readers reject (`../shared/C3D.md`), hence this.
+
+use crate::c3d::Processor;
+use crate::recording::Recording;
+
+/// How a file is encoded.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Encoding {
+    /// Byte order and float format.
+    pub processor: Processor,
+    /// Float (true) or scaled 16-bit integer storage.
+    pub float: bool,
+}
+
+impl Encoding {
+    /// Intel, float: the most widely read combination.
+    pub const DEFAULT: Self = Self {
+        processor: Processor::Intel,
+        float: true,
+    };
+}
+
+struct Out {
+    p: Processor,
+    b: Vec<u8>,
+}
+
+impl Out {
+    fn u8(&mut self, v: u8) {
+        self.b.push(v);
+    }
+    fn i16(&mut self, v: i16) {
+        let bytes = match self.p {
+            Processor::Mips => v.to_be_bytes(),
+            _ => v.to_le_bytes(),
+        };
+        self.b.extend_from_slice(&bytes);
+    }
+    fn f32(&mut self, v: f32) {
+        let bytes = match self.p {
+            Processor::Intel => v.to_le_bytes(),
+            Processor::Mips => v.to_be_bytes(),
+            Processor::Dec => {
+                // VAX F-float: the IEEE bits of 4·v with the two 16-bit halves swapped.
+                let bits = if v == 0.0 { 0 } else { (v * 4.0).to_bits() };
+                let (hi, lo) = ((bits >> 16) as u16, bits as u16);
+                let (h, l) = (hi.to_le_bytes(), lo.to_le_bytes());
+                [h[0], h[1], l[0], l[1]]
+            }
+        };
+        self.b.extend_from_slice(&bytes);
+    }
+    fn pad(&mut self) {
+        while self.b.len() % 512 != 0 {
+            self.b.push(0);
+        }
+    }
+}
+
+/// A parameter value.
+enum Val {
+    Int(Vec<i16>),
+    Float(f32),
+    Strings(Vec<String>),
+}
+
+fn group(o: &mut Out, id: i8, name: &str) {
+    o.u8(name.len() as u8);
+    o.u8((-id) as u8);
+    o.b.extend_from_slice(name.as_bytes());
+    o.i16(3); // offset field (2) + description length (1)
+    o.u8(0);
+}
+
+fn param(o: &mut Out, id: i8, name: &str, v: &Val, last: bool) {
+    o.u8(name.len() as u8);
+    o.u8(id as u8);
+    o.b.extend_from_slice(name.as_bytes());
+    let mut body = Out {
+        p: o.p,
+        b: Vec::new(),
+    };
+    match v {
+        Val::Int(xs) => {
+            body.u8(2);
+            if xs.len() == 1 {
+                body.u8(0);
+            } else {
+                body.u8(1);
+                body.u8(xs.len() as u8);
+            }
+            for &x in xs {
+                body.i16(x);
+            }
+        }
+        Val::Float(x) => {
+            body.u8(4);
+            body.u8(0);
+            body.f32(*x);
+        }
+        Val::Strings(s) => {
+            let len = s.iter().map(String::len).max().unwrap_or(1).max(1);
+            body.u8(-1i8 as u8);
+            body.u8(2);
+            body.u8(len as u8);
+            body.u8(s.len() as u8);
+            for x in s {
+                let mut bytes = x.as_bytes().to_vec();
+                bytes.resize(len, b' ');
+                body.b.extend_from_slice(&bytes);
+            }
+        }
+    }
+    body.u8(0); // description length
+    o.i16(if last { 0 } else { 2 + body.b.len() as i16 });
+    o.b.extend_from_slice(&body.b);
+}
+
+/// Encodes `rec` as a C3D file.
+pub fn render(rec: &Recording, e: Encoding) -> Vec<u8> {
+    let (n, m) = (rec.frames(), rec.markers());
+    let max_abs = rec
+        .samples
+        .iter()
+        .flatten()
+        .flat_map(|p| p.iter())
+        .fold(1.0f32, |a, &c| a.max(c.abs()));
+    let scale = if e.float { -1.0 } else { max_abs / 32000.0 };
+    let labels: Vec<String> = rec
+        .labels
+        .iter()
+        .map(|l| l.chars().take(255).collect())
+        .collect();
+    let mut params: Vec<(i8, String, Val)> = vec![
+        (1, "USED".into(), Val::Int(vec![m as i16])),
+        (1, "SCALE".into(), Val::Float(scale)),
+        (1, "RATE".into(), Val::Float(rec.rate)),
+        (
+            1,
+            "FRAMES".into(),
+            Val::Int(vec![n.min(65_535) as u16 as i16]),
+        ),
+        (1, "UNITS".into(), Val::Strings(vec!["mm".into()])),
+    ];
+    for (k, chunk) in labels.chunks(255).enumerate() {
+        let name = if k == 0 {
+            "LABELS".to_string()
+        } else {
+            format!("LABELS{}", k + 1)
+        };
+        params.push((1, name, Val::Strings(chunk.to_vec())));
+    }
+    params.push((2, "USED".into(), Val::Int(vec![0])));
+    params.push((2, "RATE".into(), Val::Float(rec.rate)));
+    let split = |x: usize| vec![(x & 0xffff) as u16 as i16, (x >> 16) as u16 as i16];
+    params.push((3, "ACTUAL_START_FIELD".into(), Val::Int(split(1))));
+    params.push((3, "ACTUAL_END_FIELD".into(), Val::Int(split(n))));
+    // Parameter section.
+    let mut ps = Out {
+        p: e.processor,
+        b: vec![1, 0x50, 0, 0],
+    };
+    ps.b[3] = match e.processor {
+        Processor::Intel => 84,
+        Processor::Dec => 85,
+        Processor::Mips => 86,
+    };
+    for (id, name) in [(1, "POINT"), (2, "ANALOG"), (3, "TRIAL")] {
+        group(&mut ps, id, name);
+    }
+    let count = params.len();
+    for (i, (id, name, v)) in params.iter().enumerate() {
+        param(&mut ps, *id, name, v, i + 1 == count);
+    }
+    ps.pad();
+    let blocks = ps.b.len() / 512;
+    ps.b[2] = blocks as u8;
+    let data_block = 2 + blocks;
+    // DATA_START is known only now; it is not written as a parameter (the header holds it).
+    let mut h = Out {
+        p: e.processor,
+        b: vec![2, 0x50],
+    };
+    h.i16(m as i16);
+    h.i16(0);
+    h.i16(1);
+    h.i16(n.min(65_535) as u16 as i16);
+    h.i16(10);
+    h.f32(scale);
+    h.i16(data_block as u16 as i16);
+    h.i16(0);
+    h.f32(rec.rate);
+    h.pad();
+    let mut d = Out {
+        p: e.processor,
+        b: Vec::with_capacity(n * m * 16),
+    };
+    for frame in rec.iter_frames() {
+        for s in frame {
+            let (xyz, residual) = match s {
+                Some(p) => (*p, 0.0),
+                None => ([0.0; 3], -1.0),
+            };
+            if e.float {
+                xyz.iter().for_each(|&c| d.f32(c));
+                d.f32(residual);
+            } else {
+                xyz.iter()
+                    .for_each(|&c| d.i16((c / scale).round().clamp(-32767.0, 32767.0) as i16));
+                d.i16(residual as i16);
+            }
+        }
+    }
+    d.pad();
+    let mut out = h.b;
+    out.extend_from_slice(&ps.b);
+    out.extend_from_slice(&d.b);
+    out
+}
