@@ -54,7 +54,7 @@ impl Out {
         self.b.extend_from_slice(&bytes);
     }
     fn pad(&mut self) {
-        while self.b.len() % 512 != 0 {
+        while !self.b.len().is_multiple_of(512) {
             self.b.push(0);
         }
     }
