@@ -86,7 +86,10 @@ impl Iterate {
         }
         let mut sum = 0.0;
         for k in 0..COMPONENTS {
-            r[k] = libm::expf(lp[k] - max);
+            // exp of anything below −104 is 0 in f32: skip the call (same bits, far fewer calls
+            // when components are narrow and far apart, as in the log domain).
+            let d = lp[k] - max;
+            r[k] = if d < -104.0 { 0.0 } else { libm::expf(d) };
             sum += r[k];
         }
         for rk in r.iter_mut() {

@@ -76,6 +76,20 @@ enum Command {
         #[command(flatten)]
         opts: ParamArgs,
     },
+    /// Time exact and streaming inference on a recording against the numpy + scikit-learn
+    /// reference implementation (docs/bench/reference.py) run in the same process tree.
+    ///
+    /// Example: fbm bench walk.trc --repeat 3
+    Bench {
+        /// Recording (the reference reads TRC only).
+        file: PathBuf,
+        /// Timed runs of each; the fastest counts.
+        #[arg(long, default_value_t = 3)]
+        repeat: usize,
+        /// The reference script.
+        #[arg(long, default_value = "docs/bench/reference.py")]
+        reference: PathBuf,
+    },
     /// Print the core's memory budget for a marker count as JSON.
     ///
     /// Example: fbm budget --markers 53
@@ -518,6 +532,77 @@ fn demo(out: &Path) -> Result<()> {
     Ok(())
 }
 
+/// Fastest of `repeat` timed runs of `f`, in seconds.
+fn fastest(repeat: usize, mut f: impl FnMut() -> Result<()>) -> Result<f64> {
+    let mut best = f64::INFINITY;
+    for _ in 0..repeat {
+        let t = std::time::Instant::now();
+        f()?;
+        best = best.min(t.elapsed().as_secs_f64());
+    }
+    Ok(best)
+}
+
+fn bench(file: &Path, repeat: usize, reference: &Path) -> Result<String> {
+    let rec = read_recording(file)?;
+    let p = Params {
+        convention_up: rec.convention_up,
+        ..Params::default()
+    };
+    let exact = fastest(repeat, || {
+        pipeline::infer(&rec, &p, Mode::Exact).map(|_| ())
+    })?;
+    let streaming = fastest(repeat, || {
+        pipeline::infer(&rec, &p, Mode::Streaming).map(|_| ())
+    })?;
+    let pair_frames = (fbm_nostd::pairs(rec.markers()) * rec.frames()) as f64;
+    let mut out = format!(
+        "{}: {} markers, {} frames ({} pair-frames), {} threads\n  fbm exact:     {:.3} s\n  fbm streaming: {:.3} s ({:.1} M pair-frames/s)\n",
+        file.display(),
+        rec.markers(),
+        rec.frames(),
+        pair_frames,
+        rayon::current_num_threads(),
+        exact,
+        streaming,
+        pair_frames / streaming / 1e6
+    );
+    let py = std::process::Command::new("python3")
+        .arg(reference)
+        .arg(file)
+        .output();
+    match py {
+        Ok(o) if o.status.success() => {
+            let text = String::from_utf8_lossy(&o.stdout);
+            let secs = text
+                .split(" in ")
+                .nth(1)
+                .and_then(|t| t.split(' ').next())
+                .and_then(|t| t.parse::<f64>().ok());
+            match secs {
+                Some(s) => {
+                    out += &format!(
+                        "  numpy + scikit-learn reference: {s:.3} s  ->  exact fbm {:.1}x faster\n",
+                        s / exact
+                    )
+                }
+                None => out += &format!("  reference printed no timing: {text}"),
+            }
+        }
+        Ok(o) => {
+            out += &format!(
+                "  reference failed: {}\n",
+                String::from_utf8_lossy(&o.stderr)
+                    .lines()
+                    .last()
+                    .unwrap_or("")
+            )
+        }
+        Err(e) => out += &format!("  reference not run (python3: {e})\n"),
+    }
+    Ok(out)
+}
+
 fn run(cli: Cli) -> Result<()> {
     let quiet = cli.quiet;
     match cli.command {
@@ -609,6 +694,11 @@ fn run(cli: Cli) -> Result<()> {
                 output.display()
             ));
         }
+        Command::Bench {
+            file,
+            repeat,
+            reference,
+        } => emit(&bench(&file, repeat.max(1), &reference)?),
         Command::Budget { markers } => {
             emit(&format!(
                 "{}\n",

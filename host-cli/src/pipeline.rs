@@ -52,14 +52,23 @@ pub fn marker_pass(
     Ok((Box::new(tracker.summary().clone()), all))
 }
 
-/// Type-7 percentiles of `v` (reordered) at `lo` and `hi`.
+/// Type-7 percentile of `v` (reordered, non-empty) at `p`: the two order statistics it needs
+/// are found by selection instead of sorting everything.
+fn select_percentile(v: &mut [f32], p: f32) -> f32 {
+    let n = v.len() as u32;
+    let i = (((n - 1) as f32 * p) as usize).min(v.len() - 1);
+    let (_, &mut lower, upper) = v.select_nth_unstable_by(i, f32::total_cmp);
+    let next = upper
+        .iter()
+        .copied()
+        .min_by(f32::total_cmp)
+        .unwrap_or(lower);
+    percentile_type7(n, p, |k| if k as usize == i { lower } else { next })
+}
+
+/// Type-7 percentiles of `v` (reordered, non-empty) at `lo` and `hi`.
 fn percentiles(v: &mut [f32], lo: f32, hi: f32) -> (f32, f32) {
-    v.sort_unstable_by(f32::total_cmp);
-    let at = |i: u32| v[i as usize];
-    (
-        percentile_type7(v.len() as u32, lo, at),
-        percentile_type7(v.len() as u32, hi, at),
-    )
+    (select_percentile(v, lo), select_percentile(v, hi))
 }
 
 /// Exact ranges of pair (a, b) from every frame's samples, with `buf` as O(N) scratch.
