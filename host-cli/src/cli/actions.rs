@@ -1,0 +1,251 @@
+//! What the `fbm` commands do, beyond dispatch.
+
+use super::args::*;
+use anyhow::{bail, Context, Result};
+use clap::Parser;
+use fbm_host::eval;
+use fbm_host::io::{read_recording, write_atomic};
+use fbm_host::model_json::{to_json, tree_text, ModelJson};
+use fbm_host::pipeline::{self, Mode};
+use fbm_host::recording::Recording;
+use fbm_host::synth::{self, RigKind, SynthOptions, Truth};
+use fbm_host::trc;
+use fbm_nostd::params::{Params, SignedAxis};
+use indicatif::{ProgressBar, ProgressStyle};
+use std::path::Path;
+
+/// A progress bar on stderr: drawn only on a terminal and without `--quiet`.
+pub(crate) fn progress(quiet: bool, what: &str) -> ProgressBar {
+    if quiet {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::new(0);
+    let style = ProgressStyle::with_template("{msg} [{bar:40}] {percent:>3} % ({eta} left)")
+        .unwrap_or_else(|_| ProgressStyle::default_bar())
+        .progress_chars("=> ");
+    bar.set_style(style);
+    bar.set_message(what.to_string());
+    bar
+}
+
+/// Replays the recording through the engine and returns the model document.
+pub(crate) fn run_replay(file: &Path, rec: &Recording, opts: &ParamArgs) -> Result<ModelJson> {
+    let p = opts.params(rec)?;
+    let out = pipeline::replay(rec, &p)
+        .with_context(|| format!("{}: inference failed", file.display()))?;
+    let name = file
+        .file_name()
+        .and_then(|n| n.to_str())
+        .unwrap_or("recording");
+    Ok(to_json(&out.model, rec, name, &p, "streaming"))
+}
+
+/// Runs inference and returns the model document.
+pub(crate) fn run_infer(
+    file: &Path,
+    rec: &Recording,
+    opts: &ParamArgs,
+    quiet: bool,
+) -> Result<ModelJson> {
+    let p = opts.params(rec)?;
+    let mode = opts.mode();
+    let bar = progress(quiet, "ranges");
+    let out = pipeline::infer_with(rec, &p, mode, &bar)
+        .with_context(|| format!("{}: inference failed", file.display()))?;
+    let name = file
+        .file_name()
+        .and_then(|n| n.to_str())
+        .unwrap_or("recording");
+    Ok(to_json(
+        &out.model,
+        rec,
+        name,
+        &p,
+        if mode == Mode::Exact {
+            "exact"
+        } else {
+            "streaming"
+        },
+    ))
+}
+
+pub(crate) fn json_bytes<T: serde::Serialize>(v: &T) -> Result<Vec<u8>> {
+    let mut b = serde_json::to_vec_pretty(v)?;
+    b.push(b'\n');
+    Ok(b)
+}
+
+pub(crate) fn synth_options(a: &SynthArgs) -> Result<SynthOptions> {
+    if a.rate <= 0.0 || a.frames == 0 {
+        bail!("--rate must be > 0 and --frames > 0");
+    }
+    Ok(SynthOptions {
+        rig: a.rig,
+        frames: a.frames,
+        rate: a.rate,
+        noise: a.noise,
+        gaps: a.gaps,
+        soft: a.soft,
+        seed: a.seed,
+        up: parse_axis(&a.up)?,
+    })
+}
+
+pub(crate) fn write_synth(
+    o: &SynthOptions,
+    trc_path: &Path,
+    truth_path: Option<&Path>,
+) -> Result<(Recording, Truth)> {
+    let (rec, truth) = synth::generate(o);
+    let name = trc_path
+        .file_name()
+        .and_then(|n| n.to_str())
+        .unwrap_or("synth.trc");
+    let ext = trc_path
+        .extension()
+        .and_then(|e| e.to_str())
+        .unwrap_or("trc")
+        .to_ascii_lowercase();
+    let bytes = match ext.as_str() {
+        "c3d" => fbm_host::c3d_write::render(&rec, fbm_host::c3d_write::Encoding::DEFAULT),
+        "csv" => fbm_host::csvfile::render(&rec).into_bytes(),
+        "trc" => trc::render(&rec, name).into_bytes(),
+        _ => bail!(
+            "{}: unknown output format `.{ext}`; use .trc, .c3d or .csv",
+            trc_path.display()
+        ),
+    };
+    write_atomic(trc_path, &bytes)?;
+    if let Some(t) = truth_path {
+        // Compact: joint trajectories are thousands of numbers.
+        write_atomic(t, &serde_json::to_vec(&truth)?)?;
+    }
+    Ok((rec, truth))
+}
+
+/// Writes to stdout; a closed pipe (`fbm … | head`) ends the output quietly.
+pub(crate) fn emit(text: &str) {
+    use std::io::Write;
+    let _ = std::io::stdout().lock().write_all(text.as_bytes());
+}
+
+pub(crate) fn score_text(s: &eval::Score) -> String {
+    let mut out = format!(
+        "ARI {:.4}, tree edges {}/{} ({:.1} %), {} markers scored\n",
+        s.ari,
+        s.edges_found,
+        s.edges_total,
+        100.0 * s.edge_share(),
+        s.scored
+    );
+    for (name, n, seg, share) in &s.per_segment {
+        let seg = seg.map(|x| x.to_string()).unwrap_or_else(|| "-".into());
+        out += &format!(
+            "  {name:<18} {n:>3} markers  -> segment {seg:>3} ({:.0} %)\n",
+            100.0 * share
+        );
+    }
+    out
+}
+
+pub(crate) fn demo(out: &Path) -> Result<()> {
+    let opts = Defaults::parse_from(["fbm"]).opts;
+    for (rig, name) in [(RigKind::Human, "human"), (RigKind::Quadruped, "quadruped")] {
+        let o = SynthOptions {
+            rig,
+            frames: 6000,
+            noise: 1.0,
+            gaps: 0.05,
+            soft: 2.0,
+            seed: 7,
+            up: SignedAxis::Y,
+            ..SynthOptions::default()
+        };
+        let trc_path = out.join(format!("{name}.trc"));
+        let truth_path = out.join(format!("{name}.truth.json"));
+        let (rec, truth) = write_synth(&o, &trc_path, Some(&truth_path))?;
+        let model = run_infer(&trc_path, &rec, &opts, true)?;
+        let model_path = out.join(format!("{name}.model.json"));
+        write_atomic(&model_path, &json_bytes(&model)?)?;
+        emit(&tree_text(&model));
+        emit(&score_text(&eval::score(&model, &truth)));
+        emit(&format!(
+            "  wrote {}, {} and {}\n\n",
+            trc_path.display(),
+            truth_path.display(),
+            model_path.display()
+        ));
+    }
+    Ok(())
+}
+
+/// Fastest of `repeat` timed runs of `f`, in seconds.
+pub(crate) fn fastest(repeat: usize, mut f: impl FnMut() -> Result<()>) -> Result<f64> {
+    let mut best = f64::INFINITY;
+    for _ in 0..repeat {
+        let t = std::time::Instant::now();
+        f()?;
+        best = best.min(t.elapsed().as_secs_f64());
+    }
+    Ok(best)
+}
+
+pub(crate) fn bench(file: &Path, repeat: usize, reference: &Path) -> Result<String> {
+    let rec = read_recording(file)?;
+    let p = Params {
+        convention_up: rec.convention_up,
+        ..Params::default()
+    };
+    let exact = fastest(repeat, || {
+        pipeline::infer(&rec, &p, Mode::Exact).map(|_| ())
+    })?;
+    let streaming = fastest(repeat, || {
+        pipeline::infer(&rec, &p, Mode::Streaming).map(|_| ())
+    })?;
+    let pair_frames = (fbm_nostd::pairs(rec.markers()) * rec.frames()) as f64;
+    let mut out = format!(
+        "{}: {} markers, {} frames ({} pair-frames), {} threads\n  fbm exact:     {:.3} s\n  fbm streaming: {:.3} s ({:.1} M pair-frames/s)\n",
+        file.display(),
+        rec.markers(),
+        rec.frames(),
+        pair_frames,
+        rayon::current_num_threads(),
+        exact,
+        streaming,
+        pair_frames / streaming / 1e6
+    );
+    let py = std::process::Command::new("python3")
+        .arg(reference)
+        .arg(file)
+        .output();
+    match py {
+        Ok(o) if o.status.success() => {
+            let text = String::from_utf8_lossy(&o.stdout);
+            let secs = text
+                .split(" in ")
+                .nth(1)
+                .and_then(|t| t.split(' ').next())
+                .and_then(|t| t.parse::<f64>().ok());
+            match secs {
+                Some(s) => {
+                    out += &format!(
+                        "  numpy + scikit-learn reference: {s:.3} s  ->  exact fbm {:.1}x faster\n",
+                        s / exact
+                    )
+                }
+                None => out += &format!("  reference printed no timing: {text}"),
+            }
+        }
+        Ok(o) => {
+            out += &format!(
+                "  reference failed: {}\n",
+                String::from_utf8_lossy(&o.stderr)
+                    .lines()
+                    .last()
+                    .unwrap_or("")
+            )
+        }
+        Err(e) => out += &format!("  reference not run (python3: {e})\n"),
+    }
+    Ok(out)
+}
