@@ -63,6 +63,25 @@ fn samples(data: &[Vec<String>], first: usize, m: usize, scale: f32) -> Vec<Opti
     out
 }
 
+/// The recording of both layouts: coordinates from column 2 on, Z up (as C3D, the format
+/// these exports come from).
+fn recording(
+    data: &[Vec<String>],
+    labels: Vec<String>,
+    rate: f32,
+    scale: f32,
+    units: &str,
+) -> Recording {
+    Recording {
+        samples: samples(data, 2, labels.len(), scale),
+        labels,
+        rate,
+        convention_up: SignedAxis::Z,
+        dropped: Vec::new(),
+        units: units.trim().to_string(),
+    }
+}
+
 /// Parses the plain layout.
 fn parse_plain(text: &str, name: &str) -> Result<Recording> {
     let mut rate = None;
@@ -124,14 +143,7 @@ fn parse_plain(text: &str, name: &str) -> Result<Recording> {
         Some(r) => r,
         None => rate_from_times(data, name)?,
     };
-    Ok(Recording {
-        samples: samples(data, 2, labels.len(), scale),
-        labels,
-        rate,
-        convention_up: SignedAxis::Z,
-        dropped: Vec::new(),
-        units,
-    })
+    Ok(recording(data, labels, rate, scale, &units))
 }
 
 fn rate_from_times(data: &[Vec<String>], name: &str) -> Result<f32> {
@@ -193,14 +205,7 @@ fn parse_nexus(text: &str, name: &str) -> Result<Recording> {
     if labels.is_empty() || data.is_empty() {
         bail!("{name}: the Trajectories block names no markers or has no data rows");
     }
-    Ok(Recording {
-        samples: samples(data, 2, labels.len(), scale),
-        labels,
-        rate,
-        convention_up: SignedAxis::Z,
-        dropped: Vec::new(),
-        units: units.trim().to_string(),
-    })
+    Ok(recording(data, labels, rate, scale, units))
 }
 
 /// Parses CSV text of either layout.
