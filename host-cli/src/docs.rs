@@ -8,25 +8,16 @@ use anyhow::{Context, Result};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-/// Recordings under `dir` that have a `<file>.truth.json` label map, sorted.
+/// Recordings under `dir` that have a `<file>.truth.json` label map beside them, sorted.
 pub fn labelled_recordings(dir: &Path) -> Vec<(PathBuf, PathBuf)> {
-    let mut out = Vec::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        let Ok(entries) = std::fs::read_dir(&d) else {
-            continue;
-        };
-        for e in entries.flatten() {
-            let p = e.path();
-            if p.is_dir() {
-                stack.push(p);
-            } else if let Some(name) = p.to_str().and_then(|s| s.strip_suffix(".truth.json")) {
-                out.push((PathBuf::from(name), p.clone()));
-            }
-        }
-    }
-    out.sort();
-    out
+    crate::batch::recordings(dir)
+        .into_iter()
+        .map(|r| {
+            let truth = PathBuf::from(format!("{}.truth.json", r.display()));
+            (r, truth)
+        })
+        .filter(|(_, t)| t.exists())
+        .collect()
 }
 
 /// Reads a truth file.

@@ -7,7 +7,6 @@ use fbm_host::eval;
 use fbm_host::io::write_atomic;
 use fbm_host::model_json::tree_text;
 use fbm_host::recording::Recording;
-use fbm_host::synth::Truth;
 use fbm_nostd::params::SignedAxis;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -271,14 +270,7 @@ fn run(cli: Cli) -> Result<()> {
             opts,
         } => {
             let rec = select.load(&file)?;
-            let text = std::fs::read_to_string(&truth)
-                .with_context(|| format!("{}: cannot read the truth file", truth.display()))?;
-            let t: Truth = serde_json::from_str(&text).with_context(|| {
-                format!(
-                    "{}: not a truth JSON (segments, parents, ignore)",
-                    truth.display()
-                )
-            })?;
+            let t = fbm_host::docs::read_truth(&truth)?;
             let model = run_infer(&file, &rec, &opts, quiet)?;
             emit(&tree_text(&model));
             emit(&score_text(&eval::score(&model, &t)));

@@ -1,12 +1,11 @@
-//! The host's multi-threaded streaming replay equals one core engine fed frame by frame, bit
-//! for bit; and the budget the CLI reports is what the core's types take.
+//! The host's multi-threaded streaming ranges equal one core engine fed frame by frame
+//! (`pipeline::replay`, what `fbm replay` runs), bit for bit; and the budget the CLI reports is what the core's types take.
 
 use fbm_host::budget::budget;
-use fbm_host::pipeline::{infer, Mode, HOST_CAPACITY};
+use fbm_host::pipeline::{infer, replay, Mode};
 use fbm_host::synth::{generate, RigKind, SynthOptions};
-use fbm_nostd::engine::{Engine, Storage};
-use fbm_nostd::ranges::{PairRanges, PairState};
-use fbm_nostd::{pairs, Params};
+use fbm_nostd::ranges::PairState;
+use fbm_nostd::Params;
 
 #[test]
 fn threaded_streaming_equals_the_engine() {
@@ -23,28 +22,12 @@ fn threaded_streaming_equals_the_engine() {
             ..Params::default()
         };
         let host = infer(&rec, &p, Mode::Streaming).unwrap();
-        let n = pairs(rec.markers());
-        let (mut table, mut ranges, mut scratch) = (
-            vec![PairState::EMPTY; n],
-            vec![PairRanges::UNKNOWN; n],
-            vec![0.0; n],
-        );
-        let storage = Storage {
-            pairs: &mut table,
-            ranges: &mut ranges,
-            scratch: &mut scratch,
-        };
-        let mut engine = Box::new(Engine::<HOST_CAPACITY>::new(p, rec.markers(), storage).unwrap());
-        for f in rec.iter_frames() {
-            engine.push_frame(f).unwrap();
-        }
-        let device = engine.finish().unwrap();
-        assert_eq!(*host.model, device, "models differ");
-        drop(engine);
+        let device = replay(&rec, &p).unwrap();
+        assert_eq!(host.model, device.model, "models differ");
         let same_bits = host
             .ranges
             .iter()
-            .zip(&ranges)
+            .zip(&device.ranges)
             .all(|(a, b)| a.e.to_bits() == b.e.to_bits() && a.c.to_bits() == b.c.to_bits());
         assert!(same_bits, "ranges differ");
     }
