@@ -3,8 +3,8 @@ baseline of docs/speed.md: numpy.nanpercentile for the ranges, sklearn GaussianM
 relationship classes (log domain, 4 components, as fbm's default), the paper's clustering and
 parent vote. It reads fbm's TRC files.
 
-    python3 docs/bench/reference.py RECORDING.trc
-prints the number of segments and the seconds spent.
+    python3 docs/bench/reference.py RECORDING.trc [REPEAT]
+prints the number of segments and the seconds spent (the fastest of REPEAT runs).
 """
 import sys
 import time
@@ -122,17 +122,24 @@ def parents(order, of, seeds, re, f=2):
     return parent
 
 
-def main(path):
-    labels, x = read_trc(path)
-    t0 = time.perf_counter()
+def infer(x):
     re, rc = ranges(x)
     te, tc = threshold(re), threshold(rc)
     order = tdcb(x)
     of, seeds = cluster(order, re, rc, te, tc)
     parents(order, of, seeds, re)
-    dt = time.perf_counter() - t0
-    print(f"{len(seeds)} segments in {dt:.3f} s (ranges, GMM, TDCB, clustering, parents; reading excluded)")
+    return seeds
+
+
+def main(path, repeat):
+    labels, x = read_trc(path)
+    best = float("inf")
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        seeds = infer(x)
+        best = min(best, time.perf_counter() - t0)
+    print(f"{len(seeds)} segments in {best:.3f} s (fastest of {repeat}; ranges, GMM, TDCB, clustering, parents; reading excluded)")
 
 
 if __name__ == "__main__":
-    main(sys.argv[1])
+    main(sys.argv[1], int(sys.argv[2]) if len(sys.argv) > 2 else 1)

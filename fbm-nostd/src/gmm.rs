@@ -2,7 +2,7 @@
 //!
 //! Initial means at the (2k+1)/2C quantiles of the sorted values, equal weights, a common
 //! initial variance; variance floor relative to the data; log-sum-exp with the maximum
-//! subtracted; a fixed iteration cap with an early stop on a tiny relative gain. Fixed
+//! subtracted; a fixed iteration cap with an early stop once the mean log-likelihood settles. Fixed
 //! summation order, no randomness: the same values give the same bits everywhere.
 
 use crate::error::Error;
@@ -55,7 +55,7 @@ fn log_component(w: f32, mean: f32, sd: f32, x: f32) -> f32 {
 /// One EM iterate with its per-component constants computed once.
 struct Iterate {
     mu: [f32; COMPONENTS],
-    sd: [f32; COMPONENTS],
+    inv_sd: [f32; COMPONENTS],
     scale: [f32; COMPONENTS],
 }
 
@@ -63,12 +63,14 @@ impl Iterate {
     #[allow(clippy::needless_range_loop)]
     fn new(w: &[f32; COMPONENTS], mu: &[f32; COMPONENTS], sd: &[f32; COMPONENTS]) -> Self {
         let mut scale = [0.0f32; COMPONENTS];
+        let mut inv_sd = [0.0f32; COMPONENTS];
         for k in 0..COMPONENTS {
             scale[k] = log_scale(w[k], sd[k]);
+            inv_sd[k] = 1.0 / sd[k];
         }
         Self {
             mu: *mu,
-            sd: *sd,
+            inv_sd,
             scale,
         }
     }
@@ -80,38 +82,116 @@ impl Iterate {
         let mut lp = [0.0f32; COMPONENTS];
         let mut max = f32::NEG_INFINITY;
         for k in 0..COMPONENTS {
-            let z = (x - self.mu[k]) / self.sd[k];
+            let z = (x - self.mu[k]) * self.inv_sd[k];
             lp[k] = self.scale[k] - 0.5 * z * z;
             max = max.max(lp[k]);
         }
         let mut sum = 0.0;
         for k in 0..COMPONENTS {
-            // exp of anything below −104 is 0 in f32: skip the call (same bits, far fewer calls
-            // when components are narrow and far apart, as in the log domain).
+            // The largest term is exp(0) = 1 exactly, and a term below e^-40 (4e-18) of it
+            // changes no sum that matters: no call for either (far fewer calls when components
+            // are narrow and far apart, as in the log domain).
             let d = lp[k] - max;
-            r[k] = if d < -104.0 { 0.0 } else { libm::expf(d) };
+            r[k] = if d == 0.0 {
+                1.0
+            } else if d < -20.0 {
+                0.0
+            } else {
+                libm::expf(d)
+            };
             sum += r[k];
         }
+        let inv = 1.0 / sum;
         for rk in r.iter_mut() {
-            *rk /= sum;
+            *rk *= inv;
         }
         (max, sum)
     }
 
-    fn log_likelihood(&self, x: f32, r: &mut [f32; COMPONENTS]) -> f32 {
+    /// Responsibilities for `x`, its log-likelihood added to `acc`.
+    fn accumulate(&self, x: f32, r: &mut [f32; COMPONENTS], acc: &mut LogSum) {
         let (max, sum) = self.responsibilities(x, r);
-        max + libm::logf(sum)
+        acc.add(max, sum);
     }
 }
 
-/// Fits the mixture to `values` (finite; sorted in place) with at most `max_iter` EM steps.
+/// Σ (max_i + ln sum_i) with one logarithm at the end: the sums (each in [1, C]) are
+/// multiplied and renormalised by their binary exponent whenever the product grows large.
+struct LogSum {
+    maxes: f32,
+    product: f32,
+    exponent: i32,
+}
+
+impl LogSum {
+    const RENORMALISE: f32 = 1.0e30;
+
+    fn new() -> Self {
+        Self {
+            maxes: 0.0,
+            product: 1.0,
+            exponent: 0,
+        }
+    }
+
+    fn add(&mut self, max: f32, sum: f32) {
+        self.maxes += max;
+        self.product *= sum;
+        if self.product > Self::RENORMALISE {
+            let (m, e) = libm::frexpf(self.product);
+            self.product = m;
+            self.exponent += e;
+        }
+    }
+
+    fn value(&self) -> f32 {
+        self.maxes + libm::logf(self.product) + self.exponent as f32 * core::f32::consts::LN_2
+    }
+}
+
+/// Runs two independent computations, in turn or at once: the two EM starts of a fit are
+/// independent, so a host with threads may run them concurrently (same values, same bits).
+pub trait Join {
+    /// Runs `a` and `b` and returns both results.
+    fn join<A: Send, B: Send>(
+        &self,
+        a: impl FnOnce() -> A + Send,
+        b: impl FnOnce() -> B + Send,
+    ) -> (A, B);
+}
+
+/// [`Join`] in turn, on the calling thread (the device's choice).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Serial;
+
+impl Join for Serial {
+    fn join<A: Send, B: Send>(
+        &self,
+        a: impl FnOnce() -> A + Send,
+        b: impl FnOnce() -> B + Send,
+    ) -> (A, B) {
+        (a(), b())
+    }
+}
+
+/// When EM stops.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Em {
+    /// Iteration cap.
+    pub iterations: u16,
+    /// Stop once the mean log-likelihood per value changes by less than this (scikit-learn's
+    /// `tol`, whose default is 1e-3).
+    pub tolerance: f32,
+}
+
+/// Fits the mixture to `values` (finite; sorted in place) with the EM stopping rule `em`.
 ///
 /// EM runs from two fixed starts and the fit with the higher likelihood wins (the first on a
 /// tie): means at the (2k+1)/2C quantiles of the values (DESIGN §4), and means equally spaced
 /// over the span of the values. The quantile start puts every mean among the many
 /// different-segment pairs when same-segment pairs are only a few per cent of all pairs, and
 /// EM then stays in that local optimum; the span start sees the small tight class.
-pub fn fit(values: &mut [f32], max_iter: u16) -> Result<Gmm, Error> {
+pub fn fit(values: &mut [f32], em: Em, join: &impl Join) -> Result<Gmm, Error> {
     if values.is_empty() || values.iter().any(|v| !v.is_finite()) {
         return Err(Error::NoCommonSamples);
     }
@@ -125,8 +205,11 @@ pub fn fit(values: &mut [f32], max_iter: u16) -> Result<Gmm, Error> {
         quantile_means[k] = percentile_type7(count, q, |i| values[i as usize]);
         span_means[k] = lo + q * (hi - lo);
     }
-    let a = fit_from(values, quantile_means, max_iter);
-    let b = fit_from(values, span_means, max_iter);
+    let values = &*values;
+    let (a, b) = join.join(
+        || fit_from(values, quantile_means, em),
+        || fit_from(values, span_means, em),
+    );
     Ok(if b.log_likelihood > a.log_likelihood {
         b
     } else {
@@ -135,7 +218,7 @@ pub fn fit(values: &mut [f32], max_iter: u16) -> Result<Gmm, Error> {
 }
 
 /// EM from the given initial means (equal weights, common variance var/C).
-fn fit_from(values: &[f32], init: [f32; COMPONENTS], max_iter: u16) -> Gmm {
+fn fit_from(values: &[f32], init: [f32; COMPONENTS], em: Em) -> Gmm {
     let n = values.len() as f32;
     let mean = values.iter().sum::<f32>() / n;
     let var = values.iter().map(|v| (v - mean) * (v - mean)).sum::<f32>() / n;
@@ -146,58 +229,49 @@ fn fit_from(values: &[f32], init: [f32; COMPONENTS], max_iter: u16) -> Gmm {
     let mut last_ll = f32::NEG_INFINITY;
     let mut iterations = 0;
     let mut r = [0.0f32; COMPONENTS];
-    for _ in 0..max_iter {
+    for _ in 0..em.iterations {
         iterations += 1;
-        // Pass 1: responsibilities, weights, means.
+        // One pass: responsibilities, their sums, and first and second moments about the
+        // current means (shifted sums: no cancellation, since the new mean is near the old).
         let mut rs = [0.0f32; COMPONENTS];
-        let mut sx = [0.0f32; COMPONENTS];
-        let mut ll = 0.0f32;
+        let mut sd1 = [0.0f32; COMPONENTS];
+        let mut sd2 = [0.0f32; COMPONENTS];
+        let mut acc = LogSum::new();
         let it = Iterate::new(&w, &mu, &sd);
         for &x in values.iter() {
-            ll += it.log_likelihood(x, &mut r);
+            it.accumulate(x, &mut r, &mut acc);
             for k in 0..COMPONENTS {
+                let d = x - mu[k];
+                let rd = r[k] * d;
                 rs[k] += r[k];
-                sx[k] += r[k] * x;
-            }
-        }
-        let mut new_mu = mu;
-        for k in 0..COMPONENTS {
-            if rs[k] > MIN_WEIGHT * n {
-                new_mu[k] = sx[k] / rs[k];
-            }
-        }
-        // Pass 2: variances about the new means (same responsibilities, two-pass for accuracy).
-        let mut sq = [0.0f32; COMPONENTS];
-        for &x in values.iter() {
-            it.responsibilities(x, &mut r);
-            for k in 0..COMPONENTS {
-                let d = x - new_mu[k];
-                sq[k] += r[k] * d * d;
+                sd1[k] += rd;
+                sd2[k] += rd * d;
             }
         }
         for k in 0..COMPONENTS {
             if rs[k] > MIN_WEIGHT * n {
+                let shift = sd1[k] / rs[k];
+                mu[k] += shift;
                 w[k] = rs[k] / n;
-                sd[k] = libm::sqrtf((sq[k] / rs[k]).max(floor));
+                sd[k] = libm::sqrtf((sd2[k] / rs[k] - shift * shift).max(floor));
             } else {
                 w[k] = MIN_WEIGHT;
             }
         }
-        mu = new_mu;
-        let ll = ll / n;
+        let ll = acc.value() / n;
         let gain = ll - last_ll;
         last_ll = ll;
-        if gain.is_finite() && gain.abs() < 1e-7 * ll.abs().max(1.0) {
+        if gain.is_finite() && gain.abs() < em.tolerance {
             break;
         }
     }
     // The likelihood of the final parameters, so both starts are compared on equal terms.
     let it = Iterate::new(&w, &mu, &sd);
-    let final_ll = values
-        .iter()
-        .map(|&x| it.log_likelihood(x, &mut r))
-        .sum::<f32>()
-        / n;
+    let mut acc = LogSum::new();
+    for &x in values.iter() {
+        it.accumulate(x, &mut r, &mut acc);
+    }
+    let final_ll = acc.value() / n;
     sorted(Gmm {
         weights: w,
         means: mu,
@@ -235,6 +309,13 @@ mod tests {
     use super::*;
     extern crate std;
     use std::vec::Vec;
+
+    fn em(iterations: u16) -> Em {
+        Em {
+            iterations,
+            tolerance: 1e-7,
+        }
+    }
 
     /// Deterministic standard normal deviates (Box–Muller on a Weyl sequence).
     fn normals(n: usize) -> Vec<f32> {
@@ -285,7 +366,7 @@ mod tests {
             (0.25, 6.0, 0.5),
             (0.25, 10.0, 0.4),
         ];
-        let g = fit(&mut mixture(&truth, 4000), 500).unwrap();
+        let g = fit(&mut mixture(&truth, 4000), em(500), &Serial).unwrap();
         assert_recovers(&truth, &g);
         assert!(g.iterations < 500);
     }
@@ -299,7 +380,7 @@ mod tests {
             (0.4, 6.2, 0.35),
             (0.2, 6.8, 0.2),
         ];
-        let g = fit(&mut mixture(&truth, 4000), 200).unwrap();
+        let g = fit(&mut mixture(&truth, 4000), em(200), &Serial).unwrap();
         assert!((g.weights[0] - 0.05).abs() < 0.005, "{g:?}");
         assert!((g.means[0] - 2.3).abs() < 0.01, "{g:?}");
         assert!((g.sds[0] - 0.04).abs() < 0.01, "{g:?}");
@@ -308,13 +389,13 @@ mod tests {
     #[test]
     fn degenerate_inputs_do_not_panic() {
         let mut one = [3.0f32];
-        let g = fit(&mut one, 50).unwrap();
+        let g = fit(&mut one, em(50), &Serial).unwrap();
         assert!(g.means.iter().all(|m| m.is_finite()));
         let mut same = [2.0f32; 40];
-        let g = fit(&mut same, 50).unwrap();
+        let g = fit(&mut same, em(50), &Serial).unwrap();
         assert!(g.sds.iter().all(|s| s.is_finite() && *s > 0.0));
-        assert!(fit(&mut [], 10).is_err());
-        assert!(fit(&mut [1.0, f32::NAN], 10).is_err());
+        assert!(fit(&mut [], em(10), &Serial).is_err());
+        assert!(fit(&mut [1.0, f32::NAN], em(10), &Serial).is_err());
     }
 
     #[test]
@@ -322,6 +403,6 @@ mod tests {
         let mut a: Vec<f32> = normals(999).iter().map(|x| x * 3.0 + 1.0).collect();
         let mut b = a.clone();
         b.reverse();
-        assert_eq!(fit(&mut a, 200).unwrap(), fit(&mut b, 200).unwrap());
+        assert_eq!(fit(&mut a, em(200), &Serial).unwrap(), fit(&mut b, em(200), &Serial).unwrap());
     }
 }

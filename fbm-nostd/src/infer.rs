@@ -4,6 +4,7 @@
 
 use crate::cluster::{self, Thresholds, NONE};
 use crate::error::Error;
+use crate::gmm::{Join, Serial};
 use crate::model::{MarkerStatus, Measure, Model, Segment, Warning};
 use crate::params::{CoherenceRule, Params};
 use crate::parents::{self, Clusters};
@@ -28,6 +29,18 @@ pub fn infer_from_ranges<const M: usize>(
     params: &Params,
     ranges: &[PairRanges],
     scratch: &mut [f32],
+) -> Result<Model<M>, Error> {
+    infer_from_ranges_with(summary, params, ranges, scratch, &Serial)
+}
+
+/// [`infer_from_ranges`] with the mixture fits' independent EM starts run by `join` (a host
+/// passes a thread pool's join; the model is the same bit for bit).
+pub fn infer_from_ranges_with<const M: usize>(
+    summary: &MarkerSummary<M>,
+    params: &Params,
+    ranges: &[PairRanges],
+    scratch: &mut [f32],
+    join: &impl Join,
 ) -> Result<Model<M>, Error> {
     params.validate()?;
     let m = summary.markers;
@@ -57,7 +70,7 @@ pub fn infer_from_ranges<const M: usize>(
     if used.len() < 3 {
         return Err(Error::TooFewMarkers { usable: used.len() });
     }
-    let (range_e, range_c) = relationships(summary, params, &r, &used, scratch, &mut model)?;
+    let (range_e, range_c) = relationships(summary, params, &r, &used, scratch, &mut model, join)?;
     model.range_e = range_e;
     model.range_c = range_c;
     if used.iter().any(|&i| !summary.steady_known[i as usize]) {
@@ -189,6 +202,7 @@ fn relationships<const M: usize>(
     used: &[u16],
     scratch: &mut [f32],
     model: &mut Model<M>,
+    join: &impl Join,
 ) -> Result<(Relationship, Relationship), Error> {
     let (n, unknown) = collect(r, used, Measure::Distance, scratch);
     if n == 0 {
@@ -212,7 +226,8 @@ fn relationships<const M: usize>(
         p.s_r,
         p.crossing,
         p.natural_break,
-        p.em_iterations,
+        p.em(),
+        join,
     )?;
     let (n, _) = collect(r, used, Measure::Coherence, scratch);
     if n == 0 {
@@ -224,7 +239,8 @@ fn relationships<const M: usize>(
         p.s_g,
         p.crossing,
         p.natural_break,
-        p.em_iterations,
+        p.em(),
+        join,
     )?;
     if p.coherence_rule == CoherenceRule::Calibrated {
         let k = same_by_distance(r, used, e.threshold, scratch);

@@ -100,6 +100,8 @@ pub struct Params {
     pub domain: Domain,
     /// EM iteration cap.
     pub em_iterations: u16,
+    /// EM stops once the mean log-likelihood per value changes by less than this.
+    pub em_tolerance: f32,
     /// Rule for T_C.
     pub coherence_rule: CoherenceRule,
     /// Kind of o(g1, g2).
@@ -124,6 +126,9 @@ pub struct Params {
     pub min_common: u32,
 }
 
+/// Default EM tolerance (see docs/speed.md for how it was chosen).
+const EM_TOLERANCE: f32 = 1e-5;
+
 impl Default for Params {
     fn default() -> Self {
         Self {
@@ -137,6 +142,7 @@ impl Default for Params {
             candidates: 2,
             domain: Domain::Log,
             em_iterations: 200,
+            em_tolerance: EM_TOLERANCE,
             coherence_rule: CoherenceRule::Calibrated,
             crossing: Crossing::Balanced,
             natural_break: true,
@@ -153,6 +159,14 @@ impl Default for Params {
 }
 
 impl Params {
+    /// The EM stopping rule of these parameters.
+    pub fn em(&self) -> crate::gmm::Em {
+        crate::gmm::Em {
+            iterations: self.em_iterations,
+            tolerance: self.em_tolerance,
+        }
+    }
+
     /// These parameters with the paper's method as written (Skurowski & Pawlyta 2016 §3.2):
     /// GMM on the ranges themselves, o(g1, g2) of the weighted components, no gap search,
     /// T_C by eq. 9 alone.
@@ -196,6 +210,9 @@ impl Params {
         }
         if self.em_iterations == 0 {
             return Err(Error::InvalidParameter("em_iterations must be > 0"));
+        }
+        if !(self.em_tolerance.is_finite() && self.em_tolerance >= 0.0) {
+            return Err(Error::InvalidParameter("em_tolerance must be finite and >= 0"));
         }
         if !(0.0..=1.0).contains(&self.min_visibility) {
             return Err(Error::InvalidParameter("min_visibility must be in [0, 1]"));

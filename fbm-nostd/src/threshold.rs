@@ -132,7 +132,8 @@ pub fn relationship(
     s: f32,
     kind: Crossing,
     use_break: bool,
-    max_iter: u16,
+    em: gmm::Em,
+    join: &impl gmm::Join,
 ) -> Result<Relationship, Error> {
     if values.is_empty() {
         return Err(Error::NoCommonSamples);
@@ -145,7 +146,7 @@ pub fn relationship(
             *v = libm::logf(v.max(floor));
         }
     }
-    let g = gmm::fit(values, max_iter)?;
+    let g = gmm::fit(values, em, join)?;
     let o = o12(&g, kind);
     let back = |x: f32| match domain {
         Domain::Linear => x,

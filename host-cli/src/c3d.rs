@@ -276,7 +276,6 @@ pub fn parse(b: &[u8], name: &str) -> Result<Recording> {
         .collect();
     let mut keep = Vec::new();
     let mut dropped = Vec::new();
-    let mut seen: BTreeMap<String, usize> = BTreeMap::new();
     for (i, l) in labels.iter().enumerate() {
         let reason = if non_marker.contains(l) {
             Some("a computed quantity (listed in a POINT group of non-marker channels)")
@@ -296,19 +295,11 @@ pub fn parse(b: &[u8], name: &str) -> Result<Recording> {
                 },
                 r.to_string(),
             )),
-            None => {
-                // Duplicate labels are made unique.
-                let n = seen.entry(l.clone()).or_insert(0);
-                *n += 1;
-                let label = if *n > 1 {
-                    format!("{l}#{n}")
-                } else {
-                    l.clone()
-                };
-                keep.push((i, label));
-            }
+            None => keep.push((i, l.clone())),
         }
     }
+    let mut kept: Vec<String> = keep.iter().map(|(_, l)| l.clone()).collect();
+    let renamed = crate::recording::unique_labels(&mut kept);
     let mut samples = Vec::with_capacity(frames * keep.len());
     let read = |at: usize| -> f32 {
         if float {
@@ -327,11 +318,12 @@ pub fn parse(b: &[u8], name: &str) -> Result<Recording> {
         }
     }
     Ok(Recording {
-        labels: keep.into_iter().map(|(_, l)| l).collect(),
+        labels: kept,
         rate,
         samples,
         convention_up: SignedAxis::Z,
         dropped,
+        renamed,
         units,
     })
 }

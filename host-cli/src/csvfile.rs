@@ -78,6 +78,7 @@ fn recording(
         rate,
         convention_up: SignedAxis::Z,
         dropped: Vec::new(),
+        renamed: Vec::new(),
         units: units.trim().to_string(),
     }
 }
@@ -278,6 +279,7 @@ mod tests {
             ],
             convention_up: SignedAxis::Z,
             dropped: vec![],
+            renamed: Vec::new(),
             units: "mm".into(),
         };
         assert_eq!(parse(&render(&rec), "x.csv").unwrap(), rec);

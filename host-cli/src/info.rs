@@ -24,6 +24,15 @@ pub struct ExcludedInfo {
     pub reason: String,
 }
 
+/// A label the reader changed.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct RenamedInfo {
+    /// The label in the file (empty for an unnamed column).
+    pub label: String,
+    /// The label used.
+    pub used: String,
+}
+
 /// The summary of a recording.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Info {
@@ -41,6 +50,8 @@ pub struct Info {
     pub markers: Vec<MarkerInfo>,
     /// Channels left out.
     pub excluded: Vec<ExcludedInfo>,
+    /// Labels made usable (empty) or distinct (repeated).
+    pub renamed: Vec<RenamedInfo>,
 }
 
 /// Summarises `rec`.
@@ -76,6 +87,14 @@ pub fn info(rec: &Recording, file: &str) -> Info {
                 reason: r.clone(),
             })
             .collect(),
+        renamed: rec
+            .renamed
+            .iter()
+            .map(|(l, u)| RenamedInfo {
+                label: l.clone(),
+                used: u.clone(),
+            })
+            .collect(),
     }
 }
 
@@ -102,6 +121,14 @@ pub fn text(i: &Info) -> String {
     }
     for e in &i.excluded {
         let _ = writeln!(s, "  excluded: {} ({})", e.label, e.reason);
+    }
+    for r in &i.renamed {
+        let why = if r.label.is_empty() {
+            "the column has no label".to_string()
+        } else {
+            format!("`{}` appears more than once", r.label)
+        };
+        let _ = writeln!(s, "  renamed: {} ({why})", r.used);
     }
     s
 }

@@ -10,6 +10,7 @@ pub mod check;
 pub mod csvfile;
 pub mod docs;
 pub mod eval;
+pub mod exact;
 pub mod info;
 pub mod io;
 pub mod model_json;

@@ -230,6 +230,7 @@ fn run(cli: Cli) -> Result<()> {
                 samples: vec![],
                 convention_up: SignedAxis::Z,
                 dropped: vec![],
+                renamed: Vec::new(),
                 units: String::new(),
             };
             let rows = fbm_host::batch::batch(&dir, &opts.params(&probe)?, opts.mode());

@@ -51,6 +51,8 @@ pub struct ParamsJson {
     pub coherence_rule: String,
     /// EM iteration cap.
     pub em_iterations: u16,
+    /// EM stopping tolerance (change of mean log-likelihood per value).
+    pub em_tolerance: f32,
     /// `auto` or a signed axis.
     pub up: String,
     /// Root marker label.
@@ -216,6 +218,7 @@ fn params_json(p: &Params, mode: &str, labels: &[String]) -> ParamsJson {
             CoherenceRule::Calibrated => "calibrated".into(),
         },
         em_iterations: p.em_iterations,
+        em_tolerance: p.em_tolerance,
         up: match p.up {
             Up::Auto => "auto".into(),
             Up::Fixed(a) => axis_name(a),
@@ -291,6 +294,10 @@ pub fn to_json(
     if model.warnings_dropped > 0 {
         warnings.push(format!("{} more warnings not kept", model.warnings_dropped));
     }
+    warnings.extend(rec.renamed.iter().map(|(l, u)| match l.is_empty() {
+        true => format!("an unlabelled column was named {u}"),
+        false => format!("label {l} appears more than once; this column is {u}"),
+    }));
     ModelJson {
         format: FORMAT.into(),
         source: Source {

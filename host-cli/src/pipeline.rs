@@ -4,11 +4,13 @@
 
 use crate::recording::Recording;
 use anyhow::Result;
-use fbm_nostd::infer::infer_from_ranges;
+use fbm_nostd::gmm::Join;
+use fbm_nostd::infer::infer_from_ranges_with;
 use fbm_nostd::params::Params;
-use fbm_nostd::ranges::{self, percentile_type7, MarkerSample, PairRanges, PairState, RangeConfig};
+use fbm_nostd::ranges::{self, MarkerSample, PairRanges, PairState, RangeConfig};
+pub use crate::exact::{exact_ranges, exact_ranges_with};
 use fbm_nostd::steady::{MarkerSummary, Tracker};
-use fbm_nostd::{pair_at, pairs, Model};
+use fbm_nostd::{pairs, Model};
 use indicatif::ProgressBar;
 use rayon::prelude::*;
 
@@ -25,6 +27,19 @@ pub enum Mode {
     Exact,
     /// The core's bounded-memory estimators, as a device computes them.
     Streaming,
+}
+
+/// [`Join`] on rayon's pool: the two EM starts of each mixture fit run at once.
+pub struct Threads;
+
+impl Join for Threads {
+    fn join<A: Send, B: Send>(
+        &self,
+        a: impl FnOnce() -> A + Send,
+        b: impl FnOnce() -> B + Send,
+    ) -> (A, B) {
+        rayon::join(a, b)
+    }
 }
 
 /// Everything inference produced: the model and the ranges it was built on.
@@ -50,72 +65,6 @@ pub fn marker_pass(
         all.extend_from_slice(tracker.push(frame)?);
     }
     Ok((Box::new(tracker.summary().clone()), all))
-}
-
-/// Type-7 percentile of `v` (reordered, non-empty) at `p`: the two order statistics it needs
-/// are found by selection instead of sorting everything.
-fn select_percentile(v: &mut [f32], p: f32) -> f32 {
-    let n = v.len() as u32;
-    let i = (((n - 1) as f32 * p) as usize).min(v.len() - 1);
-    let (_, &mut lower, upper) = v.select_nth_unstable_by(i, f32::total_cmp);
-    let next = upper
-        .iter()
-        .copied()
-        .min_by(f32::total_cmp)
-        .unwrap_or(lower);
-    percentile_type7(n, p, |k| if k as usize == i { lower } else { next })
-}
-
-/// Type-7 percentiles of `v` (reordered, non-empty) at `lo` and `hi`.
-fn percentiles(v: &mut [f32], lo: f32, hi: f32) -> (f32, f32) {
-    (select_percentile(v, lo), select_percentile(v, hi))
-}
-
-/// Exact ranges of pair (a, b) from every frame's samples, with `buf` as O(N) scratch.
-fn exact_pair(
-    samples: &[MarkerSample],
-    m: usize,
-    a: usize,
-    b: usize,
-    p: &Params,
-    buf: &mut Vec<f32>,
-) -> PairRanges {
-    let mut measure = |f: fn(&MarkerSample, &MarkerSample) -> Option<f32>,
-                       lv: fbm_nostd::params::Levels| {
-        buf.clear();
-        buf.extend(samples.chunks_exact(m).filter_map(|fr| f(&fr[a], &fr[b])));
-        let n = buf.len() as u32;
-        let lh = (n > 0).then(|| percentiles(buf, lv.lo, lv.hi));
-        ranges::range_of(lh, n, p.min_common)
-    };
-    PairRanges {
-        e: measure(ranges::distance, p.levels_e),
-        c: measure(ranges::cosine, p.levels_c),
-    }
-}
-
-/// Exact ranges of every pair, pairs spread over all cores.
-pub fn exact_ranges(samples: &[MarkerSample], m: usize, p: &Params) -> Vec<PairRanges> {
-    exact_ranges_with(samples, m, p, &ProgressBar::hidden())
-}
-
-/// [`exact_ranges`], advancing `bar` by one per pair.
-pub fn exact_ranges_with(
-    samples: &[MarkerSample],
-    m: usize,
-    p: &Params,
-    bar: &ProgressBar,
-) -> Vec<PairRanges> {
-    bar.set_length(pairs(m) as u64);
-    (0..pairs(m))
-        .into_par_iter()
-        .map_init(Vec::new, |buf, k| {
-            let (a, b) = pair_at(m, k);
-            let r = exact_pair(samples, m, a, b, p, buf);
-            bar.inc(1);
-            r
-        })
-        .collect()
 }
 
 /// Streaming ranges: the pair table split in chunks, each chunk fed every frame in order
@@ -194,7 +143,7 @@ pub fn infer_with(
 ) -> Result<Outcome> {
     let (summary, ranges) = prepare_with(rec, params, mode, bar)?;
     let mut scratch = vec![0.0f32; ranges.len()];
-    let model = Box::new(infer_from_ranges(&summary, params, &ranges, &mut scratch)?);
+    let model = Box::new(infer_from_ranges_with(&summary, params, &ranges, &mut scratch, &Threads)?);
     Ok(Outcome { model, ranges })
 }
 
@@ -224,3 +173,4 @@ pub fn replay(rec: &Recording, params: &Params) -> Result<Outcome> {
     drop(engine);
     Ok(Outcome { model, ranges })
 }
+

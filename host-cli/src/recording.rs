@@ -15,6 +15,8 @@ pub struct Recording {
     pub convention_up: SignedAxis,
     /// Channels of the file that are not markers and were left out: (label, reason).
     pub dropped: Vec<(String, String)>,
+    /// Labels the reader had to change (empty or duplicate): (label in the file, label used).
+    pub renamed: Vec<(String, String)>,
     /// Coordinate units the file declared (samples are always converted to mm).
     pub units: String,
 }
@@ -40,6 +42,27 @@ impl Recording {
     pub fn iter_frames(&self) -> impl Iterator<Item = &[Option<[f32; 3]>]> {
         self.samples.chunks_exact(self.markers().max(1))
     }
+}
+
+/// Makes every label usable and distinct: an empty one becomes `M<column>` (1-based), a
+/// repeated one `<label>#<n>`. Returns the changes as (label in the file, label used).
+pub fn unique_labels(labels: &mut [String]) -> Vec<(String, String)> {
+    let mut seen = std::collections::BTreeMap::<String, usize>::new();
+    let mut renamed = Vec::new();
+    for (i, l) in labels.iter_mut().enumerate() {
+        let base = if l.is_empty() {
+            format!("M{}", i + 1)
+        } else {
+            l.clone()
+        };
+        let n = seen.entry(base.clone()).or_insert(0);
+        *n += 1;
+        let used = if *n > 1 { format!("{base}#{n}") } else { base };
+        if used != *l {
+            renamed.push((std::mem::replace(l, used.clone()), used));
+        }
+    }
+    renamed
 }
 
 /// Which markers and frames of a recording to use (`--markers`, `--exclude`, `--frames`).
@@ -113,6 +136,7 @@ impl Recording {
             samples,
             convention_up: self.convention_up,
             dropped,
+            renamed: self.renamed.clone(),
             units: self.units.clone(),
         })
     }
@@ -130,6 +154,7 @@ mod tests {
             samples: (0..12).map(|i| Some([i as f32, 0.0, 0.0])).collect(),
             convention_up: SignedAxis::Z,
             dropped: vec![],
+            renamed: Vec::new(),
             units: "mm".into(),
         };
         let sel = Selection {

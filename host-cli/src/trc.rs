@@ -1,7 +1,15 @@
-//! TRC (OpenSim / Motion Analysis) reader and writer: tab-separated, `Units` mm, cm or m,
-//! empty or NaN fields are missing samples.
+//! TRC (OpenSim / Motion Analysis Cortex / Vicon Nexus exports) reader and writer.
+//!
+//! Accepted variants, all seen in exported files: tab- or whitespace-separated cells; a byte
+//! order mark; CRLF line ends; `Units` mm, cm or m (also spelled out); `DataRate` missing but
+//! `CameraRate` given; label cells aligned every third column (with the two blank cells after
+//! each label) or, in whitespace-separated files, one after another; empty label cells (named
+//! `M<column>` and reported), repeated labels (made unique and reported); `NumMarkers`
+//! disagreeing with the columns (the label and `X1 Y1 Z1 …` rows win); a blank line before
+//! the data; short rows (blank trailing columns); missing samples as empty fields, `NaN`, or
+//! exactly (0, 0, 0).
 
-use crate::recording::Recording;
+use crate::recording::{unique_labels, Recording};
 use anyhow::{bail, Context, Result};
 use fbm_nostd::params::SignedAxis;
 use std::fmt::Write as _;
@@ -10,80 +18,88 @@ use std::path::Path;
 /// Millimetres per unit of a `Units` field.
 fn unit_scale(units: &str) -> Option<f32> {
     match units.trim().to_ascii_lowercase().as_str() {
-        "mm" | "" => Some(1.0),
-        "cm" => Some(10.0),
-        "m" => Some(1000.0),
+        "mm" | "" | "millimeters" | "millimetres" => Some(1.0),
+        "cm" | "centimeters" | "centimetres" => Some(10.0),
+        "m" | "meters" | "metres" => Some(1000.0),
         _ => None,
     }
 }
 
+/// How the cells of a file are separated.
+#[derive(Clone, Copy, PartialEq)]
+enum Cells {
+    Tabs,
+    Whitespace,
+}
+
+impl Cells {
+    fn split(self, line: &str) -> Vec<&str> {
+        match self {
+            Cells::Tabs => line.split('\t').map(str::trim).collect(),
+            Cells::Whitespace => line.split_whitespace().collect(),
+        }
+    }
+}
+
+/// Marker labels from the label row (line 4) and the coordinate row (line 5).
+fn marker_labels(cells: Cells, label_row: &str, coord_row: &str) -> Vec<String> {
+    let row = cells.split(label_row);
+    let mut labels: Vec<String> = match cells {
+        // Aligned: a label above each X column, blank cells above Y and Z.
+        Cells::Tabs => row.iter().skip(2).step_by(3).map(|l| l.to_string()).collect(),
+        Cells::Whitespace => row.iter().skip(2).map(|l| l.to_string()).collect(),
+    };
+    while labels.last().is_some_and(|l| l.is_empty()) {
+        labels.pop();
+    }
+    let coords = cells
+        .split(coord_row)
+        .iter()
+        .filter(|c| !c.is_empty())
+        .count()
+        / 3;
+    if coords > labels.len() {
+        labels.resize(coords, String::new());
+    }
+    labels
+}
+
 /// Parses TRC text; `name` is used in messages.
 pub fn parse(text: &str, name: &str) -> Result<Recording> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let lines: Vec<&str> = text.lines().collect();
-    if lines.len() < 5 || !lines[0].starts_with("PathFileType") {
+    if lines.len() < 5 || !lines[0].trim_start().starts_with("PathFileType") {
         bail!("{name}: not a TRC file (the first line must start with `PathFileType`, and 5 header lines are needed)");
     }
-    let keys: Vec<&str> = lines[1].split('\t').map(str::trim).collect();
-    let vals: Vec<&str> = lines[2].split('\t').map(str::trim).collect();
+    let cells = if lines[1].contains('\t') {
+        Cells::Tabs
+    } else {
+        Cells::Whitespace
+    };
+    let keys = cells.split(lines[1]);
+    let vals = cells.split(lines[2]);
     let get = |k: &str| {
         keys.iter()
             .position(|x| x.eq_ignore_ascii_case(k))
             .and_then(|i| vals.get(i).copied())
+            .filter(|v| !v.is_empty())
     };
+    let number = |v: &str| v.split_whitespace().next()?.parse::<f32>().ok();
     let rate: f32 = get("DataRate")
-        .or_else(|| get("CameraRate"))
-        .and_then(|v| v.parse().ok())
-        .with_context(|| format!("{name}: line 3 has no readable DataRate"))?;
+        .and_then(number)
+        .or_else(|| get("CameraRate").and_then(number))
+        .with_context(|| {
+            format!("{name}: line 3 has no readable DataRate or CameraRate; add the frame rate in Hz there")
+        })?;
     let units = get("Units").unwrap_or("mm");
     let scale = unit_scale(units)
         .with_context(|| format!("{name}: unknown Units `{units}` (expected mm, cm or m)"))?;
-    let label_cells: Vec<&str> = lines[3].split('\t').collect();
-    let mut labels = Vec::new();
-    let mut c = 2;
-    while c < label_cells.len() {
-        let l = label_cells[c].trim();
-        if !l.is_empty() {
-            labels.push(l.to_string());
-        }
-        c += 3;
-    }
-    let declared = get("NumMarkers").and_then(|v| v.parse::<usize>().ok());
-    if let Some(d) = declared {
-        if d < labels.len() {
-            labels.truncate(d);
-        }
-    }
+    let mut labels = marker_labels(cells, lines[3], lines[4]);
     if labels.is_empty() {
-        bail!("{name}: line 4 names no markers");
+        bail!("{name}: line 4 names no markers and line 5 has no X1 Y1 Z1 columns");
     }
-    let m = labels.len();
-    let mut samples = Vec::new();
-    for (ln, line) in lines.iter().enumerate().skip(5) {
-        if line.trim().is_empty() {
-            continue;
-        }
-        let cells: Vec<&str> = line.split('\t').collect();
-        if cells[0].trim().parse::<f64>().is_err() {
-            bail!(
-                "{name}: line {}: frame number `{}` is not a number",
-                ln + 1,
-                cells[0].trim()
-            );
-        }
-        for k in 0..m {
-            let xyz: Option<Vec<f32>> = (0..3)
-                .map(|d| {
-                    cells
-                        .get(2 + 3 * k + d)
-                        .and_then(|v| v.trim().parse::<f32>().ok())
-                })
-                .collect();
-            samples.push(
-                xyz.filter(|v| v.iter().all(|x| x.is_finite()))
-                    .map(|v| [v[0] * scale, v[1] * scale, v[2] * scale]),
-            );
-        }
-    }
+    let renamed = unique_labels(&mut labels);
+    let samples = rows(&lines[5..], cells, labels.len(), scale, name)?;
     if samples.is_empty() {
         bail!("{name}: the header is there but no data rows follow");
     }
@@ -93,8 +109,45 @@ pub fn parse(text: &str, name: &str) -> Result<Recording> {
         samples,
         convention_up: SignedAxis::Y,
         dropped: Vec::new(),
-        units: units.trim().to_string(),
+        renamed,
+        units: units.to_string(),
     })
+}
+
+/// The data rows (from line 6 on): `m` samples each, in mm.
+fn rows(
+    lines: &[&str],
+    cells: Cells,
+    m: usize,
+    scale: f32,
+    name: &str,
+) -> Result<Vec<Option<[f32; 3]>>> {
+    let mut samples = Vec::with_capacity(lines.len() * m);
+    for (ln, line) in lines.iter().enumerate() {
+        if line.trim().is_empty() {
+            continue;
+        }
+        let row = cells.split(line);
+        if row[0].parse::<f64>().is_err() {
+            bail!(
+                "{name}: line {}: frame number `{}` is not a number",
+                ln + 6,
+                row[0]
+            );
+        }
+        for k in 0..m {
+            let coord = |d: usize| row.get(2 + 3 * k + d).and_then(|v| v.parse::<f32>().ok());
+            let xyz = match (coord(0), coord(1), coord(2)) {
+                (Some(x), Some(y), Some(z)) => Some([x, y, z]),
+                _ => None,
+            };
+            samples.push(
+                xyz.filter(|v| v.iter().all(|c| c.is_finite()) && *v != [0.0, 0.0, 0.0])
+                    .map(|v| v.map(|c| c * scale)),
+            );
+        }
+    }
+    Ok(samples)
 }
 
 /// Reads a TRC file.
@@ -156,6 +209,7 @@ mod tests {
             ],
             convention_up: SignedAxis::Y,
             dropped: Vec::new(),
+            renamed: Vec::new(),
             units: "mm".into(),
         };
         let text = render(&rec, "x.trc");
@@ -172,5 +226,47 @@ mod tests {
         let header_only = "PathFileType\t4\t(X/Y/Z)\tx\nDataRate\tUnits\n100\tmm\nFrame#\tTime\tA\t\t\n\t\tX1\tY1\tZ1\n";
         let e = parse(header_only, "h.trc").unwrap_err().to_string();
         assert!(e.contains("no data rows"), "{e}");
+    }
+
+    /// A Cortex-style export: BOM, CRLF, `Units` spelled out, no DataRate, an empty label,
+    /// a repeated label, NumMarkers stale, a blank line, a short row, NaN and (0, 0, 0).
+    #[test]
+    fn cortex_and_nexus_quirks() {
+        let text = "\u{feff}PathFileType\t4\t(X/Y/Z)\tc.trc\r\n\
+            CameraRate\tNumFrames\tNumMarkers\tUnits\r\n\
+            120\t3\t2\tmeters\r\n\
+            Frame#\tTime\tA\t\t\t\t\t\tA\t\t\t\r\n\
+            \t\tX1\tY1\tZ1\tX2\tY2\tZ2\tX3\tY3\tZ3\t\r\n\
+            \r\n\
+            1\t0\t1\t2\t3\t4\t5\t6\t7\t8\t9\r\n\
+            2\t0.008\t1\t2\t3\tNaN\tNaN\tNaN\t0\t0\t0\r\n\
+            3\t0.016\t1\t2\t3\t4\t5\r\n";
+        let r = parse(text, "c.trc").unwrap();
+        assert_eq!(r.labels, ["A", "M2", "A#2"]);
+        assert_eq!(
+            r.renamed,
+            [
+                (String::new(), "M2".to_string()),
+                ("A".to_string(), "A#2".to_string())
+            ]
+        );
+        assert_eq!(r.rate, 120.0);
+        assert_eq!(r.frames(), 3);
+        assert_eq!(r.samples[0], Some([1000.0, 2000.0, 3000.0]));
+        assert_eq!(r.samples[2], Some([7000.0, 8000.0, 9000.0]));
+        assert_eq!(&r.samples[4..6], &[None, None]);
+        assert_eq!(&r.samples[7..9], &[None, None]);
+    }
+
+    /// A hand-written, whitespace-separated file with labels one after another.
+    #[test]
+    fn whitespace_separated() {
+        let text = "PathFileType 4 (X/Y/Z) w.trc\nDataRate CameraRate NumFrames NumMarkers Units\n\
+            60 60 2 2 cm\nFrame# Time P Q\n X1 Y1 Z1 X2 Y2 Z2\n1 0 1 1 1 2 2 2\n2 0.0167 1 1 1.5 2 2 2\n";
+        let r = parse(text, "w.trc").unwrap();
+        assert_eq!(r.labels, ["P", "Q"]);
+        assert_eq!(r.rate, 60.0);
+        assert_eq!(r.samples[2], Some([10.0, 10.0, 15.0]));
+        assert_eq!(r.samples[3], Some([20.0, 20.0, 20.0]));
     }
 }

@@ -27,6 +27,7 @@ fn recording(frames: usize, markers: usize) -> Recording {
         samples,
         convention_up: SignedAxis::Z,
         dropped: vec![],
+        renamed: Vec::new(),
         units: "mm".into(),
     }
 }

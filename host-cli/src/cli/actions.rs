@@ -190,6 +190,34 @@ pub(crate) fn fastest(repeat: usize, mut f: impl FnMut() -> Result<()>) -> Resul
     Ok(best)
 }
 
+/// Fastest time of each exact stage: the marker pass, the ranges, everything after them.
+fn exact_stages(rec: &Recording, p: &Params, repeat: usize) -> Result<[f64; 3]> {
+    let mut pass = None;
+    let t_pass = fastest(repeat, || {
+        pass = Some(pipeline::marker_pass(rec, p)?);
+        Ok(())
+    })?;
+    let (summary, samples) = pass.context("no marker pass ran")?;
+    let m = rec.markers();
+    let mut ranges = Vec::new();
+    let t_ranges = fastest(repeat, || {
+        ranges = pipeline::exact_ranges(&samples, m, p);
+        Ok(())
+    })?;
+    let mut scratch = vec![0.0f32; ranges.len()];
+    let t_rest = fastest(repeat, || {
+        fbm_nostd::infer::infer_from_ranges_with(
+            &summary,
+            p,
+            &ranges,
+            &mut scratch,
+            &pipeline::Threads,
+        )?;
+        Ok(())
+    })?;
+    Ok([t_pass, t_ranges, t_rest])
+}
+
 pub(crate) fn bench(file: &Path, repeat: usize, reference: &Path) -> Result<String> {
     let rec = read_recording(file)?;
     let p = Params {
@@ -203,6 +231,7 @@ pub(crate) fn bench(file: &Path, repeat: usize, reference: &Path) -> Result<Stri
         pipeline::infer(&rec, &p, Mode::Streaming).map(|_| ())
     })?;
     let pair_frames = (fbm_nostd::pairs(rec.markers()) * rec.frames()) as f64;
+    let stages = exact_stages(&rec, &p, repeat)?;
     let mut out = format!(
         "{}: {} markers, {} frames ({} pair-frames), {} threads\n  fbm exact:     {:.3} s\n  fbm streaming: {:.3} s ({:.1} M pair-frames/s)\n",
         file.display(),
@@ -214,9 +243,16 @@ pub(crate) fn bench(file: &Path, repeat: usize, reference: &Path) -> Result<Stri
         streaming,
         pair_frames / streaming / 1e6
     );
+    out += &format!(
+        "  exact stages:  marker pass {:.1} ms, ranges {:.1} ms, classes and tree {:.1} ms\n",
+        stages[0] * 1e3,
+        stages[1] * 1e3,
+        stages[2] * 1e3
+    );
     let py = std::process::Command::new("python3")
         .arg(reference)
         .arg(file)
+        .arg(repeat.to_string())
         .output();
     match py {
         Ok(o) if o.status.success() => {

@@ -71,6 +71,12 @@ pub(crate) struct ParamArgs {
     /// Share of frames (0–1) a marker must be present in.
     #[arg(long, default_value_t = 0.5)]
     pub(crate) min_visibility: f32,
+    /// EM iteration cap of each mixture fit.
+    #[arg(long, default_value_t = Params::default().em_iterations)]
+    pub(crate) em_iterations: u16,
+    /// EM stops once the mean log-likelihood per value changes by less than this.
+    #[arg(long, default_value_t = Params::default().em_tolerance)]
+    pub(crate) em_tolerance: f32,
 }
 
 #[derive(Args, Clone, Default)]
@@ -193,6 +199,8 @@ impl ParamArgs {
             },
             convention_up: rec.convention_up,
             min_visibility: self.min_visibility,
+            em_iterations: self.em_iterations,
+            em_tolerance: self.em_tolerance,
             ..Params::default()
         };
         if self.paper {

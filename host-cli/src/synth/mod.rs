@@ -257,6 +257,7 @@ pub fn generate(o: &SynthOptions) -> (Recording, Truth) {
         samples,
         convention_up: o.up,
         dropped: Vec::new(),
+        renamed: Vec::new(),
         units: "mm".into(),
     };
     (rec, truth_of(&rig, joints))
