@@ -403,6 +403,9 @@ mod tests {
         let mut a: Vec<f32> = normals(999).iter().map(|x| x * 3.0 + 1.0).collect();
         let mut b = a.clone();
         b.reverse();
-        assert_eq!(fit(&mut a, em(200), &Serial).unwrap(), fit(&mut b, em(200), &Serial).unwrap());
+        assert_eq!(
+            fit(&mut a, em(200), &Serial).unwrap(),
+            fit(&mut b, em(200), &Serial).unwrap()
+        );
     }
 }

@@ -212,7 +212,9 @@ impl Params {
             return Err(Error::InvalidParameter("em_iterations must be > 0"));
         }
         if !(self.em_tolerance.is_finite() && self.em_tolerance >= 0.0) {
-            return Err(Error::InvalidParameter("em_tolerance must be finite and >= 0"));
+            return Err(Error::InvalidParameter(
+                "em_tolerance must be finite and >= 0",
+            ));
         }
         if !(0.0..=1.0).contains(&self.min_visibility) {
             return Err(Error::InvalidParameter("min_visibility must be in [0, 1]"));

@@ -11,6 +11,7 @@
 use crate::recording::Recording;
 use anyhow::{bail, Context, Result};
 use fbm_nostd::params::SignedAxis;
+use indicatif::ProgressBar;
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -182,6 +183,11 @@ fn is_model_output(label: &str, all: &[String]) -> bool {
 
 /// Parses C3D bytes; `name` is used in messages.
 pub fn parse(b: &[u8], name: &str) -> Result<Recording> {
+    parse_with(b, name, &ProgressBar::hidden())
+}
+
+/// [`parse`], advancing `bar` over the frames.
+pub fn parse_with(b: &[u8], name: &str, bar: &ProgressBar) -> Result<Recording> {
     if b.len() < 512 || b[1] != 0x50 {
         bail!("{name}: not a C3D file (byte 2 of the header must be 0x50)");
     }
@@ -308,7 +314,11 @@ pub fn parse(b: &[u8], name: &str) -> Result<Recording> {
             proc.i16(&b[at..at + 2]) as f32
         }
     };
+    bar.set_length(frames as u64);
     for f in 0..frames {
+        if f % 4096 == 0 {
+            bar.set_position(f as u64);
+        }
         let base = data_at + f * frame_bytes;
         for (i, _) in &keep {
             let at = base + 4 * i * word;
@@ -328,9 +338,9 @@ pub fn parse(b: &[u8], name: &str) -> Result<Recording> {
     })
 }
 
-/// Reads a C3D file.
-pub fn read(path: &Path) -> Result<Recording> {
+/// Reads a C3D file, advancing `bar` over its frames.
+pub fn read(path: &Path, bar: &ProgressBar) -> Result<Recording> {
     let b =
         std::fs::read(path).with_context(|| format!("{}: cannot read the file", path.display()))?;
-    parse(&b, &path.display().to_string())
+    parse_with(&b, &path.display().to_string(), bar)
 }

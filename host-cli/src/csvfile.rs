@@ -13,6 +13,7 @@
 use crate::recording::Recording;
 use anyhow::{bail, Context, Result};
 use fbm_nostd::params::SignedAxis;
+use indicatif::ProgressBar;
 use std::path::Path;
 
 fn scale_of(units: &str, name: &str) -> Result<f32> {
@@ -29,16 +30,22 @@ fn field(s: Option<&str>) -> Option<f32> {
         .filter(|v| v.is_finite())
 }
 
-fn rows(text: &str, delim: u8) -> Vec<Vec<String>> {
+fn rows(text: &str, delim: u8, bar: &ProgressBar) -> Vec<Vec<String>> {
     let mut r = csv::ReaderBuilder::new()
         .has_headers(false)
         .flexible(true)
         .delimiter(delim)
         .from_reader(text.as_bytes());
-    r.records()
-        .filter_map(|x| x.ok())
-        .map(|x| x.iter().map(str::to_string).collect())
-        .collect()
+    bar.set_length(text.len() as u64);
+    let mut out = Vec::new();
+    let mut record = csv::StringRecord::new();
+    while let Ok(true) = r.read_record(&mut record) {
+        out.push(record.iter().map(str::to_string).collect());
+        if out.len() % 4096 == 0 {
+            bar.set_position(record.position().map_or(0, |p| p.byte()));
+        }
+    }
+    out
 }
 
 fn delimiter(header: &str) -> u8 {
@@ -84,7 +91,7 @@ fn recording(
 }
 
 /// Parses the plain layout.
-fn parse_plain(text: &str, name: &str) -> Result<Recording> {
+fn parse_plain(text: &str, name: &str, bar: &ProgressBar) -> Result<Recording> {
     let mut rate = None;
     let mut scale = 1.0;
     let mut units = String::from("mm");
@@ -116,7 +123,7 @@ fn parse_plain(text: &str, name: &str) -> Result<Recording> {
         .lines()
         .next()
         .with_context(|| format!("{name}: empty file"))?;
-    let all = rows(&body, delimiter(header_line));
+    let all = rows(&body, delimiter(header_line), bar);
     let header = &all[0];
     if header.len() < 5 || !header[0].trim().eq_ignore_ascii_case("frame") {
         bail!("{name}: the header must start with `frame,time,` followed by <label>_x,<label>_y,<label>_z columns");
@@ -165,7 +172,7 @@ fn rate_from_times(data: &[Vec<String>], name: &str) -> Result<f32> {
 }
 
 /// Parses the `Trajectories` block of a Nexus export.
-fn parse_nexus(text: &str, name: &str) -> Result<Recording> {
+fn parse_nexus(text: &str, name: &str, bar: &ProgressBar) -> Result<Recording> {
     let lines: Vec<&str> = text.lines().collect();
     let start = lines
         .iter()
@@ -189,7 +196,7 @@ fn parse_nexus(text: &str, name: &str) -> Result<Recording> {
         .position(|l| l.trim().trim_matches(',').is_empty())
         .map_or(lines.len(), |p| p + data_from);
     let block = lines.get(start + 2..end).unwrap_or(&[]).join("\n");
-    let all = rows(&block, b',');
+    let all = rows(&block, b',', bar);
     if all.len() < 3 {
         bail!("{name}: the Trajectories block has no label, axis and units rows");
     }
@@ -211,6 +218,11 @@ fn parse_nexus(text: &str, name: &str) -> Result<Recording> {
 
 /// Parses CSV text of either layout.
 pub fn parse(text: &str, name: &str) -> Result<Recording> {
+    parse_with(text, name, &ProgressBar::hidden())
+}
+
+/// [`parse`], advancing `bar` over the text.
+pub fn parse_with(text: &str, name: &str, bar: &ProgressBar) -> Result<Recording> {
     let first = text.lines().find(|l| !l.trim().is_empty()).unwrap_or("");
     let nexus = first
         .trim()
@@ -222,9 +234,9 @@ pub fn parse(text: &str, name: &str) -> Result<Recording> {
                 .eq_ignore_ascii_case("trajectories")
         });
     let rec = if nexus {
-        parse_nexus(text, name)?
+        parse_nexus(text, name, bar)?
     } else {
-        parse_plain(text, name)?
+        parse_plain(text, name, bar)?
     };
     if rec.rate.is_nan() || rec.rate <= 0.0 {
         bail!("{name}: frame rate {} is not positive", rec.rate);
@@ -232,11 +244,11 @@ pub fn parse(text: &str, name: &str) -> Result<Recording> {
     Ok(rec)
 }
 
-/// Reads a CSV/TSV file.
-pub fn read(path: &Path) -> Result<Recording> {
+/// Reads a CSV/TSV file, advancing `bar` over it.
+pub fn read(path: &Path, bar: &ProgressBar) -> Result<Recording> {
     let text = std::fs::read_to_string(path)
         .with_context(|| format!("{}: cannot read the file", path.display()))?;
-    parse(&text, &path.display().to_string())
+    parse_with(&text, &path.display().to_string(), bar)
 }
 
 /// Renders a recording in the plain layout.

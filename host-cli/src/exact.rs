@@ -90,7 +90,12 @@ impl Tails {
         if n == 0 {
             return None;
         }
-        let low: Vec<f32> = self.low.into_sorted_vec().into_iter().map(from_key).collect();
+        let low: Vec<f32> = self
+            .low
+            .into_sorted_vec()
+            .into_iter()
+            .map(from_key)
+            .collect();
         let mut high: Vec<f32> = self.high.into_iter().map(|r| from_key(r.0)).collect();
         high.sort_unstable_by(f32::total_cmp);
         let skipped = self.count - high.len();
@@ -217,10 +222,16 @@ mod tests {
 
     fn check(data: &[f32], most: usize) {
         for lv in [
-            Levels { lo: 0.005, hi: 0.995 },
+            Levels {
+                lo: 0.005,
+                hi: 0.995,
+            },
             Levels { lo: 0.01, hi: 0.99 },
             Levels { lo: 0.1, hi: 0.9 },
-            Levels { lo: 0.001, hi: 0.999 },
+            Levels {
+                lo: 0.001,
+                hi: 0.999,
+            },
         ] {
             let mut t = Tails::new(lv, most);
             data.iter().for_each(|&x| t.push(x));

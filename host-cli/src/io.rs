@@ -2,11 +2,17 @@
 
 use crate::recording::Recording;
 use anyhow::{bail, Context, Result};
+use indicatif::ProgressBar;
 use std::io::Write;
 use std::path::Path;
 
 /// Reads a recording, choosing the reader by the file's extension.
 pub fn read_recording(path: &Path) -> Result<Recording> {
+    read_recording_with(path, &ProgressBar::hidden())
+}
+
+/// [`read_recording`], showing the reading's progress on `bar` (cleared when done).
+pub fn read_recording_with(path: &Path, bar: &ProgressBar) -> Result<Recording> {
     if !path.exists() {
         bail!("{}: no such file; check the path", path.display());
     }
@@ -15,15 +21,17 @@ pub fn read_recording(path: &Path) -> Result<Recording> {
         .and_then(|e| e.to_str())
         .unwrap_or("")
         .to_ascii_lowercase();
-    match ext.as_str() {
-        "trc" => crate::trc::read(path),
-        "c3d" => crate::c3d::read(path),
-        "csv" | "tsv" => crate::csvfile::read(path),
+    let rec = match ext.as_str() {
+        "trc" => crate::trc::read(path, bar),
+        "c3d" => crate::c3d::read(path, bar),
+        "csv" | "tsv" => crate::csvfile::read(path, bar),
         _ => bail!(
             "{}: unknown format `.{ext}`; fbm reads .c3d, .trc and .csv/.tsv files",
             path.display()
         ),
-    }
+    };
+    bar.finish_and_clear();
+    rec
 }
 
 /// Writes `bytes` to `path` through a temporary file in the same folder and a rename, so a

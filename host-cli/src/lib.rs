@@ -14,6 +14,7 @@ pub mod exact;
 pub mod info;
 pub mod io;
 pub mod model_json;
+pub mod picture;
 pub mod pipeline;
 pub mod recording;
 pub mod synth;

@@ -159,7 +159,7 @@ fn run(cli: Cli) -> Result<()> {
             select,
             format,
         } => {
-            let rec = select.load(&file)?;
+            let rec = select.load(&file, quiet)?;
             let i = fbm_host::info::info(&rec, &file.display().to_string());
             emit(&match format {
                 Format::Text => fbm_host::info::text(&i),
@@ -167,31 +167,25 @@ fn run(cli: Cli) -> Result<()> {
             });
         }
         Command::Infer(a) => {
-            let rec = a.select.load(&a.file)?;
-            let model = run_infer(&a.file, &rec, &a.opts, quiet)?;
-            if let Some(o) = &a.output {
-                write_atomic(o, &json_bytes(&model)?)?;
-            }
-            emit(&tree_text(&model));
+            let rec = a.select.load(&a.file, quiet)?;
+            let got = run_infer(&a.file, &rec, &a.opts, quiet)?;
+            a.write(&got, &rec)?;
         }
         Command::Replay(a) => {
-            let rec = a.select.load(&a.file)?;
-            let model = run_replay(&a.file, &rec, &a.opts)?;
-            if let Some(o) = &a.output {
-                write_atomic(o, &json_bytes(&model)?)?;
-            }
-            emit(&tree_text(&model));
+            let rec = a.select.load(&a.file, quiet)?;
+            let got = run_replay(&a.file, &rec, &a.opts)?;
+            a.write(&got, &rec)?;
         }
         Command::Check {
             args,
             expected,
             replay,
         } => {
-            let rec = args.select.load(&args.file)?;
+            let rec = args.select.load(&args.file, quiet)?;
             let model = if replay {
-                run_replay(&args.file, &rec, &args.opts)?
+                run_replay(&args.file, &rec, &args.opts)?.model
             } else {
-                run_infer(&args.file, &rec, &args.opts, quiet)?
+                run_infer(&args.file, &rec, &args.opts, quiet)?.model
             };
             let text = std::fs::read_to_string(&expected).with_context(|| {
                 format!("{}: cannot read the expected model", expected.display())
@@ -270,9 +264,9 @@ fn run(cli: Cli) -> Result<()> {
             truth,
             opts,
         } => {
-            let rec = select.load(&file)?;
+            let rec = select.load(&file, quiet)?;
             let t = fbm_host::docs::read_truth(&truth)?;
-            let model = run_infer(&file, &rec, &opts, quiet)?;
+            let model = run_infer(&file, &rec, &opts, quiet)?.model;
             emit(&tree_text(&model));
             emit(&score_text(&eval::score(&model, &t)));
         }

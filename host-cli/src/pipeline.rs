@@ -2,13 +2,13 @@
 //! the streaming mode with the core's estimators, both on all cores. Both share the core's
 //! per-marker pass and every stage after the ranges.
 
+pub use crate::exact::{exact_ranges, exact_ranges_with};
 use crate::recording::Recording;
 use anyhow::Result;
 use fbm_nostd::gmm::Join;
 use fbm_nostd::infer::infer_from_ranges_with;
 use fbm_nostd::params::Params;
 use fbm_nostd::ranges::{self, MarkerSample, PairRanges, PairState, RangeConfig};
-pub use crate::exact::{exact_ranges, exact_ranges_with};
 use fbm_nostd::steady::{MarkerSummary, Tracker};
 use fbm_nostd::{pairs, Model};
 use indicatif::ProgressBar;
@@ -143,7 +143,13 @@ pub fn infer_with(
 ) -> Result<Outcome> {
     let (summary, ranges) = prepare_with(rec, params, mode, bar)?;
     let mut scratch = vec![0.0f32; ranges.len()];
-    let model = Box::new(infer_from_ranges_with(&summary, params, &ranges, &mut scratch, &Threads)?);
+    let model = Box::new(infer_from_ranges_with(
+        &summary,
+        params,
+        &ranges,
+        &mut scratch,
+        &Threads,
+    )?);
     Ok(Outcome { model, ranges })
 }
 
@@ -173,4 +179,3 @@ pub fn replay(rec: &Recording, params: &Params) -> Result<Outcome> {
     drop(engine);
     Ok(Outcome { model, ranges })
 }
-

@@ -12,6 +12,7 @@
 use crate::recording::{unique_labels, Recording};
 use anyhow::{bail, Context, Result};
 use fbm_nostd::params::SignedAxis;
+use indicatif::ProgressBar;
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -46,7 +47,12 @@ fn marker_labels(cells: Cells, label_row: &str, coord_row: &str) -> Vec<String> 
     let row = cells.split(label_row);
     let mut labels: Vec<String> = match cells {
         // Aligned: a label above each X column, blank cells above Y and Z.
-        Cells::Tabs => row.iter().skip(2).step_by(3).map(|l| l.to_string()).collect(),
+        Cells::Tabs => row
+            .iter()
+            .skip(2)
+            .step_by(3)
+            .map(|l| l.to_string())
+            .collect(),
         Cells::Whitespace => row.iter().skip(2).map(|l| l.to_string()).collect(),
     };
     while labels.last().is_some_and(|l| l.is_empty()) {
@@ -66,6 +72,11 @@ fn marker_labels(cells: Cells, label_row: &str, coord_row: &str) -> Vec<String> 
 
 /// Parses TRC text; `name` is used in messages.
 pub fn parse(text: &str, name: &str) -> Result<Recording> {
+    parse_with(text, name, &ProgressBar::hidden())
+}
+
+/// [`parse`], advancing `bar` over the data rows.
+pub fn parse_with(text: &str, name: &str, bar: &ProgressBar) -> Result<Recording> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let lines: Vec<&str> = text.lines().collect();
     if lines.len() < 5 || !lines[0].trim_start().starts_with("PathFileType") {
@@ -99,7 +110,7 @@ pub fn parse(text: &str, name: &str) -> Result<Recording> {
         bail!("{name}: line 4 names no markers and line 5 has no X1 Y1 Z1 columns");
     }
     let renamed = unique_labels(&mut labels);
-    let samples = rows(&lines[5..], cells, labels.len(), scale, name)?;
+    let samples = rows(&lines[5..], cells, labels.len(), scale, name, bar)?;
     if samples.is_empty() {
         bail!("{name}: the header is there but no data rows follow");
     }
@@ -121,9 +132,14 @@ fn rows(
     m: usize,
     scale: f32,
     name: &str,
+    bar: &ProgressBar,
 ) -> Result<Vec<Option<[f32; 3]>>> {
     let mut samples = Vec::with_capacity(lines.len() * m);
+    bar.set_length(lines.len() as u64);
     for (ln, line) in lines.iter().enumerate() {
+        if ln % 4096 == 0 {
+            bar.set_position(ln as u64);
+        }
         if line.trim().is_empty() {
             continue;
         }
@@ -150,11 +166,11 @@ fn rows(
     Ok(samples)
 }
 
-/// Reads a TRC file.
-pub fn read(path: &Path) -> Result<Recording> {
+/// Reads a TRC file, advancing `bar` over its rows.
+pub fn read(path: &Path, bar: &ProgressBar) -> Result<Recording> {
     let text = std::fs::read_to_string(path)
         .with_context(|| format!("{}: cannot read the file", path.display()))?;
-    parse(&text, &path.display().to_string())
+    parse_with(&text, &path.display().to_string(), bar)
 }
 
 /// Renders a recording as OpenSim-style TRC text in mm (missing samples as empty fields).

@@ -409,3 +409,59 @@ fn batch_summarises_every_recording_of_a_folder() {
         lines[2]
     );
 }
+
+#[test]
+fn pictures_show_every_marker_link_and_threshold() {
+    let (svg, html, json) = (tmp("h.svg"), tmp("h.html"), tmp("h.json"));
+    let file = fixture("human.trc");
+    for (pic, extra) in [(&svg, true), (&html, false)] {
+        let mut args = vec![
+            "infer",
+            file.to_str().unwrap(),
+            "--picture",
+            pic.to_str().unwrap(),
+        ];
+        if extra {
+            args.extend(["-o", json.to_str().unwrap()]);
+        }
+        let r = fbm(&args);
+        assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    }
+    let m: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
+    let s = std::fs::read_to_string(&svg).unwrap();
+    let markers = m["markers"].as_array().unwrap();
+    // Two views, each with one dot per marker and one link per non-root segment.
+    assert_eq!(s.matches("<circle").count(), 2 * markers.len());
+    for l in markers {
+        assert!(
+            s.contains(&format!(">{}</text>", l.as_str().unwrap())),
+            "{l}"
+        );
+    }
+    let links = m["segments"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|g| !g["parent"].is_null())
+        .count();
+    assert_eq!(s.matches("stroke=\"#444\"").count(), 2 * links);
+    assert!(s.starts_with("<svg") && s.trim_end().ends_with("</svg>"));
+    let h = std::fs::read_to_string(&html).unwrap();
+    assert_eq!(h.matches("<svg").count(), 2);
+    let t_r = m["thresholds"]["range_e"].as_f64().unwrap();
+    assert!(
+        h.contains(&format!("threshold {t_r:.2} mm")),
+        "T_R {t_r} not drawn"
+    );
+    // An unknown picture format is refused and nothing is written.
+    let bad = tmp("h.png");
+    let r = fbm(&[
+        "infer",
+        file.to_str().unwrap(),
+        "--picture",
+        bad.to_str().unwrap(),
+    ]);
+    assert!(!r.status.success());
+    assert!(String::from_utf8_lossy(&r.stderr).contains("unknown picture format"));
+    assert!(!bad.exists());
+}

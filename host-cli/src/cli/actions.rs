@@ -6,11 +6,13 @@ use clap::Parser;
 use fbm_host::eval;
 use fbm_host::io::{read_recording, write_atomic};
 use fbm_host::model_json::{to_json, tree_text, ModelJson};
+use fbm_host::picture;
 use fbm_host::pipeline::{self, Mode};
 use fbm_host::recording::Recording;
 use fbm_host::synth::{self, RigKind, SynthOptions, Truth};
 use fbm_host::trc;
 use fbm_nostd::params::{Params, SignedAxis};
+use fbm_nostd::ranges::PairRanges;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::Path;
 
@@ -28,8 +30,14 @@ pub(crate) fn progress(quiet: bool, what: &str) -> ProgressBar {
     bar
 }
 
+/// A model document and the ranges it was built on.
+pub(crate) struct Inferred {
+    pub(crate) model: ModelJson,
+    pub(crate) ranges: Vec<PairRanges>,
+}
+
 /// Replays the recording through the engine and returns the model document.
-pub(crate) fn run_replay(file: &Path, rec: &Recording, opts: &ParamArgs) -> Result<ModelJson> {
+pub(crate) fn run_replay(file: &Path, rec: &Recording, opts: &ParamArgs) -> Result<Inferred> {
     let p = opts.params(rec)?;
     let out = pipeline::replay(rec, &p)
         .with_context(|| format!("{}: inference failed", file.display()))?;
@@ -37,7 +45,10 @@ pub(crate) fn run_replay(file: &Path, rec: &Recording, opts: &ParamArgs) -> Resu
         .file_name()
         .and_then(|n| n.to_str())
         .unwrap_or("recording");
-    Ok(to_json(&out.model, rec, name, &p, "streaming"))
+    Ok(Inferred {
+        model: to_json(&out.model, rec, name, &p, "streaming"),
+        ranges: out.ranges,
+    })
 }
 
 /// Runs inference and returns the model document.
@@ -46,7 +57,7 @@ pub(crate) fn run_infer(
     rec: &Recording,
     opts: &ParamArgs,
     quiet: bool,
-) -> Result<ModelJson> {
+) -> Result<Inferred> {
     let p = opts.params(rec)?;
     let mode = opts.mode();
     let bar = progress(quiet, "ranges");
@@ -56,17 +67,29 @@ pub(crate) fn run_infer(
         .file_name()
         .and_then(|n| n.to_str())
         .unwrap_or("recording");
-    Ok(to_json(
-        &out.model,
-        rec,
-        name,
-        &p,
-        if mode == Mode::Exact {
-            "exact"
-        } else {
-            "streaming"
-        },
-    ))
+    let mode = if mode == Mode::Exact {
+        "exact"
+    } else {
+        "streaming"
+    };
+    Ok(Inferred {
+        model: to_json(&out.model, rec, name, &p, mode),
+        ranges: out.ranges,
+    })
+}
+
+/// Writes a picture of the model: `.svg` the skeleton, `.html` the report with every picture.
+pub(crate) fn write_picture(path: &Path, got: &Inferred, rec: &Recording) -> Result<()> {
+    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
+    let text = match ext.to_ascii_lowercase().as_str() {
+        "svg" => picture::skeleton_svg(&got.model, rec),
+        "html" | "htm" => picture::report_html(&got.model, rec, &got.ranges),
+        _ => bail!(
+            "{}: unknown picture format `.{ext}`; use .svg (the skeleton) or .html (the report)",
+            path.display()
+        ),
+    };
+    write_atomic(path, text.as_bytes())
 }
 
 pub(crate) fn json_bytes<T: serde::Serialize>(v: &T) -> Result<Vec<u8>> {
@@ -164,16 +187,22 @@ pub(crate) fn demo(out: &Path) -> Result<()> {
         let trc_path = out.join(format!("{name}.trc"));
         let truth_path = out.join(format!("{name}.truth.json"));
         let (rec, truth) = write_synth(&o, &trc_path, Some(&truth_path))?;
-        let model = run_infer(&trc_path, &rec, &opts, true)?;
+        let got = run_infer(&trc_path, &rec, &opts, true)?;
         let model_path = out.join(format!("{name}.model.json"));
-        write_atomic(&model_path, &json_bytes(&model)?)?;
-        emit(&tree_text(&model));
-        emit(&score_text(&eval::score(&model, &truth)));
+        write_atomic(&model_path, &json_bytes(&got.model)?)?;
+        let svg = out.join(format!("{name}.skeleton.svg"));
+        let html = out.join(format!("{name}.report.html"));
+        write_picture(&svg, &got, &rec)?;
+        write_picture(&html, &got, &rec)?;
+        emit(&tree_text(&got.model));
+        emit(&score_text(&eval::score(&got.model, &truth)));
         emit(&format!(
-            "  wrote {}, {} and {}\n\n",
+            "  wrote {}, {}, {}, {} and {}\n\n",
             trc_path.display(),
             truth_path.display(),
-            model_path.display()
+            model_path.display(),
+            svg.display(),
+            html.display()
         ));
     }
     Ok(())

@@ -2,7 +2,7 @@
 
 use anyhow::{bail, Context, Result};
 use clap::{Args, Parser, ValueEnum};
-use fbm_host::io::read_recording;
+use fbm_host::io::read_recording_with;
 use fbm_host::pipeline::Mode;
 use fbm_host::recording::{parse_frames, Recording, Selection};
 use fbm_host::synth::RigKind;
@@ -93,9 +93,10 @@ pub(crate) struct SelectArgs {
 }
 
 impl SelectArgs {
-    /// Reads `file` and applies the selection.
-    pub(crate) fn load(&self, file: &Path) -> Result<Recording> {
-        let rec = read_recording(file)?;
+    /// Reads `file` (a progress bar unless `quiet`) and applies the selection.
+    pub(crate) fn load(&self, file: &Path, quiet: bool) -> Result<Recording> {
+        let bar = super::actions::progress(quiet, "reading");
+        let rec = read_recording_with(file, &bar)?;
         let sel = Selection {
             markers: self.markers.clone(),
             exclude: self.exclude.clone(),
@@ -121,8 +122,26 @@ pub(crate) struct InferArgs {
     /// Write the fbm-model/1 JSON here.
     #[arg(short, long)]
     pub(crate) output: Option<PathBuf>,
+    /// Write a picture: FILE.svg the skeleton over the steady pose, FILE.html a report with
+    /// the tree, the skeleton and the relationship classes (histograms, mixture, thresholds).
+    #[arg(long)]
+    pub(crate) picture: Option<PathBuf>,
     #[command(flatten)]
     pub(crate) opts: ParamArgs,
+}
+
+impl InferArgs {
+    /// Writes the outputs asked for and prints the tree.
+    pub(crate) fn write(&self, got: &super::actions::Inferred, rec: &Recording) -> Result<()> {
+        if let Some(o) = &self.output {
+            fbm_host::io::write_atomic(o, &super::actions::json_bytes(&got.model)?)?;
+        }
+        if let Some(p) = &self.picture {
+            super::actions::write_picture(p, got, rec)?;
+        }
+        super::actions::emit(&fbm_host::model_json::tree_text(&got.model));
+        Ok(())
+    }
 }
 
 #[derive(Args)]
