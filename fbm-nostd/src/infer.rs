@@ -347,10 +347,13 @@ fn build_tree<const M: usize>(model: &mut Model<M>, r: &RangeMatrix, t: &Thresho
             dropped[c] = link.dropped;
         }
     });
+    let singles = model.segments.iter().filter(|s| s.size == 1).count();
+    if singles > 0 {
+        model.warn(Warning::SingleMarkerSegments {
+            segments: singles as u16,
+        });
+    }
     for (c, &d) in dropped.iter().enumerate().take(k) {
-        if model.segments[c].size == 1 {
-            model.warn(Warning::SingleMarkerSegment { segment: c as u16 });
-        }
         if d > 0 {
             model.warn(Warning::ExtendedTruncated { segment: c as u16 });
         }

@@ -40,10 +40,10 @@ pub enum Warning {
         /// Marker index.
         marker: u16,
     },
-    /// A segment holds one marker.
-    SingleMarkerSegment {
-        /// Segment id.
-        segment: u16,
+    /// Some segments hold one marker each (which: the segments of size 1).
+    SingleMarkerSegments {
+        /// How many.
+        segments: u16,
     },
     /// The body lies horizontally and no root marker was given.
     HorizontalBody,

@@ -234,7 +234,7 @@ pub fn warning_text(w: &Warning, labels: &[String]) -> String {
     let l = |i: u16| labels.get(i as usize).map(String::as_str).unwrap_or("?");
     match *w {
         Warning::LowVisibility { marker } => format!("marker {} excluded: present in too few frames", l(marker)),
-        Warning::SingleMarkerSegment { segment } => format!("segment {segment} has a single marker"),
+        Warning::SingleMarkerSegments { segments } => format!("{segments} segments have a single marker"),
         Warning::HorizontalBody => "the body lies horizontally and no --root-marker was given: the top of the body was taken as the higher end".into(),
         Warning::UpFromData { axis } => format!("up axis taken from the data (+{}), not the file's convention", ['x', 'y', 'z'][axis as usize % 3]),
         Warning::GmmOverlap { measure } => format!(
@@ -245,6 +245,31 @@ pub fn warning_text(w: &Warning, labels: &[String]) -> String {
         Warning::UnknownPairs { pairs } => format!("{pairs} marker pairs share fewer than 16 samples and were treated as unrelated"),
         Warning::ExtendedTruncated { segment } => format!("extended set of segment {segment} was truncated"),
     }
+}
+
+/// One sentence naming all segments of a single marker (one line each would bury the rest), with
+/// a hint when they are most of the body: the thresholds are then likely too strict.
+fn single_marker_warning(model: &HostModel, labels: &[String]) -> Option<String> {
+    let ids: Vec<u16> = (0..model.segments.len() as u16)
+        .filter(|&g| model.segments[g as usize].size == 1)
+        .collect();
+    let named: Vec<String> = ids
+        .iter()
+        .map(|&g| {
+            let l = model.members(g).next().and_then(|i| labels.get(i as usize));
+            format!("{g} ({})", l.map_or("?", String::as_str))
+        })
+        .collect();
+    let mut text = match named.len() {
+        0 => return None,
+        1 => format!("segment {} has a single marker", named[0]),
+        n => format!("{n} segments have a single marker: {}", named.join(", ")),
+    };
+    if 2 * ids.len() > model.segments.len() {
+        text += "; that is most of the body, so the thresholds are probably too strict for this \
+                 recording (soft tissue, little motion): try a larger --t-r, or --s-r below 1";
+    }
+    Some(text)
 }
 
 /// Builds the JSON document of a model.
@@ -289,8 +314,10 @@ pub fn to_json(
     let mut warnings: Vec<String> = model
         .warnings
         .iter()
+        .filter(|w| !matches!(w, Warning::SingleMarkerSegments { .. }))
         .map(|w| warning_text(w, labels))
         .collect();
+    warnings.extend(single_marker_warning(model, labels));
     if model.warnings_dropped > 0 {
         warnings.push(format!("{} more warnings not kept", model.warnings_dropped));
     }

@@ -465,3 +465,26 @@ fn pictures_show_every_marker_link_and_threshold() {
     assert!(String::from_utf8_lossy(&r.stderr).contains("unknown picture format"));
     assert!(!bad.exists());
 }
+
+#[test]
+fn single_marker_segments_are_one_warning_with_a_hint() {
+    // T_R below every range: each marker its own segment.
+    let file = fixture("arm.trc");
+    let r = fbm(&["infer", file.to_str().unwrap(), "--t-r", "0.001"]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let text = String::from_utf8_lossy(&r.stdout);
+    let lines: Vec<&str> = text
+        .lines()
+        .filter(|l| l.contains("single marker"))
+        .collect();
+    assert_eq!(lines.len(), 1, "{text}");
+    assert!(
+        lines[0].contains("13 segments have a single marker"),
+        "{text}"
+    );
+    assert!(
+        lines[0].contains("thresholds are probably too strict"),
+        "{text}"
+    );
+    assert!(!text.contains("not kept"), "{text}");
+}
