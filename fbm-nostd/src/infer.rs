@@ -111,42 +111,10 @@ pub fn infer_from_ranges_with<const M: usize>(
 }
 
 fn empty_model<const M: usize>(summary: &MarkerSummary<M>) -> Model<M> {
-    let zero = Relationship {
-        gmm: crate::gmm::Gmm {
-            weights: [0.0; crate::gmm::COMPONENTS],
-            means: [0.0; crate::gmm::COMPONENTS],
-            sds: [0.0; crate::gmm::COMPONENTS],
-            iterations: 0,
-            log_likelihood: 0.0,
-        },
-        domain: crate::params::Domain::Log,
-        o12: 0.0,
-        gap: None,
-        threshold: 0.0,
-        eq9: 0.0,
-        floor: 0.0,
-        median: 0.0,
-    };
     Model {
-        markers: summary.markers,
-        frames: summary.frames,
-        status: [MarkerStatus::Used; M],
         present: summary.present,
-        order: heapless::Vec::new(),
-        segment_of: [NONE; M],
-        segments: heapless::Vec::new(),
         steady_frame: summary.steady_frame,
-        axis: tdcb::Axis {
-            pc1: [0.0, 0.0, 1.0],
-            up: crate::params::SignedAxis::Z,
-            up_from_data: false,
-            horizontal: false,
-            top: 0,
-        },
-        range_e: zero,
-        range_c: zero,
-        warnings: heapless::Vec::new(),
-        warnings_dropped: 0,
+        ..Model::blank(summary.markers, summary.frames)
     }
 }
 

@@ -25,6 +25,8 @@ pub mod ranges;
 pub mod steady;
 pub mod tdcb;
 pub mod threshold;
+#[cfg(feature = "wire")]
+pub mod wire;
 
 pub use engine::Engine;
 pub use error::Error;

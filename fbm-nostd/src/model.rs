@@ -11,6 +11,7 @@ pub const MAX_WARNINGS: usize = 24;
 
 /// Why a marker takes no part in inference.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "wire", derive(serde::Serialize, serde::Deserialize))]
 pub enum MarkerStatus {
     /// Clustered.
     Used,
@@ -25,6 +26,7 @@ pub enum MarkerStatus {
 
 /// Which range measure.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "wire", derive(serde::Serialize, serde::Deserialize))]
 pub enum Measure {
     /// R^E, distance constancy.
     Distance,
@@ -34,6 +36,7 @@ pub enum Measure {
 
 /// Something a user should know about a result that is still valid.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "wire", derive(serde::Serialize, serde::Deserialize))]
 pub enum Warning {
     /// A marker was excluded for low visibility.
     LowVisibility {
@@ -76,6 +79,7 @@ pub enum Warning {
 
 /// One body segment (a sibling cluster).
 #[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "wire", derive(serde::Serialize, serde::Deserialize))]
 pub struct Segment {
     /// Seed marker (first in TDCB order).
     pub seed: u16,
@@ -119,6 +123,48 @@ pub struct Model<const M: usize> {
 }
 
 impl<const M: usize> Model<M> {
+    /// A model of `markers` markers and `frames` frames with nothing inferred yet: every
+    /// marker used, no segments, zero relationships (what every stage starts from).
+    pub fn blank(markers: usize, frames: u32) -> Self {
+        let zero = Relationship {
+            gmm: crate::gmm::Gmm {
+                weights: [0.0; crate::gmm::COMPONENTS],
+                means: [0.0; crate::gmm::COMPONENTS],
+                sds: [0.0; crate::gmm::COMPONENTS],
+                iterations: 0,
+                log_likelihood: 0.0,
+            },
+            domain: crate::params::Domain::Log,
+            o12: 0.0,
+            gap: None,
+            threshold: 0.0,
+            eq9: 0.0,
+            floor: 0.0,
+            median: 0.0,
+        };
+        Model {
+            markers,
+            frames,
+            status: [MarkerStatus::Used; M],
+            present: [0; M],
+            order: heapless::Vec::new(),
+            segment_of: [NONE; M],
+            segments: heapless::Vec::new(),
+            steady_frame: 0,
+            axis: Axis {
+                pc1: [0.0, 0.0, 1.0],
+                up: crate::params::SignedAxis::Z,
+                up_from_data: false,
+                horizontal: false,
+                top: 0,
+            },
+            range_e: zero,
+            range_c: zero,
+            warnings: heapless::Vec::new(),
+            warnings_dropped: 0,
+        }
+    }
+
     /// Markers of segment `s` in TDCB order.
     pub fn members(&self, s: u16) -> impl Iterator<Item = u16> + '_ {
         self.order

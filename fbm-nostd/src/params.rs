@@ -4,6 +4,7 @@ use crate::error::Error;
 
 /// Domain in which the relationship GMM is fitted.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "wire", derive(serde::Serialize, serde::Deserialize))]
 pub enum Domain {
     /// The ranges themselves, as the paper does.
     Linear,
@@ -13,6 +14,7 @@ pub enum Domain {
 
 /// How the threshold T_C of R^C is set.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "wire", derive(serde::Serialize, serde::Deserialize))]
 pub enum CoherenceRule {
     /// Eq. 9 on the R^C mixture alone, as the paper.
     Eq9,
@@ -23,6 +25,7 @@ pub enum CoherenceRule {
 
 /// Which intersection of the first two GMM components is o(g1, g2) in eq. 9.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "wire", derive(serde::Serialize, serde::Deserialize))]
 pub enum Crossing {
     /// w1·N1 = w2·N2, the paper's classification boundary (eq. 8).
     Weighted,
@@ -33,6 +36,7 @@ pub enum Crossing {
 
 /// A coordinate axis with a sign.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "wire", derive(serde::Serialize, serde::Deserialize))]
 pub struct SignedAxis {
     /// 0 = x, 1 = y, 2 = z.
     pub axis: u8,
@@ -67,6 +71,7 @@ impl SignedAxis {
 
 /// How the recording's up direction is chosen.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "wire", derive(serde::Serialize, serde::Deserialize))]
 pub enum Up {
     /// The file's convention unless the data clearly say otherwise (see [`crate::tdcb`]).
     Auto,
@@ -76,6 +81,7 @@ pub enum Up {
 
 /// Lower and upper percentile levels of one range measure, as fractions in [0, 1].
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "wire", derive(serde::Serialize, serde::Deserialize))]
 pub struct Levels {
     /// Lower level, e.g. 0.005.
     pub lo: f32,
@@ -85,6 +91,7 @@ pub struct Levels {
 
 /// Every tunable number of the pipeline. `Params::default()` is the documented default.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "wire", derive(serde::Serialize, serde::Deserialize))]
 pub struct Params {
     /// Percentile levels of R^E (paper: 0.5 and 99.5).
     pub levels_e: Levels,
