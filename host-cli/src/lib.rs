@@ -16,6 +16,8 @@ pub mod io;
 pub mod model_json;
 pub mod picture;
 pub mod pipeline;
+pub mod qemu;
 pub mod recording;
+pub mod stream;
 pub mod synth;
 pub mod trc;

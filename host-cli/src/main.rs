@@ -52,6 +52,11 @@ enum Command {
     ///
     /// Example: fbm replay walk.trc -o walk.replay.json
     Replay(InferArgs),
+    /// Stream a recording to a device (the firmware under QEMU, or a serial port) and get
+    /// its model back: the same fbm-model/1 JSON `fbm replay` writes, byte for byte.
+    ///
+    /// Example: fbm stream walk.trc --qemu -o walk.device.json
+    Stream(StreamArgs),
     /// Infer and compare with an expected model; exits non-zero and lists the differences.
     ///
     /// Example: fbm check fixtures/human.trc --expected fixtures/human.exact.json
@@ -170,6 +175,10 @@ fn run(cli: Cli) -> Result<()> {
             let rec = a.select.load(&a.file, quiet)?;
             let got = run_infer(&a.file, &rec, &a.opts, quiet)?;
             a.write(&got, &rec)?;
+        }
+        Command::Stream(a) => {
+            let rec = a.select.load(&a.file, quiet)?;
+            stream(&a, &rec, quiet)?;
         }
         Command::Replay(a) => {
             let rec = a.select.load(&a.file, quiet)?;

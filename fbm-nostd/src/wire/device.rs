@@ -7,12 +7,12 @@ use super::{Body, Fault, Hello, LinkFault, Packet, Stats, PROGRESS_EVERY, VERSIO
 use crate::engine::{Engine, Storage};
 use crate::model::Model;
 
-/// A clock for the statistics: ticks that wrap, and the ticks from a start to now.
+/// A clock for the statistics.
 pub trait Clock {
     /// Ticks now.
-    fn now(&self) -> u32;
+    fn now(&self) -> u64;
     /// Ticks from `start` to now.
-    fn since(&self, start: u32) -> u32;
+    fn since(&self, start: u64) -> u64;
     /// Ticks per second (0 when unknown).
     fn hz(&self) -> u32;
 }
@@ -22,10 +22,10 @@ pub trait Clock {
 pub struct NoClock;
 
 impl Clock for NoClock {
-    fn now(&self) -> u32 {
+    fn now(&self) -> u64 {
         0
     }
-    fn since(&self, _: u32) -> u32 {
+    fn since(&self, _: u64) -> u64 {
         0
     }
     fn hz(&self) -> u32 {
@@ -42,6 +42,8 @@ pub enum Phase {
     Streaming,
     /// The model was sent; `SendModel` sends it again.
     Finished,
+    /// The host closed the session after receiving the model.
+    Closed,
     /// An error was sent; the session is over.
     Failed,
 }
@@ -60,6 +62,7 @@ pub struct Device<'a, const M: usize, C: Clock> {
     phase: Phase,
     expected: u16,
     nacked: Option<u16>,
+    told_duplicate: bool,
     accepted: u16,
     out_seq: u16,
     stats: Stats,
@@ -79,6 +82,7 @@ impl<'a, const M: usize, C: Clock> Device<'a, M, C> {
             phase: Phase::Waiting,
             expected: 0,
             nacked: None,
+            told_duplicate: false,
             accepted: 0,
             out_seq: 0,
             stats: Stats {
@@ -154,12 +158,18 @@ impl<'a, const M: usize, C: Clock> Device<'a, M, C> {
                     self.nack(LinkFault::Gap, send);
                 }
             } else {
+                // A packet again (the host went back after a silence): say once where we are.
                 self.stats.duplicates = self.stats.duplicates.saturating_add(1);
+                if !self.told_duplicate && self.phase != Phase::Finished {
+                    self.told_duplicate = true;
+                    self.progress(send);
+                }
             }
             return;
         }
         self.expected = self.expected.wrapping_add(1);
         self.nacked = None;
+        self.told_duplicate = false;
         self.accepted = self.accepted.wrapping_add(1);
         let more = self.handle(packet.body, send);
         if more && self.accepted.is_multiple_of(PROGRESS_EVERY) {
@@ -187,10 +197,14 @@ impl<'a, const M: usize, C: Clock> Device<'a, M, C> {
                 self.send_model(send);
                 Ok(())
             }
+            (Phase::Finished, Body::Close) => {
+                self.phase = Phase::Closed;
+                Ok(())
+            }
             _ => Err(Fault::Protocol),
         };
         match outcome {
-            Ok(()) => self.phase != Phase::Finished,
+            Ok(()) => self.phase == Phase::Waiting || self.phase == Phase::Streaming,
             Err(f) => {
                 self.fail(f, send);
                 false
@@ -223,7 +237,7 @@ impl<'a, const M: usize, C: Clock> Device<'a, M, C> {
         f.samples(frame)?;
         let t = self.clock.now();
         engine.push_frame(frame)?;
-        self.stats.push_ticks += self.clock.since(t) as u64;
+        self.stats.push_ticks += self.clock.since(t);
         self.stats.frames += 1;
         Ok(())
     }
@@ -239,7 +253,7 @@ impl<'a, const M: usize, C: Clock> Device<'a, M, C> {
         let engine = self.engine.as_mut().ok_or(Fault::Protocol)?;
         let t = self.clock.now();
         let model = engine.finish()?;
-        self.stats.finish_ticks = self.clock.since(t) as u64;
+        self.stats.finish_ticks = self.clock.since(t);
         self.stats.tick_hz = self.clock.hz();
         self.model = Some(model);
         self.phase = Phase::Finished;

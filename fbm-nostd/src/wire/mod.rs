@@ -6,8 +6,9 @@
 //! `End`; the device answers `Hello`, `Progress` (every [`PROGRESS_EVERY`] packets: the next
 //! sequence number it expects, a cumulative acknowledgement), `Nack` when a packet is corrupt
 //! or missing (the host goes back to that number: go-back-N, so frames reach the engine once
-//! each and in order), and after `End` the model in parts ([`model`]) and `Stats`. Errors
-//! end the session with `Error`. The device side is [`device::Device`].
+//! each and in order), and after `End` the model in parts ([`model`]) and `Stats`; the host
+//! asks again with `SendModel` if any of it was damaged, and ends with `Close`. Errors end
+//! the session with `Error`. The device side is [`device::Device`].
 
 pub mod device;
 pub mod link;
@@ -64,6 +65,8 @@ pub enum Body {
     },
     /// Host: send the model (and the statistics) again.
     SendModel,
+    /// Host: the model arrived; the session is over.
+    Close,
     /// Device: every packet before `next` was accepted.
     Progress {
         /// Next sequence number expected.

@@ -9,6 +9,7 @@ use fbm_host::model_json::{to_json, tree_text, ModelJson};
 use fbm_host::picture;
 use fbm_host::pipeline::{self, Mode};
 use fbm_host::recording::Recording;
+use fbm_host::stream;
 use fbm_host::synth::{self, RigKind, SynthOptions, Truth};
 use fbm_host::trc;
 use fbm_nostd::params::{Params, SignedAxis};
@@ -313,4 +314,83 @@ pub(crate) fn bench(file: &Path, repeat: usize, reference: &Path) -> Result<Stri
         Err(e) => out += &format!("  reference not run (python3: {e})\n"),
     }
     Ok(out)
+}
+
+/// `fbm stream`: the recording through a device (QEMU or a serial port), the model back.
+pub(crate) fn stream(a: &StreamArgs, rec: &Recording, quiet: bool) -> Result<()> {
+    let p = a.opts.params(rec)?;
+    let wait = std::time::Duration::from_secs_f32(a.timeout.max(0.1));
+    let bar = progress(quiet, "device");
+    let fail = |e: anyhow::Error| {
+        e.context(format!(
+            "{}: streaming to the device failed",
+            a.file.display()
+        ))
+    };
+    let session = if a.qemu {
+        let elf = match &a.firmware {
+            Some(f) => f.clone(),
+            None => fbm_host::qemu::build_firmware()?,
+        };
+        let (q, sock) = fbm_host::qemu::Qemu::start(&elf, a.icount)?;
+        let mut link = stream::IoLink(sock);
+        let s = stream::run(&mut link, rec, &p, wait, &bar).map_err(fail)?;
+        drop(link);
+        let _ = q.finish(std::time::Duration::from_secs(5));
+        s
+    } else {
+        let port = a.port.as_deref().context("give --port or --qemu")?;
+        let dev = serialport::new(port, a.baud)
+            .timeout(std::time::Duration::from_millis(50))
+            .open()
+            .with_context(|| format!("{port}: cannot open the serial port"))?;
+        stream::run(&mut stream::IoLink(dev), rec, &p, wait, &bar).map_err(fail)?
+    };
+    let name = a
+        .file
+        .file_name()
+        .and_then(|n| n.to_str())
+        .unwrap_or("recording");
+    let model = to_json(&session.model, rec, name, &p, "streaming");
+    if let Some(o) = &a.output {
+        write_atomic(o, &json_bytes(&model)?)?;
+    }
+    emit(&tree_text(&model));
+    emit(&device_text(&session, a.icount));
+    Ok(())
+}
+
+/// The device's statistics as text.
+fn device_text(s: &stream::Session, icount: bool) -> String {
+    let st = &s.stats;
+    let mut out = format!(
+        "device: {} frames, {} pairs, {} markers at most, static pair storage {} B (this image)\n  link: {} packets resent by the host, {} damaged from the device; the device saw {} corrupt, {} duplicate, sent {} nacks\n",
+        st.frames, st.pairs, s.hello.max_markers, st.static_bytes, s.resent, s.damaged, st.corrupt, st.duplicates, st.nacks
+    );
+    if st.tick_hz > 0 && st.frames > 0 {
+        let secs = st.push_ticks as f64 / st.tick_hz as f64;
+        let _ = std::fmt::Write::write_fmt(
+            &mut out,
+            format_args!(
+                "  guest time: push_frame {secs:.3} s ({:.0} frames/s), finish {:.3} s\n",
+                st.frames as f64 / secs.max(1e-12),
+                st.finish_ticks as f64 / st.tick_hz as f64
+            ),
+        );
+        if icount {
+            // -icount shift=0: one instruction per nanosecond of guest time.
+            let instructions = secs * 1e9;
+            let _ = std::fmt::Write::write_fmt(
+                &mut out,
+                format_args!(
+                    "  instructions: {:.0} per pair-frame (push_frame), {:.2} M for finish\n",
+                    instructions / (st.frames as f64 * st.pairs.max(1) as f64),
+                    st.finish_ticks as f64 / st.tick_hz as f64 * 1e3
+                ),
+            );
+        } else {
+            out += "  (guest time follows the host's clock; --icount counts instructions)\n";
+        }
+    }
+    out
 }

@@ -145,6 +145,37 @@ impl InferArgs {
 }
 
 #[derive(Args)]
+pub(crate) struct StreamArgs {
+    /// Recording (.c3d, .trc, .csv/.tsv).
+    pub(crate) file: PathBuf,
+    #[command(flatten)]
+    pub(crate) select: SelectArgs,
+    /// Write the device's fbm-model/1 JSON here (byte for byte what `fbm replay` writes).
+    #[arg(short, long)]
+    pub(crate) output: Option<PathBuf>,
+    /// Run the firmware under QEMU (mps2-an386) and talk to it over its UART socket.
+    #[arg(long, conflicts_with = "port")]
+    pub(crate) qemu: bool,
+    /// Firmware image for --qemu (default: build firmware-example/ and use it).
+    #[arg(long, requires = "qemu")]
+    pub(crate) firmware: Option<PathBuf>,
+    /// Count instructions under QEMU (-icount shift=0: guest time = instructions; slower).
+    #[arg(long, requires = "qemu")]
+    pub(crate) icount: bool,
+    /// Serial port of a device, e.g. /dev/ttyACM0.
+    #[arg(long, required_unless_present = "qemu")]
+    pub(crate) port: Option<String>,
+    /// Baud rate of --port.
+    #[arg(long, default_value_t = 115_200)]
+    pub(crate) baud: u32,
+    /// Seconds of silence from the device before a retry (four retries, then an error).
+    #[arg(long, default_value_t = 10.0)]
+    pub(crate) timeout: f32,
+    #[command(flatten)]
+    pub(crate) opts: ParamArgs,
+}
+
+#[derive(Args)]
 pub(crate) struct SynthArgs {
     /// Rig.
     #[arg(long, value_enum, default_value = "human")]
