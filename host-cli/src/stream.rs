@@ -209,7 +209,14 @@ pub fn run(
     let (mut acked, mut next, mut silences) = (0u32, 0u32, 0);
     let mut hello = None;
     let mut early = Vec::new();
+    let give_up = 4 * total + 256;
     while acked < total {
+        if h.resent > give_up {
+            bail!(
+                "the link is too damaged: {} packets sent again for {total}; check the cable, the baud rate and the port",
+                h.resent
+            );
+        }
         while next < total && next < acked + WINDOW {
             h.send(&packet(next, rec, params)?)?;
             next += 1;

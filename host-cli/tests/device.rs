@@ -1,0 +1,107 @@
+//! The firmware under QEMU, end to end: every fixture streamed to the device over its UART
+//! gives the model `fbm replay` writes, byte for byte, and the device's static storage is
+//! what `fbm budget` says. Needs `qemu-system-arm` and the thumbv7em-none-eabihf target
+//! (CI installs both); elsewhere it skips with a notice, but never under CI.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn fbm(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_fbm"))
+        .args(args)
+        .output()
+        .expect("fbm runs")
+}
+
+fn fixture(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../fixtures").join(name)
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("fbm-device-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d.join(name)
+}
+
+/// The firmware image, or `None` (with a notice) where QEMU or the target is missing.
+fn firmware() -> Option<PathBuf> {
+    let ci = std::env::var("CI").is_ok_and(|v| v == "true");
+    let qemu = Command::new("qemu-system-arm").arg("--version").output();
+    if qemu.is_err() && !ci {
+        eprintln!("NOTICE: qemu-system-arm not installed; device tests skipped (apt-get install qemu-system-arm)");
+        return None;
+    }
+    match fbm_host::qemu::build_firmware() {
+        Ok(elf) => Some(elf),
+        Err(e) if !ci => {
+            eprintln!("NOTICE: firmware not built ({e:#}); device tests skipped");
+            None
+        }
+        Err(e) => panic!("building the firmware failed under CI: {e:#}"),
+    }
+}
+
+#[test]
+fn every_fixture_through_the_firmware_equals_the_replay_byte_for_byte() {
+    let Some(elf) = firmware() else { return };
+    let budget: serde_json::Value =
+        serde_json::from_slice(&fbm(&["budget", "--markers", "64"]).stdout).unwrap();
+    let want_static = budget["pair_table_bytes"].as_u64().unwrap()
+        + budget["finish_bytes_per_pair"].as_u64().unwrap() * budget["pairs"].as_u64().unwrap();
+    let names: [&'static str; 3] = ["human.trc", "quadruped.trc", "arm.trc"];
+    let runs: Vec<_> = names
+        .into_iter()
+        .map(|name| {
+            let elf = elf.clone();
+            std::thread::spawn(move || {
+                let file = fixture(name);
+                let (dev, rep) = (tmp(&format!("{name}.device.json")), tmp(&format!("{name}.replay.json")));
+                let s = fbm(&[
+                    "stream",
+                    file.to_str().unwrap(),
+                    "--qemu",
+                    "--firmware",
+                    elf.to_str().unwrap(),
+                    "-o",
+                    dev.to_str().unwrap(),
+                ]);
+                let r = fbm(&["replay", file.to_str().unwrap(), "-o", rep.to_str().unwrap()]);
+                (name, s, r, dev, rep)
+            })
+        })
+        .collect();
+    for run in runs {
+        let (name, s, r, dev, rep) = run.join().unwrap();
+        assert!(s.status.success(), "{name}: {}", String::from_utf8_lossy(&s.stderr));
+        assert!(r.status.success(), "{name}: {}", String::from_utf8_lossy(&r.stderr));
+        let (d, p) = (std::fs::read(&dev).unwrap(), std::fs::read(&rep).unwrap());
+        assert!(d == p, "{name}: the device's model differs from the replay's");
+        // And both equal the reviewed golden streaming model.
+        let golden = std::fs::read(fixture(&format!("{name}.streaming.json"))).unwrap();
+        assert!(d == golden, "{name}: the device's model differs from the golden file");
+        let out = String::from_utf8_lossy(&s.stdout);
+        let frames = fbm_host::io::read_recording(&fixture(name)).unwrap().frames();
+        assert!(out.contains(&format!("device: {frames} frames")), "{out}");
+        assert!(out.contains(&format!("static pair storage {want_static} B")), "{out}");
+        assert!(out.contains("the device saw 0 corrupt"), "{out}");
+        eprintln!("{name}: device model identical to the replay ({} bytes)", d.len());
+    }
+}
+
+#[test]
+fn a_missing_firmware_image_is_a_clear_error() {
+    let out = tmp("never.json");
+    let r = fbm(&[
+        "stream",
+        fixture("arm.trc").to_str().unwrap(),
+        "--qemu",
+        "--firmware",
+        "/nonexistent/firmware.elf",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(!r.status.success());
+    let e = String::from_utf8_lossy(&r.stderr);
+    assert!(e.contains("/nonexistent/firmware.elf") && e.contains("no firmware image"), "{e}");
+    assert!(!out.exists());
+}
