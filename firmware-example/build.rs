@@ -4,10 +4,19 @@
 
 use std::path::PathBuf;
 
-/// Markers the image is built for (keep equal to `MARKERS` in src/main.rs).
-const MARKERS: usize = 64;
+/// Markers the image is built for unless `FBM_MARKERS` says otherwise.
+const DEFAULT_MARKERS: usize = 64;
 
 fn main() {
+    println!("cargo:rerun-if-env-changed=FBM_MARKERS");
+    let markers = std::env::var("FBM_MARKERS")
+        .ok()
+        .map(|v| v.parse::<usize>().expect("FBM_MARKERS is a number of markers"))
+        .unwrap_or(DEFAULT_MARKERS);
+    assert!(
+        (3..=fbm_nostd_wire_max()).contains(&markers),
+        "FBM_MARKERS must be in 3..=64 (a frame on the wire carries at most 64)"
+    );
     let out = PathBuf::from(std::env::var_os("OUT_DIR").expect("cargo sets OUT_DIR"));
     std::fs::copy("memory.x", out.join("memory.x")).expect("memory.x is readable");
     println!("cargo:rustc-link-search={}", out.display());
@@ -17,10 +26,22 @@ fn main() {
     if std::env::var_os("CARGO_FEATURE_DEFMT").is_some() {
         println!("cargo:rustc-link-arg=-Tdefmt.x");
     }
-    let pairs = fbm_nostd::pairs(MARKERS);
+    let out_file = out.join("markers.rs");
+    std::fs::write(
+        &out_file,
+        format!("/// Most markers per frame (from build.rs).\npub const MARKERS: usize = {markers};\n"),
+    )
+    .expect("OUT_DIR is writable");
+    let pairs = fbm_nostd::pairs(markers);
     let per_pair = fbm_nostd::engine::Storage::BYTES_PER_PAIR;
     println!(
-        "cargo:warning=static pair storage for {MARKERS} markers: {pairs} pairs x {per_pair} B = {} B",
+        "cargo:warning=static pair storage for {markers} markers: {pairs} pairs x {per_pair} B = {} B",
         pairs * per_pair
     );
+}
+
+/// The most markers a wire frame carries (fbm_nostd::wire::MAX_MARKERS; the build
+/// dependency is built without the `wire` feature).
+const fn fbm_nostd_wire_max() -> usize {
+    64
 }

@@ -1,7 +1,8 @@
 //! FBM on a Cortex-M4F: frames arrive over UART0 in the core's wire protocol, go into the
 //! streaming engine one by one, and the model goes back the same way.
 //!
-//! Storage for up to [`MARKERS`] markers is static (the pair table, the ranges and the
+//! Storage for up to `MARKERS` markers (64; `FBM_MARKERS=53 cargo build …` for another
+//! count) is static (the pair table, the ranges and the
 //! scratch the later stages use); nothing is allocated. Every wait is bounded: a host that
 //! vanishes ends the session with a timeout, reported on the link and by a non-zero exit.
 
@@ -20,8 +21,8 @@ use fbm_nostd::wire::device::{Device, Phase};
 use fbm_nostd::wire::link::{encode, Decoder};
 use fbm_nostd::wire::{Fault, Packet, MAX_ENCODED};
 
-/// Most markers per frame (keep equal to `MARKERS` in build.rs).
-const MARKERS: usize = 64;
+// `MARKERS`: most markers per frame, 64 unless the build had FBM_MARKERS set.
+include!(concat!(env!("OUT_DIR"), "/markers.rs"));
 const PAIRS: usize = fbm_nostd::pairs(MARKERS);
 /// Bytes of static pair storage.
 const STATIC_BYTES: usize =
