@@ -477,7 +477,10 @@ impl<const N: usize> Markers<N> {
         }
         let mut prev = 1i32;
         for i in 1..N - 1 {
-            let mut pos = desired(q[i], count) as i32 + b[off + i - 1] as i8 as i32;
+            // The desired position is kept: a step after this one moves it by exactly q[i].
+            m.want[i] = want(q[i], count);
+            let rounded = ((m.want[i] + ONE / 2) >> 32) as i32;
+            let mut pos = rounded + b[off + i - 1] as i8 as i32;
             let hi = count as i32 - (N - 1 - i) as i32;
             if pos <= prev || pos > hi {
                 // Only after an offset saturated: keep the positions strictly increasing.
@@ -565,7 +568,13 @@ impl<const N: usize> Markers<N> {
         // An index loop: the iterator-adapter form cost ~10 % of all instructions here.
         #[allow(clippy::needless_range_loop)]
         for i in 1..N - 1 {
-            self.want[i] = want(q[i], count);
+            // want(q, count) = want(q, count − 1) + q once the previous count was ≥ 1 (always,
+            // past a decode or a fresh set): the same value without a multiplication.
+            self.want[i] = if self.want[i] != 0 && count >= 2 {
+                self.want[i] + q[i]
+            } else {
+                want(q[i], count)
+            };
             self.adjust(i);
         }
     }
