@@ -1,26 +1,9 @@
 //! The `fbm` binary as a user runs it: model file contract, budget, synth/eval, errors.
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
-fn fbm(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_fbm"))
-        .args(args)
-        .output()
-        .expect("fbm runs")
-}
-
-fn fixture(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../fixtures")
-        .join(name)
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("fbm-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d.join(name)
-}
+mod common;
+use common::{fbm, fixture, tmp};
 
 #[test]
 fn infer_writes_the_fbm_model_contract() {

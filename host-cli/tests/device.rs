@@ -3,25 +3,11 @@
 //! what `fbm budget` says. Needs `qemu-system-arm` and the thumbv7em-none-eabihf target
 //! (CI installs both); elsewhere it skips with a notice, but never under CI.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::Command;
 
-fn fbm(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_fbm"))
-        .args(args)
-        .output()
-        .expect("fbm runs")
-}
-
-fn fixture(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../fixtures").join(name)
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("fbm-device-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d.join(name)
-}
+mod common;
+use common::{fbm, fixture, tmp};
 
 /// The firmware image, or `None` (with a notice) where QEMU or the target is missing.
 fn firmware() -> Option<PathBuf> {
