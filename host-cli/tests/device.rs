@@ -41,7 +41,10 @@ fn every_fixture_through_the_firmware_equals_the_replay_byte_for_byte() {
             let elf = elf.clone();
             std::thread::spawn(move || {
                 let file = fixture(name);
-                let (dev, rep) = (tmp(&format!("{name}.device.json")), tmp(&format!("{name}.replay.json")));
+                let (dev, rep) = (
+                    tmp(&format!("{name}.device.json")),
+                    tmp(&format!("{name}.replay.json")),
+                );
                 let s = fbm(&[
                     "stream",
                     file.to_str().unwrap(),
@@ -51,26 +54,53 @@ fn every_fixture_through_the_firmware_equals_the_replay_byte_for_byte() {
                     "-o",
                     dev.to_str().unwrap(),
                 ]);
-                let r = fbm(&["replay", file.to_str().unwrap(), "-o", rep.to_str().unwrap()]);
+                let r = fbm(&[
+                    "replay",
+                    file.to_str().unwrap(),
+                    "-o",
+                    rep.to_str().unwrap(),
+                ]);
                 (name, s, r, dev, rep)
             })
         })
         .collect();
     for run in runs {
         let (name, s, r, dev, rep) = run.join().unwrap();
-        assert!(s.status.success(), "{name}: {}", String::from_utf8_lossy(&s.stderr));
-        assert!(r.status.success(), "{name}: {}", String::from_utf8_lossy(&r.stderr));
+        assert!(
+            s.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&s.stderr)
+        );
+        assert!(
+            r.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&r.stderr)
+        );
         let (d, p) = (std::fs::read(&dev).unwrap(), std::fs::read(&rep).unwrap());
-        assert!(d == p, "{name}: the device's model differs from the replay's");
+        assert!(
+            d == p,
+            "{name}: the device's model differs from the replay's"
+        );
         // And both equal the reviewed golden streaming model.
         let golden = std::fs::read(fixture(&format!("{name}.streaming.json"))).unwrap();
-        assert!(d == golden, "{name}: the device's model differs from the golden file");
+        assert!(
+            d == golden,
+            "{name}: the device's model differs from the golden file"
+        );
         let out = String::from_utf8_lossy(&s.stdout);
-        let frames = fbm_host::io::read_recording(&fixture(name)).unwrap().frames();
+        let frames = fbm_host::io::read_recording(&fixture(name))
+            .unwrap()
+            .frames();
         assert!(out.contains(&format!("device: {frames} frames")), "{out}");
-        assert!(out.contains(&format!("static pair storage {want_static} B")), "{out}");
+        assert!(
+            out.contains(&format!("static pair storage {want_static} B")),
+            "{out}"
+        );
         assert!(out.contains("the device saw 0 corrupt"), "{out}");
-        eprintln!("{name}: device model identical to the replay ({} bytes)", d.len());
+        eprintln!(
+            "{name}: device model identical to the replay ({} bytes)",
+            d.len()
+        );
     }
 }
 
@@ -88,6 +118,116 @@ fn a_missing_firmware_image_is_a_clear_error() {
     ]);
     assert!(!r.status.success());
     let e = String::from_utf8_lossy(&r.stderr);
-    assert!(e.contains("/nonexistent/firmware.elf") && e.contains("no firmware image"), "{e}");
+    assert!(
+        e.contains("/nonexistent/firmware.elf") && e.contains("no firmware image"),
+        "{e}"
+    );
+    assert!(!out.exists());
+}
+
+/// QEMU with UART0 on a pseudo-terminal, paused until `cont` on its QMP socket (bytes the
+/// guest sends before the terminal is opened are lost): the path of a real serial device.
+#[test]
+fn a_serial_port_session_equals_the_replay() {
+    use std::io::{BufRead, BufReader, Read, Write};
+    let Some(elf) = firmware() else { return };
+    let qmp = tmp("qmp.sock");
+    let _ = std::fs::remove_file(&qmp);
+    let mut qemu = Command::new("qemu-system-arm")
+        .args([
+            "-machine",
+            "mps2-an386",
+            "-cpu",
+            "cortex-m4",
+            "-display",
+            "none",
+            "-monitor",
+            "none",
+        ])
+        .args([
+            "-semihosting-config",
+            "enable=on,target=native",
+            "-serial",
+            "pty",
+            "-S",
+        ])
+        .arg("-qmp")
+        .arg(format!("unix:{},server=on,wait=off", qmp.display()))
+        .arg("-kernel")
+        .arg(&elf)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("qemu starts");
+    // "char device redirected to /dev/pts/N (label serial0)" on stdout.
+    let mut lines = BufReader::new(qemu.stdout.take().unwrap()).lines();
+    let pty = lines
+        .by_ref()
+        .map_while(Result::ok)
+        .find_map(|l| {
+            l.split("redirected to ")
+                .nth(1)
+                .and_then(|r| r.split(' ').next())
+                .map(str::to_string)
+        })
+        .expect("QEMU names its pty");
+    let file = fixture("arm.trc");
+    let (dev, rep) = (tmp("arm.serial.json"), tmp("arm.serial.replay.json"));
+    let host = {
+        let (pty, file, dev) = (pty.clone(), file.clone(), dev.clone());
+        std::thread::spawn(move || {
+            fbm(&[
+                "stream",
+                file.to_str().unwrap(),
+                "--port",
+                &pty,
+                "-o",
+                dev.to_str().unwrap(),
+            ])
+        })
+    };
+    // Let fbm open the terminal, then start the guest.
+    std::thread::sleep(std::time::Duration::from_millis(700));
+    let mut q = std::os::unix::net::UnixStream::connect(&qmp).expect("QMP socket");
+    let mut greeting = [0u8; 4096];
+    let _ = q.read(&mut greeting);
+    q.write_all(b"{\"execute\":\"qmp_capabilities\"}\n")
+        .unwrap();
+    let _ = q.read(&mut greeting);
+    q.write_all(b"{\"execute\":\"cont\"}\n").unwrap();
+    let s = host.join().unwrap();
+    let _ = qemu.kill();
+    let _ = qemu.wait();
+    assert!(s.status.success(), "{}", String::from_utf8_lossy(&s.stderr));
+    let r = fbm(&[
+        "replay",
+        file.to_str().unwrap(),
+        "-o",
+        rep.to_str().unwrap(),
+    ]);
+    assert!(r.status.success());
+    assert!(
+        std::fs::read(&dev).unwrap() == std::fs::read(&rep).unwrap(),
+        "serial model differs from the replay"
+    );
+}
+
+#[test]
+fn a_missing_serial_port_is_a_clear_error() {
+    let out = tmp("never-serial.json");
+    let r = fbm(&[
+        "stream",
+        fixture("arm.trc").to_str().unwrap(),
+        "--port",
+        "/dev/nonexistent-tty",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(!r.status.success());
+    let e = String::from_utf8_lossy(&r.stderr);
+    assert!(
+        e.contains("/dev/nonexistent-tty") && e.contains("cannot open the serial port"),
+        "{e}"
+    );
     assert!(!out.exists());
 }

@@ -58,7 +58,12 @@ impl Link for Faulty {
 }
 
 fn fixture(name: &str) -> fbm_host::recording::Recording {
-    read_recording(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../fixtures").join(name)).unwrap()
+    read_recording(
+        &Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../fixtures")
+            .join(name),
+    )
+    .unwrap()
 }
 
 fn params(rec: &fbm_host::recording::Recording) -> Params {
@@ -81,7 +86,13 @@ fn session(
         sent: 0,
         received: 0,
     };
-    stream::run(&mut link, &rec, &params(&rec), Duration::from_millis(30), &indicatif::ProgressBar::hidden())
+    stream::run(
+        &mut link,
+        &rec,
+        &params(&rec),
+        Duration::from_millis(30),
+        &indicatif::ProgressBar::hidden(),
+    )
 }
 
 fn replay_model(name: &str) -> Box<pipeline::HostModel> {
@@ -94,7 +105,10 @@ fn a_clean_session_returns_the_replay_model() {
     for name in ["arm.trc", "human.trc"] {
         let s = session(name, vec![], vec![]).unwrap();
         assert_eq!(s.model, replay_model(name), "{name}");
-        assert_eq!((s.resent, s.damaged, s.stats.corrupt, s.stats.nacks), (0, 0, 0, 0));
+        assert_eq!(
+            (s.resent, s.damaged, s.stats.corrupt, s.stats.nacks),
+            (0, 0, 0, 0)
+        );
         assert_eq!(s.stats.frames as usize, fixture(name).frames());
     }
 }
@@ -108,7 +122,10 @@ fn harmed_bytes_toward_the_device_are_detected_and_repaired() {
         let plan: Vec<(usize, Harm)> = spots.iter().map(|&p| (p, harm)).collect();
         let s = session("arm.trc", plan, vec![]).unwrap();
         assert_eq!(s.model, want, "{harm:?}");
-        assert!(s.stats.corrupt + s.stats.nacks > 0, "{harm:?}: the harm went unnoticed");
+        assert!(
+            s.stats.corrupt + s.stats.nacks > 0,
+            "{harm:?}: the harm went unnoticed"
+        );
         assert!(s.resent > 0, "{harm:?}: nothing was sent again");
     }
 }
@@ -128,12 +145,18 @@ fn harmed_bytes_from_the_device_are_detected_and_the_model_asked_again() {
 fn a_hopeless_link_fails_with_a_clear_error_and_no_model() {
     // Every 7th byte toward the device flipped: most packets die; the session must end in an
     // error that says so, or (if it gets through) with the right model, never another one.
-    let plan: Vec<(usize, Harm)> = (0..400_000).step_by(7).map(|p| (p, Harm::Flip(0x20))).collect();
+    let plan: Vec<(usize, Harm)> = (0..400_000)
+        .step_by(7)
+        .map(|p| (p, Harm::Flip(0x20)))
+        .collect();
     match session("arm.trc", plan, vec![]) {
         Ok(s) => assert_eq!(s.model, replay_model("arm.trc")),
         Err(e) => {
             let text = format!("{e:#}");
-            assert!(text.contains("timeout") || text.contains("damaged"), "{text}");
+            assert!(
+                text.contains("timeout") || text.contains("damaged"),
+                "{text}"
+            );
         }
     }
     // A silent device: a timeout, quickly.
@@ -147,8 +170,14 @@ fn a_hopeless_link_fails_with_a_clear_error_and_no_model() {
         }
     }
     let rec = fixture("arm.trc");
-    let e = stream::run(&mut Silent, &rec, &params(&rec), Duration::from_millis(10), &indicatif::ProgressBar::hidden())
-        .unwrap_err();
+    let e = stream::run(
+        &mut Silent,
+        &rec,
+        &params(&rec),
+        Duration::from_millis(10),
+        &indicatif::ProgressBar::hidden(),
+    )
+    .unwrap_err();
     assert!(e.to_string().contains("timeout"), "{e}");
 }
 
@@ -161,8 +190,19 @@ fn device_errors_reach_the_user_as_the_core_would_say_them() {
     for f in 0..rec.frames() {
         rec.samples[f * m..(f + 1) * m].copy_from_slice(&first);
     }
-    let local = pipeline::replay(&rec, &params(&rec)).unwrap_err().to_string();
-    let e = stream::run(&mut Loopback::new(), &rec, &params(&rec), Duration::from_millis(30), &indicatif::ProgressBar::hidden())
-        .unwrap_err();
-    assert!(local.contains(&e.to_string()) || e.to_string().contains("no motion"), "{e} vs {local}");
+    let local = pipeline::replay(&rec, &params(&rec))
+        .unwrap_err()
+        .to_string();
+    let e = stream::run(
+        &mut Loopback::new(),
+        &rec,
+        &params(&rec),
+        Duration::from_millis(30),
+        &indicatif::ProgressBar::hidden(),
+    )
+    .unwrap_err();
+    assert!(
+        local.contains(&e.to_string()) || e.to_string().contains("no motion"),
+        "{e} vs {local}"
+    );
 }
