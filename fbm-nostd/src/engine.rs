@@ -71,9 +71,10 @@ impl<'a, const M: usize> Engine<'a, M> {
 
     /// Feeds one frame: one entry per marker, `None` (or a non-finite value) when missing.
     pub fn push_frame(&mut self, frame: &[Option<[f32; 3]>]) -> Result<(), Error> {
+        let index = self.tracker.summary().frames;
         let samples = self.tracker.push(frame)?;
         let n = crate::pairs(samples.len());
-        ranges::update_pairs(&self.cfg, samples, &mut self.storage.pairs[..n], 0);
+        ranges::update_pairs(&self.cfg, samples, &mut self.storage.pairs[..n], 0, index);
         Ok(())
     }
 

@@ -131,6 +131,10 @@ pub struct Params {
     pub buckets: u8,
     /// Fewest common samples for a finite range.
     pub min_common: u32,
+    /// Streaming: each pair's estimators take every `stride`-th frame, the pairs staggered so
+    /// that every frame updates 1/stride of them (1 = every frame; a device trades accuracy
+    /// for real time with 2–4). Exact mode always uses every frame.
+    pub stride: u8,
 }
 
 /// Default EM tolerance (see docs/speed.md for how it was chosen).
@@ -161,6 +165,7 @@ impl Default for Params {
             min_visibility: 0.5,
             buckets: 10,
             min_common: 16,
+            stride: 1,
         }
     }
 }
@@ -228,6 +233,9 @@ impl Params {
         }
         if self.buckets == 0 {
             return Err(Error::InvalidParameter("buckets must be > 0"));
+        }
+        if !(1..=16).contains(&self.stride) {
+            return Err(Error::InvalidParameter("stride must be in 1..=16"));
         }
         if self.min_common < 2 {
             return Err(Error::InvalidParameter("min_common must be >= 2"));

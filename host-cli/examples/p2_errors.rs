@@ -1,5 +1,5 @@
 //! Relative error of streaming vs exact ranges by pair class (study tool).
-//! Usage: cargo run --release -p host-cli --example p2_errors -- FRAMES
+//! Usage: cargo run --release -p host-cli --example p2_errors -- FRAMES [STRIDE]
 use fbm_host::pipeline;
 use fbm_host::synth::{generate, RigKind, SynthOptions};
 use fbm_nostd::params::Params;
@@ -18,8 +18,13 @@ fn main() {
         ..SynthOptions::default()
     };
     let (rec, truth) = generate(&o);
+    let stride: u8 = std::env::args()
+        .nth(2)
+        .and_then(|a| a.parse().ok())
+        .unwrap_or(1);
     let p = Params {
         convention_up: rec.convention_up,
+        stride,
         ..Params::default()
     };
     let (_, samples) = pipeline::marker_pass(&rec, &p).unwrap();
@@ -46,7 +51,7 @@ fn main() {
             let e = by.entry(class).or_default();
             e.0.push(((st[k].e - ex[k].e) / ex[k].e).abs() as f64);
             e.1.push(((st[k].c - ex[k].c) / ex[k].c).abs() as f64);
-            if class == "same" && ((st[k].c - ex[k].c) / ex[k].c).abs() > 0.1 {
+            if stride == 1 && class == "same" && ((st[k].c - ex[k].c) / ex[k].c).abs() > 0.1 {
                 println!(
                     "{} {} exact {} streaming {}",
                     rec.labels[a], rec.labels[b], ex[k].c, st[k].c

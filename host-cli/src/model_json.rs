@@ -53,6 +53,8 @@ pub struct ParamsJson {
     pub em_iterations: u16,
     /// EM stopping tolerance (change of mean log-likelihood per value).
     pub em_tolerance: f32,
+    /// Streaming: each pair takes every stride-th frame.
+    pub stride: u8,
     /// `auto` or a signed axis.
     pub up: String,
     /// Root marker label.
@@ -219,6 +221,7 @@ fn params_json(p: &Params, mode: &str, labels: &[String]) -> ParamsJson {
         },
         em_iterations: p.em_iterations,
         em_tolerance: p.em_tolerance,
+        stride: p.stride,
         up: match p.up {
             Up::Auto => "auto".into(),
             Up::Fixed(a) => axis_name(a),

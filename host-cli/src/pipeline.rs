@@ -89,7 +89,7 @@ pub fn streaming_ranges_with(
         .enumerate()
         .for_each(|(c, part)| {
             for (f, frame) in samples.chunks_exact(m).enumerate() {
-                ranges::update_pairs(&cfg, frame, part, c * chunk);
+                ranges::update_pairs(&cfg, frame, part, c * chunk, f as u32);
                 if f % 256 == 255 {
                     bar.inc(256 * part.len() as u64);
                 }

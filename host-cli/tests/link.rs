@@ -114,6 +114,30 @@ fn a_clean_session_returns_the_replay_model() {
 }
 
 #[test]
+fn the_stride_travels_in_the_config_and_the_device_follows_it() {
+    let rec = fixture("human.trc");
+    let p = Params {
+        stride: 4,
+        ..params(&rec)
+    };
+    let want = pipeline::replay(&rec, &p).unwrap().model;
+    let s = stream::run(
+        &mut Loopback::new(),
+        &rec,
+        &p,
+        Duration::from_millis(30),
+        &indicatif::ProgressBar::hidden(),
+    )
+    .unwrap();
+    assert_eq!(s.model, want);
+    assert_ne!(
+        want,
+        replay_model("human.trc"),
+        "stride 4 takes other samples"
+    );
+}
+
+#[test]
 fn harmed_bytes_toward_the_device_are_detected_and_repaired() {
     let want = replay_model("arm.trc");
     // Positions inside the handshake, early frames, the middle and near End; every harm.

@@ -117,6 +117,8 @@ pub struct RangeConfig {
     pub c: QuantileConfig,
     /// Fewest samples for a finite range.
     pub min_common: u32,
+    /// Each pair takes every `stride`-th frame ([`Params::stride`]).
+    pub stride: u32,
 }
 
 impl RangeConfig {
@@ -126,6 +128,7 @@ impl RangeConfig {
             e: QuantileConfig::new(p.levels_e),
             c: QuantileConfig::new(p.levels_c),
             min_common: p.min_common,
+            stride: p.stride.max(1) as u32,
         }
     }
 }
@@ -147,29 +150,40 @@ impl PairRanges {
     };
 }
 
-/// Feeds one frame to the chunk `pairs` of the pair table, whose first entry is pair
-/// number `first` of `samples.len()` markers.
+/// Feeds frame number `frame` (from 0) to the chunk `pairs` of the pair table, whose first
+/// entry is pair number `first` of `samples.len()` markers.
 pub fn update_pairs(
     cfg: &RangeConfig,
     samples: &[MarkerSample],
     pairs: &mut [PairState],
     first: usize,
+    frame: u32,
 ) {
     let m = samples.len();
     if m < 2 || pairs.is_empty() {
         return;
     }
     let (mut a, mut b) = crate::pair_at(m, first);
+    // Pair k takes frame f when (k + f) % stride == 0: each frame updates 1/stride of the
+    // pairs, the same ones every stride frames.
+    let stride = cfg.stride.max(1) as usize;
+    let mut phase = (first % stride + frame as usize % stride) % stride;
     for state in pairs.iter_mut() {
         if b >= m {
             break;
         }
-        let (sa, sb) = (&samples[a], &samples[b]);
-        if let Some(d) = distance(sa, sb) {
-            state.e.push(&cfg.e, d);
+        if phase == 0 {
+            let (sa, sb) = (&samples[a], &samples[b]);
+            if let Some(d) = distance(sa, sb) {
+                state.e.push(&cfg.e, d);
+            }
+            if let Some(d) = cosine(sa, sb) {
+                state.c.push(&cfg.c, d);
+            }
         }
-        if let Some(d) = cosine(sa, sb) {
-            state.c.push(&cfg.c, d);
+        phase += 1;
+        if phase == stride {
+            phase = 0;
         }
         b += 1;
         if b == m {

@@ -142,8 +142,20 @@ fn samples_skip_missing_and_zero_gradients() {
 
 #[test]
 fn chunked_updates_are_bit_identical() {
+    for stride in [1u8, 3] {
+        chunked_run(stride);
+    }
+}
+
+/// Every chunking gives the whole table's bits; with `stride`, pair k takes exactly the
+/// frames f with (k + f) % stride == 0.
+fn chunked_run(stride: u8) {
     let m = 7;
-    let cfg = RangeConfig::new(&Params::default());
+    let cfg = RangeConfig::new(&Params {
+        stride,
+        ..Params::default()
+    });
+    let mut taken = [0u32; 21];
     let mut whole = [PairState::EMPTY; 21];
     let mut split = [PairState::EMPTY; 21];
     let mut prev = [MarkerSample::MISSING; 7];
@@ -159,15 +171,22 @@ fn chunked_updates_are_bit_identical() {
             ];
             cur[k] = MarkerSample::next(&prev[k], pos.then_some(p));
         }
-        update_pairs(&cfg, &cur, &mut whole, 0);
+        for (k, t) in taken.iter_mut().enumerate() {
+            let (a, b) = crate::pair_at(m, k);
+            let both = cur[a].present && cur[b].present;
+            *t += (both && (k + f as usize) % stride as usize == 0) as u32;
+        }
+        update_pairs(&cfg, &cur, &mut whole, 0, f as u32);
         let (x, y) = split.split_at_mut(8);
-        update_pairs(&cfg, &cur, x, 0);
+        update_pairs(&cfg, &cur, x, 0, f as u32);
         let (y1, y2) = y.split_at_mut(5);
-        update_pairs(&cfg, &cur, y1, 8);
-        update_pairs(&cfg, &cur, y2, 13);
+        update_pairs(&cfg, &cur, y1, 8, f as u32);
+        update_pairs(&cfg, &cur, y2, 13, f as u32);
         prev = cur;
     }
     assert_eq!(whole, split);
+    let counts: Vec<u32> = whole.iter().map(|s| s.e.count()).collect();
+    assert_eq!(counts, taken);
 }
 
 #[test]

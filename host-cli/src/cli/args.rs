@@ -77,6 +77,10 @@ pub(crate) struct ParamArgs {
     /// EM stops once the mean log-likelihood per value changes by less than this.
     #[arg(long, default_value_t = Params::default().em_tolerance)]
     pub(crate) em_tolerance: f32,
+    /// Streaming (--streaming, replay, stream): each pair takes every N-th frame, the pairs
+    /// staggered, so a device does 1/N of the work per frame (1–16; exact mode uses all).
+    #[arg(long, default_value_t = Params::default().stride)]
+    pub(crate) stride: u8,
 }
 
 #[derive(Args, Clone, Default)]
@@ -251,6 +255,7 @@ impl ParamArgs {
             min_visibility: self.min_visibility,
             em_iterations: self.em_iterations,
             em_tolerance: self.em_tolerance,
+            stride: self.stride,
             ..Params::default()
         };
         if self.paper {
