@@ -174,7 +174,7 @@ fn chunked_run(stride: u8) {
         for (k, t) in taken.iter_mut().enumerate() {
             let (a, b) = crate::pair_at(m, k);
             let both = cur[a].present && cur[b].present;
-            *t += (both && (k + f as usize) % stride as usize == 0) as u32;
+            *t += (both && (k + f).is_multiple_of(stride as usize)) as u32;
         }
         update_pairs(&cfg, &cur, &mut whole, 0, f as u32);
         let (x, y) = split.split_at_mut(8);
