@@ -7,6 +7,21 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
+/// QEMU's board for the firmware: the Cortex-M4F mps2-an386, no display or monitor, and
+/// semihosting on (without it the first semihosting call locks the core up).
+pub const BOARD_ARGS: [&str; 10] = [
+    "-machine",
+    "mps2-an386",
+    "-cpu",
+    "cortex-m4",
+    "-display",
+    "none",
+    "-monitor",
+    "none",
+    "-semihosting-config",
+    "enable=on,target=native",
+];
+
 /// The firmware crate of this repository.
 fn firmware_crate() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../firmware-example")
@@ -67,27 +82,17 @@ impl Qemu {
             std::env::temp_dir().join(format!("fbm-uart-{}-{}.sock", std::process::id(), nonce()));
         let _ = std::fs::remove_file(&socket);
         let mut cmd = Command::new("qemu-system-arm");
-        cmd.args([
-            "-machine",
-            "mps2-an386",
-            "-cpu",
-            "cortex-m4",
-            "-display",
-            "none",
-            "-monitor",
-            "none",
-        ])
-        .args(["-semihosting-config", "enable=on,target=native"])
-        .arg("-chardev")
-        .arg(format!(
-            "socket,id=u0,path={},server=on,wait=on",
-            socket.display()
-        ))
-        .args(["-serial", "chardev:u0", "-kernel"])
-        .arg(elf)
-        .stdin(Stdio::null())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped());
+        cmd.args(BOARD_ARGS)
+            .arg("-chardev")
+            .arg(format!(
+                "socket,id=u0,path={},server=on,wait=on",
+                socket.display()
+            ))
+            .args(["-serial", "chardev:u0", "-kernel"])
+            .arg(elf)
+            .stdin(Stdio::null())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped());
         if icount {
             cmd.args(["-icount", "shift=0"]);
         }

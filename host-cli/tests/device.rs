@@ -134,23 +134,8 @@ fn a_serial_port_session_equals_the_replay() {
     let qmp = tmp("qmp.sock");
     let _ = std::fs::remove_file(&qmp);
     let mut qemu = Command::new("qemu-system-arm")
-        .args([
-            "-machine",
-            "mps2-an386",
-            "-cpu",
-            "cortex-m4",
-            "-display",
-            "none",
-            "-monitor",
-            "none",
-        ])
-        .args([
-            "-semihosting-config",
-            "enable=on,target=native",
-            "-serial",
-            "pty",
-            "-S",
-        ])
+        .args(fbm_host::qemu::BOARD_ARGS)
+        .args(["-serial", "pty", "-S"])
         .arg("-qmp")
         .arg(format!("unix:{},server=on,wait=off", qmp.display()))
         .arg("-kernel")
