@@ -89,8 +89,8 @@ impl Iterate {
         }
         let mut sum = 0.0;
         for k in 0..COMPONENTS {
-            // The largest term is exp(0) = 1 exactly, and a term below e^-40 (4e-18) of it
-            // changes no sum that matters: no call for either (far fewer calls when components
+            // The largest term is exp(0) = 1 exactly, and a term below e^-20 (2e-9) of it
+            // changes no sum that matters: no call for either (fewer calls when components
             // are narrow and far apart, as in the log domain).
             let d = lp[k] - max;
             r[k] = if d == 0.0 {

@@ -158,9 +158,14 @@ fn want(q: u64, count: u32) -> u64 {
     ONE + count.saturating_sub(1) as u64 * q
 }
 
+/// A 32.32 position rounded to the nearest rank.
+fn nearest(position: u64) -> u32 {
+    ((position + ONE / 2) >> 32) as u32
+}
+
 /// Desired position, rounded to the nearest rank.
 fn desired(q: u64, count: u32) -> u32 {
-    ((want(q, count) + ONE / 2) >> 32) as u32
+    nearest(want(q, count))
 }
 
 /// Counts stop here (2³¹ samples, eight months at 100 Hz): positions stay within 32.32.
@@ -479,8 +484,7 @@ impl<const N: usize> Markers<N> {
         for i in 1..N - 1 {
             // The desired position is kept: a step after this one moves it by exactly q[i].
             m.want[i] = want(q[i], count);
-            let rounded = ((m.want[i] + ONE / 2) >> 32) as i32;
-            let mut pos = rounded + b[off + i - 1] as i8 as i32;
+            let mut pos = nearest(m.want[i]) as i32 + b[off + i - 1] as i8 as i32;
             let hi = count as i32 - (N - 1 - i) as i32;
             if pos <= prev || pos > hi {
                 // Only after an offset saturated: keep the positions strictly increasing.
@@ -532,7 +536,7 @@ impl<const N: usize> Markers<N> {
             }
         }
         for i in 1..N - 1 {
-            let target = ((self.want[i] + ONE / 2) >> 32) as u32;
+            let target = nearest(self.want[i]);
             let d = (self.n[i] as i32 - target as i32).clamp(-128, 127);
             b[off + i - 1] = d as i8 as u8;
         }

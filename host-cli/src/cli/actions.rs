@@ -37,17 +37,32 @@ pub(crate) struct Inferred {
     pub(crate) ranges: Vec<PairRanges>,
 }
 
+/// The fbm-model/1 document of `model`, inferred from `file` in `mode`.
+fn document(
+    file: &Path,
+    model: &pipeline::HostModel,
+    rec: &Recording,
+    p: &Params,
+    mode: Mode,
+) -> ModelJson {
+    let name = file
+        .file_name()
+        .and_then(|n| n.to_str())
+        .unwrap_or("recording");
+    let mode = match mode {
+        Mode::Exact => "exact",
+        Mode::Streaming => "streaming",
+    };
+    to_json(model, rec, name, p, mode)
+}
+
 /// Replays the recording through the engine and returns the model document.
 pub(crate) fn run_replay(file: &Path, rec: &Recording, opts: &ParamArgs) -> Result<Inferred> {
     let p = opts.params(rec)?;
     let out = pipeline::replay(rec, &p)
         .with_context(|| format!("{}: inference failed", file.display()))?;
-    let name = file
-        .file_name()
-        .and_then(|n| n.to_str())
-        .unwrap_or("recording");
     Ok(Inferred {
-        model: to_json(&out.model, rec, name, &p, "streaming"),
+        model: document(file, &out.model, rec, &p, Mode::Streaming),
         ranges: out.ranges,
     })
 }
@@ -64,17 +79,8 @@ pub(crate) fn run_infer(
     let bar = progress(quiet, "ranges");
     let out = pipeline::infer_with(rec, &p, mode, &bar)
         .with_context(|| format!("{}: inference failed", file.display()))?;
-    let name = file
-        .file_name()
-        .and_then(|n| n.to_str())
-        .unwrap_or("recording");
-    let mode = if mode == Mode::Exact {
-        "exact"
-    } else {
-        "streaming"
-    };
     Ok(Inferred {
-        model: to_json(&out.model, rec, name, &p, mode),
+        model: document(file, &out.model, rec, &p, mode),
         ranges: out.ranges,
     })
 }
@@ -346,12 +352,7 @@ pub(crate) fn stream(a: &StreamArgs, rec: &Recording, quiet: bool) -> Result<()>
             .with_context(|| format!("{port}: cannot open the serial port"))?;
         stream::run(&mut stream::IoLink(dev), rec, &p, wait, &bar).map_err(fail)?
     };
-    let name = a
-        .file
-        .file_name()
-        .and_then(|n| n.to_str())
-        .unwrap_or("recording");
-    let model = to_json(&session.model, rec, name, &p, "streaming");
+    let model = document(&a.file, &session.model, rec, &p, Mode::Streaming);
     if let Some(o) = &a.output {
         write_atomic(o, &json_bytes(&model)?)?;
     }
