@@ -11,10 +11,13 @@ fn main() {
     println!("cargo:rerun-if-env-changed=FBM_MARKERS");
     let markers = std::env::var("FBM_MARKERS")
         .ok()
-        .map(|v| v.parse::<usize>().expect("FBM_MARKERS is a number of markers"))
+        .map(|v| {
+            v.parse::<usize>()
+                .expect("FBM_MARKERS is a number of markers")
+        })
         .unwrap_or(DEFAULT_MARKERS);
     assert!(
-        (3..=fbm_nostd_wire_max()).contains(&markers),
+        (3..=fbm_nostd::wire::MAX_MARKERS).contains(&markers),
         "FBM_MARKERS must be in 3..=64 (a frame on the wire carries at most 64)"
     );
     let out = PathBuf::from(std::env::var_os("OUT_DIR").expect("cargo sets OUT_DIR"));
@@ -29,7 +32,9 @@ fn main() {
     let out_file = out.join("markers.rs");
     std::fs::write(
         &out_file,
-        format!("/// Most markers per frame (from build.rs).\npub const MARKERS: usize = {markers};\n"),
+        format!(
+            "/// Most markers per frame (from build.rs).\npub const MARKERS: usize = {markers};\n"
+        ),
     )
     .expect("OUT_DIR is writable");
     let pairs = fbm_nostd::pairs(markers);
@@ -38,10 +43,4 @@ fn main() {
         "cargo:warning=static pair storage for {markers} markers: {pairs} pairs x {per_pair} B = {} B",
         pairs * per_pair
     );
-}
-
-/// The most markers a wire frame carries (fbm_nostd::wire::MAX_MARKERS; the build
-/// dependency is built without the `wire` feature).
-const fn fbm_nostd_wire_max() -> usize {
-    64
 }

@@ -12,7 +12,6 @@
 mod clock;
 mod uart;
 
-use core::mem::size_of;
 use cortex_m_rt::{entry, exception, ExceptionFrame};
 use cortex_m_semihosting::{debug, hprintln};
 use fbm_nostd::engine::Storage;
@@ -24,9 +23,8 @@ use fbm_nostd::wire::{Fault, Packet, MAX_ENCODED};
 // `MARKERS`: most markers per frame, 64 unless the build had FBM_MARKERS set.
 include!(concat!(env!("OUT_DIR"), "/markers.rs"));
 const PAIRS: usize = fbm_nostd::pairs(MARKERS);
-/// Bytes of static pair storage.
-const STATIC_BYTES: usize =
-    PAIRS * (size_of::<PairState>() + size_of::<PairRanges>() + size_of::<f32>());
+/// Bytes of static pair storage (the three tables below).
+const STATIC_BYTES: usize = PAIRS * Storage::BYTES_PER_PAIR;
 
 /// Empty polls of the receiver before the host counts as gone, while a session runs (several
 /// seconds under QEMU), and once the model was sent (the host may still ask for it again).
