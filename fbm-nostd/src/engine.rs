@@ -1,6 +1,6 @@
 //! The streaming engine: frames in one at a time, a [`Model`] out, in caller-owned storage.
 
-use crate::error::Error;
+use crate::error::{count, Buffer, Error};
 use crate::infer::infer_from_ranges;
 use crate::model::Model;
 use crate::params::Params;
@@ -28,15 +28,15 @@ impl Storage<'_> {
     pub fn check(&self, m: usize) -> Result<(), Error> {
         let need = crate::pairs(m);
         for (what, got) in [
-            ("pairs", self.pairs.len()),
-            ("ranges", self.ranges.len()),
-            ("scratch", self.scratch.len()),
+            (Buffer::Pairs, self.pairs.len()),
+            (Buffer::Ranges, self.ranges.len()),
+            (Buffer::Scratch, self.scratch.len()),
         ] {
             if got < need {
                 return Err(Error::BufferTooSmall {
                     what,
-                    needed: need,
-                    got,
+                    needed: count(need),
+                    got: count(got),
                 });
             }
         }

@@ -13,7 +13,7 @@ pub const COMPONENTS: usize = 4;
 
 /// A fitted mixture, components sorted by mean.
 #[derive(Clone, Copy, Debug, PartialEq)]
-#[cfg_attr(feature = "wire", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Gmm {
     /// Mixing weights.
     pub weights: [f32; COMPONENTS],

@@ -3,7 +3,7 @@
 //! so they differ only in how the ranges were computed.
 
 use crate::cluster::{self, Thresholds, NONE};
-use crate::error::Error;
+use crate::error::{count, Buffer, Error};
 use crate::gmm::{Join, Serial};
 use crate::model::{MarkerStatus, Measure, Model, Segment, Warning};
 use crate::params::{CoherenceRule, Params};
@@ -46,20 +46,20 @@ pub fn infer_from_ranges_with<const M: usize>(
     let m = summary.markers;
     if m > M {
         return Err(Error::TooManyMarkers {
-            markers: m,
-            capacity: M,
+            markers: count(m),
+            capacity: count(M),
         });
     }
     let r = RangeMatrix::new(m, ranges).ok_or(Error::BufferTooSmall {
-        what: "ranges",
-        needed: pairs(m),
-        got: ranges.len(),
+        what: Buffer::Ranges,
+        needed: count(pairs(m)),
+        got: count(ranges.len()),
     })?;
     if scratch.len() < pairs(m) {
         return Err(Error::BufferTooSmall {
-            what: "scratch",
-            needed: pairs(m),
-            got: scratch.len(),
+            what: Buffer::Scratch,
+            needed: count(pairs(m)),
+            got: count(scratch.len()),
         });
     }
     if summary.frames == 0 {
@@ -68,7 +68,9 @@ pub fn infer_from_ranges_with<const M: usize>(
     let mut model = empty_model(summary);
     let used = select_markers(summary, params, &mut model);
     if used.len() < 3 {
-        return Err(Error::TooFewMarkers { usable: used.len() });
+        return Err(Error::TooFewMarkers {
+            usable: count(used.len()),
+        });
     }
     let (range_e, range_c) = relationships(summary, params, &r, &used, scratch, &mut model, join)?;
     model.range_e = range_e;

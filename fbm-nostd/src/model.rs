@@ -11,7 +11,7 @@ pub const MAX_WARNINGS: usize = 24;
 
 /// Why a marker takes no part in inference.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[cfg_attr(feature = "wire", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum MarkerStatus {
     /// Clustered.
     Used,
@@ -26,7 +26,7 @@ pub enum MarkerStatus {
 
 /// Which range measure.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[cfg_attr(feature = "wire", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Measure {
     /// R^E, distance constancy.
     Distance,
@@ -36,7 +36,7 @@ pub enum Measure {
 
 /// Something a user should know about a result that is still valid.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[cfg_attr(feature = "wire", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Warning {
     /// A marker was excluded for low visibility.
     LowVisibility {
@@ -79,7 +79,7 @@ pub enum Warning {
 
 /// One body segment (a sibling cluster).
 #[derive(Clone, Debug, PartialEq)]
-#[cfg_attr(feature = "wire", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Segment {
     /// Seed marker (first in TDCB order).
     pub seed: u16,
@@ -176,6 +176,31 @@ impl<const M: usize> Model<M> {
     /// Segment of marker `i`, if used.
     pub fn segment(&self, i: usize) -> Option<u16> {
         self.segment_of.get(i).copied().filter(|&s| s != NONE)
+    }
+
+    /// Whether every index the model holds points inside it: markers below `markers`,
+    /// segments below the segment count, each used marker in one segment. A model that came
+    /// over a link is checked with this before anything looks labels up by its indices.
+    pub fn indices_valid(&self) -> bool {
+        let (m, g) = (self.markers, self.segments.len());
+        let marker = |i: u16| (i as usize) < m;
+        let warning_ok = |w: &Warning| match *w {
+            Warning::LowVisibility { marker: i } => marker(i),
+            Warning::ExtendedTruncated { segment } => (segment as usize) < g,
+            _ => true,
+        };
+        m <= M
+            && self.order.iter().all(|&i| marker(i))
+            && self.segment_of[..m]
+                .iter()
+                .all(|&s| s == NONE || (s as usize) < g)
+            && self.segments.iter().all(|s| {
+                marker(s.seed)
+                    && s.parent.map_or(true, |p| (p as usize) < g)
+                    && s.extended.iter().all(|&i| marker(i))
+            })
+            && marker(self.axis.top)
+            && self.warnings.iter().all(warning_ok)
     }
 
     /// Adds a warning, counting it if the list is full.

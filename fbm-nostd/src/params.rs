@@ -1,10 +1,11 @@
 //! Inference parameters, validated once before any stage runs.
 
-use crate::error::Error;
+use crate::error::{Error, Invalid};
 
 /// Domain in which the relationship GMM is fitted.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[cfg_attr(feature = "wire", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
 pub enum Domain {
     /// The ranges themselves, as the paper does.
     Linear,
@@ -14,7 +15,8 @@ pub enum Domain {
 
 /// How the threshold T_C of R^C is set.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[cfg_attr(feature = "wire", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
 pub enum CoherenceRule {
     /// Eq. 9 on the R^C mixture alone, as the paper.
     Eq9,
@@ -25,7 +27,8 @@ pub enum CoherenceRule {
 
 /// Which intersection of the first two GMM components is o(g1, g2) in eq. 9.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[cfg_attr(feature = "wire", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
 pub enum Crossing {
     /// w1·N1 = w2·N2, the paper's classification boundary (eq. 8).
     Weighted,
@@ -36,7 +39,7 @@ pub enum Crossing {
 
 /// A coordinate axis with a sign.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[cfg_attr(feature = "wire", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct SignedAxis {
     /// 0 = x, 1 = y, 2 = z.
     pub axis: u8,
@@ -71,7 +74,7 @@ impl SignedAxis {
 
 /// How the recording's up direction is chosen.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[cfg_attr(feature = "wire", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Up {
     /// The file's convention unless the data clearly say otherwise (see [`crate::tdcb`]).
     Auto,
@@ -81,7 +84,7 @@ pub enum Up {
 
 /// Lower and upper percentile levels of one range measure, as fractions in [0, 1].
 #[derive(Clone, Copy, Debug, PartialEq)]
-#[cfg_attr(feature = "wire", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Levels {
     /// Lower level, e.g. 0.005.
     pub lo: f32,
@@ -91,7 +94,7 @@ pub struct Levels {
 
 /// Every tunable number of the pipeline. `Params::default()` is the documented default.
 #[derive(Clone, Copy, Debug, PartialEq)]
-#[cfg_attr(feature = "wire", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Params {
     /// Percentile levels of R^E (paper: 0.5 and 99.5).
     pub levels_e: Levels,
@@ -142,35 +145,38 @@ const EM_TOLERANCE: f32 = 1e-5;
 
 impl Default for Params {
     fn default() -> Self {
-        Self {
-            levels_e: Levels {
-                lo: 0.005,
-                hi: 0.995,
-            },
-            levels_c: Levels { lo: 0.01, hi: 0.99 },
-            s_r: 1.0,
-            s_g: 1.0,
-            candidates: 2,
-            domain: Domain::Log,
-            em_iterations: 200,
-            em_tolerance: EM_TOLERANCE,
-            coherence_rule: CoherenceRule::Calibrated,
-            crossing: Crossing::Balanced,
-            natural_break: true,
-            t_r: None,
-            t_c: None,
-            up: Up::Auto,
-            convention_up: SignedAxis::Z,
-            root_marker: None,
-            min_visibility: 0.5,
-            buckets: 10,
-            min_common: 16,
-            stride: 1,
-        }
+        Self::DEFAULT
     }
 }
 
 impl Params {
+    /// The documented defaults (the same as `Params::default()`, usable in constants).
+    pub const DEFAULT: Self = Self {
+        levels_e: Levels {
+            lo: 0.005,
+            hi: 0.995,
+        },
+        levels_c: Levels { lo: 0.01, hi: 0.99 },
+        s_r: 1.0,
+        s_g: 1.0,
+        candidates: 2,
+        domain: Domain::Log,
+        em_iterations: 200,
+        em_tolerance: EM_TOLERANCE,
+        coherence_rule: CoherenceRule::Calibrated,
+        crossing: Crossing::Balanced,
+        natural_break: true,
+        t_r: None,
+        t_c: None,
+        up: Up::Auto,
+        convention_up: SignedAxis::Z,
+        root_marker: None,
+        min_visibility: 0.5,
+        buckets: 10,
+        min_common: 16,
+        stride: 1,
+    };
+
     /// The EM stopping rule of these parameters.
     pub fn em(&self) -> crate::gmm::Em {
         crate::gmm::Em {
@@ -200,9 +206,7 @@ impl Params {
                 && (0.001..=0.1).contains(&l.lo)
                 && (0.9..=0.999).contains(&l.hi);
             if !ok {
-                return Err(Error::InvalidParameter(
-                    "percentile levels: lower in [0.001, 0.1], upper in [0.9, 0.999]",
-                ));
+                return Err(Error::InvalidParameter(Invalid::Levels));
             }
         }
         if [self.t_r, self.t_c]
@@ -210,35 +214,31 @@ impl Params {
             .flatten()
             .any(|t| !(t.is_finite() && *t >= 0.0))
         {
-            return Err(Error::InvalidParameter(
-                "fixed thresholds must be finite and >= 0 mm",
-            ));
+            return Err(Error::InvalidParameter(Invalid::Threshold));
         }
         if !self.s_r.is_finite() || !self.s_g.is_finite() {
-            return Err(Error::InvalidParameter("s_r and s_g must be finite"));
+            return Err(Error::InvalidParameter(Invalid::Tuning));
         }
         if self.candidates == 0 || self.candidates > 8 {
-            return Err(Error::InvalidParameter("candidates must be in 1..=8"));
+            return Err(Error::InvalidParameter(Invalid::Candidates));
         }
         if self.em_iterations == 0 {
-            return Err(Error::InvalidParameter("em_iterations must be > 0"));
+            return Err(Error::InvalidParameter(Invalid::EmIterations));
         }
         if !(self.em_tolerance.is_finite() && self.em_tolerance >= 0.0) {
-            return Err(Error::InvalidParameter(
-                "em_tolerance must be finite and >= 0",
-            ));
+            return Err(Error::InvalidParameter(Invalid::EmTolerance));
         }
         if !(0.0..=1.0).contains(&self.min_visibility) {
-            return Err(Error::InvalidParameter("min_visibility must be in [0, 1]"));
+            return Err(Error::InvalidParameter(Invalid::MinVisibility));
         }
         if self.buckets == 0 {
-            return Err(Error::InvalidParameter("buckets must be > 0"));
+            return Err(Error::InvalidParameter(Invalid::Buckets));
         }
         if !(1..=16).contains(&self.stride) {
-            return Err(Error::InvalidParameter("stride must be in 1..=16"));
+            return Err(Error::InvalidParameter(Invalid::Stride));
         }
         if self.min_common < 2 {
-            return Err(Error::InvalidParameter("min_common must be >= 2"));
+            return Err(Error::InvalidParameter(Invalid::MinCommon));
         }
         Ok(())
     }

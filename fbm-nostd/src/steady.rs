@@ -7,7 +7,7 @@
 //! If no frame qualifies, the frame with the most tracked markers wins. Markers missing in
 //! the chosen frame take their nearest-in-time present sample, found on the fly.
 
-use crate::error::Error;
+use crate::error::{count, Error};
 use crate::ranges::MarkerSample;
 
 /// Summary of the marker pass, the input of every stage after `ranges`.
@@ -84,8 +84,8 @@ impl<const M: usize> Tracker<M> {
     pub fn new(markers: usize, min_visibility: f32) -> Result<Self, Error> {
         if markers > M {
             return Err(Error::TooManyMarkers {
-                markers,
-                capacity: M,
+                markers: count(markers),
+                capacity: count(M),
             });
         }
         let need = libm::ceilf(min_visibility.clamp(0.0, 1.0) * markers as f32) as u16;
@@ -118,8 +118,8 @@ impl<const M: usize> Tracker<M> {
         let m = self.summary.markers;
         if frame.len() != m {
             return Err(Error::FrameWidth {
-                expected: m,
-                got: frame.len(),
+                expected: count(m),
+                got: count(frame.len()),
             });
         }
         let n = self.summary.frames;

@@ -20,7 +20,7 @@ pub const HORIZONTAL: f32 = 0.3;
 
 /// The main axis and how its direction was chosen.
 #[derive(Clone, Copy, Debug, PartialEq)]
-#[cfg_attr(feature = "wire", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Axis {
     /// Unit PC1, pointing to the top of the body.
     pub pc1: [f32; 3],

@@ -11,7 +11,7 @@ use crate::ranges::percentile_type7;
 
 /// The relationship model of one measure.
 #[derive(Clone, Copy, Debug, PartialEq)]
-#[cfg_attr(feature = "wire", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Relationship {
     /// Mixture in the fitting domain.
     pub gmm: Gmm,

@@ -2,6 +2,7 @@
 //! model or a typed error.
 
 use fbm_nostd::engine::{Engine, Storage};
+use fbm_nostd::error::Buffer;
 use fbm_nostd::ranges::{PairRanges, PairState};
 use fbm_nostd::{pairs, Error, Params};
 use proptest::prelude::*;
@@ -78,8 +79,8 @@ fn more_markers_than_capacity_is_an_error() {
     assert_eq!(
         run(&[], M + 1),
         Err(Error::TooManyMarkers {
-            markers: M + 1,
-            capacity: M
+            markers: M as u32 + 1,
+            capacity: M as u32
         })
     );
 }
@@ -96,7 +97,10 @@ fn short_storage_is_an_error() {
     };
     assert!(matches!(
         Engine::<M>::new(Params::default(), 3, storage),
-        Err(Error::BufferTooSmall { what: "pairs", .. })
+        Err(Error::BufferTooSmall {
+            what: Buffer::Pairs,
+            ..
+        })
     ));
 }
 

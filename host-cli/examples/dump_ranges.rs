@@ -1,22 +1,19 @@
 //! Prints every pair's R^E and R^C with its truth class, for studying thresholds.
-//! Usage: cargo run --release -p host-cli --example dump_ranges -- rec.trc truth.json [streaming]
-use fbm_host::pipeline::{self, Mode};
-use fbm_host::synth::Truth;
-use fbm_nostd::params::Params;
+//! Usage: cargo run --release -p fbm --example dump_ranges -- rec.trc truth.json [streaming]
+use fbm::infer::pipeline::{self, Mode};
+use fbm::infer::settings::Settings;
+use fbm::study::synth::Truth;
 
 fn main() -> anyhow::Result<()> {
     let a: Vec<String> = std::env::args().collect();
-    let rec = fbm_host::io::read_recording(a[1].as_ref())?;
+    let rec = fbm::formats::read_recording(a[1].as_ref())?;
     let t: Truth = serde_json::from_str(&std::fs::read_to_string(&a[2])?)?;
     let mode = if a.get(3).is_some() {
         Mode::Streaming
     } else {
         Mode::Exact
     };
-    let p = Params {
-        convention_up: rec.convention_up,
-        ..Params::default()
-    };
+    let p = Settings::default().params(&rec)?;
     let (_, samples) = pipeline::marker_pass(&rec, &p)?;
     let m = rec.markers();
     let r = match mode {

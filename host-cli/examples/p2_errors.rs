@@ -1,8 +1,8 @@
 //! Relative error of streaming vs exact ranges by pair class (study tool).
-//! Usage: cargo run --release -p host-cli --example p2_errors -- FRAMES [STRIDE]
-use fbm_host::pipeline;
-use fbm_host::synth::{generate, RigKind, SynthOptions};
-use fbm_nostd::params::Params;
+//! Usage: cargo run --release -p fbm --example p2_errors -- FRAMES [STRIDE]
+use fbm::infer::pipeline;
+use fbm::infer::settings::Settings;
+use fbm::study::synth::{generate, RigKind, SynthOptions};
 
 fn main() {
     let frames: usize = std::env::args()
@@ -22,11 +22,12 @@ fn main() {
         .nth(2)
         .and_then(|a| a.parse().ok())
         .unwrap_or(1);
-    let p = Params {
-        convention_up: rec.convention_up,
+    let p = Settings {
         stride,
-        ..Params::default()
-    };
+        ..Settings::default()
+    }
+    .params(&rec)
+    .unwrap();
     let (_, samples) = pipeline::marker_pass(&rec, &p).unwrap();
     let m = rec.markers();
     let ex = pipeline::exact_ranges(&samples, m, &p);

@@ -1,22 +1,22 @@
 //! Best fixed (T_R, T_C) per labelled recording against the default rule (study tool).
-//! Usage: cargo run --release -p host-cli --example threshold_scan -- FILE...
-use fbm_host::accuracy::Prepared;
-use fbm_host::pipeline::Mode;
-use fbm_nostd::params::Params;
+//! Usage: cargo run --release -p fbm --example threshold_scan -- FILE...
+use fbm::infer::pipeline::Mode;
+use fbm::infer::settings::Settings;
+use fbm::study::accuracy::Prepared;
 
 fn main() -> anyhow::Result<()> {
     for f in std::env::args().skip(1) {
-        let truth = fbm_host::docs::read_truth(format!("{f}.truth.json").as_ref())?;
-        let prep = Prepared::new(fbm_host::io::read_recording(f.as_ref())?, Mode::Exact)?;
-        let (d, _) = prep.score(&Params::default(), &truth)?;
+        let truth = fbm::study::truth::read_truth(format!("{f}.truth.json").as_ref())?;
+        let prep = Prepared::new(fbm::formats::read_recording(f.as_ref())?, Mode::Exact)?;
+        let (d, _) = prep.score(&Settings::default(), &truth)?;
         let mut best = (0.0, 0.0, 0.0);
         let grid: Vec<f32> = (0..40).map(|i| 1.0 * 1.15f32.powi(i)).collect();
         for &tr in &grid {
             for &tc in &grid {
-                let p = Params {
+                let p = Settings {
                     t_r: Some(tr),
                     t_c: Some(tc),
-                    ..Params::default()
+                    ..Settings::default()
                 };
                 if let Ok((s, _)) = prep.score(&p, &truth) {
                     if s.ari > best.0 {
@@ -27,10 +27,10 @@ fn main() -> anyhow::Result<()> {
         }
         let mut best_r = (0.0, 0.0);
         for &tr in &grid {
-            let p = Params {
+            let p = Settings {
                 t_r: Some(tr),
                 t_c: Some(1e9),
-                ..Params::default()
+                ..Settings::default()
             };
             if let Ok((s, _)) = prep.score(&p, &truth) {
                 if s.ari > best_r.0 {

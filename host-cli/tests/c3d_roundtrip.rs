@@ -2,10 +2,10 @@
 //! float/integer, > 255 points, > 65 535 frames), and by ezc3d (skipped with a notice when
 //! Python or ezc3d is unavailable).
 
-use fbm_host::c3d::{self, Processor};
-use fbm_host::c3d_write::{render, Encoding};
-use fbm_host::recording::Recording;
-use fbm_host::synth::{generate, SynthOptions};
+use fbm::formats::c3d::{self, Processor};
+use fbm::formats::c3d_write::{render, Encoding};
+use fbm::formats::recording::Recording;
+use fbm::study::synth::{generate, SynthOptions};
 use fbm_nostd::params::SignedAxis;
 
 fn recording(frames: usize, markers: usize) -> Recording {

@@ -17,7 +17,7 @@ fn firmware() -> Option<PathBuf> {
         eprintln!("NOTICE: qemu-system-arm not installed; device tests skipped (apt-get install qemu-system-arm)");
         return None;
     }
-    match fbm_host::qemu::build_firmware() {
+    match fbm::device::qemu::build_firmware() {
         Ok(elf) => Some(elf),
         Err(e) if !ci => {
             eprintln!("NOTICE: firmware not built ({e:#}); device tests skipped");
@@ -88,7 +88,7 @@ fn every_fixture_through_the_firmware_equals_the_replay_byte_for_byte() {
             "{name}: the device's model differs from the golden file"
         );
         let out = String::from_utf8_lossy(&s.stdout);
-        let frames = fbm_host::io::read_recording(&fixture(name))
+        let frames = fbm::formats::read_recording(&fixture(name))
             .unwrap()
             .frames();
         assert!(out.contains(&format!("device: {frames} frames")), "{out}");
@@ -134,7 +134,7 @@ fn a_serial_port_session_equals_the_replay() {
     let qmp = tmp("qmp.sock");
     let _ = std::fs::remove_file(&qmp);
     let mut qemu = Command::new("qemu-system-arm")
-        .args(fbm_host::qemu::BOARD_ARGS)
+        .args(fbm::device::qemu::BOARD_ARGS)
         .args(["-serial", "pty", "-S"])
         .arg("-qmp")
         .arg(format!("unix:{},server=on,wait=off", qmp.display()))

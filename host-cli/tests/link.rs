@@ -3,9 +3,10 @@
 //! Whatever happens, the host returns the replay's model or a clear error, never another
 //! model.
 
-use fbm_host::io::read_recording;
-use fbm_host::pipeline;
-use fbm_host::stream::{self, loopback::Loopback, Link};
+use fbm::device::session::{self, loopback::Loopback, Link};
+use fbm::formats::read_recording;
+use fbm::infer::pipeline;
+use fbm::infer::settings::Settings;
 use fbm_nostd::Params;
 use std::path::Path;
 use std::time::Duration;
@@ -57,7 +58,7 @@ impl Link for Faulty {
     }
 }
 
-fn fixture(name: &str) -> fbm_host::recording::Recording {
+fn fixture(name: &str) -> fbm::formats::recording::Recording {
     read_recording(
         &Path::new(env!("CARGO_MANIFEST_DIR"))
             .join("../fixtures")
@@ -66,18 +67,15 @@ fn fixture(name: &str) -> fbm_host::recording::Recording {
     .unwrap()
 }
 
-fn params(rec: &fbm_host::recording::Recording) -> Params {
-    Params {
-        convention_up: rec.convention_up,
-        ..Params::default()
-    }
+fn params(rec: &fbm::formats::recording::Recording) -> Params {
+    Settings::default().params(rec).unwrap()
 }
 
 fn session(
     name: &str,
     to_device: Vec<(usize, Harm)>,
     from_device: Vec<(usize, Harm)>,
-) -> anyhow::Result<stream::Session> {
+) -> anyhow::Result<session::Session> {
     let rec = fixture(name);
     let mut link = Faulty {
         inner: Loopback::new(),
@@ -86,7 +84,7 @@ fn session(
         sent: 0,
         received: 0,
     };
-    stream::run(
+    session::run(
         &mut link,
         &rec,
         &params(&rec),
@@ -121,7 +119,7 @@ fn the_stride_travels_in_the_config_and_the_device_follows_it() {
         ..params(&rec)
     };
     let want = pipeline::replay(&rec, &p).unwrap().model;
-    let s = stream::run(
+    let s = session::run(
         &mut Loopback::new(),
         &rec,
         &p,
@@ -194,7 +192,7 @@ fn a_hopeless_link_fails_with_a_clear_error_and_no_model() {
         }
     }
     let rec = fixture("arm.trc");
-    let e = stream::run(
+    let e = session::run(
         &mut Silent,
         &rec,
         &params(&rec),
@@ -217,7 +215,7 @@ fn device_errors_reach_the_user_as_the_core_would_say_them() {
     let local = pipeline::replay(&rec, &params(&rec))
         .unwrap_err()
         .to_string();
-    let e = stream::run(
+    let e = session::run(
         &mut Loopback::new(),
         &rec,
         &params(&rec),

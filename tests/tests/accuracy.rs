@@ -1,8 +1,8 @@
 //! Accuracy with default parameters over many generated rigs (issue: ARI ≥ 0.95 and ≥ 95 %
 //! of tree edges on every case, no per-file tuning).
 
-use fbm_host::accuracy::{grid, rig_name, run_case};
-use fbm_host::synth::RigKind;
+use fbm::study::accuracy::{grid, rig_name, run_case};
+use fbm::study::synth::RigKind;
 
 #[test]
 fn default_parameters_recover_every_rig() {

@@ -1,11 +1,11 @@
 //! The host's multi-threaded streaming ranges equal one core engine fed frame by frame
 //! (`pipeline::replay`, what `fbm replay` runs), bit for bit; and the budget the CLI reports is what the core's types take.
 
-use fbm_host::budget::budget;
-use fbm_host::pipeline::{infer, replay, Mode};
-use fbm_host::synth::{generate, RigKind, SynthOptions};
+use fbm::device::budget::budget;
+use fbm::infer::pipeline::{infer, replay, Mode};
+use fbm::infer::settings::Settings;
+use fbm::study::synth::{generate, RigKind, SynthOptions};
 use fbm_nostd::ranges::PairState;
-use fbm_nostd::Params;
 
 #[test]
 fn threaded_streaming_equals_the_engine() {
@@ -17,10 +17,7 @@ fn threaded_streaming_equals_the_engine() {
             seed: 5,
             ..SynthOptions::default()
         });
-        let p = Params {
-            convention_up: rec.convention_up,
-            ..Params::default()
-        };
+        let p = Settings::default().params(&rec).unwrap();
         let host = infer(&rec, &p, Mode::Streaming).unwrap();
         let device = replay(&rec, &p).unwrap();
         assert_eq!(host.model, device.model, "models differ");

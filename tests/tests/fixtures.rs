@@ -1,12 +1,12 @@
 //! The committed fixtures (fixtures/regenerate.sh), read through the TRC reader: both modes
 //! recover their truth and agree on the segments.
 
-use fbm_host::docs::read_truth;
-use fbm_host::eval::score;
-use fbm_host::io::read_recording;
-use fbm_host::model_json::to_json;
-use fbm_host::pipeline::{infer, Mode};
-use fbm_nostd::Params;
+use fbm::formats::read_recording;
+use fbm::infer::document::to_json;
+use fbm::infer::pipeline::{infer, Mode};
+use fbm::infer::settings::Settings;
+use fbm::study::eval::score;
+use fbm::study::truth::read_truth;
 use std::path::Path;
 
 #[test]
@@ -15,14 +15,11 @@ fn fixtures_recover_their_truth_in_both_modes() {
     for name in ["human", "quadruped", "arm"] {
         let rec = read_recording(&dir.join(format!("{name}.trc"))).unwrap();
         let truth = read_truth(&dir.join(format!("{name}.truth.json"))).unwrap();
-        let p = Params {
-            convention_up: rec.convention_up,
-            ..Params::default()
-        };
+        let p = Settings::default().params(&rec).unwrap();
         let mut segments = Vec::new();
         for mode in [Mode::Exact, Mode::Streaming] {
             let out = infer(&rec, &p, mode).unwrap();
-            let json = to_json(&out.model, &rec, name, &p, "test");
+            let json = to_json(&out.model, &rec, name, &p, mode);
             let s = score(&json, &truth);
             println!(
                 "{name} {mode:?}: ARI {:.4}, edges {}/{}",

@@ -2,11 +2,12 @@
 //! inference completes (or, for the static trial, refuses with the no-motion error), and the
 //! ARI against its label map is printed (the figures in docs/accuracy.md).
 
-use fbm_host::accuracy::Prepared;
-use fbm_host::docs::{labelled_recordings, read_truth};
-use fbm_host::io::read_recording;
-use fbm_host::pipeline::Mode;
-use fbm_nostd::{Error, Params};
+use fbm::formats::read_recording;
+use fbm::infer::pipeline::Mode;
+use fbm::infer::settings::Settings;
+use fbm::study::accuracy::Prepared;
+use fbm::study::truth::{labelled_recordings, read_truth};
+use fbm_nostd::Error;
 use std::path::Path;
 
 #[test]
@@ -35,7 +36,7 @@ fn labelled_recordings_load_and_infer() {
         let truth = read_truth(&truth_path).unwrap();
         let prep = Prepared::new(rec, Mode::Exact).unwrap();
         let name = rec_path.file_name().unwrap().to_string_lossy().to_string();
-        match prep.score(&Params::default(), &truth) {
+        match prep.score(&Settings::default(), &truth) {
             Ok((s, n)) => println!(
                 "{name}: ARI {:.3}, edges {}/{}, {n} segments",
                 s.ari, s.edges_found, s.edges_total
@@ -63,7 +64,7 @@ fn real_c3d_files_match_an_independent_decode() {
         );
         return;
     }
-    let files: Vec<_> = fbm_host::batch::recordings(&data)
+    let files: Vec<_> = fbm::study::batch::recordings(&data)
         .into_iter()
         .filter(|p| p.extension().is_some_and(|e| e == "c3d"))
         .collect();

@@ -1,10 +1,10 @@
 //! Streaming (bounded-memory estimators) against exact percentiles: per-pair relative error of
 //! R^E and R^C, and agreement of the segmentations.
 
-use fbm_host::accuracy::{rig_name, streaming_errors};
-use fbm_host::synth::{RigKind, SynthOptions};
+use fbm::study::accuracy::{rig_name, streaming_errors};
+use fbm::study::synth::{RigKind, SynthOptions};
 
-fn compare(o: &SynthOptions) -> fbm_host::accuracy::StreamingErrors {
+fn compare(o: &SynthOptions) -> fbm::study::accuracy::StreamingErrors {
     streaming_errors(o).expect("inference runs")
 }
 

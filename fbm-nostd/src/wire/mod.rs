@@ -16,10 +16,11 @@ pub mod model;
 
 use crate::error::Error;
 use crate::params::Params;
+use core::fmt;
 use serde::{Deserialize, Serialize};
 
 /// Protocol version; both ends must agree.
-pub const VERSION: u16 = 1;
+pub const VERSION: u16 = 2;
 
 /// Most markers a `Frame` carries.
 pub const MAX_MARKERS: usize = 64;
@@ -174,7 +175,19 @@ pub enum LinkFault {
     Gap,
 }
 
-/// Why a session failed: the core's errors, and the protocol's own.
+impl fmt::Display for LinkFault {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            LinkFault::Cobs => "bytes that are not valid COBS",
+            LinkFault::Crc => "a packet whose CRC does not match",
+            LinkFault::Decode => "a packet with a valid CRC that is no message of this protocol",
+            LinkFault::Overlong => "a packet longer than the protocol allows",
+            LinkFault::Gap => "a skipped sequence number (a lost packet)",
+        })
+    }
+}
+
+/// Why a session failed: the protocol's own faults, and the core's errors carried whole.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub enum Fault {
     /// The other end speaks another protocol version.
@@ -182,7 +195,7 @@ pub enum Fault {
         /// The device's version.
         device: u16,
     },
-    /// More markers than the device (or a frame) holds.
+    /// More markers than a frame (or the device) holds.
     TooManyMarkers {
         /// Markers asked for.
         markers: u16,
@@ -200,83 +213,37 @@ pub enum Fault {
     },
     /// The host went silent.
     Timeout,
-    /// A parameter is out of range.
-    InvalidParameter,
-    /// The core: a buffer too small.
-    BufferTooSmall,
-    /// The core: a frame of another width.
-    FrameWidth,
-    /// The core: no frames.
-    NoFrames,
-    /// The core: fewer than 3 usable markers.
-    TooFewMarkers {
-        /// Usable markers.
-        usable: u16,
-    },
-    /// The core: no pair shares enough samples.
-    NoCommonSamples,
-    /// The core: the recording does not move.
-    NoMotion {
-        /// Median marker speed, mm per frame.
-        median_speed: f32,
-        /// 90th percentile of R^E, mm.
-        p90_range: f32,
-    },
-    /// The core: no frame shows enough markers.
-    NoSteadyFrame,
-    /// The core: another error.
-    Core,
+    /// The core failed: the same error a local run reports.
+    Core(Error),
 }
 
 impl From<Error> for Fault {
     fn from(e: Error) -> Self {
-        match e {
-            Error::TooManyMarkers { markers, capacity } => Fault::TooManyMarkers {
-                markers: markers.min(u16::MAX as usize) as u16,
-                capacity: capacity.min(u16::MAX as usize) as u16,
-            },
-            Error::BufferTooSmall { .. } => Fault::BufferTooSmall,
-            Error::FrameWidth { .. } => Fault::FrameWidth,
-            Error::InvalidParameter(_) => Fault::InvalidParameter,
-            Error::NoFrames => Fault::NoFrames,
-            Error::TooFewMarkers { usable } => Fault::TooFewMarkers {
-                usable: usable.min(u16::MAX as usize) as u16,
-            },
-            Error::NoCommonSamples => Fault::NoCommonSamples,
-            Error::NoMotion {
-                median_speed,
-                p90_range,
-            } => Fault::NoMotion {
-                median_speed,
-                p90_range,
-            },
-            Error::NoSteadyFrame => Fault::NoSteadyFrame,
-            #[allow(unreachable_patterns)] // Error is non_exhaustive for other crates' sake.
-            _ => Fault::Core,
-        }
+        Fault::Core(e)
     }
 }
 
-impl Fault {
-    /// The core error this fault carries, where it carries one completely (so that a host
-    /// prints the same message as for a local run).
-    pub fn core_error(&self) -> Option<Error> {
-        Some(match *self {
-            Fault::NoFrames => Error::NoFrames,
-            Fault::TooFewMarkers { usable } => Error::TooFewMarkers {
-                usable: usable as usize,
-            },
-            Fault::NoCommonSamples => Error::NoCommonSamples,
-            Fault::NoMotion {
-                median_speed,
-                p90_range,
-            } => Error::NoMotion {
-                median_speed,
-                p90_range,
-            },
-            Fault::NoSteadyFrame => Error::NoSteadyFrame,
-            _ => return None,
-        })
+impl fmt::Display for Fault {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Fault::Version { device } => write!(
+                f,
+                "protocol mismatch: the device speaks version {device}, this end {VERSION}; flash a matching firmware"
+            ),
+            Fault::TooManyMarkers { markers, capacity } => write!(
+                f,
+                "{markers} markers, but the device holds at most {capacity}; select fewer with --markers/--exclude"
+            ),
+            Fault::Protocol => f.write_str(
+                "protocol error: a message out of place or a malformed frame; check that host and firmware are of the same version",
+            ),
+            Fault::FrameCount { received, sent } => write!(
+                f,
+                "the device received {received} frames, the host sent {sent}"
+            ),
+            Fault::Timeout => f.write_str("the device timed out waiting for the host"),
+            Fault::Core(e) => e.fmt(f),
+        }
     }
 }
 

@@ -143,6 +143,19 @@ pub enum AssemblyError {
     Incomplete,
 }
 
+impl core::fmt::Display for AssemblyError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(match self {
+            AssemblyError::NoHead => {
+                "a model part came before the model's head, or a second head came"
+            }
+            AssemblyError::TooLarge => "the model needs more room than this end holds",
+            AssemblyError::OutOfOrder => "a model part is out of order or out of range",
+            AssemblyError::Incomplete => "fewer model parts came than the head announced",
+        })
+    }
+}
+
 /// Reassembles a model from its parts, in the order [`parts`] sends them.
 #[derive(Debug)]
 pub struct Builder<const M: usize> {

@@ -121,10 +121,13 @@ fn every_message_survives_the_link() {
             expected: 3,
             fault: LinkFault::Crc,
         },
-        Body::Error(Fault::NoMotion {
+        Body::Error(Fault::Core(crate::Error::NoMotion {
             median_speed: 0.25,
             p90_range: 3.5,
-        }),
+        })),
+        Body::Error(Fault::Core(crate::Error::InvalidParameter(
+            crate::error::Invalid::Stride,
+        ))),
         Body::Stats(Stats {
             frames: 3,
             pairs: 45,

@@ -1,242 +1,143 @@
-//! Command-line arguments shared by several `fbm` commands.
+//! Arguments shared by several `fbm` commands: which part of the recording to use, and the
+//! parameters of inference. Every default is the core's (`Params::default()`), and every
+//! enumerated value is parsed by clap, so a bad flag fails before any file is read.
 
-use anyhow::{bail, Context, Result};
-use clap::{Args, Parser, ValueEnum};
-use fbm_host::io::read_recording_with;
-use fbm_host::pipeline::Mode;
-use fbm_host::recording::{parse_frames, Recording, Selection};
-use fbm_host::synth::RigKind;
-use fbm_nostd::params::{CoherenceRule, Crossing, Domain, Params, SignedAxis, Up};
+use super::output::progress;
+use anyhow::{Context, Result};
+use clap::{Args, ValueEnum};
+use fbm::formats::read_recording_with;
+use fbm::formats::recording::{parse_frames, Recording, Selection};
+use fbm::infer::settings::{parse_up, Mode, Settings};
+use fbm_nostd::params::{CoherenceRule, Crossing, Domain, Params, Up};
 use std::path::{Path, PathBuf};
 
-#[derive(Clone, Copy, ValueEnum)]
+/// `--gmm-domain`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub(crate) enum DomainArg {
+    /// The ranges themselves (the paper).
     Linear,
+    /// Their logarithms.
     Log,
 }
 
-#[derive(Clone, Copy, ValueEnum)]
+/// `--crossing`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub(crate) enum CrossingArg {
+    /// Of the weighted components (the paper's eq. 8 boundary).
     Weighted,
+    /// Of equal-weight components.
     Balanced,
 }
 
-#[derive(Clone, Copy, ValueEnum)]
+/// `--coherence-rule`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub(crate) enum CoherenceArg {
+    /// Eq. 9 alone (the paper).
     Eq9,
+    /// Raised to cover the R^C of pairs R^E calls same-segment.
     Calibrated,
 }
 
-#[derive(Args, Clone)]
+impl DomainArg {
+    const fn of(d: Domain) -> Self {
+        match d {
+            Domain::Linear => Self::Linear,
+            Domain::Log => Self::Log,
+        }
+    }
+}
+
+impl CrossingArg {
+    const fn of(c: Crossing) -> Self {
+        match c {
+            Crossing::Weighted => Self::Weighted,
+            Crossing::Balanced => Self::Balanced,
+        }
+    }
+}
+
+impl CoherenceArg {
+    const fn of(c: CoherenceRule) -> Self {
+        match c {
+            CoherenceRule::Eq9 => Self::Eq9,
+            CoherenceRule::Calibrated => Self::Calibrated,
+        }
+    }
+}
+
+const D: Params = Params::DEFAULT;
+
+/// The parameter flags of every command that infers.
+#[derive(Args, Clone, Debug)]
 pub(crate) struct ParamArgs {
     /// Use the core's streaming estimators instead of exact percentiles.
-    #[arg(long)]
+    #[arg(long, help_heading = "Streaming")]
     pub(crate) streaming: bool,
-    /// Threshold tuning of R^E (paper eq. 9; 1 = pure GMM).
-    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
-    pub(crate) s_r: f32,
-    /// Threshold tuning of R^C.
-    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
-    pub(crate) s_g: f32,
-    /// Parent candidates proposed per marker.
-    #[arg(long, default_value_t = 2)]
-    pub(crate) candidates: u8,
-    /// Domain of the GMM fit.
-    #[arg(long, value_enum, default_value = "log")]
-    pub(crate) gmm_domain: DomainArg,
-    /// o(g1, g2) of eq. 9: crossing of the weighted components (paper) or of equal-weight ones.
-    #[arg(long, value_enum, default_value = "balanced")]
-    pub(crate) crossing: CrossingArg,
-    /// Do not move the boundary into a clear empty gap above the first class.
-    #[arg(long)]
-    pub(crate) no_natural_break: bool,
-    /// T_C by eq. 9 alone (paper) or raised to cover the R^C of pairs R^E calls same-segment.
-    #[arg(long, value_enum, default_value = "calibrated")]
-    pub(crate) coherence_rule: CoherenceArg,
-    /// The paper's method as written: linear GMM, weighted crossing, no gap, T_C by eq. 9.
-    #[arg(long)]
-    pub(crate) paper: bool,
-    /// Fixed T_R in mm instead of the mixture rule (an operator's choice).
-    #[arg(long)]
-    pub(crate) t_r: Option<f32>,
-    /// Fixed T_C in mm instead of the mixture rule.
-    #[arg(long)]
-    pub(crate) t_c: Option<f32>,
-    /// Up axis: auto (the file's convention unless the data clearly say otherwise), x, y, z, -x, -y, -z.
-    #[arg(long, default_value = "auto", allow_hyphen_values = true)]
-    pub(crate) up: String,
-    /// Label of the marker at the top of the body.
-    #[arg(long)]
-    pub(crate) root_marker: Option<String>,
-    /// Share of frames (0–1) a marker must be present in.
-    #[arg(long, default_value_t = 0.5)]
-    pub(crate) min_visibility: f32,
-    /// EM iteration cap of each mixture fit.
-    #[arg(long, default_value_t = Params::default().em_iterations)]
-    pub(crate) em_iterations: u16,
-    /// EM stops once the mean log-likelihood per value changes by less than this.
-    #[arg(long, default_value_t = Params::default().em_tolerance)]
-    pub(crate) em_tolerance: f32,
     /// Streaming (--streaming, replay, stream): each pair takes every N-th frame, the pairs
     /// staggered, so a device does 1/N of the work per frame (1–16; exact mode uses all).
-    #[arg(long, default_value_t = Params::default().stride)]
+    #[arg(long, default_value_t = D.stride, help_heading = "Streaming")]
     pub(crate) stride: u8,
-}
-
-#[derive(Args, Clone, Default)]
-pub(crate) struct SelectArgs {
-    /// Use only markers whose labels match these glob patterns (comma-separated), e.g. "L*,RASI".
-    #[arg(long, value_delimiter = ',')]
-    pub(crate) markers: Vec<String>,
-    /// Leave out markers whose labels match these glob patterns (comma-separated).
-    #[arg(long, value_delimiter = ',')]
-    pub(crate) exclude: Vec<String>,
-    /// Use frames A..B only (1-based, inclusive; either side may be left out).
-    #[arg(long)]
-    pub(crate) frames: Option<String>,
-}
-
-impl SelectArgs {
-    /// Reads `file` (a progress bar unless `quiet`) and applies the selection.
-    pub(crate) fn load(&self, file: &Path, quiet: bool) -> Result<Recording> {
-        let bar = super::actions::progress(quiet, "reading");
-        let rec = read_recording_with(file, &bar)?;
-        let sel = Selection {
-            markers: self.markers.clone(),
-            exclude: self.exclude.clone(),
-            frames: self.frames.as_deref().map(parse_frames).transpose()?,
-        };
-        rec.select(&sel)
-            .with_context(|| format!("{}", file.display()))
-    }
-}
-
-#[derive(Clone, Copy, ValueEnum)]
-pub(crate) enum Format {
-    Text,
-    Json,
-}
-
-#[derive(Args)]
-pub(crate) struct InferArgs {
-    /// Recording (.c3d, .trc, .csv/.tsv).
-    pub(crate) file: PathBuf,
-    #[command(flatten)]
-    pub(crate) select: SelectArgs,
-    /// Write the fbm-model/1 JSON here.
-    #[arg(short, long)]
-    pub(crate) output: Option<PathBuf>,
-    /// Write a picture: FILE.svg the skeleton over the steady pose, FILE.html a report with
-    /// the tree, the skeleton and the relationship classes (histograms, mixture, thresholds).
-    #[arg(long)]
-    pub(crate) picture: Option<PathBuf>,
-    #[command(flatten)]
-    pub(crate) opts: ParamArgs,
-}
-
-impl InferArgs {
-    /// Writes the outputs asked for and prints the tree.
-    pub(crate) fn write(&self, got: &super::actions::Inferred, rec: &Recording) -> Result<()> {
-        if let Some(o) = &self.output {
-            fbm_host::io::write_atomic(o, &super::actions::json_bytes(&got.model)?)?;
-        }
-        if let Some(p) = &self.picture {
-            super::actions::write_picture(p, got, rec)?;
-        }
-        super::actions::emit(&fbm_host::model_json::tree_text(&got.model));
-        Ok(())
-    }
-}
-
-#[derive(Args)]
-pub(crate) struct StreamArgs {
-    /// Recording (.c3d, .trc, .csv/.tsv).
-    pub(crate) file: PathBuf,
-    #[command(flatten)]
-    pub(crate) select: SelectArgs,
-    /// Write the device's fbm-model/1 JSON here (byte for byte what `fbm replay` writes).
-    #[arg(short, long)]
-    pub(crate) output: Option<PathBuf>,
-    /// Run the firmware under QEMU (mps2-an386) and talk to it over its UART socket.
-    #[arg(long, conflicts_with = "port")]
-    pub(crate) qemu: bool,
-    /// Firmware image for --qemu (default: build firmware-example/ and use it).
-    #[arg(long, requires = "qemu")]
-    pub(crate) firmware: Option<PathBuf>,
-    /// Count instructions under QEMU (-icount shift=0: guest time = instructions; slower).
-    #[arg(long, requires = "qemu")]
-    pub(crate) icount: bool,
-    /// Serial port of a device, e.g. /dev/ttyACM0.
-    #[arg(long, required_unless_present = "qemu")]
-    pub(crate) port: Option<String>,
-    /// Baud rate of --port.
-    #[arg(long, default_value_t = 115_200)]
-    pub(crate) baud: u32,
-    /// Seconds of silence from the device before a retry (four retries, then an error).
-    #[arg(long, default_value_t = 10.0)]
-    pub(crate) timeout: f32,
-    #[command(flatten)]
-    pub(crate) opts: ParamArgs,
-}
-
-#[derive(Args)]
-pub(crate) struct SynthArgs {
-    /// Rig.
-    #[arg(long, value_enum, default_value = "human")]
-    pub(crate) rig: RigKind,
-    /// Frames.
-    #[arg(long, default_value_t = 5000)]
-    pub(crate) frames: usize,
-    /// Frame rate, Hz.
-    #[arg(long, default_value_t = 100.0)]
-    pub(crate) rate: f64,
-    /// Noise (mm, standard deviation per coordinate).
-    #[arg(long, default_value_t = 1.0)]
-    pub(crate) noise: f64,
-    /// Share of samples missing, 0–0.95.
-    #[arg(long, default_value_t = 0.0)]
-    pub(crate) gaps: f64,
-    /// Soft-tissue wobble amplitude, mm.
-    #[arg(long, default_value_t = 2.0)]
-    pub(crate) soft: f64,
-    /// Random seed.
-    #[arg(long, default_value_t = 1)]
-    pub(crate) seed: u64,
-    /// Up axis of the written coordinates: z or y.
-    #[arg(long, default_value = "y")]
-    pub(crate) up: String,
-    /// Output recording (.trc, .c3d or .csv, by extension).
-    #[arg(short, long)]
-    pub(crate) output: PathBuf,
-    /// Output truth JSON.
-    #[arg(long)]
-    pub(crate) truth: Option<PathBuf>,
-}
-
-pub(crate) fn parse_axis(s: &str) -> Result<SignedAxis> {
-    let (neg, a) = match s.strip_prefix('-') {
-        Some(r) => (true, r),
-        None => (false, s.strip_prefix('+').unwrap_or(s)),
-    };
-    let axis = match a.to_ascii_lowercase().as_str() {
-        "x" => 0,
-        "y" => 1,
-        "z" => 2,
-        _ => bail!("--up `{s}`: expected auto, x, y, z, -x, -y or -z"),
-    };
-    Ok(SignedAxis {
-        axis,
-        negative: neg,
-    })
+    /// Threshold tuning of R^E (paper eq. 9; 1 = pure GMM; larger merges more).
+    #[arg(long, default_value_t = D.s_r, allow_negative_numbers = true, help_heading = "Thresholds")]
+    pub(crate) s_r: f32,
+    /// Threshold tuning of R^C.
+    #[arg(long, default_value_t = D.s_g, allow_negative_numbers = true, help_heading = "Thresholds")]
+    pub(crate) s_g: f32,
+    /// Fixed T_R in mm instead of the mixture rule (an operator's choice).
+    #[arg(long, help_heading = "Thresholds")]
+    pub(crate) t_r: Option<f32>,
+    /// Fixed T_C in mm instead of the mixture rule.
+    #[arg(long, help_heading = "Thresholds")]
+    pub(crate) t_c: Option<f32>,
+    /// Domain of the GMM fit.
+    #[arg(long, value_enum, default_value_t = DomainArg::of(D.domain), help_heading = "Thresholds")]
+    pub(crate) gmm_domain: DomainArg,
+    /// o(g1, g2) of eq. 9: crossing of the weighted components (paper) or of equal-weight ones.
+    #[arg(long, value_enum, default_value_t = CrossingArg::of(D.crossing), help_heading = "Thresholds")]
+    pub(crate) crossing: CrossingArg,
+    /// Do not move the boundary into a clear empty gap above the first class.
+    #[arg(long, help_heading = "Thresholds")]
+    pub(crate) no_natural_break: bool,
+    /// T_C by eq. 9 alone (paper) or raised to cover the R^C of pairs R^E calls same-segment.
+    #[arg(long, value_enum, default_value_t = CoherenceArg::of(D.coherence_rule), help_heading = "Thresholds")]
+    pub(crate) coherence_rule: CoherenceArg,
+    /// The paper's method as written: linear GMM, weighted crossing, no gap, T_C by eq. 9.
+    #[arg(long, help_heading = "Thresholds")]
+    pub(crate) paper: bool,
+    /// Parent candidates proposed per marker.
+    #[arg(long, default_value_t = D.candidates, help_heading = "Tree")]
+    pub(crate) candidates: u8,
+    /// EM iteration cap of each mixture fit.
+    #[arg(long, default_value_t = D.em_iterations, help_heading = "EM")]
+    pub(crate) em_iterations: u16,
+    /// EM stops once the mean log-likelihood per value changes by less than this.
+    #[arg(long, default_value_t = D.em_tolerance, help_heading = "EM")]
+    pub(crate) em_tolerance: f32,
+    /// Up axis: auto (the file's convention unless the data clearly say otherwise), x, y, z,
+    /// -x, -y, -z.
+    #[arg(long, default_value = "auto", value_parser = parse_up, allow_hyphen_values = true, help_heading = "Orientation")]
+    pub(crate) up: Up,
+    /// Label of the marker at the top of the body.
+    #[arg(long, help_heading = "Orientation")]
+    pub(crate) root_marker: Option<String>,
+    /// Share of frames (0–1) a marker must be present in.
+    #[arg(long, default_value_t = D.min_visibility, help_heading = "Input selection")]
+    pub(crate) min_visibility: f32,
 }
 
 impl ParamArgs {
-    pub(crate) fn params(&self, rec: &Recording) -> Result<Params> {
-        let mut p = Params {
+    /// The settings these flags ask for, over the defaults of the parameters no flag sets.
+    pub(crate) fn settings(&self) -> Settings {
+        let s = Settings {
+            mode: if self.streaming {
+                Mode::Streaming
+            } else {
+                Mode::Exact
+            },
             s_r: self.s_r,
             s_g: self.s_g,
             candidates: self.candidates,
-            domain: match self.gmm_domain {
+            gmm_domain: match self.gmm_domain {
                 DomainArg::Linear => Domain::Linear,
                 DomainArg::Log => Domain::Log,
             },
@@ -245,51 +146,151 @@ impl ParamArgs {
                 CrossingArg::Balanced => Crossing::Balanced,
             },
             natural_break: !self.no_natural_break,
-            t_r: self.t_r,
-            t_c: self.t_c,
             coherence_rule: match self.coherence_rule {
                 CoherenceArg::Eq9 => CoherenceRule::Eq9,
                 CoherenceArg::Calibrated => CoherenceRule::Calibrated,
             },
-            convention_up: rec.convention_up,
-            min_visibility: self.min_visibility,
             em_iterations: self.em_iterations,
             em_tolerance: self.em_tolerance,
             stride: self.stride,
-            ..Params::default()
+            up: self.up,
+            root_marker: self.root_marker.clone(),
+            min_visibility: self.min_visibility,
+            t_r: self.t_r,
+            t_c: self.t_c,
+            ..Settings::default()
         };
         if self.paper {
-            p = p.paper();
-        }
-        if self.up != "auto" {
-            p.up = Up::Fixed(parse_axis(&self.up)?);
-        }
-        if let Some(r) = &self.root_marker {
-            let i = rec.labels.iter().position(|l| l == r).with_context(|| {
-                format!(
-                    "--root-marker `{r}` is not a marker of the recording (labels: {})",
-                    rec.labels.join(", ")
-                )
-            })?;
-            p.root_marker = Some(i as u16);
-        }
-        p.validate()
-            .map_err(|e| anyhow::anyhow!("invalid parameters: {e}"))?;
-        Ok(p)
-    }
-
-    pub(crate) fn mode(&self) -> Mode {
-        if self.streaming {
-            Mode::Streaming
+            s.paper()
         } else {
-            Mode::Exact
+            s
         }
     }
 }
 
-/// The defaults of every parameter flag, as clap declares them.
-#[derive(Parser)]
-pub(crate) struct Defaults {
+/// The parameters: flags, or a model file's own (`--params-from`), never both.
+#[derive(Args, Clone, Debug)]
+pub(crate) struct Parameters {
     #[command(flatten)]
-    pub(crate) opts: ParamArgs,
+    pub(crate) flags: ParamArgs,
+    /// Take every parameter from this model file's `params` (the model it was inferred
+    /// with is reproduced byte for byte); no parameter flag may be given with it.
+    #[arg(
+        long,
+        value_name = "MODEL.json",
+        conflicts_with = "ParamArgs",
+        help_heading = "Parameters"
+    )]
+    pub(crate) params_from: Option<PathBuf>,
+}
+
+impl Parameters {
+    /// The settings of the flags or of `--params-from`.
+    pub(crate) fn settings(&self) -> Result<Settings> {
+        match &self.params_from {
+            Some(path) => Settings::from_model_file(path),
+            None => Ok(self.flags.settings()),
+        }
+    }
+}
+
+/// `--markers`, `--exclude`, `--frames`.
+#[derive(Args, Clone, Debug, Default)]
+pub(crate) struct SelectArgs {
+    /// Use only markers whose labels match these glob patterns (comma-separated), e.g. "L*,RASI".
+    #[arg(long, value_delimiter = ',', help_heading = "Input selection")]
+    pub(crate) markers: Vec<String>,
+    /// Leave out markers whose labels match these glob patterns (comma-separated).
+    #[arg(long, value_delimiter = ',', help_heading = "Input selection")]
+    pub(crate) exclude: Vec<String>,
+    /// Use frames A..B only (1-based, inclusive; either side may be left out).
+    #[arg(long, value_parser = parse_frames_arg, help_heading = "Input selection")]
+    pub(crate) frames: Option<(usize, usize)>,
+}
+
+fn parse_frames_arg(s: &str) -> Result<(usize, usize), String> {
+    parse_frames(s).map_err(|e| format!("{e:#}"))
+}
+
+impl SelectArgs {
+    /// Reads `file` (a progress bar unless `quiet`) and applies the selection.
+    pub(crate) fn load(&self, file: &Path, quiet: bool) -> Result<Recording> {
+        let bar = progress(quiet, "reading");
+        let rec = read_recording_with(file, &bar)?;
+        let sel = Selection {
+            markers: self.markers.clone(),
+            exclude: self.exclude.clone(),
+            frames: self.frames,
+        };
+        rec.select(&sel)
+            .with_context(|| format!("{}", file.display()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+
+    #[derive(Parser)]
+    struct T {
+        #[command(flatten)]
+        p: Parameters,
+    }
+
+    fn parse(args: &[&str]) -> Result<T, clap::Error> {
+        T::try_parse_from(std::iter::once("fbm").chain(args.iter().copied()))
+    }
+
+    #[test]
+    fn no_flags_are_the_core_defaults() {
+        assert_eq!(
+            parse(&[]).unwrap().p.settings().unwrap(),
+            Settings::default()
+        );
+    }
+
+    #[test]
+    fn paper_and_flags_reach_the_settings() {
+        let s = parse(&[
+            "--paper",
+            "--t-r",
+            "30",
+            "--stride",
+            "4",
+            "--streaming",
+            "--up",
+            "-x",
+        ])
+        .unwrap()
+        .p
+        .settings()
+        .unwrap();
+        assert_eq!(s.gmm_domain, Domain::Linear);
+        assert_eq!(s.coherence_rule, CoherenceRule::Eq9);
+        assert_eq!((s.t_r, s.stride, s.mode), (Some(30.0), 4, Mode::Streaming));
+        assert_eq!(up_name(s.up), "-x");
+    }
+
+    #[test]
+    fn bad_values_fail_while_parsing() {
+        for bad in [
+            &["--up", "w"][..],
+            &["--gmm-domain", "cubic"],
+            &["--frames", "9..3"],
+        ] {
+            assert!(parse(bad).is_err(), "{bad:?}");
+        }
+    }
+
+    #[test]
+    fn params_from_conflicts_with_parameter_flags() {
+        assert!(parse(&["--params-from", "m.json"]).is_ok());
+        let e = parse(&["--params-from", "m.json", "--s-r", "2"])
+            .err()
+            .unwrap();
+        assert_eq!(e.kind(), clap::error::ErrorKind::ArgumentConflict);
+    }
+
+    use fbm::infer::settings::up_name;
 }

@@ -1,4 +1,132 @@
-//! The `fbm` command line: arguments and actions (binary only).
+//! The `fbm` command line: one file per subcommand, the arguments they share and how they
+//! write their outputs (binary only; the work is in the `fbm` library).
 
-pub mod actions;
-pub mod args;
+mod args;
+mod batch;
+mod bench;
+mod budget;
+mod demo;
+mod eval;
+mod infer;
+mod info;
+mod output;
+mod stream;
+mod sweep;
+mod synth;
+
+use anyhow::Result;
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+
+/// The command line.
+#[derive(Parser, Debug)]
+#[command(
+    name = "fbm",
+    version,
+    about = "Functional Body Mesh: which markers ride on the same body part and how the parts connect, from raw marker trajectories"
+)]
+pub struct Cli {
+    /// No progress bars (they are also off when stderr is not a terminal).
+    #[arg(long, short, global = true)]
+    quiet: bool,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Infer the model of a recording.
+    ///
+    /// Example: fbm infer walk.trc -o walk.model.json
+    Infer(infer::InferArgs),
+    /// Describe a recording: frames, rate, units, markers and their visibility, excluded channels.
+    ///
+    /// Example: fbm info walk.c3d --format json
+    Info(info::InfoArgs),
+    /// Feed a recording to the streaming core frame by frame, as a device would; the model
+    /// written is the reference a device's result must equal byte for byte.
+    ///
+    /// Example: fbm replay walk.trc -o walk.replay.json
+    Replay(infer::InferArgs),
+    /// Stream a recording to a device (the firmware under QEMU, or a serial port) and get
+    /// its model back: the same fbm-model/1 JSON `fbm replay` writes, byte for byte.
+    ///
+    /// Example: fbm stream walk.trc --qemu -o walk.device.json
+    Stream(stream::StreamArgs),
+    /// Infer and compare with an expected model; exits non-zero and lists the differences.
+    ///
+    /// Example: fbm check fixtures/human.trc --expected fixtures/human.trc.exact.json
+    Check(infer::CheckArgs),
+    /// Infer every recording in a folder (all cores) and write one summary row per file.
+    ///
+    /// Example: fbm batch ../shared/data -o summary.csv
+    Batch(batch::BatchArgs),
+    /// Time exact and streaming inference on a recording against the numpy + scikit-learn
+    /// reference implementation (docs/bench/reference.py) run in the same process tree.
+    ///
+    /// Example: fbm bench walk.trc --repeat 3
+    Bench(bench::BenchArgs),
+    /// Print the core's memory budget for a marker count as JSON.
+    ///
+    /// Example: fbm budget --markers 53
+    Budget(budget::BudgetArgs),
+    /// Generate a synthetic articulated-rig recording with its ground truth.
+    ///
+    /// Example: fbm synth --rig human --frames 5000 --seed 3 -o rec.trc --truth truth.json
+    Synth(synth::SynthArgs),
+    /// Score inference on a recording against ground truth (ARI, tree edges).
+    ///
+    /// Example: fbm eval rec.trc --truth truth.json
+    Eval(eval::EvalArgs),
+    /// Regenerate the measured tables in docs/ (accuracy of each method, streaming errors).
+    ///
+    /// Example: fbm sweep --docs docs --data ../shared/data
+    Sweep(sweep::SweepArgs),
+    /// Print a shell completion script.
+    ///
+    /// Example: fbm completions bash > /etc/bash_completion.d/fbm
+    Completions {
+        /// Shell.
+        shell: clap_complete::Shell,
+    },
+    /// Generate human and quadruped demo recordings, infer them and write everything to ./fbm-demo/.
+    ///
+    /// Example: fbm demo
+    Demo {
+        /// Output folder.
+        #[arg(long, default_value = "fbm-demo")]
+        out: PathBuf,
+    },
+}
+
+/// Runs the command.
+pub fn run(cli: Cli) -> Result<()> {
+    let quiet = cli.quiet;
+    match cli.command {
+        Command::Infer(a) => a.infer(quiet),
+        Command::Info(a) => a.run(quiet),
+        Command::Replay(a) => a.replay(quiet),
+        Command::Stream(a) => a.run(quiet),
+        Command::Check(a) => a.run(quiet),
+        Command::Batch(a) => a.run(),
+        Command::Bench(a) => a.run(),
+        Command::Budget(a) => a.run(),
+        Command::Synth(a) => a.run(),
+        Command::Eval(a) => a.run(quiet),
+        Command::Sweep(a) => a.run(),
+        Command::Demo { out } => demo::run(&out),
+        Command::Completions { shell } => {
+            let mut cmd = <Cli as clap::CommandFactory>::command();
+            clap_complete::generate(shell, &mut cmd, "fbm", &mut std::io::stdout());
+            Ok(())
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_command_line_is_consistent() {
+        <super::Cli as clap::CommandFactory>::command().debug_assert();
+    }
+}

@@ -2,77 +2,78 @@
 //! against the truth. Used by the end-to-end tests (with bounds) and by `fbm sweep`, which
 //! writes the tables in `docs/`.
 
-use crate::eval::{score, Score};
-use crate::model_json::to_json;
-use crate::pipeline::{self, HostModel, Mode};
-use crate::recording::Recording;
-use crate::synth::{self, RigKind, SynthOptions, Truth};
+use crate::formats::recording::Recording;
+use crate::infer::document::to_json;
+use crate::infer::pipeline::{self, HostModel, Mode};
+use crate::infer::settings::Settings;
+use crate::study::eval::{score, Score};
+use crate::study::synth::{self, RigKind, SynthOptions, Truth};
 use anyhow::Result;
 use fbm_nostd::infer::infer_from_ranges;
-use fbm_nostd::params::{CoherenceRule, Crossing, Domain, Params};
+use fbm_nostd::params::{CoherenceRule, Crossing, Domain};
 use fbm_nostd::ranges::PairRanges;
 
 /// A named set of method choices compared in the sweep.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub struct Variant {
     /// Short name for tables.
     pub name: &'static str,
-    /// Parameters (the file convention is filled in per recording).
-    pub params: Params,
+    /// Parameters (the recording's own convention is added by [`Settings::params`]).
+    pub params: Settings,
 }
 
 /// The variants of `docs/accuracy.md`: the paper, DESIGN §12's log-domain change, this
 /// project's default, and the default with each of its changes undone.
 pub fn variants() -> Vec<Variant> {
-    let d = Params::default();
+    let d = Settings::default();
     vec![
         Variant {
             name: "paper (linear, weighted o12, eq. 9)",
-            params: d.paper(),
+            params: d.clone().paper(),
         },
         Variant {
             name: "paper + log domain",
-            params: Params {
-                domain: Domain::Log,
-                ..d.paper()
+            params: Settings {
+                gmm_domain: Domain::Log,
+                ..d.clone().paper()
             },
         },
         Variant {
             name: "fbm default",
-            params: d,
+            params: d.clone(),
         },
         Variant {
             name: "default, linear domain",
-            params: Params {
-                domain: Domain::Linear,
-                ..d
+            params: Settings {
+                gmm_domain: Domain::Linear,
+                ..d.clone()
             },
         },
         Variant {
             name: "default, weighted o12",
-            params: Params {
+            params: Settings {
                 crossing: Crossing::Weighted,
-                ..d
+                ..d.clone()
             },
         },
         Variant {
             name: "default, no natural break",
-            params: Params {
+            params: Settings {
                 natural_break: false,
-                ..d
+                ..d.clone()
             },
         },
         Variant {
             name: "default, weighted o12, no natural break",
-            params: Params {
+            params: Settings {
                 crossing: Crossing::Weighted,
                 natural_break: false,
-                ..d
+                ..d.clone()
             },
         },
         Variant {
             name: "default, T_C by eq. 9",
-            params: Params {
+            params: Settings {
                 coherence_rule: CoherenceRule::Eq9,
                 ..d
             },
@@ -111,6 +112,7 @@ pub fn grid(
 /// Ranges and marker pass of a recording, computed once and scored under many variants.
 pub struct Prepared {
     rec: Recording,
+    mode: Mode,
     summary: Box<fbm_nostd::steady::MarkerSummary<{ pipeline::HOST_CAPACITY }>>,
     ranges: Vec<PairRanges>,
 }
@@ -118,7 +120,7 @@ pub struct Prepared {
 impl Prepared {
     /// Runs the marker pass and the ranges of `mode` (they do not depend on the variants).
     pub fn new(rec: Recording, mode: Mode) -> Result<Self> {
-        let p = Params::default();
+        let p = Settings::default().params(&rec)?;
         let (summary, samples) = pipeline::marker_pass(&rec, &p)?;
         let m = rec.markers();
         let ranges = match mode {
@@ -127,17 +129,15 @@ impl Prepared {
         };
         Ok(Self {
             rec,
+            mode,
             summary,
             ranges,
         })
     }
 
-    /// The model under `params` (with the recording's convention).
-    pub fn model(&self, params: &Params) -> Result<Box<HostModel>> {
-        let p = Params {
-            convention_up: self.rec.convention_up,
-            ..*params
-        };
+    /// The model under `settings` (their mode is this preparation's).
+    pub fn model(&self, settings: &Settings) -> Result<Box<HostModel>> {
+        let p = settings.params(&self.rec)?;
         let mut scratch = vec![0.0; self.ranges.len()];
         Ok(Box::new(infer_from_ranges(
             &self.summary,
@@ -148,9 +148,10 @@ impl Prepared {
     }
 
     /// Scores the model under `params` against `truth`.
-    pub fn score(&self, params: &Params, truth: &Truth) -> Result<(Score, usize)> {
-        let m = self.model(params)?;
-        let json = to_json(&m, &self.rec, "recording", params, "sweep");
+    pub fn score(&self, settings: &Settings, truth: &Truth) -> Result<(Score, usize)> {
+        let m = self.model(settings)?;
+        let p = settings.params(&self.rec)?;
+        let json = to_json(&m, &self.rec, "recording", &p, self.mode);
         Ok((score(&json, truth), json.segments.len()))
     }
 }
@@ -158,7 +159,7 @@ impl Prepared {
 /// Scores of one generated case under default parameters (exact mode).
 pub fn run_case(o: &SynthOptions) -> Result<(Score, usize)> {
     let (rec, truth) = synth::generate(o);
-    Prepared::new(rec, Mode::Exact)?.score(&Params::default(), &truth)
+    Prepared::new(rec, Mode::Exact)?.score(&Settings::default(), &truth)
 }
 
 /// Name of a rig.
@@ -214,8 +215,8 @@ pub fn streaming_errors(o: &SynthOptions) -> Result<StreamingErrors> {
             .collect()
     };
     let (mut e, mut c) = (rel(|r| r.e), rel(|r| r.c));
-    let p = Params::default();
-    let (a, b) = (exact.model(&p)?, stream.model(&p)?);
+    let s = Settings::default();
+    let (a, b) = (exact.model(&s)?, stream.model(&s)?);
     let seg = |m: &HostModel| {
         (0..m.markers)
             .map(|i| m.segment(i).map_or(usize::MAX - i, |s| s as usize))
@@ -226,6 +227,6 @@ pub fn streaming_errors(o: &SynthOptions) -> Result<StreamingErrors> {
         p95_e: quantile(&mut e, 0.95),
         median_c: quantile(&mut c, 0.5),
         p95_c: quantile(&mut c, 0.95),
-        ari: crate::eval::adjusted_rand_index(&seg(&a), &seg(&b)),
+        ari: crate::study::eval::adjusted_rand_index(&seg(&a), &seg(&b)),
     })
 }

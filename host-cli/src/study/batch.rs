@@ -1,11 +1,11 @@
 //! `fbm batch`: every recording in a folder, one summary row each, files spread over all cores.
 
-use crate::docs::read_truth;
-use crate::eval::score;
-use crate::io::read_recording;
-use crate::model_json::to_json;
-use crate::pipeline::{infer, Mode};
-use fbm_nostd::Params;
+use crate::formats::read_recording;
+use crate::infer::document::to_json;
+use crate::infer::pipeline::infer;
+use crate::infer::settings::Settings;
+use crate::study::eval::score;
+use crate::study::truth::read_truth;
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 
@@ -61,7 +61,7 @@ pub struct Row {
     pub error: String,
 }
 
-fn row(dir: &Path, path: &Path, params: &Params, mode: Mode) -> Row {
+fn row(dir: &Path, path: &Path, settings: &Settings) -> Row {
     let file = path.strip_prefix(dir).unwrap_or(path).display().to_string();
     let mut r = Row {
         file,
@@ -78,13 +78,10 @@ fn row(dir: &Path, path: &Path, params: &Params, mode: Mode) -> Row {
     let result = (|| -> anyhow::Result<()> {
         let rec = read_recording(path)?;
         (r.markers, r.frames, r.rate) = (rec.markers(), rec.frames(), rec.rate);
-        let p = Params {
-            convention_up: rec.convention_up,
-            ..*params
-        };
-        let out =
-            infer(&rec, &p, mode).map_err(|e| anyhow::anyhow!("{}: {e:#}", path.display()))?;
-        let json = to_json(&out.model, &rec, &r.file, &p, "batch");
+        let fail = |e: anyhow::Error| anyhow::anyhow!("{}: {e:#}", path.display());
+        let p = settings.params(&rec).map_err(fail)?;
+        let out = infer(&rec, &p, settings.mode).map_err(fail)?;
+        let json = to_json(&out.model, &rec, &r.file, &p, settings.mode);
         (r.segments, r.t_r, r.t_c, r.warnings) = (
             json.segments.len(),
             json.thresholds.range_e,
@@ -104,10 +101,10 @@ fn row(dir: &Path, path: &Path, params: &Params, mode: Mode) -> Row {
 }
 
 /// Runs every recording under `dir`; rows in file order.
-pub fn batch(dir: &Path, params: &Params, mode: Mode) -> Vec<Row> {
+pub fn batch(dir: &Path, settings: &Settings) -> Vec<Row> {
     recordings(dir)
         .par_iter()
-        .map(|p| row(dir, p, params, mode))
+        .map(|p| row(dir, p, settings))
         .collect()
 }
 

@@ -1,6 +1,13 @@
-//! Reading recordings by extension and writing output files atomically.
+//! Recordings in and files out: the in-memory [`recording::Recording`], the C3D, TRC and CSV
+//! readers and writers, the reader chosen by the path's extension, and atomic output files.
 
-use crate::recording::Recording;
+pub mod c3d;
+pub mod c3d_write;
+pub mod csv;
+pub mod recording;
+pub mod trc;
+
+use crate::formats::recording::Recording;
 use anyhow::{bail, Context, Result};
 use indicatif::ProgressBar;
 use std::io::Write;
@@ -22,9 +29,9 @@ pub fn read_recording_with(path: &Path, bar: &ProgressBar) -> Result<Recording> 
         .unwrap_or("")
         .to_ascii_lowercase();
     let rec = match ext.as_str() {
-        "trc" => crate::trc::read(path, bar),
-        "c3d" => crate::c3d::read(path, bar),
-        "csv" | "tsv" => crate::csvfile::read(path, bar),
+        "trc" => trc::read(path, bar),
+        "c3d" => c3d::read(path, bar),
+        "csv" | "tsv" => csv::read(path, bar),
         _ => bail!(
             "{}: unknown format `.{ext}`; fbm reads .c3d, .trc and .csv/.tsv files",
             path.display()

@@ -10,7 +10,7 @@
 //! a `Frame,Sub Frame,X,Y,Z,…` row, a units row, then data until an empty line. Other blocks
 //! (Devices, Model Outputs) are ignored; the `Subject:` prefix is kept.
 
-use crate::recording::Recording;
+use crate::formats::recording::Recording;
 use anyhow::{bail, Context, Result};
 use fbm_nostd::params::SignedAxis;
 use indicatif::ProgressBar;

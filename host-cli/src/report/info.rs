@@ -1,6 +1,6 @@
 //! `fbm info`: what a recording holds, before any inference.
 
-use crate::recording::Recording;
+use crate::formats::recording::Recording;
 use serde::Serialize;
 use std::fmt::Write as _;
 
@@ -68,7 +68,7 @@ pub fn info(rec: &Recording, file: &str) -> Info {
         frames: n,
         rate: rec.rate,
         units: rec.units.clone(),
-        convention_up: crate::model_json::axis_name(rec.convention_up),
+        convention_up: crate::infer::settings::axis_name(rec.convention_up),
         markers: rec
             .labels
             .iter()

@@ -9,7 +9,7 @@
 //! the data; short rows (blank trailing columns); missing samples as empty fields, `NaN`, or
 //! exactly (0, 0, 0).
 
-use crate::recording::{unique_labels, Recording};
+use crate::formats::recording::{unique_labels, Recording};
 use anyhow::{bail, Context, Result};
 use fbm_nostd::params::SignedAxis;
 use indicatif::ProgressBar;

@@ -2,8 +2,9 @@
 //! the streaming mode with the core's estimators, both on all cores. Both share the core's
 //! per-marker pass and every stage after the ranges.
 
-pub use crate::exact::{exact_ranges, exact_ranges_with};
-use crate::recording::Recording;
+pub use super::settings::Mode;
+use crate::formats::recording::Recording;
+pub use crate::infer::exact::{exact_ranges, exact_ranges_with};
 use anyhow::Result;
 use fbm_nostd::gmm::Join;
 use fbm_nostd::infer::infer_from_ranges_with;
@@ -19,15 +20,6 @@ pub const HOST_CAPACITY: usize = 512;
 
 /// The host's model type.
 pub type HostModel = Model<HOST_CAPACITY>;
-
-/// How the ranges are computed.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum Mode {
-    /// True type-7 percentiles of every pair's samples (reference).
-    Exact,
-    /// The core's bounded-memory estimators, as a device computes them.
-    Streaming,
-}
 
 /// [`Join`] on rayon's pool: the two EM starts of each mixture fit run at once.
 pub struct Threads;

@@ -1,8 +1,8 @@
 //! Scores a model against ground truth: adjusted Rand index of the segments and the share
 //! of true tree edges recovered (undirected: FBM roots its tree at the top of the body).
 
-use crate::model_json::ModelJson;
-use crate::synth::Truth;
+use crate::infer::document::ModelJson;
+use crate::study::synth::Truth;
 use std::collections::{BTreeMap, BTreeSet};
 
 /// Scores of one model.

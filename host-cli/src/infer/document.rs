@@ -1,14 +1,14 @@
-//! The `fbm-model/1` JSON file (DESIGN §9) and the readable tree.
+//! The `fbm-model/1` JSON file (DESIGN §9).
 //!
 //! Field names are a contract: tools read them. They change only with the format string.
 
-use crate::pipeline::HostModel;
-use crate::recording::Recording;
+use super::settings::{axis_name, Mode, Settings};
+use crate::formats::recording::Recording;
+use crate::infer::pipeline::HostModel;
 use fbm_nostd::model::{MarkerStatus, Measure, Warning};
-use fbm_nostd::params::{CoherenceRule, Crossing, Domain, Params, SignedAxis, Up};
+use fbm_nostd::params::{Domain, Params};
 use fbm_nostd::threshold::Relationship;
 use serde::{Deserialize, Serialize};
-use std::fmt::Write as _;
 
 /// Format string of this version.
 pub const FORMAT: &str = "fbm-model/1";
@@ -24,45 +24,6 @@ pub struct Source {
     pub rate: f32,
     /// Markers in the file.
     pub markers: usize,
-}
-
-/// Parameters as written.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct ParamsJson {
-    /// `exact` or `streaming`.
-    pub mode: String,
-    /// R^E percentile levels.
-    pub levels_e: [f32; 2],
-    /// R^C percentile levels.
-    pub levels_c: [f32; 2],
-    /// s_R.
-    pub s_r: f32,
-    /// s_G.
-    pub s_g: f32,
-    /// Candidates per marker.
-    pub candidates: u8,
-    /// `linear` or `log`.
-    pub gmm_domain: String,
-    /// `weighted` or `balanced`.
-    pub crossing: String,
-    /// Gap search on.
-    pub natural_break: bool,
-    /// `eq9` or `calibrated`.
-    pub coherence_rule: String,
-    /// EM iteration cap.
-    pub em_iterations: u16,
-    /// EM stopping tolerance (change of mean log-likelihood per value).
-    pub em_tolerance: f32,
-    /// Streaming: each pair takes every stride-th frame.
-    pub stride: u8,
-    /// `auto` or a signed axis.
-    pub up: String,
-    /// Root marker label.
-    pub root_marker: Option<String>,
-    /// Minimum visibility.
-    pub min_visibility: f32,
-    /// TDCB buckets.
-    pub buckets: u8,
 }
 
 /// One measure's GMM.
@@ -81,7 +42,7 @@ pub struct GmmJson {
     /// Threshold before calibration (mm).
     pub eq9: f32,
     /// Fitting domain.
-    pub domain: String,
+    pub domain: Domain,
     /// EM iterations run.
     pub iterations: u16,
 }
@@ -151,7 +112,7 @@ pub struct ModelJson {
     /// Input.
     pub source: Source,
     /// Parameters.
-    pub params: ParamsJson,
+    pub params: Settings,
     /// Labels in file order.
     pub markers: Vec<String>,
     /// Used labels in TDCB order.
@@ -172,22 +133,6 @@ pub struct ModelJson {
     pub warnings: Vec<String>,
 }
 
-/// `+x`, `-z`, ….
-pub fn axis_name(a: SignedAxis) -> String {
-    format!(
-        "{}{}",
-        if a.negative { '-' } else { '+' },
-        ['x', 'y', 'z'][(a.axis % 3) as usize]
-    )
-}
-
-fn domain_name(d: Domain) -> String {
-    match d {
-        Domain::Linear => "linear".into(),
-        Domain::Log => "log".into(),
-    }
-}
-
 fn gmm_json(r: &Relationship) -> GmmJson {
     GmmJson {
         weights: r.gmm.weights.to_vec(),
@@ -196,39 +141,8 @@ fn gmm_json(r: &Relationship) -> GmmJson {
         o12: r.o12,
         gap: r.gap,
         eq9: r.eq9,
-        domain: domain_name(r.domain),
+        domain: r.domain,
         iterations: r.gmm.iterations,
-    }
-}
-
-fn params_json(p: &Params, mode: &str, labels: &[String]) -> ParamsJson {
-    ParamsJson {
-        mode: mode.into(),
-        levels_e: [p.levels_e.lo, p.levels_e.hi],
-        levels_c: [p.levels_c.lo, p.levels_c.hi],
-        s_r: p.s_r,
-        s_g: p.s_g,
-        candidates: p.candidates,
-        gmm_domain: domain_name(p.domain),
-        crossing: match p.crossing {
-            Crossing::Weighted => "weighted".into(),
-            Crossing::Balanced => "balanced".into(),
-        },
-        natural_break: p.natural_break,
-        coherence_rule: match p.coherence_rule {
-            CoherenceRule::Eq9 => "eq9".into(),
-            CoherenceRule::Calibrated => "calibrated".into(),
-        },
-        em_iterations: p.em_iterations,
-        em_tolerance: p.em_tolerance,
-        stride: p.stride,
-        up: match p.up {
-            Up::Auto => "auto".into(),
-            Up::Fixed(a) => axis_name(a),
-        },
-        root_marker: p.root_marker.and_then(|i| labels.get(i as usize).cloned()),
-        min_visibility: p.min_visibility,
-        buckets: p.buckets,
     }
 }
 
@@ -275,13 +189,28 @@ fn single_marker_warning(model: &HostModel, labels: &[String]) -> Option<String>
     Some(text)
 }
 
+/// The document of `model`, inferred from the recording at `file` (named by its file name).
+pub fn document(
+    file: &std::path::Path,
+    model: &HostModel,
+    rec: &Recording,
+    p: &Params,
+    mode: Mode,
+) -> ModelJson {
+    let name = file
+        .file_name()
+        .and_then(|n| n.to_str())
+        .unwrap_or("recording");
+    to_json(model, rec, name, p, mode)
+}
+
 /// Builds the JSON document of a model.
 pub fn to_json(
     model: &HostModel,
     rec: &Recording,
     file: &str,
     p: &Params,
-    mode: &str,
+    mode: Mode,
 ) -> ModelJson {
     let labels = &rec.labels;
     let name = |i: u16| labels[i as usize].clone();
@@ -336,7 +265,7 @@ pub fn to_json(
             rate: rec.rate,
             markers: rec.markers(),
         },
-        params: params_json(p, mode, labels),
+        params: Settings::recorded(p, mode, labels),
         markers: labels.clone(),
         order: model.order.iter().map(|&i| name(i)).collect(),
         steady_frame: model.steady_frame,
@@ -359,59 +288,4 @@ pub fn to_json(
         excluded,
         warnings,
     }
-}
-
-/// The readable tree: segments indented under their parents.
-pub fn tree_text(m: &ModelJson) -> String {
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "{}: {} markers, {} frames at {} Hz, {} segments (T_R = {:.2} mm, T_C = {:.2} mm, {} GMM)",
-        m.source.file,
-        m.source.markers,
-        m.source.frames,
-        m.source.rate,
-        m.segments.len(),
-        m.thresholds.range_e,
-        m.thresholds.range_c,
-        m.params.gmm_domain
-    );
-    // Iterative depth-first walk (bounded by the number of segments).
-    let mut stack: Vec<(u16, usize)> = m
-        .segments
-        .iter()
-        .filter(|x| x.parent.is_none())
-        .map(|x| (x.id, 0))
-        .collect();
-    let mut guard = 0;
-    while let Some((id, depth)) = stack.pop() {
-        guard += 1;
-        if guard > m.segments.len() {
-            break;
-        }
-        let seg = &m.segments[id as usize];
-        let ext = if seg.extended.is_empty() {
-            String::new()
-        } else {
-            format!("  (+ {})", seg.extended.join(" "))
-        };
-        let _ = writeln!(
-            s,
-            "{}[{}] {}{}",
-            "  ".repeat(depth + 1),
-            seg.id,
-            seg.markers.join(" "),
-            ext
-        );
-        for c in m.segments.iter().rev().filter(|x| x.parent == Some(id)) {
-            stack.push((c.id, depth + 1));
-        }
-    }
-    for e in &m.excluded {
-        let _ = writeln!(s, "  excluded: {} ({})", e.marker, e.reason);
-    }
-    for w in &m.warnings {
-        let _ = writeln!(s, "  warning: {w}");
-    }
-    s
 }

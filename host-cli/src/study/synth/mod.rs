@@ -8,14 +8,13 @@
 
 pub mod rigs;
 
-use crate::recording::Recording;
+use crate::formats::recording::Recording;
 use fbm_nostd::params::SignedAxis;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use rand_distr::{Distribution, Normal};
+use rand_distr::StandardNormal;
 use rigs::Rig;
 use serde::{Deserialize, Serialize};
-use std::collections::BTreeMap;
 use std::f64::consts::PI;
 
 /// Which rig to generate.
@@ -76,29 +75,36 @@ impl Default for SynthOptions {
     }
 }
 
-/// A joint's ground truth.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct JointTruth {
-    /// Parent segment.
-    pub parent: String,
-    /// Joint centre per frame (mm, in the recording's axes).
-    pub trajectory: Vec<[f32; 3]>,
+impl SynthOptions {
+    /// Checks every option, naming the flag of the one that is out of range.
+    pub fn validate(&self) -> anyhow::Result<()> {
+        let ok = |v: f64, lo: f64, hi: f64| v.is_finite() && (lo..=hi).contains(&v);
+        if self.frames == 0 {
+            anyhow::bail!("--frames must be > 0");
+        }
+        if !(self.rate.is_finite() && self.rate > 0.0) {
+            anyhow::bail!("--rate {}: must be a finite number of Hz > 0", self.rate);
+        }
+        if !ok(self.noise, 0.0, 1e3) {
+            anyhow::bail!(
+                "--noise {}: must be a finite number of mm in [0, 1000]",
+                self.noise
+            );
+        }
+        if !ok(self.soft, 0.0, 1e3) {
+            anyhow::bail!(
+                "--soft {}: must be a finite number of mm in [0, 1000]",
+                self.soft
+            );
+        }
+        if !ok(self.gaps, 0.0, 0.95) {
+            anyhow::bail!("--gaps {}: must be a share in [0, 0.95]", self.gaps);
+        }
+        Ok(())
+    }
 }
 
-/// Ground truth of a recording, the format of `--truth` files.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct Truth {
-    /// Segment name → marker labels.
-    pub segments: BTreeMap<String, Vec<String>>,
-    /// Child segment → parent segment.
-    pub parents: BTreeMap<String, String>,
-    /// Labels not to score (markers at joints, props).
-    #[serde(default)]
-    pub ignore: Vec<String>,
-    /// Child segment → its joint with the parent.
-    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
-    pub joints: BTreeMap<String, JointTruth>,
-}
+pub use crate::study::truth::{JointTruth, Truth};
 
 type Mat = [[f64; 3]; 3];
 
@@ -190,16 +196,17 @@ pub fn generate(o: &SynthOptions) -> (Recording, Truth) {
         .iter()
         .map(|_| [0; 3].map(|_| Wave::new(&mut rng, 0.8, 2.0)))
         .collect();
-    let noise = Normal::new(0.0, o.noise.max(0.0)).expect("a non-negative sd is valid");
+    // N(0, noise) as rand_distr's Normal computes it (mean + sd·z), without its constructor's
+    // failure: a noise that SynthOptions::validate would refuse counts as none.
+    let sd = if o.noise.is_finite() && o.noise > 0.0 {
+        o.noise
+    } else {
+        0.0
+    };
+    let noise = |rng: &mut ChaCha8Rng| 0.0 + sd * rng.sample::<f64, _>(StandardNormal);
     let rest = (1.0f64).max(0.1 * o.frames as f64 / o.rate);
     let m = markers.len();
-    let to_out = |p: [f64; 3]| -> [f32; 3] {
-        if o.up.axis == 1 {
-            [p[0] as f32, p[2] as f32, -p[1] as f32]
-        } else {
-            [p[0] as f32, p[1] as f32, p[2] as f32]
-        }
-    };
+    let to_out = |p: [f64; 3]| up_frame(o.up, p).map(|c| c as f32);
     let mut samples = Vec::with_capacity(o.frames * m);
     let mut joints: Vec<Vec<[f32; 3]>> = vec![Vec::with_capacity(o.frames); rig.segments.len()];
     let mut floor_z: Option<f64> = None;
@@ -240,9 +247,9 @@ pub fn generate(o: &SynthOptions) -> (Recording, Truth) {
         let lift = if rig.grounded { floor - lowest } else { 0.0 };
         for p in &clean {
             let p = [
-                p[0] + noise.sample(&mut rng),
-                p[1] + noise.sample(&mut rng),
-                p[2] + lift + noise.sample(&mut rng),
+                p[0] + noise(&mut rng),
+                p[1] + noise(&mut rng),
+                p[2] + lift + noise(&mut rng),
             ];
             samples.push(Some(to_out(p)));
         }
@@ -261,6 +268,20 @@ pub fn generate(o: &SynthOptions) -> (Recording, Truth) {
         units: "mm".into(),
     };
     (rec, truth_of(&rig, joints))
+}
+
+/// The generator's Z-up point `p` in axes whose `up` is the generator's +Z: a proper
+/// rotation (handedness kept), the identity for +Z, (x, z, -y) for +Y (OpenSim's frame).
+pub fn up_frame(up: SignedAxis, p: [f64; 3]) -> [f64; 3] {
+    let [x, y, z] = p;
+    match (up.axis % 3, up.negative) {
+        (2, false) => [x, y, z],
+        (2, true) => [x, -y, -z],
+        (1, false) => [x, z, -y],
+        (1, true) => [x, -z, y],
+        (_, false) => [z, x, y],
+        (_, true) => [-z, x, -y],
+    }
 }
 
 /// Removes runs of random length until `gaps` of each marker's samples are missing.

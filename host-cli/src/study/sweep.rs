@@ -1,36 +1,13 @@
 //! `fbm sweep`: regenerates `docs/accuracy.md` and `docs/streaming.md` from measurements.
 
-use crate::accuracy::{grid, rig_name, streaming_errors, variants, Prepared};
-use crate::io::{read_recording, write_atomic};
-use crate::pipeline::Mode;
-use crate::synth::{self, RigKind, SynthOptions, Truth};
-use anyhow::{Context, Result};
+use crate::formats::{read_recording, write_atomic};
+use crate::infer::pipeline::Mode;
+use crate::study::accuracy::{grid, rig_name, streaming_errors, variants, Prepared};
+use crate::study::synth::{self, RigKind, SynthOptions};
+use crate::study::truth::{labelled_recordings, read_truth};
+use anyhow::Result;
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
-
-/// Recordings under `dir` that have a `<file>.truth.json` label map beside them, sorted.
-pub fn labelled_recordings(dir: &Path) -> Vec<(PathBuf, PathBuf)> {
-    crate::batch::recordings(dir)
-        .into_iter()
-        .map(|r| {
-            let truth = PathBuf::from(format!("{}.truth.json", r.display()));
-            (r, truth)
-        })
-        .filter(|(_, t)| t.exists())
-        .collect()
-}
-
-/// Reads a truth file.
-pub fn read_truth(path: &Path) -> Result<Truth> {
-    let text = std::fs::read_to_string(path)
-        .with_context(|| format!("{}: cannot read the truth file", path.display()))?;
-    serde_json::from_str(&text).with_context(|| {
-        format!(
-            "{}: not a truth JSON (segments, parents, ignore)",
-            path.display()
-        )
-    })
-}
+use std::path::Path;
 
 struct Agg {
     ari: Vec<f64>,
@@ -192,13 +169,13 @@ fn streaming_table(out: &mut String) -> Result<()> {
 
 /// Writes both documents into `dir`; real recordings come from `data` when it exists.
 pub fn sweep(dir: &Path, data: &Path, frames: usize, seeds: u64) -> Result<()> {
-    let mut acc = String::from(include_str!("../../docs/accuracy.head.md"));
+    let mut acc = String::from(include_str!("../../../docs/accuracy.head.md"));
     acc.push_str("\n## Synthetic rigs (exact mode)\n\n");
     synthetic_table(&mut acc, frames, seeds)?;
     acc.push_str("\n## Real recordings with label maps (ARI, exact mode)\n\n");
     real_table(&mut acc, data);
     write_atomic(&dir.join("accuracy.md"), acc.as_bytes())?;
-    let mut st = String::from(include_str!("../../docs/streaming.head.md"));
+    let mut st = String::from(include_str!("../../../docs/streaming.head.md"));
     st.push('\n');
     streaming_table(&mut st)?;
     write_atomic(&dir.join("streaming.md"), st.as_bytes())?;

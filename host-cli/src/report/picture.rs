@@ -6,8 +6,10 @@
 //! through font-kit, or a font file shipped with the tool) to lay out any chart with text,
 //! and these pictures are only dots, lines, rectangles and labels.
 
-use crate::model_json::{tree_text, GmmJson, ModelJson};
-use crate::recording::Recording;
+use crate::formats::recording::Recording;
+use crate::infer::document::{GmmJson, ModelJson};
+use crate::report::tree::tree_text;
+use fbm_nostd::params::Domain;
 use fbm_nostd::ranges::PairRanges;
 use fbm_nostd::{pair_at, pairs};
 use std::fmt::Write as _;
@@ -235,7 +237,7 @@ fn fitted_values(model: &ModelJson, ranges: &[PairRanges], coherence: bool) -> V
         .iter()
         .map(|l| !model.excluded.iter().any(|e| &e.marker == l))
         .collect();
-    let log = model.params.gmm_domain == "log";
+    let log = model.params.gmm_domain == Domain::Log;
     (0..pairs(m).min(ranges.len()))
         .filter_map(|k| {
             let (a, b) = pair_at(m, k);
@@ -251,7 +253,7 @@ const PLOT_H: f32 = 220.0;
 
 /// Histogram of the fitted values with the mixture's components and the threshold.
 fn classes_panel(s: &mut String, top: f32, title: &str, v: &[f32], g: &GmmJson, t: f32) {
-    let log = g.domain == "log";
+    let log = g.domain == Domain::Log;
     let tx = if log { t.max(1e-6).ln() } else { t };
     let (lo, hi) = v
         .iter()

@@ -3,8 +3,8 @@
 //! `fbm replay` computes, or an error that says what went wrong. The byte transport is a
 //! [`Link`]: a QEMU socket, a serial port, or an in-process device for tests.
 
-use crate::pipeline::HOST_CAPACITY;
-use crate::recording::Recording;
+use crate::formats::recording::Recording;
+use crate::infer::pipeline::HOST_CAPACITY;
 use anyhow::{bail, Context, Result};
 use fbm_nostd::params::Params;
 use fbm_nostd::wire::link::{encode, Decoder};
@@ -98,25 +98,9 @@ fn packet(i: u32, rec: &Recording, params: &Params) -> Result<Packet> {
     })
 }
 
-/// A readable error for a device's fault.
+/// A device's fault as an error: the same message as the same error of a local run.
 pub fn fault_error(f: Fault) -> anyhow::Error {
-    if let Some(e) = f.core_error() {
-        return anyhow::anyhow!("{e}");
-    }
-    match f {
-        Fault::Version { device } => anyhow::anyhow!(
-            "protocol mismatch: the device speaks version {device}, this fbm {VERSION}; flash a matching firmware"
-        ),
-        Fault::TooManyMarkers { markers, capacity } => anyhow::anyhow!(
-            "{markers} markers, but the device holds at most {capacity}; select fewer with --markers/--exclude"
-        ),
-        Fault::Timeout => anyhow::anyhow!("the device timed out waiting for the host"),
-        Fault::InvalidParameter => anyhow::anyhow!("the device refused the parameters"),
-        Fault::FrameCount { received, sent } => anyhow::anyhow!(
-            "the device received {received} frames, the host sent {sent}"
-        ),
-        other => anyhow::anyhow!("device error: {other:?}"),
-    }
+    anyhow::anyhow!("{f}")
 }
 
 /// The state of one session on the host.
@@ -139,7 +123,7 @@ type Arrival = Option<Packet>;
 impl<L: Link> Host<'_, L> {
     fn send(&mut self, p: &Packet) -> Result<()> {
         let mut out = [0u8; MAX_ENCODED];
-        let n = encode(p, &mut out).map_err(|e| anyhow::anyhow!("cannot encode: {e:?}"))?;
+        let n = encode(p, &mut out).map_err(|e| anyhow::anyhow!("cannot encode a packet: {e}"))?;
         self.link
             .send(&out[..n])
             .context("cannot write to the device")
@@ -267,6 +251,7 @@ pub fn run(
     bar.finish_and_clear();
     let hello = hello.context("protocol mismatch: the device never said Hello")?;
     let (model, stats) = receive_model(&mut h, early, total)?;
+    check_model(&model, rec.markers())?;
     Ok(Session {
         model,
         hello,
@@ -274,6 +259,20 @@ pub fn run(
         resent: h.resent,
         damaged: h.damaged,
     })
+}
+
+/// A device's model must fit the recording sent: as many markers, every index inside.
+fn check_model(model: &Model<HOST_CAPACITY>, markers: usize) -> Result<()> {
+    if model.markers != markers {
+        bail!(
+            "the device sent a model of {} markers for a recording of {markers}; check that the firmware matches this fbm",
+            model.markers
+        );
+    }
+    if !model.indices_valid() {
+        bail!("the device sent a model with marker or segment indices out of range; check that the firmware matches this fbm");
+    }
+    Ok(())
 }
 
 /// Collects the model parts and the statistics, asking again after any damage.
@@ -298,7 +297,7 @@ fn receive_model<L: Link>(
                 Some(Body::Model(part)) => fits &= builder.push(part).is_ok(),
                 Some(Body::Stats(stats)) if fits && !h.broken => {
                     let model = builder.finish().map_err(|e| {
-                        anyhow::anyhow!("protocol mismatch: the model did not assemble ({e:?})")
+                        anyhow::anyhow!("protocol mismatch: the model did not assemble: {e}")
                     })?;
                     let close = Packet {
                         seq: seq as u16,

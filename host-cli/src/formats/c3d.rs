@@ -8,7 +8,7 @@
 //! (labels listed in `POINT:ANGLES`, `FORCES`, `MOMENTS`, `POWERS`, `SCALARS`, `REACTIONS`,
 //! unlabelled `*NN` channels) are dropped and reported.
 
-use crate::recording::Recording;
+use crate::formats::recording::Recording;
 use anyhow::{bail, Context, Result};
 use fbm_nostd::params::SignedAxis;
 use indicatif::ProgressBar;
@@ -305,7 +305,7 @@ pub fn parse_with(b: &[u8], name: &str, bar: &ProgressBar) -> Result<Recording> 
         }
     }
     let mut kept: Vec<String> = keep.iter().map(|(_, l)| l.clone()).collect();
-    let renamed = crate::recording::unique_labels(&mut kept);
+    let renamed = crate::formats::recording::unique_labels(&mut kept);
     let mut samples = Vec::with_capacity(frames * keep.len());
     let read = |at: usize| -> f32 {
         if float {

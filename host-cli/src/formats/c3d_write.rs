@@ -3,8 +3,8 @@
 //! than 255 points in `LABELS2…`; more than 65 535 frames in `TRIAL:ACTUAL_*_FIELD`.
 //! `c3dio` writes files other readers reject (`../shared/C3D.md`), hence this.
 
-use crate::c3d::Processor;
-use crate::recording::Recording;
+use crate::formats::c3d::Processor;
+use crate::formats::recording::Recording;
 
 /// How a file is encoded.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

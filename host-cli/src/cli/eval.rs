@@ -1,0 +1,57 @@
+//! `fbm eval`: a recording's model scored against its ground truth.
+
+use super::args::{Parameters, SelectArgs};
+use super::output::emit;
+use anyhow::Result;
+use clap::Args;
+use fbm::report::tree::tree_text;
+use fbm::study::eval;
+use fbm::study::truth::read_truth;
+use std::path::PathBuf;
+
+/// The arguments of `eval`.
+#[derive(Args, Debug)]
+pub(crate) struct EvalArgs {
+    /// Recording.
+    file: PathBuf,
+    #[command(flatten)]
+    select: SelectArgs,
+    /// Truth JSON (`segments`, `parents`, `ignore`).
+    #[arg(long)]
+    truth: PathBuf,
+    #[command(flatten)]
+    params: Parameters,
+}
+
+impl EvalArgs {
+    /// `fbm eval`.
+    pub(crate) fn run(&self, quiet: bool) -> Result<()> {
+        let settings = self.params.settings()?;
+        let truth = read_truth(&self.truth)?;
+        let rec = self.select.load(&self.file, quiet)?;
+        let model = super::infer::infer(&self.file, &rec, &settings, quiet)?.model;
+        emit(&tree_text(&model));
+        emit(&score_text(&eval::score(&model, &truth)));
+        Ok(())
+    }
+}
+
+/// A score as text: ARI, edges, and each true segment's share in its best inferred one.
+pub(crate) fn score_text(s: &eval::Score) -> String {
+    let mut out = format!(
+        "ARI {:.4}, tree edges {}/{} ({:.1} %), {} markers scored\n",
+        s.ari,
+        s.edges_found,
+        s.edges_total,
+        100.0 * s.edge_share(),
+        s.scored
+    );
+    for (name, n, seg, share) in &s.per_segment {
+        let seg = seg.map(|x| x.to_string()).unwrap_or_else(|| "-".into());
+        out += &format!(
+            "  {name:<18} {n:>3} markers  -> segment {seg:>3} ({:.0} %)\n",
+            100.0 * share
+        );
+    }
+    out
+}

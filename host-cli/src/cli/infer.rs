@@ -1,0 +1,164 @@
+//! `fbm infer`, `fbm replay` and `fbm check`: a recording's model, exact or streamed, written
+//! or compared with an expected one.
+
+use super::args::{Parameters, SelectArgs};
+use super::output::{
+    check_output, emit, json_bytes, parse_picture, progress, write_picture, Inferred, PicturePath,
+};
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use fbm::formats::recording::Recording;
+use fbm::formats::write_atomic;
+use fbm::infer::document::document;
+use fbm::infer::pipeline;
+use fbm::infer::settings::{Mode, Settings};
+use fbm::report::tree::tree_text;
+use std::path::{Path, PathBuf};
+
+/// The arguments of `infer` and `replay`.
+#[derive(Args, Debug)]
+pub(crate) struct InferArgs {
+    /// Recording (.c3d, .trc, .csv/.tsv).
+    pub(crate) file: PathBuf,
+    #[command(flatten)]
+    pub(crate) select: SelectArgs,
+    /// Write the fbm-model/1 JSON here.
+    #[arg(short, long, help_heading = "Output")]
+    pub(crate) output: Option<PathBuf>,
+    /// Write a picture: FILE.svg the skeleton over the steady pose, FILE.html a report with
+    /// the tree, the skeleton and the relationship classes (histograms, mixture, thresholds).
+    #[arg(long, value_parser = parse_picture, help_heading = "Output")]
+    pub(crate) picture: Option<PicturePath>,
+    #[command(flatten)]
+    pub(crate) params: Parameters,
+}
+
+/// The arguments of `check`.
+#[derive(Args, Debug)]
+pub(crate) struct CheckArgs {
+    /// Recording (.c3d, .trc, .csv/.tsv).
+    pub(crate) file: PathBuf,
+    #[command(flatten)]
+    pub(crate) select: SelectArgs,
+    #[command(flatten)]
+    pub(crate) params: Parameters,
+    /// Expected fbm-model/1 JSON.
+    #[arg(long)]
+    pub(crate) expected: PathBuf,
+    /// Compare against the frame-by-frame replay (as `fbm replay`).
+    #[arg(long)]
+    pub(crate) replay: bool,
+}
+
+/// Differences shown at most.
+const SHOWN: usize = 40;
+
+impl InferArgs {
+    /// `fbm infer`.
+    pub(crate) fn infer(&self, quiet: bool) -> Result<()> {
+        self.check_outputs()?;
+        let settings = self.params.settings()?;
+        let rec = self.select.load(&self.file, quiet)?;
+        let got = infer(&self.file, &rec, &settings, quiet)?;
+        self.write(&got, &rec)
+    }
+
+    /// `fbm replay`: always the streaming engine, frame by frame.
+    pub(crate) fn replay(&self, quiet: bool) -> Result<()> {
+        self.check_outputs()?;
+        let settings = self.params.settings()?;
+        let rec = self.select.load(&self.file, quiet)?;
+        let got = replay(&self.file, &rec, &settings)?;
+        self.write(&got, &rec)
+    }
+
+    fn check_outputs(&self) -> Result<()> {
+        for p in self
+            .output
+            .iter()
+            .chain(self.picture.iter().map(|p| &p.path))
+        {
+            check_output(p)?;
+        }
+        Ok(())
+    }
+
+    /// Writes the outputs asked for and prints the tree.
+    fn write(&self, got: &Inferred, rec: &Recording) -> Result<()> {
+        if let Some(o) = &self.output {
+            write_atomic(o, &json_bytes(&got.model)?)?;
+        }
+        if let Some(p) = &self.picture {
+            write_picture(p, got, rec)?;
+        }
+        emit(&tree_text(&got.model));
+        Ok(())
+    }
+}
+
+impl CheckArgs {
+    /// `fbm check`: non-zero exit and the differing fields when the model changed.
+    pub(crate) fn run(&self, quiet: bool) -> Result<()> {
+        let settings = self.params.settings()?;
+        let want = read_json(&self.expected)?;
+        let rec = self.select.load(&self.file, quiet)?;
+        let model = if self.replay {
+            replay(&self.file, &rec, &settings)?.model
+        } else {
+            infer(&self.file, &rec, &settings, quiet)?.model
+        };
+        // Through text, as the golden file was: f32 values compare by their printed form.
+        let got: serde_json::Value = serde_json::from_slice(&json_bytes(&model)?)?;
+        let diff = fbm::infer::check::differences(&want, &got, SHOWN);
+        if !diff.is_empty() {
+            bail!(
+                "{}: the model differs from {} in {}{} places:\n  {}\nIf the change is intended, regenerate the golden files (bash fixtures/regenerate.sh) and review the diff.",
+                self.file.display(),
+                self.expected.display(),
+                diff.len(),
+                if diff.len() >= SHOWN { "+" } else { "" },
+                diff.join("\n  ")
+            );
+        }
+        emit(&format!(
+            "{}: matches {}\n",
+            self.file.display(),
+            self.expected.display()
+        ));
+        Ok(())
+    }
+}
+
+fn read_json(path: &Path) -> Result<serde_json::Value> {
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("{}: cannot read the expected model", path.display()))?;
+    serde_json::from_str(&text).with_context(|| format!("{}: not JSON", path.display()))
+}
+
+/// Runs inference in the settings' mode and returns the model document.
+pub(crate) fn infer(
+    file: &Path,
+    rec: &Recording,
+    settings: &Settings,
+    quiet: bool,
+) -> Result<Inferred> {
+    let p = settings.params(rec)?;
+    let bar = progress(quiet, "ranges");
+    let out = pipeline::infer_with(rec, &p, settings.mode, &bar)
+        .with_context(|| format!("{}: inference failed", file.display()))?;
+    Ok(Inferred {
+        model: document(file, &out.model, rec, &p, settings.mode),
+        ranges: out.ranges,
+    })
+}
+
+/// Replays the recording through the engine, as a device: the model a device must equal.
+pub(crate) fn replay(file: &Path, rec: &Recording, settings: &Settings) -> Result<Inferred> {
+    let p = settings.params(rec)?;
+    let out = pipeline::replay(rec, &p)
+        .with_context(|| format!("{}: inference failed", file.display()))?;
+    Ok(Inferred {
+        model: document(file, &out.model, rec, &p, Mode::Streaming),
+        ranges: out.ranges,
+    })
+}

@@ -1,0 +1,96 @@
+//! How the commands write: progress bars on a terminal, text to stdout, JSON and pictures to
+//! files (atomically), each output path checked before any work starts.
+
+use anyhow::{bail, Result};
+use fbm::formats::recording::Recording;
+use fbm::formats::write_atomic;
+use fbm::infer::document::ModelJson;
+use fbm::report::picture;
+use fbm_nostd::ranges::PairRanges;
+use indicatif::{ProgressBar, ProgressStyle};
+use std::path::{Path, PathBuf};
+
+/// A progress bar on stderr: drawn only on a terminal and without `--quiet`.
+pub(crate) fn progress(quiet: bool, what: &str) -> ProgressBar {
+    if quiet {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::new(0);
+    let style = ProgressStyle::with_template("{msg} [{bar:40}] {percent:>3} % ({eta} left)")
+        .unwrap_or_else(|_| ProgressStyle::default_bar())
+        .progress_chars("=> ");
+    bar.set_style(style);
+    bar.set_message(what.to_string());
+    bar
+}
+
+/// Writes to stdout; a closed pipe (`fbm … | head`) ends the output quietly.
+pub(crate) fn emit(text: &str) {
+    use std::io::Write;
+    let _ = std::io::stdout().lock().write_all(text.as_bytes());
+}
+
+/// Pretty JSON with a final newline, as every model file is written.
+pub(crate) fn json_bytes<T: serde::Serialize>(v: &T) -> Result<Vec<u8>> {
+    let mut b = serde_json::to_vec_pretty(v)?;
+    b.push(b'\n');
+    Ok(b)
+}
+
+/// What a picture path asks for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum PictureKind {
+    /// `.svg`: the skeleton over the steady pose.
+    Skeleton,
+    /// `.html`: the report with every picture.
+    Report,
+}
+
+/// A `--picture` path, its kind known from the extension while the arguments are parsed.
+#[derive(Clone, Debug)]
+pub(crate) struct PicturePath {
+    pub(crate) path: PathBuf,
+    pub(crate) kind: PictureKind,
+}
+
+/// Clap's parser of `--picture`: `.svg` or `.html`, refused before any file is read.
+pub(crate) fn parse_picture(s: &str) -> Result<PicturePath, String> {
+    let path = PathBuf::from(s);
+    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
+    let kind = match ext.to_ascii_lowercase().as_str() {
+        "svg" => PictureKind::Skeleton,
+        "html" | "htm" => PictureKind::Report,
+        _ => {
+            return Err(format!(
+                "unknown picture format `.{ext}`; use .svg (the skeleton) or .html (the report)"
+            ))
+        }
+    };
+    Ok(PicturePath { path, kind })
+}
+
+/// A model document and the ranges it was built on.
+pub(crate) struct Inferred {
+    pub(crate) model: ModelJson,
+    pub(crate) ranges: Vec<PairRanges>,
+}
+
+/// Writes the picture `p` of a model.
+pub(crate) fn write_picture(p: &PicturePath, got: &Inferred, rec: &Recording) -> Result<()> {
+    let text = match p.kind {
+        PictureKind::Skeleton => picture::skeleton_svg(&got.model, rec),
+        PictureKind::Report => picture::report_html(&got.model, rec, &got.ranges),
+    };
+    write_atomic(&p.path, text.as_bytes())
+}
+
+/// Refuses an output path that is a folder, before any work.
+pub(crate) fn check_output(path: &Path) -> Result<()> {
+    if path.is_dir() {
+        bail!(
+            "{}: is a folder; give a file name for the output",
+            path.display()
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,132 @@
+//! `fbm stream`: the recording through a device (the firmware under QEMU, or a board on a
+//! serial port) and its model back, byte for byte what `fbm replay` writes.
+
+use super::args::{Parameters, SelectArgs};
+use super::output::{check_output, emit, json_bytes, progress};
+use anyhow::{Context, Result};
+use clap::Args;
+use fbm::device::qemu::{build_firmware, Qemu};
+use fbm::device::session::{self, IoLink, Session};
+use fbm::formats::write_atomic;
+use fbm::infer::document::document;
+use fbm::infer::settings::Mode;
+use fbm::report::tree::tree_text;
+use std::fmt::Write as _;
+use std::path::PathBuf;
+use std::time::Duration;
+
+/// The arguments of `stream`.
+#[derive(Args, Debug)]
+pub(crate) struct StreamArgs {
+    /// Recording (.c3d, .trc, .csv/.tsv).
+    pub(crate) file: PathBuf,
+    #[command(flatten)]
+    pub(crate) select: SelectArgs,
+    /// Write the device's fbm-model/1 JSON here (byte for byte what `fbm replay` writes).
+    #[arg(short, long, help_heading = "Output")]
+    pub(crate) output: Option<PathBuf>,
+    /// Run the firmware under QEMU (mps2-an386) and talk to it over its UART socket.
+    #[arg(long, conflicts_with = "port", help_heading = "Device")]
+    pub(crate) qemu: bool,
+    /// Firmware image for --qemu (default: build firmware-example/ and use it).
+    #[arg(long, requires = "qemu", help_heading = "Device")]
+    pub(crate) firmware: Option<PathBuf>,
+    /// Count instructions under QEMU (-icount shift=0: guest time = instructions; slower).
+    #[arg(long, requires = "qemu", help_heading = "Device")]
+    pub(crate) icount: bool,
+    /// Serial port of a device, e.g. /dev/ttyACM0.
+    #[arg(long, required_unless_present = "qemu", help_heading = "Device")]
+    pub(crate) port: Option<String>,
+    /// Baud rate of --port.
+    #[arg(long, default_value_t = 115_200, help_heading = "Device")]
+    pub(crate) baud: u32,
+    /// Seconds of silence from the device before a retry (four retries, then an error).
+    #[arg(long, default_value_t = 10.0, value_parser = parse_timeout, help_heading = "Device")]
+    pub(crate) timeout: f32,
+    #[command(flatten)]
+    pub(crate) params: Parameters,
+}
+
+fn parse_timeout(s: &str) -> Result<f32, String> {
+    match s.parse::<f32>() {
+        Ok(t) if t.is_finite() && (0.1..=3600.0).contains(&t) => Ok(t),
+        _ => Err(format!("`{s}`: give seconds in [0.1, 3600]")),
+    }
+}
+
+impl StreamArgs {
+    /// `fbm stream`.
+    pub(crate) fn run(&self, quiet: bool) -> Result<()> {
+        if let Some(o) = &self.output {
+            check_output(o)?;
+        }
+        let settings = self.params.settings()?;
+        let rec = self.select.load(&self.file, quiet)?;
+        let p = settings.params(&rec)?;
+        let wait = Duration::from_secs_f32(self.timeout);
+        let bar = progress(quiet, "device");
+        let fail = |e: anyhow::Error| {
+            e.context(format!(
+                "{}: streaming to the device failed",
+                self.file.display()
+            ))
+        };
+        let s = if self.qemu {
+            let elf = match &self.firmware {
+                Some(f) => f.clone(),
+                None => build_firmware()?,
+            };
+            let (q, sock) = Qemu::start(&elf, self.icount)?;
+            let mut link = IoLink(sock);
+            let s = session::run(&mut link, &rec, &p, wait, &bar).map_err(fail)?;
+            drop(link);
+            let _ = q.finish(Duration::from_secs(5));
+            s
+        } else {
+            let port = self.port.as_deref().context("give --port or --qemu")?;
+            let dev = serialport::new(port, self.baud)
+                .timeout(Duration::from_millis(50))
+                .open()
+                .with_context(|| format!("{port}: cannot open the serial port"))?;
+            session::run(&mut IoLink(dev), &rec, &p, wait, &bar).map_err(fail)?
+        };
+        let model = document(&self.file, &s.model, &rec, &p, Mode::Streaming);
+        if let Some(o) = &self.output {
+            write_atomic(o, &json_bytes(&model)?)?;
+        }
+        emit(&tree_text(&model));
+        emit(&device_text(&s, self.icount));
+        Ok(())
+    }
+}
+
+/// The device's statistics as text.
+fn device_text(s: &Session, icount: bool) -> String {
+    let st = &s.stats;
+    let mut out = format!(
+        "device: {} frames, {} pairs, {} markers at most, static pair storage {} B (this image)\n  link: {} packets resent by the host, {} damaged from the device; the device saw {} corrupt, {} duplicate, sent {} nacks\n",
+        st.frames, st.pairs, s.hello.max_markers, st.static_bytes, s.resent, s.damaged, st.corrupt, st.duplicates, st.nacks
+    );
+    if st.tick_hz == 0 || st.frames == 0 {
+        return out;
+    }
+    let secs = st.push_ticks as f64 / st.tick_hz as f64;
+    let _ = writeln!(
+        out,
+        "  guest time: push_frame {secs:.3} s ({:.0} frames/s), finish {:.3} s",
+        st.frames as f64 / secs.max(1e-12),
+        st.finish_ticks as f64 / st.tick_hz as f64
+    );
+    if icount {
+        // -icount shift=0: one instruction per nanosecond of guest time.
+        let _ = writeln!(
+            out,
+            "  instructions: {:.0} per pair-frame (push_frame), {:.2} M for finish",
+            secs * 1e9 / (st.frames as f64 * st.pairs.max(1) as f64),
+            st.finish_ticks as f64 / st.tick_hz as f64 * 1e3
+        );
+    } else {
+        out += "  (guest time follows the host's clock; --icount counts instructions)\n";
+    }
+    out
+}

@@ -1,0 +1,35 @@
+//! `fbm sweep`: regenerates the measured tables in `docs/`.
+
+use anyhow::Result;
+use clap::Args;
+use std::path::PathBuf;
+
+/// The arguments of `sweep`.
+#[derive(Args, Debug)]
+pub(crate) struct SweepArgs {
+    /// Folder of the documents.
+    #[arg(long, default_value = "docs")]
+    docs: PathBuf,
+    /// Folder of real recordings with `<file>.truth.json` label maps.
+    #[arg(long, default_value = "../shared/data")]
+    data: PathBuf,
+    /// Frames per generated case.
+    #[arg(long, default_value_t = 5000)]
+    frames: usize,
+    /// Seeds per noise × gap cell.
+    #[arg(long, default_value_t = 3)]
+    seeds: u64,
+}
+
+impl SweepArgs {
+    /// `fbm sweep`.
+    pub(crate) fn run(&self) -> Result<()> {
+        fbm::study::sweep::sweep(&self.docs, &self.data, self.frames, self.seeds)?;
+        eprintln!(
+            "wrote {} and {}",
+            self.docs.join("accuracy.md").display(),
+            self.docs.join("streaming.md").display()
+        );
+        Ok(())
+    }
+}

@@ -1,0 +1,105 @@
+//! `fbm synth`: a generated articulated-rig recording with its ground truth.
+
+use anyhow::{bail, Result};
+use clap::Args;
+use fbm::formats::recording::Recording;
+use fbm::formats::{c3d_write, csv, trc, write_atomic};
+use fbm::infer::settings::parse_axis;
+use fbm::study::synth::{self, RigKind, SynthOptions, Truth};
+use fbm_nostd::params::SignedAxis;
+use std::path::{Path, PathBuf};
+
+/// The arguments of `synth`.
+#[derive(Args, Debug)]
+pub(crate) struct SynthArgs {
+    /// Rig.
+    #[arg(long, value_enum, default_value = "human")]
+    rig: RigKind,
+    /// Frames.
+    #[arg(long, default_value_t = 5000)]
+    frames: usize,
+    /// Frame rate, Hz.
+    #[arg(long, default_value_t = 100.0)]
+    rate: f64,
+    /// Noise (mm, standard deviation per coordinate).
+    #[arg(long, default_value_t = 1.0)]
+    noise: f64,
+    /// Share of samples missing, 0–0.95.
+    #[arg(long, default_value_t = 0.0)]
+    gaps: f64,
+    /// Soft-tissue wobble amplitude, mm.
+    #[arg(long, default_value_t = 2.0)]
+    soft: f64,
+    /// Random seed.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Up axis of the written coordinates: x, y, z, -x, -y or -z.
+    #[arg(long, default_value = "y", value_parser = parse_axis, allow_hyphen_values = true)]
+    up: SignedAxis,
+    /// Output recording (.trc, .c3d or .csv, by extension).
+    #[arg(short, long)]
+    output: PathBuf,
+    /// Output truth JSON.
+    #[arg(long)]
+    truth: Option<PathBuf>,
+}
+
+impl SynthArgs {
+    /// `fbm synth`.
+    pub(crate) fn run(&self) -> Result<()> {
+        let o = SynthOptions {
+            rig: self.rig,
+            frames: self.frames,
+            rate: self.rate,
+            noise: self.noise,
+            gaps: self.gaps,
+            soft: self.soft,
+            seed: self.seed,
+            up: self.up,
+        };
+        o.validate()?;
+        let (rec, _) = write_synth(&o, &self.output, self.truth.as_deref())?;
+        eprintln!(
+            "wrote {} ({} markers, {} frames)",
+            self.output.display(),
+            rec.markers(),
+            rec.frames()
+        );
+        Ok(())
+    }
+}
+
+/// Generates a recording, writes it in the format of `path`'s extension, and its truth.
+pub(crate) fn write_synth(
+    o: &SynthOptions,
+    path: &Path,
+    truth_path: Option<&Path>,
+) -> Result<(Recording, Truth)> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .unwrap_or("")
+        .to_ascii_lowercase();
+    if !["c3d", "csv", "trc"].contains(&ext.as_str()) {
+        bail!(
+            "{}: unknown output format `.{ext}`; use .trc, .c3d or .csv",
+            path.display()
+        );
+    }
+    let (rec, truth) = synth::generate(o);
+    let name = path
+        .file_name()
+        .and_then(|n| n.to_str())
+        .unwrap_or("synth.trc");
+    let bytes = match ext.as_str() {
+        "c3d" => c3d_write::render(&rec, c3d_write::Encoding::DEFAULT),
+        "csv" => csv::render(&rec).into_bytes(),
+        _ => trc::render(&rec, name).into_bytes(),
+    };
+    write_atomic(path, &bytes)?;
+    if let Some(t) = truth_path {
+        // Compact: joint trajectories are thousands of numbers.
+        write_atomic(t, &serde_json::to_vec(&truth)?)?;
+    }
+    Ok((rec, truth))
+}

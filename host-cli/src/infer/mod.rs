@@ -1,0 +1,8 @@
+//! Inference on a recording: the pipeline (exact and streaming ranges, then the core's
+//! stages), the parameters a model records, the `fbm-model/1` document and its comparison.
+
+pub mod check;
+pub mod document;
+pub mod exact;
+pub mod pipeline;
+pub mod settings;

@@ -1,0 +1,348 @@
+//! The one source of an inference's parameters on the host: [`Settings`] is every choice
+//! that does not depend on the recording, as the model file records it (`params`), and
+//! [`Settings::params`] is the one constructor of the core's [`Params`] from it and the
+//! recording. A model's own JSON therefore reproduces it (`fbm infer --params-from`).
+
+use crate::formats::recording::Recording;
+use anyhow::{bail, Context, Result};
+use fbm_nostd::params::{CoherenceRule, Crossing, Domain, Levels, Params, SignedAxis, Up};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// How the ranges are computed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum Mode {
+    /// True type-7 percentiles of every pair's samples (reference).
+    Exact,
+    /// The core's bounded-memory estimators, as a device computes them.
+    Streaming,
+}
+
+/// Every parameter of an inference that changes its result, in the model file's names.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Settings {
+    /// How the ranges are computed.
+    pub mode: Mode,
+    /// R^E percentile levels (lower, upper).
+    pub levels_e: [f32; 2],
+    /// R^C percentile levels (lower, upper).
+    pub levels_c: [f32; 2],
+    /// s_R of eq. 9.
+    pub s_r: f32,
+    /// s_G of eq. 9.
+    pub s_g: f32,
+    /// Parent candidates per marker.
+    pub candidates: u8,
+    /// Domain of the mixture fits.
+    pub gmm_domain: Domain,
+    /// Kind of o(g1, g2).
+    pub crossing: Crossing,
+    /// Gap search on.
+    pub natural_break: bool,
+    /// Rule for T_C.
+    pub coherence_rule: CoherenceRule,
+    /// EM iteration cap.
+    pub em_iterations: u16,
+    /// EM stopping tolerance (change of mean log-likelihood per value).
+    pub em_tolerance: f32,
+    /// Streaming: each pair takes every stride-th frame.
+    pub stride: u8,
+    /// `auto` or a signed axis (`+z`, `-y`, …).
+    #[serde(with = "up_text")]
+    pub up: Up,
+    /// Label of the marker forced as the top of the body.
+    pub root_marker: Option<String>,
+    /// Share of frames a marker must be present in.
+    pub min_visibility: f32,
+    /// TDCB buckets.
+    pub buckets: u8,
+    /// Fixed T_R in mm (`null`: the mixture rule).
+    pub t_r: Option<f32>,
+    /// Fixed T_C in mm (`null`: the mixture rule).
+    pub t_c: Option<f32>,
+    /// Fewest common samples for a finite range.
+    pub min_common: u32,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Self::recorded(&Params::default(), Mode::Exact, &[])
+    }
+}
+
+impl Settings {
+    /// The settings of `p` as run in `mode`, the root marker named by `labels`. Every field of
+    /// `p` is named here, so a new parameter cannot be left out of the model file.
+    pub fn recorded(p: &Params, mode: Mode, labels: &[String]) -> Self {
+        let Params {
+            levels_e,
+            levels_c,
+            s_r,
+            s_g,
+            candidates,
+            domain,
+            em_iterations,
+            em_tolerance,
+            coherence_rule,
+            crossing,
+            natural_break,
+            t_r,
+            t_c,
+            up,
+            // A property of the file, not a choice: the reader sets it again.
+            convention_up: _,
+            root_marker,
+            min_visibility,
+            buckets,
+            min_common,
+            stride,
+        } = *p;
+        Self {
+            mode,
+            levels_e: [levels_e.lo, levels_e.hi],
+            levels_c: [levels_c.lo, levels_c.hi],
+            s_r,
+            s_g,
+            candidates,
+            gmm_domain: domain,
+            crossing,
+            natural_break,
+            coherence_rule,
+            em_iterations,
+            em_tolerance,
+            stride,
+            up,
+            root_marker: root_marker.map(|i| {
+                labels
+                    .get(i as usize)
+                    .cloned()
+                    .unwrap_or_else(|| format!("#{i}"))
+            }),
+            min_visibility,
+            buckets,
+            t_r,
+            t_c,
+            min_common,
+        }
+    }
+
+    /// The core's parameters for `rec`: its up convention, the root marker's index among its
+    /// labels; validated. The only place a [`Params`] is built from settings.
+    pub fn params(&self, rec: &Recording) -> Result<Params> {
+        let root_marker = match &self.root_marker {
+            None => None,
+            Some(r) => Some(root_index(r, &rec.labels)?),
+        };
+        let level = |l: [f32; 2]| Levels { lo: l[0], hi: l[1] };
+        let p = Params {
+            levels_e: level(self.levels_e),
+            levels_c: level(self.levels_c),
+            s_r: self.s_r,
+            s_g: self.s_g,
+            candidates: self.candidates,
+            domain: self.gmm_domain,
+            em_iterations: self.em_iterations,
+            em_tolerance: self.em_tolerance,
+            coherence_rule: self.coherence_rule,
+            crossing: self.crossing,
+            natural_break: self.natural_break,
+            t_r: self.t_r,
+            t_c: self.t_c,
+            up: self.up,
+            convention_up: rec.convention_up,
+            root_marker,
+            min_visibility: self.min_visibility,
+            buckets: self.buckets,
+            min_common: self.min_common,
+            stride: self.stride,
+        };
+        p.validate().context("invalid parameters")?;
+        Ok(p)
+    }
+
+    /// These settings with the paper's method as written (see [`Params::paper`]).
+    pub fn paper(self) -> Self {
+        let p = Params {
+            domain: self.gmm_domain,
+            crossing: self.crossing,
+            natural_break: self.natural_break,
+            coherence_rule: self.coherence_rule,
+            ..Params::default()
+        }
+        .paper();
+        Self {
+            gmm_domain: p.domain,
+            crossing: p.crossing,
+            natural_break: p.natural_break,
+            coherence_rule: p.coherence_rule,
+            ..self
+        }
+    }
+
+    /// The settings a model file recorded (its `params`), to infer the same model again.
+    pub fn from_model_file(path: &Path) -> Result<Self> {
+        #[derive(Deserialize)]
+        struct Doc {
+            format: String,
+            params: serde_json::Value,
+        }
+        let text = std::fs::read_to_string(path)
+            .with_context(|| format!("{}: cannot read the model file", path.display()))?;
+        let doc: Doc = serde_json::from_str(&text).with_context(|| {
+            format!(
+                "{}: not an fbm model file (JSON with `format` and `params`)",
+                path.display()
+            )
+        })?;
+        if doc.format != super::document::FORMAT {
+            bail!(
+                "{}: format `{}`, this fbm reads {}",
+                path.display(),
+                doc.format,
+                super::document::FORMAT
+            );
+        }
+        serde_json::from_value(doc.params).with_context(|| {
+            format!(
+                "{}: its `params` do not reproduce a model (written by an older fbm?); give the parameters as flags instead",
+                path.display()
+            )
+        })
+    }
+}
+
+/// The index of the marker labelled `label`.
+fn root_index(label: &str, labels: &[String]) -> Result<u16> {
+    let i = labels.iter().position(|l| l == label).with_context(|| {
+        let shown: Vec<&str> = labels.iter().take(40).map(String::as_str).collect();
+        format!(
+            "--root-marker `{label}` is not a marker of the recording (labels: {}{})",
+            shown.join(", "),
+            if labels.len() > shown.len() {
+                ", …"
+            } else {
+                ""
+            }
+        )
+    })?;
+    u16::try_from(i).context("--root-marker: marker index beyond 65 535")
+}
+
+/// `+x`, `-z`, ….
+pub fn axis_name(a: SignedAxis) -> String {
+    format!(
+        "{}{}",
+        if a.negative { '-' } else { '+' },
+        ['x', 'y', 'z'][(a.axis % 3) as usize]
+    )
+}
+
+/// Parses `x`, `+y`, `-z` (any case) as a signed axis.
+pub fn parse_axis(s: &str) -> Result<SignedAxis, String> {
+    let (negative, a) = match s.strip_prefix('-') {
+        Some(r) => (true, r),
+        None => (false, s.strip_prefix('+').unwrap_or(s)),
+    };
+    let axis = match a.to_ascii_lowercase().as_str() {
+        "x" => 0,
+        "y" => 1,
+        "z" => 2,
+        _ => return Err(format!("`{s}` is no axis: expected x, y, z, -x, -y or -z")),
+    };
+    Ok(SignedAxis { axis, negative })
+}
+
+/// Parses `auto` or a signed axis as the up rule (`--up`, the model's `params.up`).
+pub fn parse_up(s: &str) -> Result<Up, String> {
+    if s.eq_ignore_ascii_case("auto") {
+        return Ok(Up::Auto);
+    }
+    parse_axis(s)
+        .map(Up::Fixed)
+        .map_err(|_| format!("`{s}`: expected auto, x, y, z, -x, -y or -z"))
+}
+
+/// The up rule as text: `auto` or the axis.
+pub fn up_name(up: Up) -> String {
+    match up {
+        Up::Auto => "auto".into(),
+        Up::Fixed(a) => axis_name(a),
+    }
+}
+
+/// Serde of [`Up`] as its text.
+mod up_text {
+    use fbm_nostd::params::Up;
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(up: &Up, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(&super::up_name(*up))
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Up, D::Error> {
+        let text = String::deserialize(d)?;
+        super::parse_up(&text).map_err(serde::de::Error::custom)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rec(labels: &[&str]) -> Recording {
+        Recording {
+            labels: labels.iter().map(|s| s.to_string()).collect(),
+            rate: 100.0,
+            samples: vec![],
+            convention_up: SignedAxis::Y,
+            dropped: vec![],
+            renamed: vec![],
+            units: "mm".into(),
+        }
+    }
+
+    #[test]
+    fn settings_round_trip_every_parameter_through_json() {
+        let r = rec(&["A", "B", "C"]);
+        let p = Params {
+            t_r: Some(30.0),
+            t_c: Some(0.5),
+            min_common: 40,
+            root_marker: Some(2),
+            up: Up::Fixed(SignedAxis {
+                axis: 0,
+                negative: true,
+            }),
+            stride: 4,
+            convention_up: SignedAxis::Y,
+            ..Params::default().paper()
+        };
+        let s = Settings::recorded(&p, Mode::Streaming, &r.labels);
+        let text = serde_json::to_string(&s).unwrap();
+        let back: Settings = serde_json::from_str(&text).unwrap();
+        assert_eq!(back, s);
+        assert_eq!(back.params(&r).unwrap(), p);
+        assert!(text.contains(r#""up":"-x""#) && text.contains(r#""root_marker":"C""#));
+        assert!(text.contains(r#""gmm_domain":"linear""#) && text.contains(r#""t_r":30.0"#));
+    }
+
+    #[test]
+    fn a_root_marker_not_in_the_recording_is_an_error_naming_it() {
+        let s = Settings {
+            root_marker: Some("NOPE".into()),
+            ..Settings::default()
+        };
+        let e = format!("{:#}", s.params(&rec(&["A", "B"])).unwrap_err());
+        assert!(e.contains("`NOPE`") && e.contains("A, B"), "{e}");
+    }
+
+    #[test]
+    fn up_parses_every_axis_and_refuses_others() {
+        for (t, axis, negative) in [("x", 0, false), ("+Y", 1, false), ("-z", 2, true)] {
+            assert_eq!(parse_up(t), Ok(Up::Fixed(SignedAxis { axis, negative })));
+        }
+        assert_eq!(parse_up("AUTO"), Ok(Up::Auto));
+        assert!(parse_up("w").unwrap_err().contains("expected auto"));
+    }
+}

@@ -1,0 +1,64 @@
+//! The readable tree of a model: segments indented under their parents, then the excluded
+//! markers and the warnings (what `fbm infer` prints).
+
+use crate::infer::document::ModelJson;
+use fbm_nostd::params::Domain;
+use std::fmt::Write as _;
+
+/// The readable tree: segments indented under their parents.
+pub fn tree_text(m: &ModelJson) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "{}: {} markers, {} frames at {} Hz, {} segments (T_R = {:.2} mm, T_C = {:.2} mm, {} GMM)",
+        m.source.file,
+        m.source.markers,
+        m.source.frames,
+        m.source.rate,
+        m.segments.len(),
+        m.thresholds.range_e,
+        m.thresholds.range_c,
+        match m.params.gmm_domain {
+            Domain::Linear => "linear",
+            Domain::Log => "log",
+        }
+    );
+    // Iterative depth-first walk (bounded by the number of segments).
+    let mut stack: Vec<(u16, usize)> = m
+        .segments
+        .iter()
+        .filter(|x| x.parent.is_none())
+        .map(|x| (x.id, 0))
+        .collect();
+    let mut guard = 0;
+    while let Some((id, depth)) = stack.pop() {
+        guard += 1;
+        if guard > m.segments.len() {
+            break;
+        }
+        let seg = &m.segments[id as usize];
+        let ext = if seg.extended.is_empty() {
+            String::new()
+        } else {
+            format!("  (+ {})", seg.extended.join(" "))
+        };
+        let _ = writeln!(
+            s,
+            "{}[{}] {}{}",
+            "  ".repeat(depth + 1),
+            seg.id,
+            seg.markers.join(" "),
+            ext
+        );
+        for c in m.segments.iter().rev().filter(|x| x.parent == Some(id)) {
+            stack.push((c.id, depth + 1));
+        }
+    }
+    for e in &m.excluded {
+        let _ = writeln!(s, "  excluded: {} ({})", e.marker, e.reason);
+    }
+    for w in &m.warnings {
+        let _ = writeln!(s, "  warning: {w}");
+    }
+    s
+}

@@ -1,0 +1,9 @@
+//! Measuring the method: synthetic rigs with ground truth, truth label maps of real
+//! recordings, scores (ARI, tree edges), accuracy sweeps that write `docs/`, folder batches.
+
+pub mod accuracy;
+pub mod batch;
+pub mod eval;
+pub mod sweep;
+pub mod synth;
+pub mod truth;
