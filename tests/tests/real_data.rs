@@ -1,6 +1,22 @@
 //! Every labelled recording in `../shared/data/` (skipped with a notice when absent): it loads,
 //! inference completes (or, for the static trial, refuses with the no-motion error), and the
-//! ARI against its label map is printed (the figures in docs/accuracy.md).
+//! ARI against its label map is at least the floor below (the figures in docs/accuracy.md).
+
+/// ARI floors of the default method: the value measured when the floor was set, less
+/// [`MARGIN`], so that a regression fails and an improvement is free to raise them. A recording
+/// without a floor is reported, not judged.
+const FLOORS: [(&str, f64); 7] = [
+    ("PiG_Motion-FlatFoot-Full.c3d", 0.395),
+    ("SprintMotion.trc", 0.346),
+    ("ballet_reduced.trc", 0.571),
+    ("Movement_trial.c3d", 0.513),
+    ("kinematics_racing_propulsion.c3d", 0.901),
+    ("kinematics_tennis_serve.c3d", 0.351),
+    ("markers_analogs.c3d", 0.056),
+];
+
+/// How far below its measured ARI a recording may fall before the test fails.
+const MARGIN: f64 = 0.03;
 
 use fbm::formats::read_recording;
 use fbm::infer::pipeline::Mode;
@@ -26,6 +42,7 @@ fn labelled_recordings_load_and_infer() {
         "no labelled recordings under {}",
         data.display()
     );
+    let mut judged = 0;
     for (rec_path, truth_path) in files {
         let rec = read_recording(&rec_path).unwrap_or_else(|e| panic!("{e:#}"));
         assert!(
@@ -37,10 +54,23 @@ fn labelled_recordings_load_and_infer() {
         let prep = Prepared::new(rec, Mode::Exact).unwrap();
         let name = rec_path.file_name().unwrap().to_string_lossy().to_string();
         match prep.score(&Settings::default(), &truth) {
-            Ok((s, n)) => println!(
-                "{name}: ARI {:.3}, edges {}/{}, {n} segments",
-                s.ari, s.edges_found, s.edges_total
-            ),
+            Ok((s, n)) => {
+                let floor = FLOORS
+                    .iter()
+                    .find(|(f, _)| *f == name)
+                    .map(|f| f.1 - MARGIN);
+                println!(
+                    "{name}: ARI {:.3} (floor {}), edges {}/{}, {n} segments",
+                    s.ari,
+                    floor.map_or("none yet".into(), |f| format!("{f:.3}")),
+                    s.edges_found,
+                    s.edges_total
+                );
+                if let Some(f) = floor {
+                    assert!(s.ari >= f, "{name}: ARI {:.3} fell below {f:.3}", s.ari);
+                }
+                judged += 1;
+            }
             Err(e) => {
                 let static_trial = name.to_ascii_lowercase().contains("static");
                 let no_motion = matches!(e.downcast_ref::<Error>(), Some(Error::NoMotion { .. }));
@@ -49,10 +79,13 @@ fn labelled_recordings_load_and_infer() {
             }
         }
     }
+    assert!(judged > 0, "no labelled motion trial was scored");
 }
 
-/// Labels, frame count and missing-sample mask of every real C3D file against an independent
-/// byte-level decode (tests/tests/c3d_real.py); skipped with a notice without the data or Python.
+/// Labels, frame count and missing-sample mask of every real C3D recording of the data folder
+/// against an independent byte-level decode (tests/tests/c3d_real.py); skipped with a notice
+/// without the data or Python. The C3D.ORG conformance suite (`c3d.org-samples/`, analog-only
+/// and exotic files among them) is not this test's: it is checked file by file elsewhere.
 #[test]
 fn real_c3d_files_match_an_independent_decode() {
     let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data");
@@ -67,6 +100,7 @@ fn real_c3d_files_match_an_independent_decode() {
     let files: Vec<_> = fbm::study::batch::recordings(&data)
         .into_iter()
         .filter(|p| p.extension().is_some_and(|e| e == "c3d"))
+        .filter(|p| !p.starts_with(data.join("c3d.org-samples")))
         .collect();
     assert!(!files.is_empty());
     for path in files {
