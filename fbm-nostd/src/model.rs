@@ -196,7 +196,7 @@ impl<const M: usize> Model<M> {
                 .all(|&s| s == NONE || (s as usize) < g)
             && self.segments.iter().all(|s| {
                 marker(s.seed)
-                    && s.parent.map_or(true, |p| (p as usize) < g)
+                    && s.parent.is_none_or(|p| (p as usize) < g)
                     && s.extended.iter().all(|&i| marker(i))
             })
             && marker(self.axis.top)

@@ -1,6 +1,6 @@
 //! From the range distribution to one threshold per measure (paper eq. 9, DESIGN §4).
 //!
-//! The ranges are mapped to the fitting domain, a [`gmm`](crate::gmm) is fitted there, the
+//! The ranges are mapped to the fitting domain, a [`gmm`] is fitted there, the
 //! crossing o(g1, g2) of the first two components is found in closed form and eq. 9 places
 //! the threshold; the threshold is mapped back to millimetres.
 
