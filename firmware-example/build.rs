@@ -18,7 +18,8 @@ fn main() {
         .unwrap_or(DEFAULT_MARKERS);
     assert!(
         (3..=fbm_nostd::wire::MAX_MARKERS).contains(&markers),
-        "FBM_MARKERS must be in 3..=64 (a frame on the wire carries at most 64)"
+        "FBM_MARKERS must be in 3..={} (a frame on the wire carries at most that many)",
+        fbm_nostd::wire::MAX_MARKERS
     );
     let out = PathBuf::from(std::env::var_os("OUT_DIR").expect("cargo sets OUT_DIR"));
     std::fs::copy("memory.x", out.join("memory.x")).expect("memory.x is readable");

@@ -1,9 +1,11 @@
 //! Deterministic 1-D Gaussian mixture fitted by EM (paper §3.2, DESIGN §4).
 //!
-//! Initial means at the (2k+1)/2C quantiles of the sorted values, equal weights, a common
-//! initial variance; variance floor relative to the data; log-sum-exp with the maximum
-//! subtracted; a fixed iteration cap with an early stop once the mean log-likelihood settles. Fixed
-//! summation order, no randomness: the same values give the same bits everywhere.
+//! EM from two fixed starts, the fit of higher likelihood kept (see [`fit`]): initial means at
+//! the (2k+1)/2C quantiles of the sorted values, and equally spaced over their span; equal
+//! weights and a common initial variance in both. Variance floor relative to the data;
+//! log-sum-exp with the maximum subtracted; an iteration cap with an early stop once the mean
+//! log-likelihood per value settles. Fixed summation order, no randomness: the same values give
+//! the same bits everywhere.
 
 use crate::error::Error;
 use crate::ranges::percentile_type7;
@@ -197,6 +199,22 @@ pub fn fit(values: &mut [f32], em: Em, join: &impl Join) -> Result<Gmm, Error> {
         return Err(Error::NoCommonSamples);
     }
     values.sort_unstable_by(f32::total_cmp);
+    let values = &*values;
+    let [quantile_means, span_means] = starts(values);
+    let (a, b) = join.join(
+        || fit_from(values, quantile_means, em, &mut |_| {}),
+        || fit_from(values, span_means, em, &mut |_| {}),
+    );
+    Ok(if b.log_likelihood > a.log_likelihood {
+        b
+    } else {
+        a
+    })
+}
+
+/// The two starts' initial means of sorted, non-empty `values`: at the (2k+1)/2C quantiles,
+/// and at the same fractions of the span.
+fn starts(values: &[f32]) -> [[f32; COMPONENTS]; 2] {
     let count = values.len() as u32;
     let mut quantile_means = [0.0f32; COMPONENTS];
     let mut span_means = [0.0f32; COMPONENTS];
@@ -206,20 +224,12 @@ pub fn fit(values: &mut [f32], em: Em, join: &impl Join) -> Result<Gmm, Error> {
         quantile_means[k] = percentile_type7(count, q, |i| values[i as usize]);
         span_means[k] = lo + q * (hi - lo);
     }
-    let values = &*values;
-    let (a, b) = join.join(
-        || fit_from(values, quantile_means, em),
-        || fit_from(values, span_means, em),
-    );
-    Ok(if b.log_likelihood > a.log_likelihood {
-        b
-    } else {
-        a
-    })
+    [quantile_means, span_means]
 }
 
-/// EM from the given initial means (equal weights, common variance var/C).
-fn fit_from(values: &[f32], init: [f32; COMPONENTS], em: Em) -> Gmm {
+/// EM from the given initial means (equal weights, common variance var/C); `trace` sees the
+/// mean log-likelihood per value of each iteration's starting parameters.
+fn fit_from(values: &[f32], init: [f32; COMPONENTS], em: Em, trace: &mut impl FnMut(f32)) -> Gmm {
     let n = values.len() as f32;
     let mean = values.iter().sum::<f32>() / n;
     let var = values.iter().map(|v| (v - mean) * (v - mean)).sum::<f32>() / n;
@@ -260,6 +270,7 @@ fn fit_from(values: &[f32], init: [f32; COMPONENTS], em: Em) -> Gmm {
             }
         }
         let ll = acc.value() / n;
+        trace(ll);
         let gain = ll - last_ll;
         last_ll = ll;
         if gain.is_finite() && gain.abs() < em.tolerance {
@@ -408,5 +419,34 @@ mod tests {
             fit(&mut a, em(200), &Serial).unwrap(),
             fit(&mut b, em(200), &Serial).unwrap()
         );
+    }
+
+    proptest::proptest! {
+        /// EM never lowers the likelihood: each iteration's mean log-likelihood per value is
+        /// at least the previous one's (to f32 rounding), from both starts, on mixtures of
+        /// one to four clusters of any spread and on skewed log-range-like data.
+        #[test]
+        fn em_log_likelihood_never_falls(
+            clusters in proptest::collection::vec((0.0f32..200.0, 0.05f32..20.0, 3usize..150), 1..5),
+            skew in 0.0f32..3.0,
+        ) {
+            let mut values: Vec<f32> = Vec::new();
+            let mut z = normals(clusters.iter().map(|c| c.2).sum()).into_iter();
+            for &(mean, sd, n) in &clusters {
+                for _ in 0..n {
+                    let x = mean + sd * z.next().unwrap_or(0.0);
+                    values.push(if skew > 1.5 { libm::logf(1.0 + x.abs()) * skew } else { x });
+                }
+            }
+            values.sort_unstable_by(f32::total_cmp);
+            for init in starts(&values) {
+                let mut lls = Vec::new();
+                fit_from(&values, init, em(200), &mut |ll| lls.push(ll));
+                for w in lls.windows(2) {
+                    let slack = 1e-5 * (1.0 + w[0].abs());
+                    proptest::prop_assert!(w[1] >= w[0] - slack, "{} then {} ({lls:?})", w[0], w[1]);
+                }
+            }
+        }
     }
 }

@@ -273,8 +273,12 @@ mod tests {
         let mut same = [5.0f32; 6];
         assert!((log_upper_fence(&mut same).unwrap() - 5.0).abs() < 1e-4);
         assert_eq!(log_upper_fence(&mut [5.0, 6.0, 7.0]), None);
-        // ln values 0..=4 (e^k): Q1 = 1, Q3 = 3, fence e^(3 + 6) = e^9; an outlier does not move it.
+        // ln values 0..=4 (e^k): Q1 = 1, Q3 = 3, fence e^(3 + 6) = e^9.
         let mut v = [0.0f32, 1.0, 2.0, 3.0, 4.0].map(libm::expf);
+        let f = log_upper_fence(&mut v).unwrap();
+        assert!((libm::logf(f) - 9.0).abs() < 1e-4, "{f}");
+        // The same quartiles with a far outlier (ln 40): the fence stays at e^9.
+        let mut v = [0.0f32, 1.0, 1.0, 2.0, 3.0, 3.0, 40.0].map(libm::expf);
         let f = log_upper_fence(&mut v).unwrap();
         assert!((libm::logf(f) - 9.0).abs() < 1e-4, "{f}");
     }

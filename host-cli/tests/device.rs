@@ -104,6 +104,37 @@ fn every_fixture_through_the_firmware_equals_the_replay_byte_for_byte() {
     }
 }
 
+/// The pair storage as the linker laid it out in the image (the sizes of the three static
+/// tables in its symbol table), against the budget `fbm budget` computes from the core's types:
+/// two independent figures of the same bytes.
+#[test]
+fn the_linked_pair_storage_is_the_budget() {
+    use object::{Object, ObjectSymbol};
+    let Some(elf) = firmware() else { return };
+    let bytes = std::fs::read(&elf).unwrap();
+    let file = object::File::parse(&*bytes).unwrap();
+    let size_of = |name: &str| -> u64 {
+        let found: Vec<u64> = file
+            .symbols()
+            .filter(|s| s.name().is_ok_and(|n| n.contains(name)))
+            .map(|s| s.size())
+            .collect();
+        assert_eq!(found.len(), 1, "{name}: {found:?}");
+        found[0]
+    };
+    let linked = ["PAIR_TABLE", "RANGES", "SCRATCH"].map(size_of);
+    let budget: serde_json::Value =
+        serde_json::from_slice(&fbm(&["budget", "--markers", "64"]).stdout).unwrap();
+    let pairs = budget["pairs"].as_u64().unwrap();
+    assert_eq!(pairs, 64 * 63 / 2);
+    assert_eq!(linked[0], budget["pair_table_bytes"].as_u64().unwrap());
+    assert_eq!(
+        linked[1] + linked[2],
+        pairs * budget["finish_bytes_per_pair"].as_u64().unwrap()
+    );
+    eprintln!("linked pair storage {linked:?} B for {pairs} pairs, as the budget says");
+}
+
 #[test]
 fn a_missing_firmware_image_is_a_clear_error() {
     let out = tmp("never.json");

@@ -1,1 +1,1 @@
-//! Shared helpers of the end-to-end tests.
+//! Nothing: the end-to-end tests are the files in `tests/`, each a test binary of its own (cargo needs a library target for a package of tests alone).

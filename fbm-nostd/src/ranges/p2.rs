@@ -1,6 +1,7 @@
 //! Streaming estimate of a lower and an upper percentile in 56 bytes.
 //!
-//! Two phases share the same bytes.
+//! Two phases share the same bytes. P²'s "markers" (the points whose heights track chosen
+//! quantiles) are called *knots* here, so that "marker" always means a motion-capture marker.
 //!
 //! *Early* (up to 1 200 samples at the 0.5 % level, 600 at 1 %): the seven smallest and seven
 //! largest samples are held (min and max as f32, the others as 16-bit fractions of
@@ -8,22 +9,22 @@
 //! estimate is the type-7 percentile of the host's exact mode to that resolution. Alongside, a P² estimator (Jain & Chlamtac 1985) tracks six body
 //! quantiles spread evenly over [4·lo, 1 − 4(1 − hi)] from the 15th sample on.
 //!
-//! *Late*: an extended P² estimator (Raatikainen 1987) with fourteen markers, at 0, lo/2, lo,
+//! *Late*: an extended P² estimator (Raatikainen 1987) with fourteen knots, at 0, lo/2, lo,
 //! 2·lo, the six body quantiles, 1 − 2(1 − hi), hi, (1 + hi)/2 and 1, initialised from the
-//! exact tails and the body markers of the early phase.
+//! exact tails and the body knots of the early phase.
 //!
 //! Why this shape: motion-capture distance and coherence streams drift with posture (a still
-//! rest pose first, then motion). P² adapts a marker's height only by interpolating between
+//! rest pose first, then motion). P² adapts a knot's height only by interpolating between
 //! its neighbours, so where the final tail lands inside data seen long ago, the estimate is
 //! as good as the estimator's picture of that old data. Measured on synthetic rigs: seven
-//! markers interpolating each tail against the median left p95 errors of 4–7 % (20–35 % on
+//! knots interpolating each tail against the median left p95 errors of 4–7 % (20–35 % on
 //! same-segment coherence streams); holding exact tails longer but starting P² late with a
 //! guessed body made it worse (8–11 %); tracking the body from the start and keeping every
 //! interpolation local is what brought them under 3 % (see `docs/streaming.md`).
 //!
 //! Positions are stored as signed byte offsets from the desired rank 1 + (n−1)·q, which P²
 //! keeps within a step or two. A height fraction is re-encoded only when its height or the
-//! span changed, so unchanged markers never drift by re-quantisation.
+//! span changed, so unchanged knots never drift by re-quantisation.
 //!
 //! Hand-written because no crate offers a fixed-size, allocation-free P² with this layout.
 
@@ -33,15 +34,15 @@ use crate::params::Levels;
 const TAIL: usize = 7;
 /// Body quantiles, evenly spaced over [4·lo, 1 − 4(1 − hi)].
 const BODY: usize = 6;
-/// Markers of the late phase.
+/// Knots of the late phase.
 const K: usize = BODY + 8;
-/// Markers of the early body estimator (min, body quantiles, max).
+/// Knots of the early body estimator (min, body quantiles, max).
 const B: usize = BODY + 2;
 /// Bytes of state besides the count.
 const BYTES: usize = 52;
-/// Marker of the late phase holding the lower level.
+/// Knot of the late phase holding the lower level.
 const LO: usize = 2;
-/// Marker of the late phase holding the upper level.
+/// Knot of the late phase holding the upper level.
 const HI: usize = K - 3;
 
 /// Early layout: min, max, then low-tail and high-tail fractions, then the body estimator.
@@ -50,7 +51,7 @@ const HIGH_AT: usize = LOW_AT + 2 * (TAIL - 1);
 const BODY_FRAC_AT: usize = HIGH_AT + 2 * (TAIL - 1);
 const BODY_OFF_AT: usize = BODY_FRAC_AT + 2 * (B - 2);
 const _: () = assert!(BODY_OFF_AT + (B - 2) <= BYTES);
-/// Late layout: min, max, then fractions and offsets of markers 1..K-1.
+/// Late layout: min, max, then fractions and offsets of knots 1..K-1.
 const FRAC_AT: usize = 8;
 const OFFSET_AT: usize = FRAC_AT + 2 * (K - 2);
 const _: () = assert!(OFFSET_AT + (K - 2) <= BYTES);
@@ -59,15 +60,15 @@ const _: () = assert!(OFFSET_AT + (K - 2) <= BYTES);
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct QuantileConfig {
     levels: Levels,
-    /// Late-phase marker levels, 0.32 fixed point.
+    /// Late-phase knot levels, 0.32 fixed point.
     q: [u64; K],
-    /// Early body marker levels, 0.32 fixed point.
+    /// Early body knot levels, 0.32 fixed point.
     body: [u64; B],
     exact_max: u32,
 }
 
 impl QuantileConfig {
-    /// Derives the marker quantiles and the last count served exactly by the tails.
+    /// Derives the knot quantiles and the last count served exactly by the tails.
     /// Levels are clamped to lo ∈ [0.001, 0.1] and 1 − hi ∈ [0.001, 0.1].
     pub fn new(levels: Levels) -> Self {
         let lo = levels.lo.clamp(0.001, 0.1);
@@ -144,7 +145,7 @@ pub fn percentile_type7(n: u32, p: f32, sorted: impl Fn(u32) -> f32) -> f32 {
     }
 }
 
-/// One in the 32.32 fixed point of marker positions. Positions are integer arithmetic: exact,
+/// One in the 32.32 fixed point of knot positions. Positions are integer arithmetic: exact,
 /// and free of float-to-integer conversions, which cost more than the rest of a step.
 const ONE: u64 = 1 << 32;
 
@@ -153,7 +154,7 @@ fn fixed(q: f32) -> u64 {
     (q.clamp(0.0, 1.0) * 4_294_967_296.0) as u64
 }
 
-/// Desired position 1 + (count − 1)·q of a marker at fixed-point level `q`, 32.32.
+/// Desired position 1 + (count − 1)·q of a knot at fixed-point level `q`, 32.32.
 fn want(q: u64, count: u32) -> u64 {
     ONE + count.saturating_sub(1) as u64 * q
 }
@@ -185,13 +186,13 @@ impl Default for DualQuantile {
     }
 }
 
-/// Marker set in working form: `h[0]` is the minimum and `h[N-1]` the maximum. Interior
+/// Knot set in working form: `h[0]` is the minimum and `h[N-1]` the maximum. Interior
 /// heights are decoded from their fractions only when a step needs them (most samples move
 /// no height), and only changed fractions are written back.
-struct Markers<const N: usize> {
+struct Knots<const N: usize> {
     h: [f32; N],
     n: [u32; N],
-    /// Stored fractions of the interior markers.
+    /// Stored fractions of the interior knots.
     frac: [u16; N],
     /// Minimum and span the fractions are relative to.
     min0: f32,
@@ -230,7 +231,7 @@ impl DualQuantile {
             let mut m = if self.count == cfg.exact_max {
                 self.switch_to_late(cfg)
             } else {
-                Markers::<K>::decode(&self.b, self.count, &cfg.q, FRAC_AT, OFFSET_AT)
+                Knots::<K>::decode(&self.b, self.count, &cfg.q, FRAC_AT, OFFSET_AT)
             };
             self.count = self.count.saturating_add(1);
             m.push(&cfg.q, self.count, x);
@@ -250,7 +251,7 @@ impl DualQuantile {
                 percentile_type7(n, cfg.levels.hi, at),
             ))
         } else {
-            let mut m = Markers::<K>::decode(&self.b, self.count, &cfg.q, FRAC_AT, OFFSET_AT);
+            let mut m = Knots::<K>::decode(&self.b, self.count, &cfg.q, FRAC_AT, OFFSET_AT);
             Some((
                 m.at_desired(&cfg.q, self.count, LO),
                 m.at_desired(&cfg.q, self.count, HI),
@@ -298,9 +299,8 @@ impl DualQuantile {
     /// estimator runs once every rank it starts from is held.
     fn push_early(&mut self, cfg: &QuantileConfig, x: f32) {
         let body_on = self.count as usize >= 2 * TAIL;
-        let body = body_on.then(|| {
-            Markers::<B>::decode(&self.b, self.count, &cfg.body, BODY_FRAC_AT, BODY_OFF_AT)
-        });
+        let body = body_on
+            .then(|| Knots::<B>::decode(&self.b, self.count, &cfg.body, BODY_FRAC_AT, BODY_OFF_AT));
         let held = (self.count as usize).min(TAIL);
         let inside = held == TAIL && x >= self.low(TAIL - 1) && x <= self.high(TAIL - 1);
         if !inside {
@@ -314,7 +314,7 @@ impl DualQuantile {
             }
             // Every rank is held: start the body estimator at exact heights.
             None if self.count as usize == 2 * TAIL => {
-                Some(self.markers_from_ranks::<B>(&cfg.body, None))
+                Some(self.knots_from_ranks::<B>(&cfg.body, None))
             }
             None => None,
         };
@@ -360,14 +360,10 @@ impl DualQuantile {
         }
     }
 
-    /// Markers at the rounded desired positions of `q` with heights at those ranks: held
+    /// Knots at the rounded desired positions of `q` with heights at those ranks: held
     /// ranks exactly, others linearly between the nearest known points (held ranks and, if
-    /// given, the early body markers).
-    fn markers_from_ranks<const N: usize>(
-        &self,
-        q: &[u64; N],
-        body: Option<&Markers<B>>,
-    ) -> Markers<N> {
+    /// given, the early body knots).
+    fn knots_from_ranks<const N: usize>(&self, q: &[u64; N], body: Option<&Knots<B>>) -> Knots<N> {
         let count = self.count;
         let mut n = [0u32; N];
         n[0] = 1;
@@ -384,16 +380,16 @@ impl DualQuantile {
         for i in 1..N {
             h[i] = h[i].max(h[i - 1]);
         }
-        Markers::fresh(h, n, q, count)
+        Knots::fresh(h, n, q, count)
     }
 
-    fn height_at_rank(&self, rank: u32, body: Option<&Markers<B>>) -> f32 {
+    fn height_at_rank(&self, rank: u32, body: Option<&Knots<B>>) -> f32 {
         let n = self.count;
         let t = TAIL as u32;
         if rank <= t || rank + t > n {
             return self.exact_rank(rank - 1);
         }
-        // Known points: innermost held rank of each tail and the body markers between.
+        // Known points: innermost held rank of each tail and the body knots between.
         let mut below = (t, self.low(TAIL - 1));
         let mut above = (n + 1 - t, self.high(TAIL - 1));
         if let Some(b) = body {
@@ -413,13 +409,13 @@ impl DualQuantile {
         below.1 + (rank - below.0) as f32 / (above.0 - below.0) as f32 * (above.1 - below.1)
     }
 
-    fn switch_to_late(&self, cfg: &QuantileConfig) -> Markers<K> {
+    fn switch_to_late(&self, cfg: &QuantileConfig) -> Knots<K> {
         let mut body =
-            Markers::<B>::decode(&self.b, self.count, &cfg.body, BODY_FRAC_AT, BODY_OFF_AT);
+            Knots::<B>::decode(&self.b, self.count, &cfg.body, BODY_FRAC_AT, BODY_OFF_AT);
         for i in 1..B - 1 {
             body.height(i);
         }
-        self.markers_from_ranks::<K>(&cfg.q, Some(&body))
+        self.knots_from_ranks::<K>(&cfg.q, Some(&body))
     }
 }
 
@@ -440,7 +436,7 @@ fn set_frac(b: &mut [u8; BYTES], at: usize, f: f32) {
     b[at..at + 2].copy_from_slice(&q.to_le_bytes());
 }
 
-impl<const N: usize> Markers<N> {
+impl<const N: usize> Knots<N> {
     /// A set with every height given (a new layout) after `count` samples.
     fn fresh(h: [f32; N], n: [u32; N], q: &[u64; N], count: u32) -> Self {
         Self {
@@ -456,12 +452,12 @@ impl<const N: usize> Markers<N> {
         }
     }
 
-    /// Reads a marker set stored as min/max at bytes 0..8, fractions at `frac` and position
+    /// Reads a knot set stored as min/max at bytes 0..8, fractions at `frac` and position
     /// offsets at `off`.
     #[inline(always)]
     fn decode(b: &[u8; BYTES], count: u32, q: &[u64; N], frac: usize, off: usize) -> Self {
         let (min, max) = (f32_at(b, 0), f32_at(b, 4));
-        let mut m = Markers {
+        let mut m = Knots {
             h: [0.0; N],
             n: [0; N],
             frac: [0; N],
@@ -496,7 +492,7 @@ impl<const N: usize> Markers<N> {
         m
     }
 
-    /// Height of marker `i`, decoded on first use.
+    /// Height of knot `i`, decoded on first use.
     fn height(&mut self, i: usize) -> f32 {
         if self.have & (1 << i) == 0 {
             self.h[i] = self.min0 + self.span0 * (self.frac[i] as f32 / 65535.0);
@@ -511,7 +507,7 @@ impl<const N: usize> Markers<N> {
         self.dirty |= 1 << i;
     }
 
-    /// Writes the set back (see [`Markers::decode`]).
+    /// Writes the set back (see [`Knots::decode`]).
     fn encode(&mut self, b: &mut [u8; BYTES], frac: usize, off: usize) {
         if self.rescale {
             for i in 1..N - 1 {
@@ -583,7 +579,7 @@ impl<const N: usize> Markers<N> {
         }
     }
 
-    /// Piecewise-parabolic height through markers i−1, i, i+1 at offset `d` from marker i
+    /// Piecewise-parabolic height through knots i−1, i, i+1 at offset `d` from knot i
     /// (P²'s model); linear where that is not monotone.
     fn interpolate(&mut self, i: usize, d: f32) -> f32 {
         let n = self.n[i] as f32;
@@ -601,7 +597,7 @@ impl<const N: usize> Markers<N> {
         }
     }
 
-    /// Moves marker `i` one step towards its desired position when it is off by ≥ 1.
+    /// Moves knot `i` one step towards its desired position when it is off by ≥ 1.
     fn adjust(&mut self, i: usize) {
         let n = self.n[i];
         let (w, at) = (self.want[i], (n as u64) << 32);
@@ -617,7 +613,7 @@ impl<const N: usize> Markers<N> {
         self.n[i] = (n as i32 + s) as u32;
     }
 
-    /// Height of marker `i`'s curve at its exact desired position: the marker sits up to a
+    /// Height of knot `i`'s curve at its exact desired position: the knot sits up to a
     /// rank away from it, and in a tail one rank is a wide step.
     fn at_desired(&mut self, q: &[u64; N], count: u32, i: usize) -> f32 {
         let d = (want(q[i], count) as i64 - ((self.n[i] as i64) << 32)) as f32 / 4_294_967_296.0;

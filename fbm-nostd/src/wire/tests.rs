@@ -402,3 +402,43 @@ fn config_errors_end_the_session_with_a_fault() {
     });
     assert_eq!(out, [Body::Error(Fault::Version { device: VERSION })]);
 }
+
+fn hex(bytes: &[u8]) -> std::string::String {
+    bytes.iter().map(|b| std::format!("{b:02x}")).collect()
+}
+
+/// The bytes on the wire are a contract with deployed devices: these fixed messages encode
+/// to the committed bytes (docs/embedded.md works the frame through by hand). A change here
+/// is a protocol change and needs a new [`VERSION`].
+#[test]
+fn fixed_messages_encode_to_the_frozen_bytes() {
+    let mut xyz = heapless::Vec::new();
+    xyz.push([1.0, 2.0, 3.0]).unwrap();
+    xyz.push([-0.5, 0.25, 1000.0]).unwrap();
+    let frame = Packet {
+        seq: 7,
+        body: Body::Frame(Frame {
+            index: 3,
+            present: 0b101,
+            xyz,
+        }),
+    };
+    let fault = Packet {
+        seq: 300,
+        body: Body::Error(Fault::Core(crate::Error::TooFewMarkers { usable: 2 })),
+    };
+    let mut out = [0u8; MAX_ENCODED];
+    let frozen = [(frame, FROZEN_FRAME), (fault, FROZEN_FAULT)];
+    for (packet, want) in frozen {
+        let n = encode(&packet, &mut out).unwrap();
+        std::println!("{}", hex(&out[..n]));
+        assert_eq!(hex(&out[..n]), want, "{packet:?}");
+        let mut d = Decoder::new();
+        let back: Vec<_> = out[..n].iter().filter_map(|&b| d.push(b)).collect();
+        assert_eq!(back, [Ok(packet)]);
+    }
+}
+
+const FROZEN_FRAME: &str =
+    "000607020305020103803f0101024001034040010102bf0103803e01077a448bfe995900";
+const FROZEN_FAULT: &str = "000bac02090505025e3b664d00";

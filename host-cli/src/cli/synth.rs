@@ -19,16 +19,16 @@ pub(crate) struct SynthArgs {
     #[arg(long, default_value_t = 5000)]
     frames: usize,
     /// Frame rate, Hz.
-    #[arg(long, default_value_t = 100.0)]
+    #[arg(long, default_value_t = 100.0, allow_negative_numbers = true)]
     rate: f64,
     /// Noise (mm, standard deviation per coordinate).
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     noise: f64,
     /// Share of samples missing, 0–0.95.
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     gaps: f64,
     /// Soft-tissue wobble amplitude, mm.
-    #[arg(long, default_value_t = 2.0)]
+    #[arg(long, default_value_t = 2.0, allow_negative_numbers = true)]
     soft: f64,
     /// Random seed.
     #[arg(long, default_value_t = 1)]

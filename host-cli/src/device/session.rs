@@ -397,3 +397,41 @@ pub mod loopback {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::infer::settings::Settings;
+    use crate::study::synth::{generate, RigKind, SynthOptions};
+
+    /// A way to make a model lie.
+    type Lie = fn(&mut Model<HOST_CAPACITY>, u16);
+
+    /// A device that lies (wrong marker count, an index past the markers or the segments) is
+    /// refused with an error before any label is looked up; the truthful model passes.
+    #[test]
+    fn a_lying_device_model_is_an_error_not_a_panic() {
+        let (rec, _) = generate(&SynthOptions {
+            rig: RigKind::Arm,
+            frames: 600,
+            ..SynthOptions::default()
+        });
+        let p = Settings::default().params(&rec).unwrap();
+        let good = crate::infer::pipeline::replay(&rec, &p).unwrap().model;
+        assert!(check_model(&good, rec.markers()).is_ok());
+        let m = rec.markers() as u16;
+        let lies: [(&str, Lie); 5] = [
+            ("count", |x, _| x.markers += 1),
+            ("order", |x, m| x.order[0] = m),
+            ("segment", |x, _| x.segment_of[0] = x.segments.len() as u16),
+            ("parent", |x, _| x.segments[1].parent = Some(999)),
+            ("top", |x, m| x.axis.top = m + 5),
+        ];
+        for (what, lie) in lies {
+            let mut bad = good.clone();
+            lie(&mut bad, m);
+            let e = check_model(&bad, rec.markers()).unwrap_err().to_string();
+            assert!(e.contains("the device sent a model"), "{what}: {e}");
+        }
+    }
+}

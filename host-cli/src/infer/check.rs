@@ -10,24 +10,24 @@ pub fn differences(expected: &Value, got: &Value, limit: usize) -> Vec<String> {
 }
 
 fn walk(path: &str, e: &Value, g: &Value, out: &mut Vec<String>, limit: usize) {
-    if out.len() >= limit {
-        return;
-    }
     match (e, g) {
         (Value::Object(a), Value::Object(b)) => {
             for (k, v) in a {
                 let p = format!("{path}.{k}");
                 match b.get(k) {
                     Some(w) => walk(&p, v, w, out, limit),
-                    None => out.push(format!("{p}: expected {v}, missing")),
+                    None if out.len() < limit => out.push(format!("{p}: expected {v}, missing")),
+                    None => {}
                 }
             }
             for k in b.keys().filter(|k| !a.contains_key(*k)) {
-                out.push(format!("{path}.{k}: not expected, got {}", b[k]));
+                if out.len() < limit {
+                    out.push(format!("{path}.{k}: not expected, got {}", b[k]));
+                }
             }
         }
         (Value::Array(a), Value::Array(b)) => {
-            if a.len() != b.len() {
+            if a.len() != b.len() && out.len() < limit {
                 out.push(format!(
                     "{path}: expected {} entries, got {}",
                     a.len(),
@@ -38,7 +38,7 @@ fn walk(path: &str, e: &Value, g: &Value, out: &mut Vec<String>, limit: usize) {
                 walk(&format!("{path}[{i}]"), v, w, out, limit);
             }
         }
-        _ if e != g => out.push(format!("{path}: expected {e}, got {g}")),
+        _ if e != g && out.len() < limit => out.push(format!("{path}: expected {e}, got {g}")),
         _ => {}
     }
 }
@@ -63,5 +63,6 @@ mod tests {
             ]
         );
         assert!(differences(&e, &e, 10).is_empty());
+        assert_eq!(differences(&e, &g, 2), d[..2]);
     }
 }
