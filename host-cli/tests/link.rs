@@ -3,7 +3,8 @@
 //! Whatever happens, the host returns the replay's model or a clear error, never another
 //! model.
 
-use fbm::device::session::{self, loopback::Loopback, Link};
+use fbm::device::loopback::Loopback;
+use fbm::device::session::{self, Link};
 use fbm::formats::read_recording;
 use fbm::infer::pipeline;
 use fbm::infer::settings::Settings;
@@ -227,4 +228,41 @@ fn device_errors_reach_the_user_as_the_core_would_say_them() {
         local.contains(&e.to_string()) || e.to_string().contains("no motion"),
         "{e} vs {local}"
     );
+}
+
+/// The same core error reads the same whether it arose here or on the device: the device
+/// sends the error whole and the host prints it with the core's own message.
+#[test]
+fn a_device_error_reads_as_the_local_error() {
+    let still: Vec<Option<[f32; 3]>> = (0..200)
+        .flat_map(|_| (0..6).map(|k| Some([100.0 * k as f32, 50.0 * (k % 2) as f32, 900.0])))
+        .collect();
+    let rec = fbm::formats::recording::Recording {
+        labels: (0..6).map(|k| format!("M{k}")).collect(),
+        rate: 100.0,
+        samples: still,
+        convention_up: fbm_nostd::params::SignedAxis::Z,
+        dropped: vec![],
+        renamed: vec![],
+        units: "mm".into(),
+    };
+    let p = params(&rec);
+    let local = format!("{:#}", pipeline::replay(&rec, &p).unwrap_err());
+    let device = format!(
+        "{:#}",
+        session::run(
+            &mut Loopback::new(),
+            &rec,
+            &p,
+            Duration::from_millis(30),
+            &indicatif::ProgressBar::hidden(),
+        )
+        .unwrap_err()
+    );
+    println!("local: {local}\ndevice: {device}");
+    assert!(
+        local.starts_with("no motion") || local.contains("no pair"),
+        "{local}"
+    );
+    assert_eq!(device, local);
 }

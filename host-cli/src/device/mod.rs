@@ -2,5 +2,6 @@
 //! firmware under QEMU, and the memory budget a device needs.
 
 pub mod budget;
+pub mod loopback;
 pub mod qemu;
 pub mod session;
