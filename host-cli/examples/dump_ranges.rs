@@ -14,12 +14,8 @@ fn main() -> anyhow::Result<()> {
         Mode::Exact
     };
     let p = Settings::default().params(&rec)?;
-    let (_, samples) = pipeline::marker_pass(&rec, &p)?;
+    let (_, r) = pipeline::prepare(&rec, &p, mode)?;
     let m = rec.markers();
-    let r = match mode {
-        Mode::Exact => pipeline::exact_ranges(&samples, m, &p),
-        Mode::Streaming => pipeline::streaming_ranges(&samples, m, &p),
-    };
     let seg_of = |l: &str| {
         t.segments
             .iter()

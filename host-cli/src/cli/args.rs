@@ -128,6 +128,9 @@ pub(crate) struct ParamArgs {
 impl ParamArgs {
     /// The settings these flags ask for, over the defaults of the parameters no flag sets.
     pub(crate) fn settings(&self) -> Settings {
+        // Every field named: a new setting is a compile error here until it has a flag or
+        // is taken from the defaults on purpose.
+        let d = Settings::default();
         let s = Settings {
             mode: if self.streaming {
                 Mode::Streaming
@@ -158,7 +161,11 @@ impl ParamArgs {
             min_visibility: self.min_visibility,
             t_r: self.t_r,
             t_c: self.t_c,
-            ..Settings::default()
+            // Not flags: the documented defaults.
+            levels_e: d.levels_e,
+            levels_c: d.levels_c,
+            buckets: d.buckets,
+            min_common: d.min_common,
         };
         if self.paper {
             s.paper()

@@ -121,12 +121,7 @@ impl Prepared {
     /// Runs the marker pass and the ranges of `mode` (they do not depend on the variants).
     pub fn new(rec: Recording, mode: Mode) -> Result<Self> {
         let p = Settings::default().params(&rec)?;
-        let (summary, samples) = pipeline::marker_pass(&rec, &p)?;
-        let m = rec.markers();
-        let ranges = match mode {
-            Mode::Exact => pipeline::exact_ranges(&samples, m, &p),
-            Mode::Streaming => pipeline::streaming_ranges(&samples, m, &p),
-        };
+        let (summary, ranges) = pipeline::prepare(&rec, &p, mode)?;
         Ok(Self {
             rec,
             mode,
