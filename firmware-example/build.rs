@@ -38,10 +38,9 @@ fn main() {
         ),
     )
     .expect("OUT_DIR is writable");
-    let pairs = fbm_nostd::pairs(markers);
-    let per_pair = fbm_nostd::engine::Storage::BYTES_PER_PAIR;
     println!(
-        "cargo:warning=static pair storage for {markers} markers: {pairs} pairs x {per_pair} B = {} B",
-        pairs * per_pair
+        "cargo:warning=static storage for {markers} markers ({} pairs): {} B",
+        fbm_nostd::pairs(markers),
+        fbm_nostd::engine::Storage::bytes(markers)
     );
 }

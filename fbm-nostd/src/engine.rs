@@ -14,23 +14,24 @@ pub struct Storage<'a> {
     pub pairs: &'a mut [PairState],
     /// Final ranges: `pairs(m)` entries, 8 bytes each.
     pub ranges: &'a mut [PairRanges],
-    /// Sort scratch for the GMM: `pairs(m)` entries, 4 bytes each.
+    /// Scratch of the later stages: [`crate::scratch_len`]`(m)` entries, 4 bytes each.
     pub scratch: &'a mut [f32],
 }
 
 impl Storage<'_> {
-    /// Bytes of storage per marker pair (state, ranges, scratch).
-    pub const BYTES_PER_PAIR: usize = core::mem::size_of::<PairState>()
-        + core::mem::size_of::<PairRanges>()
-        + core::mem::size_of::<f32>();
+    /// Bytes of storage for `m` markers: pair states, ranges and scratch.
+    pub const fn bytes(m: usize) -> usize {
+        crate::pairs(m) * (core::mem::size_of::<PairState>() + core::mem::size_of::<PairRanges>())
+            + crate::scratch_len(m) * core::mem::size_of::<f32>()
+    }
 
-    /// Checks that every buffer holds `pairs(m)` entries.
+    /// Checks that every buffer holds what `m` markers need.
     pub fn check(&self, m: usize) -> Result<(), Error> {
         let need = crate::pairs(m);
-        for (what, got) in [
-            (Buffer::Pairs, self.pairs.len()),
-            (Buffer::Ranges, self.ranges.len()),
-            (Buffer::Scratch, self.scratch.len()),
+        for (what, got, need) in [
+            (Buffer::Pairs, self.pairs.len(), need),
+            (Buffer::Ranges, self.ranges.len(), need),
+            (Buffer::Scratch, self.scratch.len(), crate::scratch_len(m)),
         ] {
             if got < need {
                 return Err(Error::BufferTooSmall {
@@ -97,7 +98,7 @@ impl<'a, const M: usize> Engine<'a, M> {
             summary,
             &self.params,
             &self.storage.ranges[..n],
-            &mut self.storage.scratch[..n],
+            &mut self.storage.scratch[..crate::scratch_len(summary.markers)],
         )
     }
 }

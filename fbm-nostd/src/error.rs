@@ -27,6 +27,10 @@ pub enum Invalid {
     Stride,
     /// Fewer than 2 common samples asked for a range.
     MinCommon,
+    /// A local-scale neighbour outside 1..=8.
+    ScaleNeighbour,
+    /// A split ratio that is negative or not finite.
+    SplitRatio,
 }
 
 impl fmt::Display for Invalid {
@@ -42,6 +46,8 @@ impl fmt::Display for Invalid {
             Invalid::Buckets => "buckets must be > 0",
             Invalid::Stride => "--stride must be in 1..=16",
             Invalid::MinCommon => "min_common must be >= 2",
+            Invalid::ScaleNeighbour => "--scale-neighbour must be in 1..=8",
+            Invalid::SplitRatio => "--split-ratio must be finite and >= 0",
         })
     }
 }

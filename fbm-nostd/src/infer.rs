@@ -6,12 +6,12 @@ use crate::cluster::{self, Thresholds, NONE};
 use crate::error::{count, Buffer, Error};
 use crate::gmm::{Join, Serial};
 use crate::model::{MarkerStatus, Measure, Model, Segment, Warning};
-use crate::params::{CoherenceRule, Params};
+use crate::params::{CoherenceRule, Params, Segmentation, Tree};
 use crate::parents::{self, Clusters};
 use crate::ranges::{percentile_type7, PairRanges, RangeMatrix};
 use crate::steady::MarkerSummary;
 use crate::threshold::{self, Relationship};
-use crate::{pairs, tdcb};
+use crate::{pairs, spanning, spectral, tdcb};
 
 /// Below this 90th percentile of R^E (mm) a recording counts as motionless.
 pub const MIN_MOTION_RANGE: f32 = 20.0;
@@ -23,7 +23,7 @@ pub const MIN_MOTION_RANGE: f32 = 20.0;
 pub const MIN_MEASURED_RANGE: f32 = 0.05;
 
 /// Runs the stages after `ranges`. `ranges` is the full pair table of `summary.markers`
-/// markers; `scratch` holds at least as many entries.
+/// markers; `scratch` holds at least [`crate::scratch_len`] of them.
 pub fn infer_from_ranges<const M: usize>(
     summary: &MarkerSummary<M>,
     params: &Params,
@@ -55,10 +55,10 @@ pub fn infer_from_ranges_with<const M: usize>(
         needed: count(pairs(m)),
         got: count(ranges.len()),
     })?;
-    if scratch.len() < pairs(m) {
+    if scratch.len() < crate::scratch_len(m) {
         return Err(Error::BufferTooSmall {
             what: Buffer::Scratch,
-            needed: count(pairs(m)),
+            needed: count(crate::scratch_len(m)),
             got: count(scratch.len()),
         });
     }
@@ -108,7 +108,7 @@ pub fn infer_from_ranges_with<const M: usize>(
     };
     model.range_e.threshold = t.e;
     model.range_c.threshold = t.c;
-    build_tree(&mut model, &r, &t, params);
+    build_tree(&mut model, &r, &t, params, scratch);
     Ok(model)
 }
 
@@ -272,17 +272,29 @@ fn median_speed<const M: usize>(s: &MarkerSummary<M>, used: &[u16], scratch: &mu
     percentile_type7(n as u32, 0.5, |i| v[i as usize])
 }
 
-/// Clusters, parents and segment records.
-fn build_tree<const M: usize>(model: &mut Model<M>, r: &RangeMatrix, t: &Thresholds, p: &Params) {
+/// Segments, parents and segment records.
+fn build_tree<const M: usize>(
+    model: &mut Model<M>,
+    r: &RangeMatrix,
+    t: &Thresholds,
+    p: &Params,
+    work: &mut [f32],
+) {
     let mut seeds = [0u16; M];
-    let k = cluster::cluster(
-        &model.order,
-        r,
-        t,
-        &mut model.segment_of[..model.markers],
-        &mut seeds,
-    );
-    let (mut parent, mut votes, mut sums) = ([NONE; M], [0u16; M], [0.0f32; M]);
+    let m = model.markers;
+    let k = match p.segmentation {
+        Segmentation::Threshold => {
+            cluster::cluster(&model.order, r, t, &mut model.segment_of[..m], &mut seeds)
+        }
+        Segmentation::Spectral => spectral::segments::<M>(
+            &model.order,
+            r,
+            &p.spectral(),
+            work,
+            &mut model.segment_of[..m],
+            &mut seeds,
+        ),
+    };
     let order = model.order.clone();
     let segment_of = model.segment_of;
     let cl = Clusters {
@@ -294,7 +306,7 @@ fn build_tree<const M: usize>(model: &mut Model<M>, r: &RangeMatrix, t: &Thresho
     for (c, &seed) in seeds.iter().enumerate().take(k) {
         let size = segment_of
             .iter()
-            .take(model.markers)
+            .take(m)
             .filter(|&&s| s == c as u16)
             .count();
         let _ = model.segments.push(Segment {
@@ -305,18 +317,25 @@ fn build_tree<const M: usize>(model: &mut Model<M>, r: &RangeMatrix, t: &Thresho
         });
     }
     let mut dropped = [0u16; M];
-    let scratch = parents::Scratch {
-        parent: &mut parent,
-        votes: &mut votes,
-        sums: &mut sums,
-    };
-    parents::parents(&cl, r, t, p.candidates as usize, scratch, |c, link| {
+    let on_link = |c: usize, link: parents::Link| {
         if let Some(seg) = model.segments.get_mut(c) {
             seg.parent = (link.parent != NONE).then_some(link.parent);
             seg.extended = link.extended;
             dropped[c] = link.dropped;
         }
-    });
+    };
+    match p.tree {
+        Tree::Voting => {
+            let (mut parent, mut votes, mut sums) = ([NONE; M], [0u16; M], [0.0f32; M]);
+            let scratch = parents::Scratch {
+                parent: &mut parent,
+                votes: &mut votes,
+                sums: &mut sums,
+            };
+            parents::parents(&cl, r, t, p.candidates as usize, scratch, on_link);
+        }
+        Tree::Spanning => spanning::spanning::<M>(&cl, r, t, on_link),
+    }
     let singles = model.segments.iter().filter(|s| s.size == 1).count();
     if singles > 0 {
         model.warn(Warning::SingleMarkerSegments {

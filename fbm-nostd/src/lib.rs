@@ -3,7 +3,8 @@
 //!
 //! Data flows one way through the stages:
 //! [`ranges`] (per-pair streaming percentiles) → [`gmm`] + [`threshold`] (relationship classes)
-//! → [`steady`] + [`tdcb`] (processing order) → [`cluster`] (siblings) → [`parents`] (tree)
+//! → [`steady`] + [`tdcb`] (processing order) → [`spectral`] (segments; the paper's
+//! [`cluster`] on request) → [`spanning`] (tree; the paper's [`parents`] voting on request)
 //! → [`model::Model`]. [`engine::Engine`] drives the whole chain frame by frame;
 //! [`infer::infer_from_ranges`] runs every stage after `ranges` on ranges computed elsewhere
 //! (the host's exact mode).
@@ -14,6 +15,7 @@
 )]
 
 pub mod cluster;
+pub mod eigen;
 pub mod engine;
 pub mod error;
 pub mod gmm;
@@ -22,6 +24,8 @@ pub mod model;
 pub mod params;
 pub mod parents;
 pub mod ranges;
+pub mod spanning;
+pub mod spectral;
 pub mod steady;
 pub mod tdcb;
 pub mod threshold;
@@ -39,6 +43,17 @@ pub const fn pairs(m: usize) -> usize {
         0
     } else {
         m * (m - 1) / 2
+    }
+}
+
+/// Floats of the scratch buffer inference needs for `m` markers: the pair values the mixture
+/// fits sort, or the spectral segmentation's two m × m matrices, whichever is larger.
+pub const fn scratch_len(m: usize) -> usize {
+    let w = spectral::workspace_len(m);
+    if w > pairs(m) {
+        w
+    } else {
+        pairs(m)
     }
 }
 

@@ -37,6 +37,29 @@ pub enum Crossing {
     Balanced,
 }
 
+/// How markers are grouped into segments.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
+pub enum Segmentation {
+    /// The paper's incremental clustering: a marker joins the first seed (TDCB order) whose
+    /// R^E and R^C to it are within T_R and T_C ([`crate::cluster`]).
+    Threshold,
+    /// Local-scale spectral clustering of R^E with a gap split ([`crate::spectral`]).
+    Spectral,
+}
+
+/// How segments get their parents.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
+pub enum Tree {
+    /// The paper's bottom-up voting of each segment's markers ([`crate::parents`]).
+    Voting,
+    /// A minimum spanning tree over the closest cross-segment ranges ([`crate::spanning`]).
+    Spanning,
+}
+
 /// A coordinate axis with a sign.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -134,6 +157,15 @@ pub struct Params {
     pub buckets: u8,
     /// Fewest common samples for a finite range.
     pub min_common: u32,
+    /// How markers are grouped into segments.
+    pub segmentation: Segmentation,
+    /// How segments get their parents.
+    pub tree: Tree,
+    /// Spectral: which nearest range sets a marker's local scale (1–8; 2 = second nearest).
+    pub scale_neighbour: u8,
+    /// Spectral: a cluster splits where its top average-linkage merge exceeds this many times
+    /// the median of its members' nearest within-cluster ranges (0 = never).
+    pub split_ratio: f32,
     /// Streaming: each pair's estimators take every `stride`-th frame, the pairs staggered so
     /// that every frame updates 1/stride of them (1 = every frame; a device trades accuracy
     /// for real time with 2–4). Exact mode always uses every frame.
@@ -175,6 +207,10 @@ impl Params {
         buckets: 10,
         min_common: 16,
         stride: 1,
+        segmentation: Segmentation::Spectral,
+        tree: Tree::Spanning,
+        scale_neighbour: 2,
+        split_ratio: 4.0,
     };
 
     /// The EM stopping rule of these parameters.
@@ -187,14 +223,24 @@ impl Params {
 
     /// These parameters with the paper's method as written (Skurowski & Pawlyta 2016 §3.2):
     /// GMM on the ranges themselves, o(g1, g2) of the weighted components, no gap search,
-    /// T_C by eq. 9 alone.
+    /// T_C by eq. 9 alone, threshold clustering and parent voting.
     pub fn paper(self) -> Self {
         Self {
             domain: Domain::Linear,
             crossing: Crossing::Weighted,
             natural_break: false,
             coherence_rule: CoherenceRule::Eq9,
+            segmentation: Segmentation::Threshold,
+            tree: Tree::Voting,
             ..self
+        }
+    }
+
+    /// The spectral constants of these parameters.
+    pub fn spectral(&self) -> crate::spectral::Spectral {
+        crate::spectral::Spectral {
+            scale_neighbour: self.scale_neighbour,
+            split_ratio: self.split_ratio,
         }
     }
 
@@ -236,6 +282,12 @@ impl Params {
         }
         if !(1..=16).contains(&self.stride) {
             return Err(Error::InvalidParameter(Invalid::Stride));
+        }
+        if !(1..=8).contains(&self.scale_neighbour) {
+            return Err(Error::InvalidParameter(Invalid::ScaleNeighbour));
+        }
+        if !(self.split_ratio.is_finite() && self.split_ratio >= 0.0) {
+            return Err(Error::InvalidParameter(Invalid::SplitRatio));
         }
         if self.min_common < 2 {
             return Err(Error::InvalidParameter(Invalid::MinCommon));

@@ -13,7 +13,7 @@ fn run(frames: &[Vec<Option<[f32; 3]>>], markers: usize) -> Result<usize, Error>
     let n = pairs(markers);
     let mut table = vec![PairState::EMPTY; n];
     let mut ranges = vec![PairRanges::UNKNOWN; n];
-    let mut scratch = vec![0.0f32; n];
+    let mut scratch = vec![0.0f32; fbm_nostd::scratch_len(markers)];
     let storage = Storage {
         pairs: &mut table,
         ranges: &mut ranges,

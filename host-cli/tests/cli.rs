@@ -451,9 +451,16 @@ fn pictures_show_every_marker_link_and_threshold() {
 
 #[test]
 fn single_marker_segments_are_one_warning_with_a_hint() {
-    // T_R below every range: each marker its own segment.
+    // Threshold clustering with T_R below every range: each marker its own segment.
     let file = fixture("arm.trc");
-    let r = fbm(&["infer", file.to_str().unwrap(), "--t-r", "0.001"]);
+    let r = fbm(&[
+        "infer",
+        file.to_str().unwrap(),
+        "--segmentation",
+        "threshold",
+        "--t-r",
+        "0.001",
+    ]);
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
     let text = String::from_utf8_lossy(&r.stdout);
     let lines: Vec<&str> = text
@@ -466,7 +473,8 @@ fn single_marker_segments_are_one_warning_with_a_hint() {
         "{text}"
     );
     assert!(
-        lines[0].contains("thresholds are probably too strict"),
+        lines[0].contains("thresholds are probably too strict")
+            && lines[0].contains("--s-r above 1"),
         "{text}"
     );
     assert!(!text.contains("not kept"), "{text}");

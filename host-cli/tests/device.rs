@@ -32,8 +32,10 @@ fn every_fixture_through_the_firmware_equals_the_replay_byte_for_byte() {
     let Some(elf) = firmware() else { return };
     let budget: serde_json::Value =
         serde_json::from_slice(&fbm(&["budget", "--markers", "64"]).stdout).unwrap();
-    let want_static = budget["pair_table_bytes"].as_u64().unwrap()
-        + budget["finish_bytes_per_pair"].as_u64().unwrap() * budget["pairs"].as_u64().unwrap();
+    let want_static = ["pair_table_bytes", "ranges_bytes", "scratch_bytes"]
+        .map(|k| budget[k].as_u64().unwrap())
+        .iter()
+        .sum::<u64>();
     let names: [&'static str; 3] = ["human.trc", "quadruped.trc", "arm.trc"];
     let runs: Vec<_> = names
         .into_iter()
@@ -93,7 +95,7 @@ fn every_fixture_through_the_firmware_equals_the_replay_byte_for_byte() {
             .frames();
         assert!(out.contains(&format!("device: {frames} frames")), "{out}");
         assert!(
-            out.contains(&format!("static pair storage {want_static} B")),
+            out.contains(&format!("static storage {want_static} B")),
             "{out}"
         );
         assert!(out.contains("the device saw 0 corrupt"), "{out}");
@@ -128,10 +130,8 @@ fn the_linked_pair_storage_is_the_budget() {
     let pairs = budget["pairs"].as_u64().unwrap();
     assert_eq!(pairs, 64 * 63 / 2);
     assert_eq!(linked[0], budget["pair_table_bytes"].as_u64().unwrap());
-    assert_eq!(
-        linked[1] + linked[2],
-        pairs * budget["finish_bytes_per_pair"].as_u64().unwrap()
-    );
+    assert_eq!(linked[1], budget["ranges_bytes"].as_u64().unwrap());
+    assert_eq!(linked[2], budget["scratch_bytes"].as_u64().unwrap());
     eprintln!("linked pair storage {linked:?} B for {pairs} pairs, as the budget says");
 }
 

@@ -31,7 +31,8 @@ fn threaded_streaming_equals_the_engine() {
 
 /// The budget against figures counted by hand from the core's types: a pair is two
 /// `DualQuantile`s of a `u32` count and 52 bytes of state (112 bytes, DESIGN's bound); the
-/// finish buffers are one `PairRanges` (two `f32`) and one `f32` of scratch per pair.
+/// finish buffers are one `PairRanges` (two `f32`) per pair and the larger of the pair values
+/// and two markers × markers matrices of `f32` as scratch.
 #[test]
 fn budget_for_53_markers_is_the_hand_count() {
     let b = budget(53);
@@ -41,6 +42,8 @@ fn budget_for_53_markers_is_the_hand_count() {
     assert!(b.bytes_per_pair <= 112, "DESIGN bounds a pair at 112 bytes");
     assert_eq!(b.pairs, 53 * 52 / 2);
     assert_eq!(b.pair_table_bytes, 1378 * 112);
-    assert_eq!(b.finish_bytes_per_pair, 2 * 4 + 4);
+    assert_eq!(b.ranges_bytes, 1378 * 2 * 4);
+    // Scratch: two 53 × 53 f32 matrices (spectral segmentation) exceed the 1 378 pair values.
+    assert_eq!(b.scratch_bytes, 2 * 53 * 53 * 4);
     assert!(b.total_bytes < 192 * 1024, "{} bytes", b.total_bytes);
 }

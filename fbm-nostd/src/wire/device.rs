@@ -106,7 +106,7 @@ impl<'a, const M: usize, C: Clock> Device<'a, M, C> {
 
     /// The device's `Hello`: its version and capacities (sent at start and on request).
     pub fn hello(&mut self, send: &mut impl FnMut(&Packet)) {
-        let pair_bytes = crate::pairs(M) * Storage::BYTES_PER_PAIR;
+        let pair_bytes = Storage::bytes(M);
         self.send(
             send,
             Body::Hello(Hello {

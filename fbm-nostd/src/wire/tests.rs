@@ -63,7 +63,7 @@ impl Tables {
         Self {
             pairs: std::vec![PairState::EMPTY; n],
             ranges: std::vec![PairRanges::UNKNOWN; n],
-            scratch: std::vec![0.0; n],
+            scratch: std::vec![0.0; crate::scratch_len(M)],
         }
     }
     fn storage(&mut self) -> Storage<'_> {

@@ -8,7 +8,7 @@ use clap::{Args, ValueEnum};
 use fbm::formats::read_recording_with;
 use fbm::formats::recording::{parse_frames, Recording, Selection};
 use fbm::infer::settings::{parse_up, Mode, Settings};
-use fbm_nostd::params::{CoherenceRule, Crossing, Domain, Params, Up};
+use fbm_nostd::params::{CoherenceRule, Crossing, Domain, Params, Segmentation, Tree, Up};
 use std::path::{Path, PathBuf};
 
 /// `--gmm-domain`.
@@ -36,6 +36,42 @@ pub(crate) enum CoherenceArg {
     Eq9,
     /// Raised to cover the R^C of pairs R^E calls same-segment.
     Calibrated,
+}
+
+/// `--segmentation`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub(crate) enum SegmentationArg {
+    /// The paper's threshold clustering from seeds in TDCB order.
+    Threshold,
+    /// Local-scale spectral clustering of R^E with a gap split.
+    Spectral,
+}
+
+/// `--tree`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub(crate) enum TreeArg {
+    /// The paper's bottom-up parent voting.
+    Voting,
+    /// A minimum spanning tree over the closest cross-segment ranges, from the top.
+    Spanning,
+}
+
+impl SegmentationArg {
+    const fn of(s: Segmentation) -> Self {
+        match s {
+            Segmentation::Threshold => Self::Threshold,
+            Segmentation::Spectral => Self::Spectral,
+        }
+    }
+}
+
+impl TreeArg {
+    const fn of(t: Tree) -> Self {
+        match t {
+            Tree::Voting => Self::Voting,
+            Tree::Spanning => Self::Spanning,
+        }
+    }
 }
 
 impl DomainArg {
@@ -101,10 +137,24 @@ pub(crate) struct ParamArgs {
     /// T_C by eq. 9 alone (paper) or raised to cover the R^C of pairs R^E calls same-segment.
     #[arg(long, value_enum, default_value_t = CoherenceArg::of(D.coherence_rule), help_heading = "Thresholds")]
     pub(crate) coherence_rule: CoherenceArg,
-    /// The paper's method as written: linear GMM, weighted crossing, no gap, T_C by eq. 9.
+    /// The paper's method as written: linear GMM, weighted crossing, no gap, T_C by eq. 9,
+    /// threshold clustering, parent voting.
     #[arg(long, help_heading = "Thresholds")]
     pub(crate) paper: bool,
-    /// Parent candidates proposed per marker.
+    /// How markers are grouped into segments.
+    #[arg(long, value_enum, default_value_t = SegmentationArg::of(D.segmentation), help_heading = "Segments")]
+    pub(crate) segmentation: SegmentationArg,
+    /// Spectral: which nearest range sets a marker's local scale (1–8).
+    #[arg(long, default_value_t = D.scale_neighbour, help_heading = "Segments")]
+    pub(crate) scale_neighbour: u8,
+    /// Spectral: split a cluster where its top average-linkage merge exceeds this many times
+    /// the median of its members' nearest ranges (0 = never).
+    #[arg(long, default_value_t = D.split_ratio, help_heading = "Segments")]
+    pub(crate) split_ratio: f32,
+    /// How segments get their parents.
+    #[arg(long, value_enum, default_value_t = TreeArg::of(D.tree), help_heading = "Tree")]
+    pub(crate) tree: TreeArg,
+    /// Voting: parent candidates proposed per marker.
     #[arg(long, default_value_t = D.candidates, help_heading = "Tree")]
     pub(crate) candidates: u8,
     /// EM iteration cap of each mixture fit.
@@ -161,6 +211,16 @@ impl ParamArgs {
             min_visibility: self.min_visibility,
             t_r: self.t_r,
             t_c: self.t_c,
+            segmentation: match self.segmentation {
+                SegmentationArg::Threshold => Segmentation::Threshold,
+                SegmentationArg::Spectral => Segmentation::Spectral,
+            },
+            tree: match self.tree {
+                TreeArg::Voting => Tree::Voting,
+                TreeArg::Spanning => Tree::Spanning,
+            },
+            scale_neighbour: self.scale_neighbour,
+            split_ratio: self.split_ratio,
             // Not flags: the documented defaults.
             levels_e: d.levels_e,
             levels_c: d.levels_c,

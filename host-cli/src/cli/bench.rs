@@ -57,7 +57,7 @@ fn exact_stages(rec: &Recording, p: &Params, repeat: usize) -> Result<[f64; 3]> 
         ranges = pipeline::exact_ranges(&samples, m, p);
         Ok(())
     })?;
-    let mut scratch = vec![0.0f32; ranges.len()];
+    let mut scratch = vec![0.0f32; fbm_nostd::scratch_len(m)];
     let t_rest = fastest(repeat, || {
         fbm_nostd::infer::infer_from_ranges_with(
             &summary,

@@ -104,7 +104,7 @@ impl StreamArgs {
 fn device_text(s: &Session, icount: bool) -> String {
     let st = &s.stats;
     let mut out = format!(
-        "device: {} frames, {} pairs, {} markers at most, static pair storage {} B (this image)\n  link: {} packets resent by the host, {} damaged from the device; the device saw {} corrupt, {} duplicate, sent {} nacks\n",
+        "device: {} frames, {} pairs, {} markers at most, static storage {} B (this image)\n  link: {} packets resent by the host, {} damaged from the device; the device saw {} corrupt, {} duplicate, sent {} nacks\n",
         st.frames, st.pairs, s.hello.max_markers, st.static_bytes, s.resent, s.damaged, st.corrupt, st.duplicates, st.nacks
     );
     if st.tick_hz == 0 || st.frames == 0 {

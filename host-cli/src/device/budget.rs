@@ -1,7 +1,7 @@
 //! Memory the core needs for a given number of markers, measured from the core's own types.
 
 use fbm_nostd::engine::Storage;
-use fbm_nostd::ranges::PairState;
+use fbm_nostd::ranges::{PairRanges, PairState};
 use fbm_nostd::steady::Tracker;
 use fbm_nostd::Model;
 use serde::Serialize;
@@ -18,8 +18,11 @@ pub struct Budget {
     pub bytes_per_pair: usize,
     /// Pair table (`pairs × bytes_per_pair`).
     pub pair_table_bytes: usize,
-    /// Buffers used only by `finish` (ranges and GMM scratch), per pair.
-    pub finish_bytes_per_pair: usize,
+    /// Final ranges (`pairs × 8`), used by `finish`.
+    pub ranges_bytes: usize,
+    /// Scratch of `finish`: the mixture fits' sort buffer or the spectral segmentation's two
+    /// markers × markers matrices, whichever is larger.
+    pub scratch_bytes: usize,
     /// Per-marker state (tracker and model).
     pub per_marker_bytes: usize,
     /// Fixed part of tracker and model.
@@ -40,15 +43,18 @@ pub fn budget(markers: usize) -> Budget {
     let pairs = fbm_nostd::pairs(markers);
     let (fixed, per) = fixed_and_per_marker();
     let bpp = size_of::<PairState>();
-    let finish = Storage::BYTES_PER_PAIR - bpp;
+    let ranges = pairs * size_of::<PairRanges>();
+    let scratch = fbm_nostd::scratch_len(markers) * size_of::<f32>();
+    debug_assert_eq!(pairs * bpp + ranges + scratch, Storage::bytes(markers));
     Budget {
         markers,
         pairs,
         bytes_per_pair: bpp,
         pair_table_bytes: pairs * bpp,
-        finish_bytes_per_pair: finish,
+        ranges_bytes: ranges,
+        scratch_bytes: scratch,
         per_marker_bytes: per,
         fixed_bytes: fixed,
-        total_bytes: pairs * (bpp + finish) + markers * per + fixed,
+        total_bytes: Storage::bytes(markers) + markers * per + fixed,
     }
 }

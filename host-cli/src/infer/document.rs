@@ -6,7 +6,7 @@ use super::settings::{axis_name, Mode, Settings};
 use crate::formats::recording::Recording;
 use crate::infer::pipeline::HostModel;
 use fbm_nostd::model::{MarkerStatus, Measure, Warning};
-use fbm_nostd::params::{Domain, Params};
+use fbm_nostd::params::{Domain, Params, Segmentation};
 use fbm_nostd::threshold::Relationship;
 use serde::{Deserialize, Serialize};
 
@@ -166,7 +166,11 @@ pub fn warning_text(w: &Warning, labels: &[String]) -> String {
 
 /// One sentence naming all segments of a single marker (one line each would bury the rest), with
 /// a hint when they are most of the body: the thresholds are then likely too strict.
-fn single_marker_warning(model: &HostModel, labels: &[String]) -> Option<String> {
+fn single_marker_warning(
+    model: &HostModel,
+    labels: &[String],
+    segmentation: Segmentation,
+) -> Option<String> {
     let ids: Vec<u16> = (0..model.segments.len() as u16)
         .filter(|&g| model.segments[g as usize].size == 1)
         .collect();
@@ -183,8 +187,16 @@ fn single_marker_warning(model: &HostModel, labels: &[String]) -> Option<String>
         n => format!("{n} segments have a single marker: {}", named.join(", ")),
     };
     if 2 * ids.len() > model.segments.len() {
-        text += "; that is most of the body, so the thresholds are probably too strict for this \
-                 recording (soft tissue, little motion): try a larger --t-r, or --s-r below 1";
+        text += match segmentation {
+            Segmentation::Threshold => {
+                "; that is most of the body, so the thresholds are probably too strict for this \
+                 recording (soft tissue, little motion): try a larger --t-r, or --s-r above 1"
+            }
+            Segmentation::Spectral => {
+                "; that is most of the body, so the segments were split too finely for this \
+                 recording: try a larger --split-ratio (0 turns the split off)"
+            }
+        };
     }
     Some(text)
 }
@@ -249,7 +261,7 @@ pub fn to_json(
         .filter(|w| !matches!(w, Warning::SingleMarkerSegments { .. }))
         .map(|w| warning_text(w, labels))
         .collect();
-    warnings.extend(single_marker_warning(model, labels));
+    warnings.extend(single_marker_warning(model, labels, p.segmentation));
     if model.warnings_dropped > 0 {
         warnings.push(format!("{} more warnings not kept", model.warnings_dropped));
     }

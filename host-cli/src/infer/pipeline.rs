@@ -134,7 +134,7 @@ pub fn infer_with(
     bar: &ProgressBar,
 ) -> Result<Outcome> {
     let (summary, ranges) = prepare_with(rec, params, mode, bar)?;
-    let mut scratch = vec![0.0f32; ranges.len()];
+    let mut scratch = vec![0.0f32; fbm_nostd::scratch_len(rec.markers())];
     let model = Box::new(infer_from_ranges_with(
         &summary,
         params,
@@ -152,7 +152,7 @@ pub fn replay(rec: &Recording, params: &Params) -> Result<Outcome> {
     let (mut table, mut ranges, mut scratch) = (
         vec![PairState::EMPTY; n],
         vec![PairRanges::UNKNOWN; n],
-        vec![0.0f32; n],
+        vec![0.0f32; fbm_nostd::scratch_len(rec.markers())],
     );
     let storage = fbm_nostd::engine::Storage {
         pairs: &mut table,

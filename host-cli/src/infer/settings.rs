@@ -5,7 +5,9 @@
 
 use crate::formats::recording::Recording;
 use anyhow::{bail, Context, Result};
-use fbm_nostd::params::{CoherenceRule, Crossing, Domain, Levels, Params, SignedAxis, Up};
+use fbm_nostd::params::{
+    CoherenceRule, Crossing, Domain, Levels, Params, Segmentation, SignedAxis, Tree, Up,
+};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -63,6 +65,14 @@ pub struct Settings {
     pub t_c: Option<f32>,
     /// Fewest common samples for a finite range.
     pub min_common: u32,
+    /// How markers are grouped into segments.
+    pub segmentation: Segmentation,
+    /// How segments get their parents.
+    pub tree: Tree,
+    /// Spectral: which nearest range sets a marker's local scale.
+    pub scale_neighbour: u8,
+    /// Spectral: the gap split ratio (0 = no split).
+    pub split_ratio: f32,
 }
 
 impl Default for Settings {
@@ -97,6 +107,10 @@ impl Settings {
             buckets,
             min_common,
             stride,
+            segmentation,
+            tree,
+            scale_neighbour,
+            split_ratio,
         } = *p;
         Self {
             mode,
@@ -124,6 +138,10 @@ impl Settings {
             t_r,
             t_c,
             min_common,
+            segmentation,
+            tree,
+            scale_neighbour,
+            split_ratio,
         }
     }
 
@@ -156,6 +174,10 @@ impl Settings {
             buckets: self.buckets,
             min_common: self.min_common,
             stride: self.stride,
+            segmentation: self.segmentation,
+            tree: self.tree,
+            scale_neighbour: self.scale_neighbour,
+            split_ratio: self.split_ratio,
         };
         p.validate().context("invalid parameters")?;
         Ok(p)
@@ -163,19 +185,14 @@ impl Settings {
 
     /// These settings with the paper's method as written (see [`Params::paper`]).
     pub fn paper(self) -> Self {
-        let p = Params {
-            domain: self.gmm_domain,
-            crossing: self.crossing,
-            natural_break: self.natural_break,
-            coherence_rule: self.coherence_rule,
-            ..Params::default()
-        }
-        .paper();
+        let p = Params::default().paper();
         Self {
             gmm_domain: p.domain,
             crossing: p.crossing,
             natural_break: p.natural_break,
             coherence_rule: p.coherence_rule,
+            segmentation: p.segmentation,
+            tree: p.tree,
             ..self
         }
     }

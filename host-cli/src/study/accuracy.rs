@@ -133,7 +133,7 @@ impl Prepared {
     /// The model under `settings` (their mode is this preparation's).
     pub fn model(&self, settings: &Settings) -> Result<Box<HostModel>> {
         let p = settings.params(&self.rec)?;
-        let mut scratch = vec![0.0; self.ranges.len()];
+        let mut scratch = vec![0.0; fbm_nostd::scratch_len(self.rec.markers())];
         Ok(Box::new(infer_from_ranges(
             &self.summary,
             &p,

@@ -1,0 +1,130 @@
+//! Parents of the segments by a minimum spanning tree (Kirk et al. 2005; measured in
+//! `../shared/SEGMENTATION.md`: edge recall 0.95 on generated rigs against 0.90 for the
+//! paper's voting). The cost of joining two segments is the mean of the three smallest R^E
+//! over their cross pairs: markers at a joint keep their distance across it. Prim's
+//! algorithm grows the tree from segment 0 (the top of the body), so each segment's parent
+//! is the tree segment it was joined to: one root, the top of the body, never a rigid prop
+//! that happens to be near everything.
+
+use crate::cluster::{Thresholds, NONE};
+use crate::parents::{Clusters, Link};
+use crate::ranges::RangeMatrix;
+
+/// Cross pairs whose ranges make a joining cost.
+const CLOSEST: usize = 3;
+
+/// The joining cost of segments `g` and `h`: mean of the [`CLOSEST`] smallest cross ranges.
+fn cost(cl: &Clusters, r: &RangeMatrix, g: u16, h: u16) -> f32 {
+    let mut best = [f32::INFINITY; CLOSEST];
+    for &i in cl.order.iter().filter(|&&i| cl.cluster_of[i as usize] == g) {
+        for &j in cl.order.iter().filter(|&&j| cl.cluster_of[j as usize] == h) {
+            let e = r.get(i as usize, j as usize).e;
+            if let Some(pos) = best.iter().position(|&b| e < b) {
+                best[pos..].rotate_right(1);
+                best[pos] = e;
+            }
+        }
+    }
+    let known: heapless::Vec<f32, CLOSEST> =
+        best.iter().copied().filter(|e| e.is_finite()).collect();
+    if known.is_empty() {
+        f32::INFINITY
+    } else {
+        known.iter().sum::<f32>() / known.len() as f32
+    }
+}
+
+/// The tree of the `cl.seeds.len()` segments (at most `M`), each segment's [`Link`] handed
+/// to `on_link`: its parent and its extended set (parent markers that pass both thresholds
+/// with the segment's seed).
+pub fn spanning<const M: usize>(
+    cl: &Clusters,
+    r: &RangeMatrix,
+    t: &Thresholds,
+    mut on_link: impl FnMut(usize, Link),
+) {
+    let g = cl.seeds.len().min(M);
+    if g == 0 {
+        return;
+    }
+    let mut in_tree = [false; M];
+    let mut best = [f32::INFINITY; M];
+    let mut from = [NONE; M];
+    let mut parent = [NONE; M];
+    let mut newest = 0usize;
+    in_tree[0] = true;
+    for _ in 1..g {
+        for h in 0..g {
+            if !in_tree[h] {
+                let c = cost(cl, r, newest as u16, h as u16);
+                if c < best[h] {
+                    best[h] = c;
+                    from[h] = newest as u16;
+                }
+            }
+        }
+        let mut next = None;
+        for h in 0..g {
+            if !in_tree[h] && next.is_none_or(|n: usize| best[h] < best[n]) {
+                next = Some(h);
+            }
+        }
+        let Some(h) = next else { break };
+        // A segment with no known range to any other still joins the tree, at the root.
+        parent[h] = if from[h] == NONE { 0 } else { from[h] };
+        in_tree[h] = true;
+        newest = h;
+    }
+    for (c, &up) in parent.iter().enumerate().take(g) {
+        let mut link = Link {
+            parent: up,
+            ..Link::default()
+        };
+        if up != NONE {
+            let seed = cl.seeds[c] as usize;
+            for &x in cl.order {
+                let mine = cl.cluster_of[x as usize] == up;
+                if mine && t.related(r, x as usize, seed) && link.extended.push(x).is_err() {
+                    link.dropped += 1;
+                }
+            }
+        }
+        on_link(c, link);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ranges::PairRanges;
+    extern crate std;
+
+    /// A chain 0 – 1 – 2 whose middle segment's markers are close to both ends, and a far
+    /// segment 3 closest to 2: the tree follows the closest cross pairs, rooted at 0.
+    #[test]
+    fn the_tree_follows_the_closest_cross_pairs_from_the_top() {
+        let m = 8;
+        let mut t = std::vec![PairRanges { e: 400.0, c: 400.0 }; crate::pairs(m)];
+        let mut set =
+            |a: usize, b: usize, e: f32| t[crate::pair_of(m, a, b)] = PairRanges { e, c: e };
+        for (a, b) in [(0, 1), (2, 3), (4, 5), (6, 7)] {
+            set(a, b, 1.0);
+        }
+        set(1, 2, 20.0);
+        set(3, 4, 25.0);
+        set(5, 6, 30.0);
+        set(0, 4, 60.0);
+        let r = RangeMatrix::new(m, &t).unwrap();
+        let order: std::vec::Vec<u16> = (0..m as u16).collect();
+        let of = [0u16, 0, 1, 1, 2, 2, 3, 3];
+        let cl = Clusters {
+            order: &order,
+            cluster_of: &of,
+            seeds: &[0, 2, 4, 6],
+        };
+        let th = Thresholds { e: 5.0, c: 5.0 };
+        let mut parents = [0u16; 4];
+        spanning::<8>(&cl, &r, &th, |c, l| parents[c] = l.parent);
+        assert_eq!(parents, [NONE, 0, 1, 2]);
+    }
+}

@@ -1,0 +1,393 @@
+//! Segments by local-scale spectral clustering of R^E and a gap split inside each cluster
+//! (`../shared/SEGMENTATION.md`): the paper's threshold clustering takes a marker into a
+//! segment when its range to one seed is below one global threshold, and soft tissue puts
+//! 17–31 % of real markers' nearest partner on another segment; a scale per marker and a
+//! partition of the whole affinity graph do not depend on one threshold.
+//!
+//! 1. Local scale s_x = the `scale_neighbour`-th smallest range of marker x (self-tuning
+//!    spectral clustering, Zelnik-Manor & Perona 2004); affinity A_xy = exp(−R²/(s_x·s_y)).
+//! 2. Segments k = the largest gap of the normalised Laplacian's ascending eigenvalues
+//!    (λ_{k+1} − λ_k over k in [2, n−1], the first on ties).
+//! 3. Ng–Jordan–Weiss: the k leading eigenvectors of D^−½ A D^−½, rows normalised, k-means
+//!    from a deterministic farthest-first start at the top marker (TDCB order).
+//! 4. Gap split: inside each cluster, the top merge of an average-linkage dendrogram on R^E;
+//!    where it is above `split_ratio` × the median of the members' nearest within-cluster
+//!    ranges, the cluster is cut there, and both parts are examined again.
+//!
+//! Everything runs on the used markers in TDCB order, in caller-owned storage of
+//! [`workspace_len`] floats: no randomness, one summation order, the same bits everywhere.
+
+use crate::cluster::NONE;
+use crate::eigen::jacobi;
+use crate::ranges::RangeMatrix;
+
+/// Floats of working storage for `n` used markers.
+pub const fn workspace_len(n: usize) -> usize {
+    2 * n * n
+}
+
+/// The smallest local scale, mm (computed points can be rigid to float precision).
+const MIN_SCALE: f32 = 1e-3;
+
+/// Lloyd iterations of k-means at most.
+const KMEANS_ITERATIONS: usize = 100;
+
+/// Segmentation constants.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Spectral {
+    /// Which nearest range sets a marker's local scale (1 = nearest).
+    pub scale_neighbour: u8,
+    /// Gap split ratio (0 = no split).
+    pub split_ratio: f32,
+}
+
+/// Segments of the markers `order` (used markers, TDCB order): each marker's segment into
+/// `cluster_of` (indexed by marker; others keep [`NONE`]), each segment's first marker in TDCB
+/// order into `seeds`. Segments are numbered in TDCB order of their first marker, so segment 0
+/// holds the top of the body. Returns the number of segments (0 if `work` is too short).
+pub fn segments<const M: usize>(
+    order: &[u16],
+    r: &RangeMatrix,
+    s: &Spectral,
+    work: &mut [f32],
+    cluster_of: &mut [u16],
+    seeds: &mut [u16],
+) -> usize {
+    let n = order.len().min(M);
+    if work.len() < workspace_len(n) || n == 0 {
+        return 0;
+    }
+    let (a, v) = work[..workspace_len(n)].split_at_mut(n * n);
+    let mut label = [0u16; M];
+    fill_ranges(order, r, n, a);
+    let k = if n < 3 {
+        1
+    } else {
+        let mut lambda = [0.0f32; M];
+        normalised_affinity::<M>(n, s.scale_neighbour, a, v);
+        jacobi(a, v, n);
+        let mut rank = [0u16; M];
+        let k = eigengap::<M>(a, n, &mut lambda, &mut rank);
+        embed::<M>(v, n, k, &rank, a);
+        kmeans::<M>(a, n, k, v, &mut label[..n]);
+        k
+    };
+    if n < 3 {
+        label[..n].fill(0);
+    }
+    fill_ranges(order, r, n, a);
+    let k = split::<M>(a, n, k, s.split_ratio, &mut label[..n], v);
+    number(order, &label[..n], k, cluster_of, seeds)
+}
+
+/// R^E of the used markers as an n × n matrix; unknown ranges are 10 × the largest known.
+fn fill_ranges(order: &[u16], r: &RangeMatrix, n: usize, a: &mut [f32]) {
+    let mut largest = 0.0f32;
+    for x in 0..n {
+        for y in 0..n {
+            let e = if x == y {
+                0.0
+            } else {
+                r.get(order[x] as usize, order[y] as usize).e
+            };
+            a[x * n + y] = e;
+            if e.is_finite() {
+                largest = largest.max(e);
+            }
+        }
+    }
+    let unknown = 10.0 * largest.max(1.0);
+    for e in a[..n * n].iter_mut() {
+        if !e.is_finite() {
+            *e = unknown;
+        }
+    }
+}
+
+/// Replaces the ranges in `a` by D^−½ A D^−½ of the local-scale affinity; `tmp` holds n floats.
+fn normalised_affinity<const M: usize>(n: usize, neighbour: u8, a: &mut [f32], tmp: &mut [f32]) {
+    let mut scale = [0.0f32; M];
+    for x in 0..n {
+        let row = &mut tmp[..n];
+        row.copy_from_slice(&a[x * n..x * n + n]);
+        row.sort_unstable_by(f32::total_cmp);
+        // row[0] is the zero to itself.
+        let kth = (neighbour.max(1) as usize).min(n - 1);
+        scale[x] = row[kth].max(MIN_SCALE);
+    }
+    let mut degree = [0.0f32; M];
+    for x in 0..n {
+        let mut d = 0.0f32;
+        for y in 0..n {
+            let w = if x == y {
+                0.0
+            } else {
+                let e = a[x * n + y];
+                libm::expf(-(e * e) / (scale[x] * scale[y]))
+            };
+            a[x * n + y] = w;
+            d += w;
+        }
+        degree[x] = if d > 0.0 { 1.0 / libm::sqrtf(d) } else { 0.0 };
+    }
+    for x in 0..n {
+        for y in 0..n {
+            a[x * n + y] *= degree[x] * degree[y];
+        }
+    }
+}
+
+/// Orders the eigenvalues μ of D^−½AD^−½ (on `a`'s diagonal) descending (λ = 1 − μ ascending)
+/// into `rank`, and returns k of the largest gap λ_{k+1} − λ_k, k in [2, n−1].
+fn eigengap<const M: usize>(
+    a: &[f32],
+    n: usize,
+    lambda: &mut [f32; M],
+    rank: &mut [u16; M],
+) -> usize {
+    for (i, r) in rank.iter_mut().enumerate().take(n) {
+        *r = i as u16;
+    }
+    // Insertion sort, stable: n ≤ M is small and this runs once.
+    for i in 1..n {
+        let mut j = i;
+        while j > 0 && a[rank[j - 1] as usize * (n + 1)] < a[rank[j] as usize * (n + 1)] {
+            rank.swap(j - 1, j);
+            j -= 1;
+        }
+    }
+    for i in 0..n {
+        lambda[i] = 1.0 - a[rank[i] as usize * (n + 1)];
+    }
+    let (mut best, mut k) = (f32::NEG_INFINITY, 2);
+    for kk in 2..n {
+        let gap = lambda[kk] - lambda[kk - 1];
+        if gap > best {
+            best = gap;
+            k = kk;
+        }
+    }
+    k
+}
+
+/// Rows of the k leading eigenvectors (columns `rank[..k]` of `v`), normalised, into `y`
+/// (n × k, row-major).
+fn embed<const M: usize>(v: &[f32], n: usize, k: usize, rank: &[u16; M], y: &mut [f32]) {
+    for x in 0..n {
+        let mut norm = 0.0f32;
+        for c in 0..k {
+            let e = v[x * n + rank[c] as usize];
+            y[x * k + c] = e;
+            norm += e * e;
+        }
+        let norm = libm::sqrtf(norm);
+        if norm > 0.0 {
+            for c in 0..k {
+                y[x * k + c] /= norm;
+            }
+        }
+    }
+}
+
+fn distance2(a: &[f32], b: &[f32]) -> f32 {
+    a.iter().zip(b).map(|(p, q)| (p - q) * (p - q)).sum()
+}
+
+/// k-means of the n rows of `y` (n × k): farthest-first start from row 0, then Lloyd's
+/// iterations until no row moves; `centres` holds k × k floats. Labels into `label`.
+fn kmeans<const M: usize>(y: &[f32], n: usize, k: usize, centres: &mut [f32], label: &mut [u16]) {
+    let row = |x: usize| &y[x * k..x * k + k];
+    centres[..k].copy_from_slice(row(0));
+    let mut nearest = [f32::INFINITY; M];
+    for c in 1..k {
+        let prev = &centres[(c - 1) * k..c * k];
+        let mut far = (0usize, -1.0f32);
+        for (x, d) in nearest.iter_mut().enumerate().take(n) {
+            *d = d.min(distance2(row(x), prev));
+            if *d > far.1 {
+                far = (x, *d);
+            }
+        }
+        let (dst, src) = (c * k, far.0);
+        for i in 0..k {
+            centres[dst + i] = y[src * k + i];
+        }
+    }
+    label.fill(NONE);
+    for _ in 0..KMEANS_ITERATIONS {
+        let mut moved = false;
+        for (x, l) in label.iter_mut().enumerate().take(n) {
+            let mut best = (0u16, f32::INFINITY);
+            for c in 0..k {
+                let d = distance2(row(x), &centres[c * k..c * k + k]);
+                if d < best.1 {
+                    best = (c as u16, d);
+                }
+            }
+            moved |= *l != best.0;
+            *l = best.0;
+        }
+        if !moved {
+            break;
+        }
+        for c in 0..k {
+            let mut count = 0.0f32;
+            let mut sum = [0.0f32; M];
+            for (x, &l) in label.iter().enumerate().take(n) {
+                if l as usize == c {
+                    count += 1.0;
+                    for i in 0..k {
+                        sum[i] += y[x * k + i];
+                    }
+                }
+            }
+            if count > 0.0 {
+                for i in 0..k {
+                    centres[c * k + i] = sum[i] / count;
+                }
+            }
+        }
+    }
+}
+
+/// Gap split of every cluster (labels 0..k in `label`) on the ranges `r` (n × n); `d` holds
+/// n × n floats. Returns the number of clusters after splitting.
+fn split<const M: usize>(
+    r: &[f32],
+    n: usize,
+    k: usize,
+    ratio: f32,
+    label: &mut [u16],
+    d: &mut [f32],
+) -> usize {
+    let mut count = k;
+    let mut c = 0;
+    // Each pass over cluster c either leaves it whole (c advances) or cuts a new cluster
+    // off it (count grows by one, at most n clusters in all).
+    while c < count && count < n && ratio > 0.0 {
+        let mut members = [0u16; M];
+        let mut m = 0;
+        for (x, &l) in label.iter().enumerate() {
+            if l as usize == c {
+                members[m] = x as u16;
+                m += 1;
+            }
+        }
+        match top_merge::<M>(r, n, &members[..m], d) {
+            Some((height, cut)) if height > ratio * nearest_median::<M>(r, n, &members[..m]) => {
+                for (i, &x) in members[..m].iter().enumerate() {
+                    if cut & (1u64 << (i % 64)) != 0 && i < 64 {
+                        label[x as usize] = count as u16;
+                    }
+                }
+                count += 1;
+            }
+            _ => c += 1,
+        }
+    }
+    count
+}
+
+/// Median over `members` of each one's smallest range to another member.
+fn nearest_median<const M: usize>(r: &[f32], n: usize, members: &[u16]) -> f32 {
+    let mut near = [0.0f32; M];
+    let m = members.len();
+    for (i, &x) in members.iter().enumerate() {
+        near[i] = members
+            .iter()
+            .filter(|&&y| y != x)
+            .map(|&y| r[x as usize * n + y as usize])
+            .fold(f32::INFINITY, f32::min);
+    }
+    let v = &mut near[..m];
+    v.sort_unstable_by(f32::total_cmp);
+    if m % 2 == 1 {
+        v[m / 2]
+    } else {
+        0.5 * (v[m / 2 - 1] + v[m / 2])
+    }
+}
+
+/// The last merge of average linkage on `members` (at least 3, at most 64): its height, and
+/// the members (bits by position in `members`) of one of the two groups it joins.
+fn top_merge<const M: usize>(
+    r: &[f32],
+    n: usize,
+    members: &[u16],
+    d: &mut [f32],
+) -> Option<(f32, u64)> {
+    let m = members.len();
+    if !(3..=64).contains(&m) {
+        return None;
+    }
+    // d: group distances (m × m); size and bits of each live group.
+    for i in 0..m {
+        for j in 0..m {
+            d[i * m + j] = r[members[i] as usize * n + members[j] as usize];
+        }
+    }
+    let mut size = [0.0f32; M];
+    let mut bits = [0u64; M];
+    let mut live = [false; M];
+    for i in 0..m {
+        size[i] = 1.0;
+        bits[i] = 1 << i;
+        live[i] = true;
+    }
+    let mut last = None;
+    for _ in 1..m {
+        let mut best = (0usize, 0usize, f32::INFINITY);
+        for i in 0..m {
+            for j in i + 1..m {
+                if live[i] && live[j] && d[i * m + j] < best.2 {
+                    best = (i, j, d[i * m + j]);
+                }
+            }
+        }
+        let (i, j, h) = best;
+        if !h.is_finite() {
+            return None;
+        }
+        last = Some((h, bits[j]));
+        // Lance–Williams for average linkage: j joins i.
+        for x in 0..m {
+            if live[x] && x != i && x != j {
+                let v = (size[i] * d[i * m + x] + size[j] * d[j * m + x]) / (size[i] + size[j]);
+                d[i * m + x] = v;
+                d[x * m + i] = v;
+            }
+        }
+        size[i] += size[j];
+        bits[i] |= bits[j];
+        live[j] = false;
+    }
+    last
+}
+
+/// Renumbers clusters in TDCB order of their first marker; writes `cluster_of` and `seeds`.
+fn number(
+    order: &[u16],
+    label: &[u16],
+    k: usize,
+    cluster_of: &mut [u16],
+    seeds: &mut [u16],
+) -> usize {
+    cluster_of.fill(NONE);
+    let mut count = 0;
+    for (x, &l) in label.iter().enumerate() {
+        if cluster_of[order[x] as usize] != NONE || l as usize >= k {
+            continue;
+        }
+        if count >= seeds.len() {
+            break;
+        }
+        seeds[count] = order[x];
+        for (y, &l2) in label.iter().enumerate().skip(x) {
+            if l2 == l {
+                cluster_of[order[y] as usize] = count as u16;
+            }
+        }
+        count += 1;
+    }
+    count
+}
