@@ -14,24 +14,22 @@ pub struct Storage<'a> {
     pub pairs: &'a mut [PairState],
     /// Final ranges: `pairs(m)` entries, 8 bytes each.
     pub ranges: &'a mut [PairRanges],
-    /// Scratch of the later stages: [`crate::scratch_len`]`(m)` entries, 4 bytes each.
-    pub scratch: &'a mut [f32],
 }
 
 impl Storage<'_> {
-    /// Bytes of storage for `m` markers: pair states, ranges and scratch.
+    /// Bytes of storage for `m` markers: pair states and ranges. The later stages need no
+    /// more: once the ranges are out, the pair table is their workspace (28 floats a pair,
+    /// more than [`crate::scratch_len`] for every marker count).
     pub const fn bytes(m: usize) -> usize {
         crate::pairs(m) * (core::mem::size_of::<PairState>() + core::mem::size_of::<PairRanges>())
-            + crate::scratch_len(m) * core::mem::size_of::<f32>()
     }
 
     /// Checks that every buffer holds what `m` markers need.
     pub fn check(&self, m: usize) -> Result<(), Error> {
         let need = crate::pairs(m);
-        for (what, got, need) in [
-            (Buffer::Pairs, self.pairs.len(), need),
-            (Buffer::Ranges, self.ranges.len(), need),
-            (Buffer::Scratch, self.scratch.len(), crate::scratch_len(m)),
+        for (what, got) in [
+            (Buffer::Pairs, self.pairs.len()),
+            (Buffer::Ranges, self.ranges.len()),
         ] {
             if got < need {
                 return Err(Error::BufferTooSmall {
@@ -85,20 +83,26 @@ impl<'a, const M: usize> Engine<'a, M> {
     }
 
     /// Runs every later stage and returns the model.
-    pub fn finish(&mut self) -> Result<Model<M>, Error> {
-        let summary = self.tracker.summary();
+    pub fn finish(self) -> Result<Model<M>, Error> {
+        let Engine {
+            params,
+            cfg,
+            tracker,
+            storage,
+        } = self;
+        let summary = tracker.summary();
         let n = crate::pairs(summary.markers);
-        for (out, state) in self.storage.ranges[..n]
-            .iter_mut()
-            .zip(self.storage.pairs[..n].iter())
-        {
-            *out = ranges::finish_pair(&self.cfg, state);
+        let (table, ranges) = (&mut storage.pairs[..n], &mut storage.ranges[..n]);
+        for (out, state) in ranges.iter_mut().zip(table.iter()) {
+            *out = ranges::finish_pair(&cfg, state);
         }
-        infer_from_ranges(
-            summary,
-            &self.params,
-            &self.storage.ranges[..n],
-            &mut self.storage.scratch[..crate::scratch_len(summary.markers)],
-        )
+        // The states are spent: their bytes become the later stages' f32 workspace.
+        let work: &mut [f32] =
+            bytemuck::try_cast_slice_mut(table).map_err(|_| Error::BufferTooSmall {
+                what: Buffer::Scratch,
+                needed: count(crate::scratch_len(summary.markers)),
+                got: 0,
+            })?;
+        infer_from_ranges(summary, &params, ranges, work)
     }
 }

@@ -47,8 +47,12 @@ pub const fn pairs(m: usize) -> usize {
 }
 
 /// Floats of the scratch buffer inference needs for `m` markers: the pair values the mixture
-/// fits sort, or the spectral segmentation's two m × m matrices, whichever is larger.
+/// fits sort, or the spectral segmentation's two m × m matrices, whichever is larger (none
+/// below two markers). The engine finds them in its spent pair table.
 pub const fn scratch_len(m: usize) -> usize {
+    if m < 2 {
+        return 0;
+    }
     let w = spectral::workspace_len(m);
     if w > pairs(m) {
         w

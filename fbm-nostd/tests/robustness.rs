@@ -13,11 +13,9 @@ fn run(frames: &[Vec<Option<[f32; 3]>>], markers: usize) -> Result<usize, Error>
     let n = pairs(markers);
     let mut table = vec![PairState::EMPTY; n];
     let mut ranges = vec![PairRanges::UNKNOWN; n];
-    let mut scratch = vec![0.0f32; fbm_nostd::scratch_len(markers)];
     let storage = Storage {
         pairs: &mut table,
         ranges: &mut ranges,
-        scratch: &mut scratch,
     };
     let mut e = Engine::<M>::new(Params::default(), markers, storage)?;
     for f in frames {
@@ -89,11 +87,9 @@ fn more_markers_than_capacity_is_an_error() {
 fn short_storage_is_an_error() {
     let mut table = vec![PairState::EMPTY; 2];
     let mut ranges = vec![PairRanges::UNKNOWN; 3];
-    let mut scratch = vec![0.0f32; 3];
     let storage = Storage {
         pairs: &mut table,
         ranges: &mut ranges,
-        scratch: &mut scratch,
     };
     assert!(matches!(
         Engine::<M>::new(Params::default(), 3, storage),

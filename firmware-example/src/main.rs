@@ -23,10 +23,8 @@ use fbm_nostd::wire::{Fault, Packet, MAX_ENCODED};
 // `MARKERS`: most markers per frame, 64 unless the build had FBM_MARKERS set.
 include!(concat!(env!("OUT_DIR"), "/markers.rs"));
 const PAIRS: usize = fbm_nostd::pairs(MARKERS);
-/// Bytes of static storage (the three tables below).
+/// Bytes of static storage (the two tables below).
 const STATIC_BYTES: usize = Storage::bytes(MARKERS);
-/// Scratch floats of the later stages.
-const SCRATCH_LEN: usize = fbm_nostd::scratch_len(MARKERS);
 
 /// Empty polls of the receiver before the host counts as gone, while a session runs (several
 /// seconds under QEMU), and once the model was sent (the host may still ask for it again).
@@ -40,11 +38,9 @@ fn main() -> ! {
     // cortex-m-rt turns these into `&'static mut` borrows, safely: the entry runs once.
     static mut PAIR_TABLE: [PairState; PAIRS] = [PairState::EMPTY; PAIRS];
     static mut RANGES: [PairRanges; PAIRS] = [PairRanges::UNKNOWN; PAIRS];
-    static mut SCRATCH: [f32; SCRATCH_LEN] = [0.0; SCRATCH_LEN];
     let storage = Storage {
         pairs: PAIR_TABLE,
         ranges: RANGES,
-        scratch: SCRATCH,
     };
     let Some(core) = cortex_m::Peripherals::take() else {
         exit(false)

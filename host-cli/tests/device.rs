@@ -124,14 +124,14 @@ fn the_linked_pair_storage_is_the_budget() {
         assert_eq!(found.len(), 1, "{name}: {found:?}");
         found[0]
     };
-    let linked = ["PAIR_TABLE", "RANGES", "SCRATCH"].map(size_of);
+    let linked = ["PAIR_TABLE", "RANGES"].map(size_of);
     let budget: serde_json::Value =
         serde_json::from_slice(&fbm(&["budget", "--markers", "64"]).stdout).unwrap();
     let pairs = budget["pairs"].as_u64().unwrap();
     assert_eq!(pairs, 64 * 63 / 2);
     assert_eq!(linked[0], budget["pair_table_bytes"].as_u64().unwrap());
     assert_eq!(linked[1], budget["ranges_bytes"].as_u64().unwrap());
-    assert_eq!(linked[2], budget["scratch_bytes"].as_u64().unwrap());
+    assert_eq!(budget["scratch_bytes"], 0);
     eprintln!("linked pair storage {linked:?} B for {pairs} pairs, as the budget says");
 }
 

@@ -31,8 +31,7 @@ fn threaded_streaming_equals_the_engine() {
 
 /// The budget against figures counted by hand from the core's types: a pair is two
 /// `DualQuantile`s of a `u32` count and 52 bytes of state (112 bytes, DESIGN's bound); the
-/// finish buffers are one `PairRanges` (two `f32`) per pair and the larger of the pair values
-/// and two markers × markers matrices of `f32` as scratch.
+/// finish buffer is one `PairRanges` (two `f32`) per pair.
 #[test]
 fn budget_for_53_markers_is_the_hand_count() {
     let b = budget(53);
@@ -43,7 +42,9 @@ fn budget_for_53_markers_is_the_hand_count() {
     assert_eq!(b.pairs, 53 * 52 / 2);
     assert_eq!(b.pair_table_bytes, 1378 * 112);
     assert_eq!(b.ranges_bytes, 1378 * 2 * 4);
-    // Scratch: two 53 × 53 f32 matrices (spectral segmentation) exceed the 1 378 pair values.
-    assert_eq!(b.scratch_bytes, 2 * 53 * 53 * 4);
+    // No scratch of its own: the spectral segmentation's two 53 × 53 f32 matrices fit in the
+    // spent pair table.
+    assert_eq!(b.scratch_bytes, 0);
+    assert!(2 * 53 * 53 * 4 <= b.pair_table_bytes);
     assert!(b.total_bytes < 192 * 1024, "{} bytes", b.total_bytes);
 }

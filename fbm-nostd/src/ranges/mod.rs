@@ -91,8 +91,10 @@ pub fn cosine(a: &MarkerSample, b: &MarkerSample) -> Option<f32> {
     d.is_finite().then_some(d)
 }
 
-/// Streaming state of one pair: both measures, 112 bytes.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+/// Streaming state of one pair: both measures, 112 bytes (plain bytes, so that a finished
+/// table can serve as the later stages' workspace).
+#[derive(Clone, Copy, Debug, Default, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+#[repr(C)]
 pub struct PairState {
     /// Percentiles of D^E.
     pub e: DualQuantile,

@@ -172,8 +172,9 @@ fn desired(q: u64, count: u32) -> u32 {
 /// Counts stop here (2³¹ samples, eight months at 100 Hz): positions stay within 32.32.
 const MAX_COUNT: u32 = 1 << 31;
 
-/// Lower and upper percentile of one stream of samples (56 bytes).
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Lower and upper percentile of one stream of samples (56 bytes, no padding: plain bytes).
+#[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+#[repr(C)]
 pub struct DualQuantile {
     count: u32,
     /// Early or late layout, see the module documentation (little-endian fields).

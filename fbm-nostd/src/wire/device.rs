@@ -250,7 +250,7 @@ impl<'a, const M: usize, C: Clock> Device<'a, M, C> {
             });
         }
         self.progress(send);
-        let engine = self.engine.as_mut().ok_or(Fault::Protocol)?;
+        let engine = self.engine.take().ok_or(Fault::Protocol)?;
         let t = self.clock.now();
         let model = engine.finish()?;
         self.stats.finish_ticks = self.clock.since(t);

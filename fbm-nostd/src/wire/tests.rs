@@ -54,7 +54,6 @@ const M: usize = 16;
 struct Tables {
     pairs: Vec<PairState>,
     ranges: Vec<PairRanges>,
-    scratch: Vec<f32>,
 }
 
 impl Tables {
@@ -63,14 +62,12 @@ impl Tables {
         Self {
             pairs: std::vec![PairState::EMPTY; n],
             ranges: std::vec![PairRanges::UNKNOWN; n],
-            scratch: std::vec![0.0; crate::scratch_len(M)],
         }
     }
     fn storage(&mut self) -> Storage<'_> {
         Storage {
             pairs: &mut self.pairs,
             ranges: &mut self.ranges,
-            scratch: &mut self.scratch,
         }
     }
 }

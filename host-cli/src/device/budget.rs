@@ -20,8 +20,8 @@ pub struct Budget {
     pub pair_table_bytes: usize,
     /// Final ranges (`pairs × 8`), used by `finish`.
     pub ranges_bytes: usize,
-    /// Scratch of `finish`: the mixture fits' sort buffer or the spectral segmentation's two
-    /// markers × markers matrices, whichever is larger.
+    /// Scratch of `finish` beyond these tables: none, the spent pair table serves (it holds
+    /// more than the mixture fits' sort buffer and the spectral segmentation's matrices).
     pub scratch_bytes: usize,
     /// Per-marker state (tracker and model).
     pub per_marker_bytes: usize,
@@ -44,8 +44,9 @@ pub fn budget(markers: usize) -> Budget {
     let (fixed, per) = fixed_and_per_marker();
     let bpp = size_of::<PairState>();
     let ranges = pairs * size_of::<PairRanges>();
-    let scratch = fbm_nostd::scratch_len(markers) * size_of::<f32>();
+    let scratch = 0;
     debug_assert_eq!(pairs * bpp + ranges + scratch, Storage::bytes(markers));
+    debug_assert!(fbm_nostd::scratch_len(markers) * size_of::<f32>() <= pairs * bpp);
     Budget {
         markers,
         pairs,

@@ -33,7 +33,6 @@ impl Loopback {
         let storage = Storage {
             pairs: Vec::leak(vec![PairState::EMPTY; n]),
             ranges: Vec::leak(vec![PairRanges::UNKNOWN; n]),
-            scratch: Vec::leak(vec![0.0; fbm_nostd::scratch_len(MARKERS)]),
         };
         let mut l = Self {
             device: Device::new(storage, NoClock, 0),

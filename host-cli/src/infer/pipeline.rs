@@ -149,15 +149,10 @@ pub fn infer_with(
 /// model must equal.
 pub fn replay(rec: &Recording, params: &Params) -> Result<Outcome> {
     let n = pairs(rec.markers());
-    let (mut table, mut ranges, mut scratch) = (
-        vec![PairState::EMPTY; n],
-        vec![PairRanges::UNKNOWN; n],
-        vec![0.0f32; fbm_nostd::scratch_len(rec.markers())],
-    );
+    let (mut table, mut ranges) = (vec![PairState::EMPTY; n], vec![PairRanges::UNKNOWN; n]);
     let storage = fbm_nostd::engine::Storage {
         pairs: &mut table,
         ranges: &mut ranges,
-        scratch: &mut scratch,
     };
     let mut engine = Box::new(fbm_nostd::Engine::<HOST_CAPACITY>::new(
         *params,
@@ -168,6 +163,5 @@ pub fn replay(rec: &Recording, params: &Params) -> Result<Outcome> {
         engine.push_frame(frame)?;
     }
     let model = Box::new(engine.finish()?);
-    drop(engine);
     Ok(Outcome { model, ranges })
 }
