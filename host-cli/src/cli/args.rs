@@ -280,6 +280,16 @@ fn parse_frames_arg(s: &str) -> Result<(usize, usize), String> {
 }
 
 impl SelectArgs {
+    /// Reads every file of `files`, applies the selection to each, and pools them in order
+    /// (one recording is itself).
+    pub(crate) fn load_all(&self, files: &[PathBuf], quiet: bool) -> Result<Recording> {
+        let recs = files
+            .iter()
+            .map(|f| Ok((f.display().to_string(), self.load(f, quiet)?)))
+            .collect::<Result<Vec<_>>>()?;
+        fbm::formats::pool::pool(recs)
+    }
+
     /// Reads `file` (a progress bar unless `quiet`) and applies the selection.
     pub(crate) fn load(&self, file: &Path, quiet: bool) -> Result<Recording> {
         let bar = progress(quiet, "reading");

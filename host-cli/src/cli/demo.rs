@@ -31,7 +31,7 @@ pub(crate) fn run(out: &Path) -> Result<()> {
         let trc_path = out.join(format!("{name}.trc"));
         let truth_path = out.join(format!("{name}.truth.json"));
         let (rec, truth) = write_synth(&o, &trc_path, Some(&truth_path))?;
-        let got = infer(&trc_path, &rec, &settings, true)?;
+        let got = infer(&[&trc_path], &rec, &settings, true)?;
         let model_path = out.join(format!("{name}.model.json"));
         write_atomic(&model_path, &json_bytes(&got.model)?)?;
         let svg = out.join(format!("{name}.skeleton.svg"));

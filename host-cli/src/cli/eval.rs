@@ -12,8 +12,9 @@ use std::path::PathBuf;
 /// The arguments of `eval`.
 #[derive(Args, Debug)]
 pub(crate) struct EvalArgs {
-    /// Recording.
-    file: PathBuf,
+    /// Recording; several of one subject are pooled (as `fbm infer`).
+    #[arg(required = true, num_args = 1..)]
+    files: Vec<PathBuf>,
     #[command(flatten)]
     select: SelectArgs,
     /// Truth JSON (`segments`, `parents`, `ignore`).
@@ -28,8 +29,8 @@ impl EvalArgs {
     pub(crate) fn run(&self, quiet: bool) -> Result<()> {
         let settings = self.params.settings()?;
         let truth = read_truth(&self.truth)?;
-        let rec = self.select.load(&self.file, quiet)?;
-        let model = super::infer::infer(&self.file, &rec, &settings, quiet)?.model;
+        let rec = self.select.load_all(&self.files, quiet)?;
+        let model = super::infer::infer(&self.files, &rec, &settings, quiet)?.model;
         emit(&tree_text(&model));
         emit(&score_text(&eval::score(&model, &truth)));
         Ok(())

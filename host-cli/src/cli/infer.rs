@@ -18,8 +18,10 @@ use std::path::{Path, PathBuf};
 /// The arguments of `infer` and `replay`.
 #[derive(Args, Debug)]
 pub(crate) struct InferArgs {
-    /// Recording (.c3d, .trc, .csv/.tsv).
-    pub(crate) file: PathBuf,
+    /// Recording (.c3d, .trc, .csv/.tsv); several of one subject are pooled (markers matched
+    /// by label, frames in order), so a range-of-motion trial separates what a walk merges.
+    #[arg(required = true, num_args = 1..)]
+    pub(crate) files: Vec<PathBuf>,
     #[command(flatten)]
     pub(crate) select: SelectArgs,
     /// Write the fbm-model/1 JSON here.
@@ -58,8 +60,8 @@ impl InferArgs {
     pub(crate) fn infer(&self, quiet: bool) -> Result<()> {
         self.check_outputs()?;
         let settings = self.params.settings()?;
-        let rec = self.select.load(&self.file, quiet)?;
-        let got = infer(&self.file, &rec, &settings, quiet)?;
+        let rec = self.select.load_all(&self.files, quiet)?;
+        let got = infer(&self.files, &rec, &settings, quiet)?;
         self.write(&got, &rec)
     }
 
@@ -67,8 +69,8 @@ impl InferArgs {
     pub(crate) fn replay(&self, quiet: bool) -> Result<()> {
         self.check_outputs()?;
         let settings = self.params.settings()?;
-        let rec = self.select.load(&self.file, quiet)?;
-        let got = replay(&self.file, &rec, &settings)?;
+        let rec = self.select.load_all(&self.files, quiet)?;
+        let got = replay(&self.files, &rec, &settings)?;
         self.write(&got, &rec)
     }
 
@@ -102,10 +104,11 @@ impl CheckArgs {
         let settings = self.params.settings()?;
         let want = read_json(&self.expected)?;
         let rec = self.select.load(&self.file, quiet)?;
+        let files = [&self.file];
         let model = if self.replay {
-            replay(&self.file, &rec, &settings)?.model
+            replay(&files, &rec, &settings)?.model
         } else {
-            infer(&self.file, &rec, &settings, quiet)?.model
+            infer(&files, &rec, &settings, quiet)?.model
         };
         // Through text, as the golden file was: f32 values compare by their printed form.
         let got: serde_json::Value = serde_json::from_slice(&json_bytes(&model)?)?;
@@ -135,9 +138,18 @@ fn read_json(path: &Path) -> Result<serde_json::Value> {
     serde_json::from_str(&text).with_context(|| format!("{}: not JSON", path.display()))
 }
 
+/// The files as a message names them.
+fn shown<P: AsRef<Path>>(files: &[P]) -> String {
+    let names: Vec<String> = files
+        .iter()
+        .map(|f| f.as_ref().display().to_string())
+        .collect();
+    names.join(" + ")
+}
+
 /// Runs inference in the settings' mode and returns the model document.
-pub(crate) fn infer(
-    file: &Path,
+pub(crate) fn infer<P: AsRef<Path>>(
+    files: &[P],
     rec: &Recording,
     settings: &Settings,
     quiet: bool,
@@ -145,20 +157,24 @@ pub(crate) fn infer(
     let p = settings.params(rec)?;
     let bar = progress(quiet, "ranges");
     let out = pipeline::infer_with(rec, &p, settings.mode, &bar)
-        .with_context(|| format!("{}: inference failed", file.display()))?;
+        .with_context(|| format!("{}: inference failed", shown(files)))?;
     Ok(Inferred {
-        model: document(file, &out.model, rec, &p, settings.mode),
+        model: document(files, &out.model, rec, &p, settings.mode),
         ranges: out.ranges,
     })
 }
 
 /// Replays the recording through the engine, as a device: the model a device must equal.
-pub(crate) fn replay(file: &Path, rec: &Recording, settings: &Settings) -> Result<Inferred> {
+pub(crate) fn replay<P: AsRef<Path>>(
+    files: &[P],
+    rec: &Recording,
+    settings: &Settings,
+) -> Result<Inferred> {
     let p = settings.params(rec)?;
-    let out = pipeline::replay(rec, &p)
-        .with_context(|| format!("{}: inference failed", file.display()))?;
+    let out =
+        pipeline::replay(rec, &p).with_context(|| format!("{}: inference failed", shown(files)))?;
     Ok(Inferred {
-        model: document(file, &out.model, rec, &p, Mode::Streaming),
+        model: document(files, &out.model, rec, &p, Mode::Streaming),
         ranges: out.ranges,
     })
 }

@@ -90,7 +90,7 @@ impl StreamArgs {
                 .with_context(|| format!("{port}: cannot open the serial port"))?;
             session::run(&mut IoLink(dev), &rec, &p, wait, &bar).map_err(fail)?
         };
-        let model = document(&self.file, &s.model, &rec, &p, Mode::Streaming);
+        let model = document(&[&self.file], &s.model, &rec, &p, Mode::Streaming);
         if let Some(o) = &self.output {
             write_atomic(o, &json_bytes(&model)?)?;
         }

@@ -5,7 +5,7 @@ use clap::Args;
 use fbm::formats::recording::Recording;
 use fbm::formats::{c3d_write, csv, trc, write_atomic};
 use fbm::infer::settings::parse_axis;
-use fbm::study::synth::{self, RigKind, SynthOptions, Truth};
+use fbm::study::synth::{self, Motion, RigKind, SynthOptions, Truth};
 use fbm_nostd::params::SignedAxis;
 use std::path::{Path, PathBuf};
 
@@ -36,6 +36,10 @@ pub(crate) struct SynthArgs {
     /// Up axis of the written coordinates: x, y, z, -x, -y or -z.
     #[arg(long, default_value = "y", value_parser = parse_axis, allow_hyphen_values = true)]
     up: SignedAxis,
+    /// How much the joints move: full (a range-of-motion trial) or walk (elbows and wrists
+    /// hardly move).
+    #[arg(long, value_enum, default_value = "full")]
+    motion: Motion,
     /// Output recording (.trc, .c3d or .csv, by extension).
     #[arg(short, long)]
     output: PathBuf,
@@ -56,6 +60,7 @@ impl SynthArgs {
             soft: self.soft,
             seed: self.seed,
             up: self.up,
+            motion: self.motion,
         };
         o.validate()?;
         let (rec, _) = write_synth(&o, &self.output, self.truth.as_deref())?;

@@ -4,6 +4,7 @@
 pub mod c3d;
 pub mod c3d_write;
 pub mod csv;
+pub mod pool;
 pub mod recording;
 pub mod trc;
 

@@ -201,19 +201,25 @@ fn single_marker_warning(
     Some(text)
 }
 
-/// The document of `model`, inferred from the recording at `file` (named by its file name).
-pub fn document(
-    file: &std::path::Path,
+/// The document of `model`, inferred from the recordings at `files` (pooled when several),
+/// named by their file names joined with ` + `.
+pub fn document<P: AsRef<std::path::Path>>(
+    files: &[P],
     model: &HostModel,
     rec: &Recording,
     p: &Params,
     mode: Mode,
 ) -> ModelJson {
-    let name = file
-        .file_name()
-        .and_then(|n| n.to_str())
-        .unwrap_or("recording");
-    to_json(model, rec, name, p, mode)
+    let names: Vec<&str> = files
+        .iter()
+        .map(|f| {
+            f.as_ref()
+                .file_name()
+                .and_then(|n| n.to_str())
+                .unwrap_or("recording")
+        })
+        .collect();
+    to_json(model, rec, &names.join(" + "), p, mode)
 }
 
 /// Builds the JSON document of a model.

@@ -28,6 +28,30 @@ pub enum RigKind {
     Arm,
 }
 
+/// How much the joints move.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum, Serialize, Deserialize)]
+pub enum Motion {
+    /// Every joint through its range of motion (a range-of-motion trial).
+    #[default]
+    Full,
+    /// As in a walk: elbows and wrists (forearms and hands) hardly move, the rest does.
+    Walk,
+}
+
+/// Share of its range of motion a still joint moves through in a [`Motion::Walk`].
+const STILL: f64 = 0.03;
+
+impl Motion {
+    /// The factor of segment `name`'s range of motion.
+    fn factor(self, name: &str) -> f64 {
+        let still = name.ends_with("_forearm") || name.ends_with("_hand");
+        match self {
+            Motion::Walk if still => STILL,
+            _ => 1.0,
+        }
+    }
+}
+
 impl RigKind {
     /// The rig definition.
     pub fn rig(self) -> Rig {
@@ -58,6 +82,8 @@ pub struct SynthOptions {
     pub seed: u64,
     /// Up axis of the written coordinates (+Z or +Y).
     pub up: SignedAxis,
+    /// How much the joints move.
+    pub motion: Motion,
 }
 
 impl Default for SynthOptions {
@@ -71,6 +97,7 @@ impl Default for SynthOptions {
             soft: 2.0,
             seed: 1,
             up: SignedAxis::Z,
+            motion: Motion::Full,
         }
     }
 }
@@ -217,7 +244,8 @@ pub fn generate(o: &SynthOptions) -> (Recording, Truth) {
         let mut frames_p: Vec<[f64; 3]> = Vec::with_capacity(rig.segments.len());
         for (s, seg) in rig.segments.iter().enumerate() {
             let w = &joint_waves[s];
-            let angles = [0, 1, 2].map(|d| seg.rest[d] + seg.rom[d] * env * w[d].at(t));
+            let rom = o.motion.factor(&seg.name);
+            let angles = [0, 1, 2].map(|d| seg.rest[d] + rom * seg.rom[d] * env * w[d].at(t));
             let local = rot(angles);
             let (r, p) = match seg.parent {
                 None => {
