@@ -272,6 +272,33 @@ fn median_speed<const M: usize>(s: &MarkerSummary<M>, used: &[u16], scratch: &mu
     percentile_type7(n as u32, 0.5, |i| v[i as usize])
 }
 
+/// Each segment's confidence and merge ratio, and a warning for each that may hold two.
+fn assess<const M: usize>(model: &mut Model<M>, cl: &Clusters, r: &RangeMatrix, work: &mut [f32]) {
+    let k = cl.seeds.len();
+    for g in 0..k {
+        let mut members: heapless::Vec<u16, M> = heapless::Vec::new();
+        for &i in cl.order {
+            if cl.cluster_of[i as usize] == g as u16 {
+                let _ = members.push(i);
+            }
+        }
+        let within = spectral::nearest_within::<M>(r, &members);
+        let closest = (0..k)
+            .filter(|&h| h != g)
+            .map(|h| spanning::cost(cl, r, g as u16, h as u16))
+            .fold(f32::INFINITY, f32::min);
+        let ratio = spectral::merge_ratio::<M>(r, &members, work);
+        let known = within.is_finite() && closest.is_finite() && closest > 0.0;
+        if let Some(seg) = model.segments.get_mut(g) {
+            seg.confidence = known.then(|| (1.0 - within / closest).clamp(0.0, 1.0));
+            seg.merge_ratio = ratio.is_finite().then_some(ratio);
+        }
+        if ratio >= spectral::MAY_HOLD_TWO {
+            model.warn(Warning::MayHoldTwo { segment: g as u16 });
+        }
+    }
+}
+
 /// Segments, parents and segment records.
 fn build_tree<const M: usize>(
     model: &mut Model<M>,
@@ -314,8 +341,11 @@ fn build_tree<const M: usize>(
             parent: None,
             extended: heapless::Vec::new(),
             size: size as u16,
+            confidence: None,
+            merge_ratio: None,
         });
     }
+    assess(model, &cl, r, work);
     let mut dropped = [0u16; M];
     let on_link = |c: usize, link: parents::Link| {
         if let Some(seg) = model.segments.get_mut(c) {

@@ -75,6 +75,12 @@ pub enum Warning {
         /// Segment id.
         segment: u16,
     },
+    /// A segment's markers fall into two groups further apart than a segment's own soft
+    /// tissue explains: it may hold two segments whose joint hardly moved.
+    MayHoldTwo {
+        /// Segment id.
+        segment: u16,
+    },
 }
 
 /// One body segment (a sibling cluster).
@@ -89,6 +95,14 @@ pub struct Segment {
     pub extended: heapless::Vec<u16, MAX_EXTENDED>,
     /// Number of markers.
     pub size: u16,
+    /// How clearly the segment stands apart, 0–1: 1 − (median of its markers' nearest
+    /// within-segment R^E) ÷ (its joining cost to the closest other segment); `None` for a
+    /// single marker or a lone segment.
+    pub confidence: Option<f32>,
+    /// Top average-linkage merge of its markers ÷ the median of their nearest within-segment
+    /// R^E ([`crate::spectral::merge_ratio`]); `None` below 3 markers. At
+    /// [`crate::spectral::MAY_HOLD_TWO`] or more the segment may hold two.
+    pub merge_ratio: Option<f32>,
 }
 
 /// The result of inference for up to `M` markers.
@@ -186,7 +200,9 @@ impl<const M: usize> Model<M> {
         let marker = |i: u16| (i as usize) < m;
         let warning_ok = |w: &Warning| match *w {
             Warning::LowVisibility { marker: i } => marker(i),
-            Warning::ExtendedTruncated { segment } => (segment as usize) < g,
+            Warning::ExtendedTruncated { segment } | Warning::MayHoldTwo { segment } => {
+                (segment as usize) < g
+            }
             _ => true,
         };
         m <= M

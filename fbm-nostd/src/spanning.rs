@@ -13,8 +13,8 @@ use crate::ranges::RangeMatrix;
 /// Cross pairs whose ranges make a joining cost.
 const CLOSEST: usize = 3;
 
-/// The joining cost of segments `g` and `h`: mean of the [`CLOSEST`] smallest cross ranges.
-fn cost(cl: &Clusters, r: &RangeMatrix, g: u16, h: u16) -> f32 {
+/// The joining cost of segments `g` and `h`: mean of the three smallest cross ranges.
+pub fn cost(cl: &Clusters, r: &RangeMatrix, g: u16, h: u16) -> f32 {
     let mut best = [f32::INFINITY; CLOSEST];
     for &i in cl.order.iter().filter(|&&i| cl.cluster_of[i as usize] == g) {
         for &j in cl.order.iter().filter(|&&j| cl.cluster_of[j as usize] == h) {

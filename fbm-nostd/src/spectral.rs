@@ -29,6 +29,11 @@ pub const fn workspace_len(n: usize) -> usize {
 /// The smallest local scale, mm (computed points can be rigid to float precision).
 const MIN_SCALE: f32 = 1e-3;
 
+/// A segment whose [`merge_ratio`] reaches this may hold two (`../shared/SEGMENTATION.md`:
+/// 14 of 20 true merges flagged, 7 false alarms, none on generated rigs; chosen on those
+/// clusters, so expect fewer hits on new data).
+pub const MAY_HOLD_TWO: f32 = 2.15;
+
 /// Lloyd iterations of k-means at most.
 const KMEANS_ITERATIONS: usize = 100;
 
@@ -299,13 +304,7 @@ fn nearest_median<const M: usize>(r: &[f32], n: usize, members: &[u16]) -> f32 {
             .map(|&y| r[x as usize * n + y as usize])
             .fold(f32::INFINITY, f32::min);
     }
-    let v = &mut near[..m];
-    v.sort_unstable_by(f32::total_cmp);
-    if m % 2 == 1 {
-        v[m / 2]
-    } else {
-        0.5 * (v[m / 2 - 1] + v[m / 2])
-    }
+    median(&mut near[..m])
 }
 
 /// The last merge of average linkage on `members` (at least 3, at most 64): its height, and
@@ -364,6 +363,54 @@ fn top_merge<const M: usize>(
     last
 }
 
+/// The merge ratio of the markers `members` (3 to 64 of them): the top merge height of their
+/// average-linkage dendrogram on R^E ÷ the median of their nearest ranges to each other.
+/// NaN when it cannot be computed (fewer than 3 markers, too short `work`: 2·m² floats).
+pub fn merge_ratio<const M: usize>(r: &RangeMatrix, members: &[u16], work: &mut [f32]) -> f32 {
+    let m = members.len();
+    if !(3..=64).contains(&m) || m > M || work.len() < workspace_len(m) {
+        return f32::NAN;
+    }
+    let (local, d) = work[..workspace_len(m)].split_at_mut(m * m);
+    fill_ranges(members, r, m, local);
+    let mut all = [0u16; M];
+    for (i, x) in all.iter_mut().enumerate().take(m) {
+        *x = i as u16;
+    }
+    let near = nearest_median::<M>(local, m, &all[..m]);
+    match top_merge::<M>(local, m, &all[..m], d) {
+        Some((h, _)) if near > 0.0 => h / near,
+        _ => f32::NAN,
+    }
+}
+
+/// The median of the nearest within-group R^E of the markers `members` (at least 2).
+pub fn nearest_within<const M: usize>(r: &RangeMatrix, members: &[u16]) -> f32 {
+    let m = members.len().min(M);
+    if m < 2 {
+        return f32::NAN;
+    }
+    let mut near = [0.0f32; M];
+    for (i, &x) in members.iter().take(m).enumerate() {
+        near[i] = members
+            .iter()
+            .filter(|&&y| y != x)
+            .map(|&y| r.get(x as usize, y as usize).e)
+            .fold(f32::INFINITY, f32::min);
+    }
+    median(&mut near[..m])
+}
+
+fn median(v: &mut [f32]) -> f32 {
+    let m = v.len();
+    v.sort_unstable_by(f32::total_cmp);
+    if m % 2 == 1 {
+        v[m / 2]
+    } else {
+        0.5 * (v[m / 2 - 1] + v[m / 2])
+    }
+}
+
 /// Renumbers clusters in TDCB order of their first marker; writes `cluster_of` and `seeds`.
 fn number(
     order: &[u16],
@@ -390,4 +437,67 @@ fn number(
         count += 1;
     }
     count
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ranges::PairRanges;
+    extern crate std;
+    use std::vec::Vec;
+
+    /// Ranges of markers in `groups` (group of each marker): a few mm within a group (varied,
+    /// as soft tissue makes them), `far` mm across.
+    fn table(groups: &[u16], far: f32) -> Vec<PairRanges> {
+        let m = groups.len();
+        let mut t = std::vec![PairRanges { e: far, c: far }; crate::pairs(m)];
+        for a in 0..m {
+            for b in a + 1..m {
+                if groups[a] == groups[b] {
+                    let e = 2.0 + ((a * 7 + b * 3) % 5) as f32 * 0.5;
+                    t[crate::pair_index(m, a, b)] = PairRanges { e, c: e };
+                }
+            }
+        }
+        t
+    }
+
+    #[test]
+    fn three_rigid_groups_are_three_segments_numbered_from_the_top() {
+        let groups = [2u16, 0, 1, 0, 2, 1, 0, 1, 2, 2];
+        let t = table(&groups, 60.0);
+        let r = RangeMatrix::new(groups.len(), &t).unwrap();
+        // TDCB order: marker 1 first, so its group is segment 0.
+        let order: Vec<u16> = [1u16, 0, 2, 3, 4, 5, 6, 7, 8, 9].to_vec();
+        let mut work = std::vec![0.0f32; workspace_len(10)];
+        let (mut of, mut seeds) = ([0u16; 10], [0u16; 10]);
+        let s = Spectral {
+            scale_neighbour: 2,
+            split_ratio: 4.0,
+        };
+        let k = segments::<16>(&order, &r, &s, &mut work, &mut of, &mut seeds);
+        assert_eq!(k, 3);
+        assert_eq!(&seeds[..3], &[1, 0, 2]);
+        for (x, &g) in groups.iter().enumerate() {
+            let want = [0u16, 2, 1][g as usize];
+            assert_eq!(of[x], want, "marker {x}");
+        }
+        // Too short storage: nothing.
+        assert_eq!(
+            segments::<16>(&order, &r, &s, &mut work[..10], &mut of, &mut seeds),
+            0
+        );
+    }
+
+    #[test]
+    fn a_cluster_of_two_groups_has_a_high_merge_ratio() {
+        let groups = [0u16, 0, 0, 1, 1, 1];
+        let t = table(&groups, 20.0);
+        let r = RangeMatrix::new(6, &t).unwrap();
+        let mut work = std::vec![0.0f32; workspace_len(6)];
+        let two = merge_ratio::<8>(&r, &[0, 1, 2, 3, 4, 5], &mut work);
+        let one = merge_ratio::<8>(&r, &[0, 1, 2], &mut work);
+        assert!(two > MAY_HOLD_TWO && one < MAY_HOLD_TWO, "{two} {one}");
+        assert!(merge_ratio::<8>(&r, &[0, 1], &mut work).is_nan());
+    }
 }

@@ -93,6 +93,12 @@ pub struct SegmentJson {
     pub extended: Vec<String>,
     /// Joint with the parent (not computed yet: always `null`).
     pub joint: Option<serde_json::Value>,
+    /// How clearly the segment stands apart from the closest other, 0–1 (`null` for a single
+    /// marker): 1 − its markers' typical nearest range ÷ its joining cost to that segment.
+    pub confidence: Option<f32>,
+    /// Its markers' top average-linkage merge ÷ their typical nearest range (`null` below 3
+    /// markers); from 2.15 on the segment may hold two.
+    pub merge_ratio: Option<f32>,
 }
 
 /// An excluded marker.
@@ -161,7 +167,28 @@ pub fn warning_text(w: &Warning, labels: &[String]) -> String {
         Warning::SteadyFrameFilled { markers } => format!("{markers} markers missing in the steady frame were filled from their nearest frame"),
         Warning::UnknownPairs { pairs } => format!("{pairs} marker pairs share fewer than 16 samples and were treated as unrelated"),
         Warning::ExtendedTruncated { segment } => format!("extended set of segment {segment} was truncated"),
+        Warning::MayHoldTwo { segment } => format!("segment {segment} may hold two segments"),
     }
+}
+
+/// The sentence of a segment that may hold two: which, how clearly, and what to record.
+fn may_hold_two(model: &HostModel, labels: &[String], g: u16) -> String {
+    let names: Vec<&str> = model
+        .members(g)
+        .map(|i| labels.get(i as usize).map_or("?", String::as_str))
+        .collect();
+    let ratio = model
+        .segments
+        .get(g as usize)
+        .and_then(|s| s.merge_ratio)
+        .unwrap_or(f32::NAN);
+    format!(
+        "segment {g} ({}) may hold two segments whose joint hardly moved in this recording: its \
+         markers fall into two groups {ratio:.1} times further apart than its own soft tissue \
+         explains; record a trial with motion at that joint (a range-of-motion trial) and infer \
+         both together (fbm infer this.c3d rom.c3d)",
+        names.join(" ")
+    )
 }
 
 /// One sentence naming all segments of a single marker (one line each would bury the rest), with
@@ -242,6 +269,8 @@ pub fn to_json(
             parent: s.parent,
             extended: s.extended.iter().map(|&i| name(i)).collect(),
             joint: None,
+            confidence: s.confidence,
+            merge_ratio: s.merge_ratio,
         })
         .collect();
     let excluded: Vec<Excluded> = (0..model.markers)
@@ -264,10 +293,19 @@ pub fn to_json(
     let mut warnings: Vec<String> = model
         .warnings
         .iter()
-        .filter(|w| !matches!(w, Warning::SingleMarkerSegments { .. }))
+        .filter(|w| {
+            !matches!(
+                w,
+                Warning::SingleMarkerSegments { .. } | Warning::MayHoldTwo { .. }
+            )
+        })
         .map(|w| warning_text(w, labels))
         .collect();
     warnings.extend(single_marker_warning(model, labels, p.segmentation));
+    warnings.extend(model.warnings.iter().filter_map(|w| match *w {
+        Warning::MayHoldTwo { segment } => Some(may_hold_two(model, labels, segment)),
+        _ => None,
+    }));
     if model.warnings_dropped > 0 {
         warnings.push(format!("{} more warnings not kept", model.warnings_dropped));
     }
