@@ -56,6 +56,9 @@ impl<'a, const M: usize> Engine<'a, M> {
     /// An engine for `markers` markers; clears `storage`.
     pub fn new(params: Params, markers: usize, storage: Storage<'a>) -> Result<Self, Error> {
         params.validate()?;
+        if params.statistic != crate::params::Statistic::Range {
+            return Err(Error::InvalidParameter(crate::error::Invalid::Statistic));
+        }
         storage.check(markers)?;
         let tracker = Tracker::new(markers, params.min_visibility)?;
         let n = crate::pairs(markers);

@@ -31,6 +31,8 @@ pub enum Invalid {
     ScaleNeighbour,
     /// A split ratio that is negative or not finite.
     SplitRatio,
+    /// A statistic the streaming core does not compute.
+    Statistic,
 }
 
 impl fmt::Display for Invalid {
@@ -48,6 +50,9 @@ impl fmt::Display for Invalid {
             Invalid::MinCommon => "min_common must be >= 2",
             Invalid::ScaleNeighbour => "--scale-neighbour must be in 1..=8",
             Invalid::SplitRatio => "--split-ratio must be finite and >= 0",
+            Invalid::Statistic => {
+                "the distance SD (--method kirk|variance) is computed in exact mode only"
+            }
         })
     }
 }

@@ -49,6 +49,19 @@ pub enum Segmentation {
     Spectral,
 }
 
+/// Which statistic of each pair's distance stands for R^E.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
+pub enum Statistic {
+    /// The percentile range (paper eq. 2), as the streaming core computes it.
+    Range,
+    /// 4 × the standard deviation of the distance (Kirk et al. 2005; the factor puts it on
+    /// the scale of a range for the motion check; the clustering is scale-free). Computed by
+    /// the host's exact mode only: the streaming core refuses it.
+    Sd,
+}
+
 /// How segments get their parents.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -157,6 +170,8 @@ pub struct Params {
     pub buckets: u8,
     /// Fewest common samples for a finite range.
     pub min_common: u32,
+    /// Which statistic of the distance stands for R^E.
+    pub statistic: Statistic,
     /// How markers are grouped into segments.
     pub segmentation: Segmentation,
     /// How segments get their parents.
@@ -207,6 +222,7 @@ impl Params {
         buckets: 10,
         min_common: 16,
         stride: 1,
+        statistic: Statistic::Range,
         segmentation: Segmentation::Spectral,
         tree: Tree::Spanning,
         scale_neighbour: 2,

@@ -23,7 +23,12 @@ fn failed(r: &std::process::Output) -> String {
 #[test]
 fn every_model_reproduces_itself_from_its_own_json() {
     let file = fixture("arm.trc");
-    let cases: [(&str, &[&str]); 5] = [
+    let cases: [(&str, &[&str]); 7] = [
+        ("kirk", &["--method", "kirk"]),
+        (
+            "threshold",
+            &["--segmentation", "threshold", "--tree", "voting"],
+        ),
         ("default", &[]),
         ("paper", &["--paper"]),
         ("fixed", &["--t-r", "30", "--t-c", "2.5"]),
@@ -70,7 +75,15 @@ fn every_model_reproduces_itself_from_its_own_json() {
                 (p["mode"].as_str(), p["stride"].as_u64()),
                 (Some("streaming"), Some(4))
             ),
-            "paper" => assert_eq!(p["gmm_domain"], "linear"),
+            "paper" => assert_eq!(
+                (p["gmm_domain"].as_str(), p["segmentation"].as_str()),
+                (Some("linear"), Some("threshold"))
+            ),
+            "kirk" => assert_eq!(
+                (p["statistic"].as_str(), p["scale_neighbour"].as_u64()),
+                (Some("sd"), Some(3))
+            ),
+            "threshold" => assert_eq!(p["tree"], "voting"),
             "root" => assert_eq!(
                 (p["root_marker"].as_str(), p["up"].as_str()),
                 (Some("BAS1"), Some("-y"))
@@ -78,6 +91,34 @@ fn every_model_reproduces_itself_from_its_own_json() {
             _ => assert!(p["t_r"].is_null() && p["min_common"] == 16),
         }
     }
+}
+
+#[test]
+fn the_distance_sd_is_refused_in_streaming_with_the_reason() {
+    let file = fixture("arm.trc");
+    let e = failed(&fbm(&[
+        "infer",
+        file.to_str().unwrap(),
+        "--method",
+        "kirk",
+        "--streaming",
+    ]));
+    assert!(e.contains("exact mode only"), "{e}");
+    let e = failed(&fbm(&[
+        "replay",
+        file.to_str().unwrap(),
+        "--statistic",
+        "sd",
+    ]));
+    assert!(e.contains("exact mode only"), "{e}");
+    let e = failed(&fbm(&[
+        "infer",
+        file.to_str().unwrap(),
+        "--method",
+        "kirk",
+        "--paper",
+    ]));
+    assert!(e.contains("cannot be used with"), "{e}");
 }
 
 #[test]

@@ -156,3 +156,32 @@ fn real_c3d_files_match_an_independent_decode() {
         );
     }
 }
+
+/// The default beats the paper and every peer on the mean ARI of the labelled motion trials
+/// (docs/EVALUATION.md has the whole table).
+#[test]
+fn the_default_beats_the_paper_and_the_peers_on_the_mean() {
+    use fbm::infer::settings::Method;
+    use fbm::study::suite::run;
+    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data");
+    if !data.is_dir() {
+        println!(
+            "NOTICE: {} not found; method comparison skipped",
+            data.display()
+        );
+        return;
+    }
+    let trials: Vec<_> = labelled_recordings(&data)
+        .into_iter()
+        .filter(|(p, _)| !p.to_string_lossy().to_ascii_lowercase().contains("static"))
+        .map(|(p, t)| (read_recording(&p).unwrap(), read_truth(&t).unwrap()))
+        .collect();
+    let mean =
+        |m: Method| trials.iter().map(|(r, t)| run(m, r, t).ari).sum::<f64>() / trials.len() as f64;
+    let fbm = mean(Method::Fbm);
+    for other in Method::ALL.into_iter().filter(|&m| m != Method::Fbm) {
+        let o = mean(other);
+        println!("{}: mean ARI {o:.3} (fbm {fbm:.3})", other.name());
+        assert!(fbm > o, "{} {o:.3} >= fbm {fbm:.3}", other.name());
+    }
+}

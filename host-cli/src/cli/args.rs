@@ -7,8 +7,10 @@ use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 use fbm::formats::read_recording_with;
 use fbm::formats::recording::{parse_frames, Recording, Selection};
-use fbm::infer::settings::{parse_up, Mode, Settings};
-use fbm_nostd::params::{CoherenceRule, Crossing, Domain, Params, Segmentation, Tree, Up};
+use fbm::infer::settings::{parse_up, Method, Mode, Settings};
+use fbm_nostd::params::{
+    CoherenceRule, Crossing, Domain, Params, Segmentation, Statistic, Tree, Up,
+};
 use std::path::{Path, PathBuf};
 
 /// `--gmm-domain`.
@@ -45,6 +47,24 @@ pub(crate) enum SegmentationArg {
     Threshold,
     /// Local-scale spectral clustering of R^E with a gap split.
     Spectral,
+}
+
+/// `--statistic`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub(crate) enum StatisticArg {
+    /// The percentile range of the distance (paper eq. 2).
+    Range,
+    /// 4 × the SD of the distance (exact mode only).
+    Sd,
+}
+
+impl StatisticArg {
+    const fn of(s: Statistic) -> Self {
+        match s {
+            Statistic::Range => Self::Range,
+            Statistic::Sd => Self::Sd,
+        }
+    }
 }
 
 /// `--tree`.
@@ -141,6 +161,13 @@ pub(crate) struct ParamArgs {
     /// threshold clustering, parent voting.
     #[arg(long, help_heading = "Thresholds")]
     pub(crate) paper: bool,
+    /// A whole method: FBM's default, its threshold variant, the paper, or a peer (Kirk et al.
+    /// 2005; a distance-variance threshold). Sets the segment, tree and threshold choices.
+    #[arg(long, value_enum, help_heading = "Segments", conflicts_with_all = ["paper", "segmentation", "tree", "statistic", "scale_neighbour", "split_ratio"])]
+    pub(crate) method: Option<Method>,
+    /// Which statistic of each pair's distance stands for R^E.
+    #[arg(long, value_enum, default_value_t = StatisticArg::of(D.statistic), help_heading = "Segments")]
+    pub(crate) statistic: StatisticArg,
     /// How markers are grouped into segments.
     #[arg(long, value_enum, default_value_t = SegmentationArg::of(D.segmentation), help_heading = "Segments")]
     pub(crate) segmentation: SegmentationArg,
@@ -221,16 +248,20 @@ impl ParamArgs {
             },
             scale_neighbour: self.scale_neighbour,
             split_ratio: self.split_ratio,
+            statistic: match self.statistic {
+                StatisticArg::Range => Statistic::Range,
+                StatisticArg::Sd => Statistic::Sd,
+            },
             // Not flags: the documented defaults.
             levels_e: d.levels_e,
             levels_c: d.levels_c,
             buckets: d.buckets,
             min_common: d.min_common,
         };
-        if self.paper {
-            s.paper()
-        } else {
-            s
+        match (self.method, self.paper) {
+            (Some(m), _) => m.apply(s),
+            (None, true) => s.paper(),
+            (None, false) => s,
         }
     }
 }

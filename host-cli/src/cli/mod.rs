@@ -82,6 +82,11 @@ enum Command {
     ///
     /// Example: fbm sweep --docs docs --data ../shared/data
     Sweep(sweep::SweepArgs),
+    /// Every method (fbm, fbm-threshold, paper, kirk, variance) on generated rigs and on every
+    /// labelled recording: docs/EVALUATION.md and docs/evaluation.svg.
+    ///
+    /// Example: fbm eval-suite --docs docs --data ../shared/data
+    EvalSuite(sweep::SuiteArgs),
     /// Print a shell completion script.
     ///
     /// Example: fbm completions bash > /etc/bash_completion.d/fbm
@@ -114,6 +119,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Synth(a) => a.run(),
         Command::Eval(a) => a.run(quiet),
         Command::Sweep(a) => a.run(),
+        Command::EvalSuite(a) => a.run(),
         Command::Demo { out } => demo::run(&out),
         Command::Completions { shell } => {
             let mut cmd = <Cli as clap::CommandFactory>::command();

@@ -21,6 +21,30 @@ pub(crate) struct SweepArgs {
     seeds: u64,
 }
 
+/// The arguments of `eval-suite`.
+#[derive(Args, Debug)]
+pub(crate) struct SuiteArgs {
+    /// Folder of the documents.
+    #[arg(long, default_value = "docs")]
+    docs: PathBuf,
+    /// Folder of real recordings with `<file>.truth.json` label maps.
+    #[arg(long, default_value = "../shared/data")]
+    data: PathBuf,
+}
+
+impl SuiteArgs {
+    /// `fbm eval-suite`.
+    pub(crate) fn run(&self) -> Result<()> {
+        fbm::study::suite::eval_suite(&self.docs, &self.data)?;
+        eprintln!(
+            "wrote {} and {}",
+            self.docs.join("EVALUATION.md").display(),
+            self.docs.join("evaluation.svg").display()
+        );
+        Ok(())
+    }
+}
+
 impl SweepArgs {
     /// `fbm sweep`.
     pub(crate) fn run(&self) -> Result<()> {

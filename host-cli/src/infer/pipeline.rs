@@ -5,10 +5,11 @@
 pub use super::settings::Mode;
 use crate::formats::recording::Recording;
 pub use crate::infer::exact::{exact_ranges, exact_ranges_with};
-use anyhow::Result;
+use anyhow::{bail, Result};
+use fbm_nostd::error::Invalid;
 use fbm_nostd::gmm::Join;
 use fbm_nostd::infer::infer_from_ranges_with;
-use fbm_nostd::params::Params;
+use fbm_nostd::params::{Params, Statistic};
 use fbm_nostd::ranges::{self, MarkerSample, PairRanges, PairState, RangeConfig};
 use fbm_nostd::steady::{MarkerSummary, Tracker};
 use fbm_nostd::{pairs, Model};
@@ -90,6 +91,26 @@ pub fn streaming_ranges_with(
     table.iter().map(|s| ranges::finish_pair(&cfg, s)).collect()
 }
 
+/// Standard deviation of every pair's distance over its common frames (two-pass in `f64`,
+/// pairs in table order); unknown (infinite) below `min_common` samples.
+pub fn distance_sd(samples: &[MarkerSample], m: usize, min_common: u32) -> Vec<f32> {
+    let frames: Vec<&[MarkerSample]> = samples.chunks_exact(m.max(1)).collect();
+    (0..pairs(m))
+        .into_par_iter()
+        .map(|p| {
+            let (a, b) = fbm_nostd::pair_at(m, p);
+            let d = || frames.iter().filter_map(|f| ranges::distance(&f[a], &f[b]));
+            let n = d().count();
+            if n < min_common.max(2) as usize {
+                return f32::INFINITY;
+            }
+            let mean = d().map(f64::from).sum::<f64>() / n as f64;
+            let var = d().map(|x| (f64::from(x) - mean).powi(2)).sum::<f64>() / (n - 1) as f64;
+            var.sqrt() as f32
+        })
+        .collect()
+}
+
 /// The marker pass and the ranges of every pair: everything before the stages of
 /// `infer_from_ranges`.
 pub fn prepare(
@@ -109,7 +130,7 @@ pub fn prepare_with(
 ) -> Result<(Box<MarkerSummary<HOST_CAPACITY>>, Vec<PairRanges>)> {
     let (summary, samples) = marker_pass(rec, params)?;
     let m = rec.markers();
-    let ranges = if m < 2 {
+    let mut ranges = if m < 2 {
         Vec::new()
     } else {
         match mode {
@@ -117,6 +138,17 @@ pub fn prepare_with(
             Mode::Streaming => streaming_ranges_with(&samples, m, params, bar),
         }
     };
+    if params.statistic == Statistic::Sd {
+        if mode != Mode::Exact {
+            bail!(fbm_nostd::Error::InvalidParameter(Invalid::Statistic));
+        }
+        for (r, sd) in ranges
+            .iter_mut()
+            .zip(distance_sd(&samples, m, params.min_common))
+        {
+            r.e = 4.0 * sd;
+        }
+    }
     bar.finish_and_clear();
     Ok((summary, ranges))
 }

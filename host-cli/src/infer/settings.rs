@@ -6,7 +6,7 @@
 use crate::formats::recording::Recording;
 use anyhow::{bail, Context, Result};
 use fbm_nostd::params::{
-    CoherenceRule, Crossing, Domain, Levels, Params, Segmentation, SignedAxis, Tree, Up,
+    CoherenceRule, Crossing, Domain, Levels, Params, Segmentation, SignedAxis, Statistic, Tree, Up,
 };
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -65,6 +65,8 @@ pub struct Settings {
     pub t_c: Option<f32>,
     /// Fewest common samples for a finite range.
     pub min_common: u32,
+    /// Which statistic of the distance stands for R^E.
+    pub statistic: Statistic,
     /// How markers are grouped into segments.
     pub segmentation: Segmentation,
     /// How segments get their parents.
@@ -107,6 +109,7 @@ impl Settings {
             buckets,
             min_common,
             stride,
+            statistic,
             segmentation,
             tree,
             scale_neighbour,
@@ -138,6 +141,7 @@ impl Settings {
             t_r,
             t_c,
             min_common,
+            statistic,
             segmentation,
             tree,
             scale_neighbour,
@@ -174,6 +178,7 @@ impl Settings {
             buckets: self.buckets,
             min_common: self.min_common,
             stride: self.stride,
+            statistic: self.statistic,
             segmentation: self.segmentation,
             tree: self.tree,
             scale_neighbour: self.scale_neighbour,
@@ -226,6 +231,84 @@ impl Settings {
                 path.display()
             )
         })
+    }
+}
+
+/// A whole method by name: FBM's default, its threshold variant, the paper, or a peer.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Method {
+    /// FBM's default: spectral segments of R^E with a gap split, a spanning tree.
+    Fbm,
+    /// FBM's thresholds (log GMM, balanced crossing, natural break, calibrated T_C) with the
+    /// paper's threshold clustering and parent voting: the default before spectral segments.
+    FbmThreshold,
+    /// The paper as written (Skurowski & Pawlyta 2016).
+    Paper,
+    /// Kirk et al. 2005: SD of the pair distance, local-scale spectral clustering (third
+    /// neighbour), a minimum spanning tree.
+    Kirk,
+    /// A threshold on the spread (SD, equivalently variance) of the pair distance, the
+    /// paper's clustering and voting.
+    Variance,
+}
+
+impl Method {
+    /// Every method, in the order of the evaluation tables.
+    pub const ALL: [Method; 5] = [
+        Method::Paper,
+        Method::FbmThreshold,
+        Method::Variance,
+        Method::Kirk,
+        Method::Fbm,
+    ];
+
+    /// Its name on the command line and in tables.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Fbm => "fbm",
+            Method::FbmThreshold => "fbm-threshold",
+            Method::Paper => "paper",
+            Method::Kirk => "kirk",
+            Method::Variance => "variance",
+        }
+    }
+
+    /// `base` with this method's choices (mode and orientation kept).
+    pub fn apply(self, base: Settings) -> Settings {
+        let d = Settings::default();
+        let fbm = Settings {
+            statistic: d.statistic,
+            segmentation: d.segmentation,
+            tree: d.tree,
+            scale_neighbour: d.scale_neighbour,
+            split_ratio: d.split_ratio,
+            gmm_domain: d.gmm_domain,
+            crossing: d.crossing,
+            natural_break: d.natural_break,
+            coherence_rule: d.coherence_rule,
+            ..base
+        };
+        match self {
+            Method::Fbm => fbm,
+            Method::FbmThreshold => Settings {
+                segmentation: Segmentation::Threshold,
+                tree: Tree::Voting,
+                ..fbm
+            },
+            Method::Paper => fbm.paper(),
+            Method::Kirk => Settings {
+                statistic: Statistic::Sd,
+                scale_neighbour: 3,
+                split_ratio: 0.0,
+                ..fbm
+            },
+            Method::Variance => Settings {
+                statistic: Statistic::Sd,
+                segmentation: Segmentation::Threshold,
+                tree: Tree::Voting,
+                ..fbm
+            },
+        }
     }
 }
 

@@ -5,7 +5,7 @@
 use crate::formats::recording::Recording;
 use crate::infer::document::to_json;
 use crate::infer::pipeline::{self, HostModel, Mode};
-use crate::infer::settings::Settings;
+use crate::infer::settings::{Method, Settings};
 use crate::study::eval::{score, Score};
 use crate::study::synth::{self, RigKind, SynthOptions, Truth};
 use anyhow::Result;
@@ -23,9 +23,12 @@ pub struct Variant {
 }
 
 /// The variants of `docs/accuracy.md`: the paper, DESIGN §12's log-domain change, this
-/// project's default, and the default with each of its changes undone.
+/// project's default (spectral segments, spanning tree), its threshold stage with the paper's
+/// clustering and voting, and that variant with each threshold change undone (the thresholds
+/// decide the segments only under threshold clustering).
 pub fn variants() -> Vec<Variant> {
     let d = Settings::default();
+    let t = Method::FbmThreshold.apply(d.clone());
     vec![
         Variant {
             name: "paper (linear, weighted o12, eq. 9)",
@@ -39,43 +42,47 @@ pub fn variants() -> Vec<Variant> {
             },
         },
         Variant {
-            name: "fbm default",
-            params: d.clone(),
+            name: "fbm default (spectral segments, spanning tree)",
+            params: d,
         },
         Variant {
-            name: "default, linear domain",
+            name: "fbm thresholds, threshold clustering, voting",
+            params: t.clone(),
+        },
+        Variant {
+            name: "thresholds: linear domain",
             params: Settings {
                 gmm_domain: Domain::Linear,
-                ..d.clone()
+                ..t.clone()
             },
         },
         Variant {
-            name: "default, weighted o12",
+            name: "thresholds: weighted o12",
             params: Settings {
                 crossing: Crossing::Weighted,
-                ..d.clone()
+                ..t.clone()
             },
         },
         Variant {
-            name: "default, no natural break",
+            name: "thresholds: no natural break",
             params: Settings {
                 natural_break: false,
-                ..d.clone()
+                ..t.clone()
             },
         },
         Variant {
-            name: "default, weighted o12, no natural break",
+            name: "thresholds: weighted o12, no natural break",
             params: Settings {
                 crossing: Crossing::Weighted,
                 natural_break: false,
-                ..d.clone()
+                ..t.clone()
             },
         },
         Variant {
-            name: "default, T_C by eq. 9",
+            name: "thresholds: T_C by eq. 9",
             params: Settings {
                 coherence_rule: CoherenceRule::Eq9,
-                ..d
+                ..t
             },
         },
     ]
