@@ -81,6 +81,33 @@ fn candidates(
     best
 }
 
+/// The link of cluster `c` to `parent`: its extended set holds the markers of `candidates`
+/// that belong to the parent and pass both thresholds with `c`'s seed (in that order).
+pub fn link(
+    cl: &Clusters,
+    r: &RangeMatrix,
+    t: &Thresholds,
+    c: usize,
+    parent: u16,
+    candidates: &[u16],
+) -> Link {
+    let mut link = Link {
+        parent,
+        ..Link::default()
+    };
+    if parent == NONE {
+        return link;
+    }
+    let seed = cl.seeds[c] as usize;
+    for &x in candidates {
+        let in_parent = cl.cluster_of[x as usize] == parent;
+        if in_parent && t.related(r, x as usize, seed) && link.extended.push(x).is_err() {
+            link.dropped += 1;
+        }
+    }
+    link
+}
+
 /// Caller-owned working storage of the vote, each at least one entry per cluster.
 #[derive(Debug)]
 pub struct Scratch<'a> {
@@ -147,20 +174,7 @@ pub fn parents(
             }
         }
         parent[c] = winner;
-        let mut link = Link {
-            parent: winner,
-            ..Link::default()
-        };
-        if winner != NONE {
-            let seed = cl.seeds[c] as usize;
-            for &x in &proposed {
-                let in_parent = cl.cluster_of[x as usize] == winner;
-                if in_parent && t.related(r, x as usize, seed) && link.extended.push(x).is_err() {
-                    link.dropped += 1;
-                }
-            }
-        }
-        on_link(c, link);
+        on_link(c, link(cl, r, t, c, winner, &proposed));
     }
 }
 

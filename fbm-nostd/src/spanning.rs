@@ -76,20 +76,7 @@ pub fn spanning<const M: usize>(
         newest = h;
     }
     for (c, &up) in parent.iter().enumerate().take(g) {
-        let mut link = Link {
-            parent: up,
-            ..Link::default()
-        };
-        if up != NONE {
-            let seed = cl.seeds[c] as usize;
-            for &x in cl.order {
-                let mine = cl.cluster_of[x as usize] == up;
-                if mine && t.related(r, x as usize, seed) && link.extended.push(x).is_err() {
-                    link.dropped += 1;
-                }
-            }
-        }
-        on_link(c, link);
+        on_link(c, crate::parents::link(cl, r, t, c, up, cl.order));
     }
 }
 
