@@ -278,10 +278,11 @@ fn split<const M: usize>(
                 m += 1;
             }
         }
-        match top_merge::<M>(r, n, &members[..m], d) {
+        let mut group = [0u16; M];
+        match top_merge::<M>(r, n, &members[..m], d, &mut group) {
             Some((height, cut)) if height > ratio * nearest_median::<M>(r, n, &members[..m]) => {
                 for (i, &x) in members[..m].iter().enumerate() {
-                    if cut & (1u64 << (i % 64)) != 0 && i < 64 {
+                    if group[i] == cut {
                         label[x as usize] = count as u16;
                     }
                 }
@@ -307,16 +308,17 @@ fn nearest_median<const M: usize>(r: &[f32], n: usize, members: &[u16]) -> f32 {
     median(&mut near[..m])
 }
 
-/// The last merge of average linkage on `members` (at least 3, at most 64): its height, and
-/// the members (bits by position in `members`) of one of the two groups it joins.
+/// The last merge of average linkage on `members` (at least 3, at most `M`): its height and
+/// the group (in `group`, by position in `members`) of one of the two sides it joins.
 fn top_merge<const M: usize>(
     r: &[f32],
     n: usize,
     members: &[u16],
     d: &mut [f32],
-) -> Option<(f32, u64)> {
+    group: &mut [u16; M],
+) -> Option<(f32, u16)> {
     let m = members.len();
-    if !(3..=64).contains(&m) {
+    if !(3..=M).contains(&m) {
         return None;
     }
     // d: group distances (m × m); size and bits of each live group.
@@ -326,11 +328,10 @@ fn top_merge<const M: usize>(
         }
     }
     let mut size = [0.0f32; M];
-    let mut bits = [0u64; M];
     let mut live = [false; M];
     for i in 0..m {
         size[i] = 1.0;
-        bits[i] = 1 << i;
+        group[i] = i as u16;
         live[i] = true;
     }
     let mut last = None;
@@ -347,7 +348,7 @@ fn top_merge<const M: usize>(
         if !h.is_finite() {
             return None;
         }
-        last = Some((h, bits[j]));
+        last = Some((h, j as u16));
         // Lance–Williams for average linkage: j joins i.
         for x in 0..m {
             if live[x] && x != i && x != j {
@@ -357,18 +358,25 @@ fn top_merge<const M: usize>(
             }
         }
         size[i] += size[j];
-        bits[i] |= bits[j];
+        // The side joined last keeps j's label (the cut); every other merge relabels.
+        if live.iter().take(m).filter(|&&l| l).count() > 2 {
+            for g in group.iter_mut().take(m) {
+                if *g == j as u16 {
+                    *g = i as u16;
+                }
+            }
+        }
         live[j] = false;
     }
     last
 }
 
-/// The merge ratio of the markers `members` (3 to 64 of them): the top merge height of their
+/// The merge ratio of the markers `members` (3 to `M` of them): the top merge height of their
 /// average-linkage dendrogram on R^E ÷ the median of their nearest ranges to each other.
 /// NaN when it cannot be computed (fewer than 3 markers, too short `work`: 2·m² floats).
 pub fn merge_ratio<const M: usize>(r: &RangeMatrix, members: &[u16], work: &mut [f32]) -> f32 {
     let m = members.len();
-    if !(3..=64).contains(&m) || m > M || work.len() < workspace_len(m) {
+    if m < 3 || m > M || work.len() < workspace_len(m) {
         return f32::NAN;
     }
     let (local, d) = work[..workspace_len(m)].split_at_mut(m * m);
@@ -378,7 +386,8 @@ pub fn merge_ratio<const M: usize>(r: &RangeMatrix, members: &[u16], work: &mut 
         *x = i as u16;
     }
     let near = nearest_median::<M>(local, m, &all[..m]);
-    match top_merge::<M>(local, m, &all[..m], d) {
+    let mut group = [0u16; M];
+    match top_merge::<M>(local, m, &all[..m], d, &mut group) {
         Some((h, _)) if near > 0.0 => h / near,
         _ => f32::NAN,
     }
@@ -499,5 +508,13 @@ mod tests {
         let one = merge_ratio::<8>(&r, &[0, 1, 2], &mut work);
         assert!(two > MAY_HOLD_TWO && one < MAY_HOLD_TWO, "{two} {one}");
         assert!(merge_ratio::<8>(&r, &[0, 1], &mut work).is_nan());
+        // More than 64 markers (a host's capacity): the same.
+        let groups: Vec<u16> = (0..70).map(|i| (i / 35) as u16).collect();
+        let t = table(&groups, 20.0);
+        let r = RangeMatrix::new(70, &t).unwrap();
+        let mut work = std::vec![0.0f32; workspace_len(70)];
+        let all: Vec<u16> = (0..70).collect();
+        assert!(merge_ratio::<128>(&r, &all, &mut work) > MAY_HOLD_TWO);
+        assert!(merge_ratio::<128>(&r, &all[..35], &mut work) < MAY_HOLD_TWO);
     }
 }
