@@ -155,3 +155,48 @@ proptest! {
 fn clean_motion_gives_a_model() {
     assert!(run(&corrupted(400, &[]), M).is_ok());
 }
+
+fn range() -> impl Strategy<Value = f32> {
+    prop_oneof![
+        4 => 0.0f32..500.0,
+        1 => Just(f32::NAN),
+        1 => Just(f32::INFINITY),
+        1 => Just(0.0f32),
+        1 => Just(f32::MAX),
+        1 => Just(1e-30f32),
+    ]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+    /// The segmentation and the tree on any pair table (unknown, zero, huge ranges) return
+    /// a partition of the markers and a tree with one root, without panicking.
+    #[test]
+    fn spectral_segments_and_the_tree_take_any_ranges(
+        m in 1usize..14,
+        values in prop::collection::vec(range(), 91),
+        split in prop_oneof![Just(0.0f32), Just(4.0f32)],
+    ) {
+        use fbm_nostd::cluster::{Thresholds, NONE};
+        use fbm_nostd::parents::Clusters;
+        use fbm_nostd::ranges::RangeMatrix;
+        use fbm_nostd::spectral::{segments, workspace_len, Spectral};
+        let table: Vec<PairRanges> = values[..pairs(m)].iter().map(|&e| PairRanges { e, c: e }).collect();
+        let r = RangeMatrix::new(m, &table).unwrap();
+        let order: Vec<u16> = (0..m as u16).rev().collect();
+        let mut work = vec![0.0f32; workspace_len(m)];
+        let (mut of, mut seeds) = (vec![NONE; m], vec![0u16; m]);
+        let s = Spectral { scale_neighbour: 2, split_ratio: split };
+        let k = segments::<16>(&order, &r, &s, &mut work, &mut of, &mut seeds);
+        prop_assert!(k >= 1 && k <= m);
+        prop_assert!(of.iter().all(|&g| (g as usize) < k), "{of:?}");
+        let cl = Clusters { order: &order, cluster_of: &of, seeds: &seeds[..k] };
+        let mut roots = 0;
+        fbm_nostd::spanning::spanning::<16>(&cl, &r, &Thresholds { e: 10.0, c: 10.0 }, |_, l| {
+            roots += usize::from(l.parent == NONE);
+        });
+        prop_assert_eq!(roots, 1);
+        let members: Vec<u16> = (0..m as u16).collect();
+        let _ = fbm_nostd::spectral::merge_ratio::<16>(&r, &members, &mut work);
+    }
+}
