@@ -285,7 +285,7 @@ fn assess<const M: usize>(model: &mut Model<M>, cl: &Clusters, r: &RangeMatrix, 
         let within = spectral::nearest_within::<M>(r, &members);
         let closest = (0..k)
             .filter(|&h| h != g)
-            .map(|h| spanning::cost(cl, r, g as u16, h as u16))
+            .map(|h| spanning::cost(cl, r, &spanning::Weights::DISTANCE, g as u16, h as u16))
             .fold(f32::INFINITY, f32::min);
         let ratio = spectral::merge_ratio::<M>(r, &members, work);
         let known = within.is_finite() && closest.is_finite() && closest > 0.0;

@@ -1,7 +1,9 @@
 //! Parents of the segments by a minimum spanning tree (Kirk et al. 2005; measured in
 //! `../shared/SEGMENTATION.md`: edge recall 0.95 on generated rigs against 0.90 for the
-//! paper's voting). The cost of joining two segments is the mean of the three smallest R^E
-//! over their cross pairs: markers at a joint keep their distance across it. Prim's
+//! paper's voting). The cost of joining two segments is the mean of the three cheapest cross
+//! pairs, a pair costing R^E ÷ T_R + R^C ÷ T_C: markers at a joint keep their distance across
+//! it and move alike. (R^E alone found 44 of the 84 true edges of the shared trials, both 46;
+//! every generated edge either way.) Prim's
 //! algorithm grows the tree from segment 0 (the top of the body), so each segment's parent
 //! is the tree segment it was joined to: one root, the top of the body, never a rigid prop
 //! that happens to be near everything.
@@ -13,12 +15,43 @@ use crate::ranges::RangeMatrix;
 /// Cross pairs whose ranges make a joining cost.
 const CLOSEST: usize = 3;
 
-/// The joining cost of segments `g` and `h`: mean of the three smallest cross ranges.
-pub fn cost(cl: &Clusters, r: &RangeMatrix, g: u16, h: u16) -> f32 {
+/// What a cross pair costs: R^E ÷ T_R + R^C ÷ T_C, both relations the paper's thresholds
+/// test, each in units of its own threshold (`coherence: false` counts R^E alone, in mm).
+#[derive(Clone, Copy, Debug)]
+pub struct Weights {
+    /// 1 / T_R.
+    pub e: f32,
+    /// 1 / T_C, or 0 to leave R^C out.
+    pub c: f32,
+}
+
+impl Weights {
+    /// The weights of thresholds `t` (a zero threshold counts as 1 µm).
+    pub fn of(t: &Thresholds) -> Self {
+        Self {
+            e: 1.0 / t.e.max(1e-3),
+            c: 1.0 / t.c.max(1e-3),
+        }
+    }
+
+    /// R^E alone, in mm.
+    pub const DISTANCE: Self = Self { e: 1.0, c: 0.0 };
+
+    fn pair(&self, x: crate::ranges::PairRanges) -> f32 {
+        if self.c > 0.0 {
+            x.e * self.e + x.c * self.c
+        } else {
+            x.e * self.e
+        }
+    }
+}
+
+/// The joining cost of segments `g` and `h`: mean of the three smallest cross-pair costs.
+pub fn cost(cl: &Clusters, r: &RangeMatrix, w: &Weights, g: u16, h: u16) -> f32 {
     let mut best = [f32::INFINITY; CLOSEST];
     for &i in cl.order.iter().filter(|&&i| cl.cluster_of[i as usize] == g) {
         for &j in cl.order.iter().filter(|&&j| cl.cluster_of[j as usize] == h) {
-            let e = r.get(i as usize, j as usize).e;
+            let e = w.pair(r.get(i as usize, j as usize));
             if let Some(pos) = best.iter().position(|&b| e < b) {
                 best[pos..].rotate_right(1);
                 best[pos] = e;
@@ -47,6 +80,7 @@ pub fn spanning<const M: usize>(
     if g == 0 {
         return;
     }
+    let w = Weights::of(t);
     let mut in_tree = [false; M];
     let mut best = [f32::INFINITY; M];
     let mut from = [NONE; M];
@@ -56,7 +90,7 @@ pub fn spanning<const M: usize>(
     for _ in 1..g {
         for h in 0..g {
             if !in_tree[h] {
-                let c = cost(cl, r, newest as u16, h as u16);
+                let c = cost(cl, r, &w, newest as u16, h as u16);
                 if c < best[h] {
                     best[h] = c;
                     from[h] = newest as u16;
