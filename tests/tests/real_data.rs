@@ -185,3 +185,46 @@ fn the_default_beats_the_paper_and_the_peers_on_the_mean() {
         assert!(fbm > o, "{} {o:.3} >= fbm {fbm:.3}", other.name());
     }
 }
+
+/// Streaming segments equal exact ones on every labelled motion trial (the default method).
+#[test]
+fn streaming_segments_equal_exact_ones_on_real_trials() {
+    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data");
+    if !data.is_dir() {
+        println!(
+            "NOTICE: {} not found; streaming comparison skipped",
+            data.display()
+        );
+        return;
+    }
+    for (path, _) in labelled_recordings(&data) {
+        if path
+            .to_string_lossy()
+            .to_ascii_lowercase()
+            .contains("static")
+        {
+            continue;
+        }
+        let rec = read_recording(&path).unwrap();
+        let s = Settings::default();
+        let exact = Prepared::new(rec.clone(), Mode::Exact)
+            .unwrap()
+            .model(&s)
+            .unwrap();
+        let streaming = Prepared::new(rec, Mode::Streaming)
+            .unwrap()
+            .model(&s)
+            .unwrap();
+        assert_eq!(
+            exact.segment_of[..exact.markers],
+            streaming.segment_of[..streaming.markers],
+            "{}",
+            path.display()
+        );
+        println!(
+            "{}: {} segments in both modes",
+            path.display(),
+            exact.segments.len()
+        );
+    }
+}
