@@ -272,16 +272,70 @@ fn median_speed<const M: usize>(s: &MarkerSummary<M>, used: &[u16], scratch: &mu
     percentile_type7(n as u32, 0.5, |i| v[i as usize])
 }
 
+/// The markers of segment `g` in TDCB order.
+fn members_of<const M: usize>(cl: &Clusters, g: usize) -> heapless::Vec<u16, M> {
+    let mut members = heapless::Vec::new();
+    for &i in cl.order {
+        if cl.cluster_of[i as usize] == g as u16 {
+            let _ = members.push(i);
+        }
+    }
+    members
+}
+
+/// A segment of 2 markers or more counts as a rigid prop (a box, a wheelchair frame) when its
+/// widest within-segment R^E is below this share of the typical body segment's: markers on one
+/// rigid object keep their distances to the noise of the cameras, markers on skin do not. It
+/// only keeps a prop from being the root: a rigid pair on the body (a sternum pair) that is
+/// taken for one moves the root to the next segment down, still at the top of the body.
+pub const PROP_RATIO: f32 = 0.5;
+
+/// The widest within-segment R^E of each segment into `widest` (NaN below 2 markers), and the
+/// median over segments of 2 markers or more of their median nearest within-segment R^E.
+fn rigidity<const M: usize>(cl: &Clusters, r: &RangeMatrix, widest: &mut [f32; M]) -> f32 {
+    let k = cl.seeds.len().min(M);
+    let mut typical = [0.0f32; M];
+    let mut n = 0;
+    for (g, widest) in widest.iter_mut().enumerate().take(k) {
+        let members = members_of::<M>(cl, g);
+        let mut w = f32::NAN;
+        for (x, &a) in members.iter().enumerate() {
+            for &b in &members[x + 1..] {
+                let e = r.get(a as usize, b as usize).e;
+                w = if w.is_nan() { e } else { w.max(e) };
+            }
+        }
+        *widest = w;
+        let near = spectral::nearest_within::<M>(r, &members);
+        if near.is_finite() {
+            typical[n] = near;
+            n += 1;
+        }
+    }
+    let v = &mut typical[..n];
+    v.sort_unstable_by(f32::total_cmp);
+    if n == 0 {
+        f32::NAN
+    } else {
+        v[n / 2]
+    }
+}
+
+/// The root of the spanning tree: the segment of the top of the body (segment 0), or when that
+/// is a rigid prop ([`PROP_RATIO`]) the first segment in TDCB order that is not.
+fn body_root<const M: usize>(model: &Model<M>, cl: &Clusters, r: &RangeMatrix) -> usize {
+    let mut widest = [f32::NAN; M];
+    let typical = rigidity(cl, r, &mut widest);
+    let size = |g: usize| model.segments.get(g).map_or(0, |s| s.size);
+    let prop = |g: usize| size(g) >= 2 && widest[g] < PROP_RATIO * typical;
+    (0..cl.seeds.len().min(M)).find(|&g| !prop(g)).unwrap_or(0)
+}
+
 /// Each segment's confidence and merge ratio, and a warning for each that may hold two.
 fn assess<const M: usize>(model: &mut Model<M>, cl: &Clusters, r: &RangeMatrix, work: &mut [f32]) {
     let k = cl.seeds.len();
     for g in 0..k {
-        let mut members: heapless::Vec<u16, M> = heapless::Vec::new();
-        for &i in cl.order {
-            if cl.cluster_of[i as usize] == g as u16 {
-                let _ = members.push(i);
-            }
-        }
+        let members = members_of::<M>(cl, g);
         let within = spectral::nearest_within::<M>(r, &members);
         let closest = (0..k)
             .filter(|&h| h != g)
@@ -347,6 +401,7 @@ fn build_tree<const M: usize>(
     }
     assess(model, &cl, r, work);
     let mut dropped = [0u16; M];
+    let root = body_root(model, &cl, r);
     let on_link = |c: usize, link: parents::Link| {
         if let Some(seg) = model.segments.get_mut(c) {
             seg.parent = (link.parent != NONE).then_some(link.parent);
@@ -364,7 +419,7 @@ fn build_tree<const M: usize>(
             };
             parents::parents(&cl, r, t, p.candidates as usize, scratch, on_link);
         }
-        Tree::Spanning => spanning::spanning::<M>(&cl, r, t, on_link),
+        Tree::Spanning => spanning::spanning::<M>(&cl, r, t, root, on_link),
     }
     let singles = model.segments.iter().filter(|s| s.size == 1).count();
     if singles > 0 {

@@ -67,26 +67,28 @@ pub fn cost(cl: &Clusters, r: &RangeMatrix, w: &Weights, g: u16, h: u16) -> f32 
     }
 }
 
-/// The tree of the `cl.seeds.len()` segments (at most `M`), each segment's [`Link`] handed
-/// to `on_link`: its parent and its extended set (parent markers that pass both thresholds
-/// with the segment's seed).
+/// The tree of the `cl.seeds.len()` segments (at most `M`) grown from segment `root`, each
+/// segment's [`Link`] handed to `on_link`: its parent and its extended set (parent markers that
+/// pass both thresholds with the segment's seed).
 pub fn spanning<const M: usize>(
     cl: &Clusters,
     r: &RangeMatrix,
     t: &Thresholds,
+    root: usize,
     mut on_link: impl FnMut(usize, Link),
 ) {
     let g = cl.seeds.len().min(M);
     if g == 0 {
         return;
     }
+    let root = if root < g { root } else { 0 };
     let w = Weights::of(t);
     let mut in_tree = [false; M];
     let mut best = [f32::INFINITY; M];
     let mut from = [NONE; M];
     let mut parent = [NONE; M];
-    let mut newest = 0usize;
-    in_tree[0] = true;
+    let mut newest = root;
+    in_tree[root] = true;
     for _ in 1..g {
         for h in 0..g {
             if !in_tree[h] {
@@ -105,7 +107,11 @@ pub fn spanning<const M: usize>(
         }
         let Some(h) = next else { break };
         // A segment with no known range to any other still joins the tree, at the root.
-        parent[h] = if from[h] == NONE { 0 } else { from[h] };
+        parent[h] = if from[h] == NONE {
+            root as u16
+        } else {
+            from[h]
+        };
         in_tree[h] = true;
         newest = h;
     }
@@ -145,7 +151,7 @@ mod tests {
         };
         let th = Thresholds { e: 5.0, c: 5.0 };
         let mut parents = [0u16; 4];
-        spanning::<8>(&cl, &r, &th, |c, l| parents[c] = l.parent);
+        spanning::<8>(&cl, &r, &th, 0, |c, l| parents[c] = l.parent);
         assert_eq!(parents, [NONE, 0, 1, 2]);
     }
 }
