@@ -3,6 +3,7 @@
 
 use crate::infer::document::ModelJson;
 use fbm_nostd::params::Domain;
+use fbm_nostd::spectral::MAY_HOLD_TWO;
 use std::fmt::Write as _;
 
 /// The readable tree: segments indented under their parents.
@@ -42,13 +43,26 @@ pub fn tree_text(m: &ModelJson) -> String {
         } else {
             format!("  (+ {})", seg.extended.join(" "))
         };
+        let mut notes = Vec::new();
+        if let Some(c) = seg.confidence {
+            notes.push(format!("confidence {c:.2}"));
+        }
+        if seg.merge_ratio.is_some_and(|r| r >= MAY_HOLD_TWO) {
+            notes.push("may hold two".to_string());
+        }
+        let notes = if notes.is_empty() {
+            String::new()
+        } else {
+            format!("  [{}]", notes.join(", "))
+        };
         let _ = writeln!(
             s,
-            "{}[{}] {}{}",
+            "{}[{}] {}{}{}",
             "  ".repeat(depth + 1),
             seg.id,
             seg.markers.join(" "),
-            ext
+            ext,
+            notes
         );
         for c in m.segments.iter().rev().filter(|x| x.parent == Some(id)) {
             stack.push((c.id, depth + 1));
