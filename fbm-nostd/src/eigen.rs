@@ -11,10 +11,12 @@ pub const MAX_SWEEPS: usize = 50;
 
 /// Diagonalises the symmetric `n × n` matrix `a` (row-major, `a[i * n + j]`) in place: on
 /// return its diagonal holds the eigenvalues and column `k` of `v` the eigenvector of
-/// `a[k * n + k]`. Returns the sweeps run. Slices shorter than `n²` make it return 0 and do
-/// nothing.
+/// `a[k * n + k]`. Returns the sweeps run (0 for a matrix already diagonal). Slices shorter
+/// than `n²` make it return 0 and leave `a` and `v` as they were.
 pub fn jacobi(a: &mut [f32], v: &mut [f32], n: usize) -> usize {
-    let nn = n * n;
+    let Some(nn) = n.checked_mul(n) else {
+        return 0;
+    };
     if a.len() < nn || v.len() < nn {
         return 0;
     }

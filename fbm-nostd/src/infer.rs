@@ -276,7 +276,7 @@ fn median_speed<const M: usize>(s: &MarkerSummary<M>, used: &[u16], scratch: &mu
 fn members_of<const M: usize>(cl: &Clusters, g: usize) -> heapless::Vec<u16, M> {
     let mut members = heapless::Vec::new();
     for &i in cl.order {
-        if cl.cluster_of[i as usize] == g as u16 {
+        if cl.cluster_of.get(i as usize) == Some(&(g as u16)) {
             let _ = members.push(i);
         }
     }
@@ -284,7 +284,8 @@ fn members_of<const M: usize>(cl: &Clusters, g: usize) -> heapless::Vec<u16, M> 
 }
 
 /// A segment of 2 markers or more counts as a rigid prop (a box, a wheelchair frame) when its
-/// widest within-segment R^E is below this share of the typical body segment's: markers on one
+/// widest within-segment R^E is below this share of the typical segment's nearest one (the
+/// upper median over segments of their members' median nearest R^E): markers on one
 /// rigid object keep their distances to the noise of the cameras, markers on skin do not. It
 /// only keeps a prop from being the root: a rigid pair on the body (a sternum pair) that is
 /// taken for one moves the root to the next segment down, still at the top of the body.

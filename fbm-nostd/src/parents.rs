@@ -100,7 +100,7 @@ pub fn link(
     }
     let seed = cl.seeds[c] as usize;
     for &x in candidates {
-        let in_parent = cl.cluster_of[x as usize] == parent;
+        let in_parent = cl.cluster_of.get(x as usize) == Some(&parent);
         if in_parent && t.related(r, x as usize, seed) && link.extended.push(x).is_err() {
             link.dropped += 1;
         }

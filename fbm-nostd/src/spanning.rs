@@ -3,10 +3,9 @@
 //! paper's voting). The cost of joining two segments is the mean of the three cheapest cross
 //! pairs, a pair costing R^E ÷ T_R + R^C ÷ T_C: markers at a joint keep their distance across
 //! it and move alike. (R^E alone found 44 of the 84 true edges of the shared trials, both 46;
-//! every generated edge either way.) Prim's
-//! algorithm grows the tree from segment 0 (the top of the body), so each segment's parent
-//! is the tree segment it was joined to: one root, the top of the body, never a rigid prop
-//! that happens to be near everything.
+//! every generated edge either way.) Prim's algorithm grows the tree from the root the caller
+//! names (the top of the body, or the next segment down when that is a rigid prop: see
+//! `infer::PROP_RATIO`), so each segment's parent is the tree segment it was joined to.
 
 use crate::cluster::{Thresholds, NONE};
 use crate::parents::{Clusters, Link};
@@ -16,7 +15,7 @@ use crate::ranges::RangeMatrix;
 const CLOSEST: usize = 3;
 
 /// What a cross pair costs: R^E ÷ T_R + R^C ÷ T_C, both relations the paper's thresholds
-/// test, each in units of its own threshold (`coherence: false` counts R^E alone, in mm).
+/// test, each in units of its own threshold ([`Weights::DISTANCE`] counts R^E alone, in mm).
 #[derive(Clone, Copy, Debug)]
 pub struct Weights {
     /// 1 / T_R.
@@ -49,8 +48,9 @@ impl Weights {
 /// The joining cost of segments `g` and `h`: mean of the three smallest cross-pair costs.
 pub fn cost(cl: &Clusters, r: &RangeMatrix, w: &Weights, g: u16, h: u16) -> f32 {
     let mut best = [f32::INFINITY; CLOSEST];
-    for &i in cl.order.iter().filter(|&&i| cl.cluster_of[i as usize] == g) {
-        for &j in cl.order.iter().filter(|&&j| cl.cluster_of[j as usize] == h) {
+    let of = |i: u16| cl.cluster_of.get(i as usize).copied().unwrap_or(NONE);
+    for &i in cl.order.iter().filter(|&&i| of(i) == g) {
+        for &j in cl.order.iter().filter(|&&j| of(j) == h) {
             let e = w.pair(r.get(i as usize, j as usize));
             if let Some(pos) = best.iter().position(|&b| e < b) {
                 best[pos..].rotate_right(1);

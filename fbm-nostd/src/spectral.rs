@@ -49,7 +49,8 @@ pub struct Spectral {
 /// Segments of the markers `order` (used markers, TDCB order): each marker's segment into
 /// `cluster_of` (indexed by marker; others keep [`NONE`]), each segment's first marker in TDCB
 /// order into `seeds`. Segments are numbered in TDCB order of their first marker, so segment 0
-/// holds the top of the body. Returns the number of segments (0 if `work` is too short).
+/// holds the top of the body. Returns the number of segments (0 if `work` is too short or an
+/// entry of `order` is past `cluster_of`).
 pub fn segments<const M: usize>(
     order: &[u16],
     r: &RangeMatrix,
@@ -59,7 +60,8 @@ pub fn segments<const M: usize>(
     seeds: &mut [u16],
 ) -> usize {
     let n = order.len().min(M);
-    if work.len() < workspace_len(n) || n == 0 {
+    let fits = order.iter().all(|&i| (i as usize) < cluster_of.len());
+    if work.len() < workspace_len(n) || n == 0 || !fits {
         return 0;
     }
     let (a, v) = work[..workspace_len(n)].split_at_mut(n * n);
@@ -101,7 +103,7 @@ fn fill_ranges(order: &[u16], r: &RangeMatrix, n: usize, a: &mut [f32]) {
             }
         }
     }
-    let unknown = 10.0 * largest.max(1.0);
+    let unknown = (10.0 * largest.max(1.0)).min(f32::MAX);
     for e in a[..n * n].iter_mut() {
         if !e.is_finite() {
             *e = unknown;
@@ -127,7 +129,9 @@ fn normalised_affinity<const M: usize>(n: usize, neighbour: u8, a: &mut [f32], t
             let w = if x == y {
                 0.0
             } else {
-                let e = a[x * n + y];
+                // Capped so that e² never overflows to inf/inf = NaN (no measured range is
+                // anywhere near 10¹⁸ mm; below the cap the value is untouched).
+                let e = a[x * n + y].min(1e18);
                 libm::expf(-(e * e) / (scale[x] * scale[y]))
             };
             a[x * n + y] = w;
@@ -373,7 +377,8 @@ fn top_merge<const M: usize>(
 
 /// The merge ratio of the markers `members` (3 to `M` of them): the top merge height of their
 /// average-linkage dendrogram on R^E ÷ the median of their nearest ranges to each other.
-/// NaN when it cannot be computed (fewer than 3 markers, too short `work`: 2·m² floats).
+/// NaN when it cannot be computed (fewer than 3 or more than `M` markers, too short `work`:
+/// 2·m² floats).
 pub fn merge_ratio<const M: usize>(r: &RangeMatrix, members: &[u16], work: &mut [f32]) -> f32 {
     let m = members.len();
     if m < 3 || m > M || work.len() < workspace_len(m) {

@@ -29,6 +29,17 @@ pub fn pool(mut recs: Vec<(String, Recording)>) -> Result<Recording> {
     let mut labels: Vec<String> = Vec::new();
     let mut column: BTreeMap<String, usize> = BTreeMap::new();
     for (name, r) in &recs {
+        if !(r.rate.is_finite() && r.rate > 0.0) {
+            bail!(
+                "{name}: frame rate {} Hz; pooling needs each recording's rate",
+                r.rate
+            );
+        }
+        if let Some((file_label, used)) = r.renamed.first() {
+            bail!(
+                "{name}: pooling matches markers by label, but this file has unlabelled or repeated labels (`{file_label}` is read as `{used}`); label them in the file first, or infer it alone"
+            );
+        }
         if (r.rate - first.rate).abs() > RATE_TOLERANCE * first.rate {
             bail!(
                 "{name}: recorded at {} Hz, {first_name} at {} Hz; pool recordings of one frame rate (resample one of them first)",
@@ -52,7 +63,6 @@ pub fn pool(mut recs: Vec<(String, Recording)>) -> Result<Recording> {
     let frames: usize = recs.iter().map(|(_, r)| r.frames() + 1).sum();
     let mut samples = Vec::with_capacity(frames * m);
     let mut dropped = Vec::new();
-    let mut renamed = Vec::new();
     for (i, (_, r)) in recs.iter().enumerate() {
         if i > 0 {
             samples.extend(std::iter::repeat_n(None, m));
@@ -65,14 +75,9 @@ pub fn pool(mut recs: Vec<(String, Recording)>) -> Result<Recording> {
                 samples[start + c] = s;
             }
         }
-        for d in r.dropped.iter().chain(&r.renamed) {
-            let list = if r.dropped.contains(d) {
-                &mut dropped
-            } else {
-                &mut renamed
-            };
-            if !list.contains(d) {
-                list.push(d.clone());
+        for d in &r.dropped {
+            if !dropped.contains(d) {
+                dropped.push(d.clone());
             }
         }
     }
@@ -82,7 +87,7 @@ pub fn pool(mut recs: Vec<(String, Recording)>) -> Result<Recording> {
         samples,
         convention_up: first.convention_up,
         dropped,
-        renamed,
+        renamed: Vec::new(),
         units: first.units.clone(),
     })
 }
@@ -139,5 +144,21 @@ mod tests {
         .unwrap_err()
         .to_string();
         assert!(e.contains("rom.trc") && e.contains("convention"), "{e}");
+        let mut unnamed = rec(&["A"], 2, 100.0);
+        unnamed.renamed = vec![(String::new(), "M1".into())];
+        let e = pool(vec![
+            ("walk.c3d".into(), rec(&["A"], 2, 100.0)),
+            ("rom.c3d".into(), unnamed),
+        ])
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("rom.c3d") && e.contains("`M1`"), "{e}");
+        let e = pool(vec![
+            ("a".into(), rec(&["A"], 2, f32::NAN)),
+            ("b".into(), rec(&["A"], 2, 100.0)),
+        ])
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("frame rate"), "{e}");
     }
 }
