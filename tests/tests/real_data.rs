@@ -161,7 +161,7 @@ fn real_c3d_files_match_an_independent_decode() {
 /// (docs/EVALUATION.md has the whole table).
 #[test]
 fn the_default_beats_the_paper_and_the_peers_on_the_mean() {
-    use fbm::infer::settings::Method;
+    use fbm::infer::method::Method;
     use fbm::study::suite::run;
     let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data");
     if !data.is_dir() {

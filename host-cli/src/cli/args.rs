@@ -7,7 +7,8 @@ use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 use fbm::formats::read_recording_with;
 use fbm::formats::recording::{parse_frames, Recording, Selection};
-use fbm::infer::settings::{parse_up, Method, Mode, Settings};
+use fbm::infer::method::Method;
+use fbm::infer::settings::{parse_up, Mode, Settings};
 use fbm_nostd::params::{
     CoherenceRule, Crossing, Domain, Params, Segmentation, Statistic, Tree, Up,
 };

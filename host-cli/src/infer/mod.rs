@@ -4,5 +4,6 @@
 pub mod check;
 pub mod document;
 pub mod exact;
+pub mod method;
 pub mod pipeline;
 pub mod settings;

@@ -4,8 +4,9 @@
 
 use crate::formats::recording::Recording;
 use crate::infer::document::to_json;
+use crate::infer::method::Method;
 use crate::infer::pipeline::{self, HostModel, Mode};
-use crate::infer::settings::{Method, Settings};
+use crate::infer::settings::Settings;
 use crate::study::eval::{score, Score};
 use crate::study::synth::{self, RigKind, SynthOptions, Truth};
 use anyhow::Result;
