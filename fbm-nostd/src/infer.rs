@@ -402,7 +402,10 @@ fn build_tree<const M: usize>(
     }
     assess(model, &cl, r, work);
     let mut dropped = [0u16; M];
-    let root = body_root(model, &cl, r);
+    let root = match p.tree {
+        Tree::Spanning => body_root(model, &cl, r),
+        Tree::Voting => 0,
+    };
     let on_link = |c: usize, link: parents::Link| {
         if let Some(seg) = model.segments.get_mut(c) {
             seg.parent = (link.parent != NONE).then_some(link.parent);

@@ -67,21 +67,19 @@ pub fn segments<const M: usize>(
     let (a, v) = work[..workspace_len(n)].split_at_mut(n * n);
     let mut label = [0u16; M];
     fill_ranges(order, r, n, a);
+    // Below 3 markers one segment (every label 0); the gap split may still cut it.
     let k = if n < 3 {
         1
     } else {
-        let mut lambda = [0.0f32; M];
         normalised_affinity::<M>(n, s.scale_neighbour, a, v);
         jacobi(a, v, n);
         let mut rank = [0u16; M];
-        let k = eigengap::<M>(a, n, &mut lambda, &mut rank);
+        let k = eigengap::<M>(a, n, &mut rank);
         embed::<M>(v, n, k, &rank, a);
         kmeans::<M>(a, n, k, v, &mut label[..n]);
         k
     };
-    if n < 3 {
-        label[..n].fill(0);
-    }
+    // The affinity and the embedding overwrote the ranges in `a`: the split needs them again.
     fill_ranges(order, r, n, a);
     let k = split::<M>(a, n, k, s.split_ratio, &mut label[..n], v);
     number(order, &label[..n], k, cluster_of, seeds)
@@ -148,12 +146,8 @@ fn normalised_affinity<const M: usize>(n: usize, neighbour: u8, a: &mut [f32], t
 
 /// Orders the eigenvalues μ of D^−½AD^−½ (on `a`'s diagonal) descending (λ = 1 − μ ascending)
 /// into `rank`, and returns k of the largest gap λ_{k+1} − λ_k, k in [2, n−1].
-fn eigengap<const M: usize>(
-    a: &[f32],
-    n: usize,
-    lambda: &mut [f32; M],
-    rank: &mut [u16; M],
-) -> usize {
+fn eigengap<const M: usize>(a: &[f32], n: usize, rank: &mut [u16; M]) -> usize {
+    let mut lambda = [0.0f32; M];
     for (i, r) in rank.iter_mut().enumerate().take(n) {
         *r = i as u16;
     }
@@ -298,18 +292,23 @@ fn split<const M: usize>(
     count
 }
 
-/// Median over `members` of each one's smallest range to another member.
-fn nearest_median<const M: usize>(r: &[f32], n: usize, members: &[u16]) -> f32 {
+/// Median over `members` (at most `M`) of each one's smallest `range` to another member.
+fn nearest_median_by<const M: usize>(members: &[u16], range: impl Fn(u16, u16) -> f32) -> f32 {
+    let m = members.len().min(M);
     let mut near = [0.0f32; M];
-    let m = members.len();
-    for (i, &x) in members.iter().enumerate() {
+    for (i, &x) in members.iter().take(m).enumerate() {
         near[i] = members
             .iter()
             .filter(|&&y| y != x)
-            .map(|&y| r[x as usize * n + y as usize])
+            .map(|&y| range(x, y))
             .fold(f32::INFINITY, f32::min);
     }
     median(&mut near[..m])
+}
+
+/// [`nearest_median_by`] on the local n × n ranges `r`.
+fn nearest_median<const M: usize>(r: &[f32], n: usize, members: &[u16]) -> f32 {
+    nearest_median_by::<M>(members, |x, y| r[x as usize * n + y as usize])
 }
 
 /// The last merge of average linkage on `members` (at least 3, at most `M`): its height and
@@ -325,7 +324,7 @@ fn top_merge<const M: usize>(
     if !(3..=M).contains(&m) {
         return None;
     }
-    // d: group distances (m × m); size and bits of each live group.
+    // d: group distances (m × m); size and liveness of each group, each member's group.
     for i in 0..m {
         for j in 0..m {
             d[i * m + j] = r[members[i] as usize * n + members[j] as usize];
@@ -339,7 +338,7 @@ fn top_merge<const M: usize>(
         live[i] = true;
     }
     let mut last = None;
-    for _ in 1..m {
+    for step in 0..m - 1 {
         let mut best = (0usize, 0usize, f32::INFINITY);
         for i in 0..m {
             for j in i + 1..m {
@@ -363,7 +362,7 @@ fn top_merge<const M: usize>(
         }
         size[i] += size[j];
         // The side joined last keeps j's label (the cut); every other merge relabels.
-        if live.iter().take(m).filter(|&&l| l).count() > 2 {
+        if step + 2 < m {
             for g in group.iter_mut().take(m) {
                 if *g == j as u16 {
                     *g = i as u16;
@@ -400,19 +399,10 @@ pub fn merge_ratio<const M: usize>(r: &RangeMatrix, members: &[u16], work: &mut 
 
 /// The median of the nearest within-group R^E of the markers `members` (at least 2).
 pub fn nearest_within<const M: usize>(r: &RangeMatrix, members: &[u16]) -> f32 {
-    let m = members.len().min(M);
-    if m < 2 {
+    if members.len().min(M) < 2 {
         return f32::NAN;
     }
-    let mut near = [0.0f32; M];
-    for (i, &x) in members.iter().take(m).enumerate() {
-        near[i] = members
-            .iter()
-            .filter(|&&y| y != x)
-            .map(|&y| r.get(x as usize, y as usize).e)
-            .fold(f32::INFINITY, f32::min);
-    }
-    median(&mut near[..m])
+    nearest_median_by::<M>(members, |x, y| r.get(x as usize, y as usize).e)
 }
 
 fn median(v: &mut [f32]) -> f32 {

@@ -100,11 +100,11 @@ pub fn distance_sd(samples: &[MarkerSample], m: usize, min_common: u32) -> Vec<f
         .map(|p| {
             let (a, b) = fbm_nostd::pair_at(m, p);
             let d = || frames.iter().filter_map(|f| ranges::distance(&f[a], &f[b]));
-            let n = d().count();
+            let (n, sum) = d().fold((0usize, 0.0f64), |(n, s), x| (n + 1, s + f64::from(x)));
             if n < min_common.max(2) as usize {
                 return f32::INFINITY;
             }
-            let mean = d().map(f64::from).sum::<f64>() / n as f64;
+            let mean = sum / n as f64;
             let var = d().map(|x| (f64::from(x) - mean).powi(2)).sum::<f64>() / (n - 1) as f64;
             var.sqrt() as f32
         })
