@@ -5,7 +5,8 @@
 //! [`ranges`] (per-pair streaming percentiles) → [`gmm`] + [`threshold`] (relationship classes)
 //! → [`steady`] + [`tdcb`] (processing order) → [`spectral`] (segments; the paper's
 //! [`cluster`] on request) → [`spanning`] (tree; the paper's [`parents`] voting on request)
-//! → [`model::Model`]. [`engine::Engine`] drives the whole chain frame by frame;
+//! → [`model::Model`], then [`skeleton`] (joint centres, a pass over the frames again).
+//! [`engine::Engine`] drives the whole chain frame by frame;
 //! [`infer::infer_from_ranges`] runs every stage after `ranges` on ranges computed elsewhere
 //! (the host's exact mode).
 #![no_std]
@@ -24,6 +25,7 @@ pub mod model;
 pub mod params;
 pub mod parents;
 pub mod ranges;
+pub mod skeleton;
 pub mod spanning;
 pub mod spectral;
 pub mod steady;

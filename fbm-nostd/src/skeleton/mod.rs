@@ -1,0 +1,420 @@
+//! Joint centres (paper §5.1, DESIGN §8): a pass over the frames after the model, in bounded
+//! memory. Per frame, each segment's rigid frame by Kabsch (its markers and extended set
+//! against the steady pose); per parent–child edge, the centre of rotation by a sphere fit
+//! (child markers in the parent frame) or by SCoRE (both frames, Ehrig et al. 2006) where both
+//! segments have rigid frames.
+//!
+//! The frames are fed [`PASSES`] times: 1 accumulates the normal equations, 2 measures the
+//! residuals and finds the frame turned furthest from the steady pose, 3 the furthest from
+//! that one (the range of motion: exact for motion in one plane, at least half of it always).
+//! Positions are in the recording's units (mm); a joint centre "in the parent frame" is its
+//! position when the parent is in its steady-frame pose, i.e. in lab axes at the steady frame.
+
+pub mod fit;
+pub mod rigid;
+
+use crate::error::{count, Error};
+use crate::model::Model;
+use fit::{ScoreSums, SphereSums};
+use nalgebra::{Matrix3, Vector3};
+use rigid::{kabsch, vector, Pose};
+
+/// Markers of one segment's rigid set at most (its own first, then its extended set).
+pub const MAX_SET: usize = 32;
+
+/// Passes over the frames a [`Skeleton`] needs.
+pub const PASSES: u8 = 3;
+
+/// Fewest frames with both sides seen for a joint to be computed.
+pub const MIN_FRAMES: u32 = 10;
+
+/// Below this range of motion (degrees) the centre is not determined by the data.
+pub const MIN_MOTION: f32 = 5.0;
+
+/// Below this range of motion (degrees) a centre is computed but uncertain (DESIGN §8).
+pub const LITTLE_MOTION: f32 = 20.0;
+
+/// How a joint centre is found.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum Method {
+    /// Child markers in the parent frame move on spheres about the centre.
+    Sphere,
+    /// SCoRE: the centre is fixed in both segments' frames (falls back to the sphere fit where
+    /// the child has no rigid frame).
+    Score,
+}
+
+/// Why a joint has no centre.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum Unavailable {
+    /// The parent has fewer than 3 non-collinear markers: it has no rigid frame.
+    ParentFrame,
+    /// Fewer than [`MIN_FRAMES`] frames show both sides of the joint.
+    TooFewFrames {
+        /// Frames that did.
+        frames: u32,
+    },
+    /// The joint moved less than [`MIN_MOTION`] degrees.
+    NoMotion {
+        /// Range of motion found (degrees).
+        motion: f32,
+    },
+}
+
+/// A joint centre between a segment and its parent.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Joint {
+    /// The method that found it ([`Method::Sphere`] where SCoRE did not apply).
+    pub method: Method,
+    /// Centre in the parent frame (mm; lab axes at the steady frame).
+    pub centre: [f32; 3],
+    /// Centre in the child frame (SCoRE only).
+    pub centre_child: Option<[f32; 3]>,
+    /// The joint turned about one axis only: the centre is the point of that axis nearest the
+    /// middle of the two segments.
+    pub hinge: bool,
+    /// RMS residual (mm): sphere distance error, or SCoRE's gap between the two frames' centres.
+    pub residual: f32,
+    /// Range of motion of the child relative to the parent (degrees).
+    pub motion: f32,
+    /// Frames used.
+    pub frames: u32,
+}
+
+/// A segment's rigid set and whether its steady pose can carry a frame.
+#[derive(Clone, Debug, Default)]
+struct Side {
+    set: heapless::Vec<u16, MAX_SET>,
+    rigid: bool,
+}
+
+/// Per-edge state (indexed by the child segment).
+#[derive(Clone, Copy, Debug)]
+struct Edge {
+    parent: u16,
+    score: bool,
+    by_rotation: bool,
+    origin: Vector3<f64>,
+    sums: ScoreSums,
+    centre: Vector3<f64>,
+    centre_child: Vector3<f64>,
+    free: u8,
+    solved: bool,
+    residual2: f64,
+    residuals: u64,
+    extreme: Matrix3<f64>,
+    far: f64,
+    motion: f64,
+    frames: u32,
+    rom_marker: u16,
+}
+
+/// Joint centres of a model for up to `M` markers: feed the frames [`PASSES`] times.
+#[derive(Debug)]
+pub struct Skeleton<const M: usize> {
+    markers: usize,
+    reference: [Option<[f32; 3]>; M],
+    segment_of: [u16; M],
+    sides: heapless::Vec<Side, M>,
+    edges: heapless::Vec<Option<Edge>, M>,
+    spheres: [SphereSums; M],
+    poses: [Option<Pose>; M],
+    pass: u8,
+}
+
+impl<const M: usize> Skeleton<M> {
+    /// A skeleton of `model`'s tree; `reference` holds each marker's steady-frame position.
+    pub fn new(
+        model: &Model<M>,
+        reference: &[Option<[f32; 3]>],
+        method: Method,
+    ) -> Result<Self, Error> {
+        let m = model.markers;
+        if m > M || !model.indices_valid() {
+            return Err(Error::TooManyMarkers {
+                markers: count(m),
+                capacity: count(M),
+            });
+        }
+        if reference.len() != m {
+            return Err(Error::FrameWidth {
+                expected: count(m),
+                got: count(reference.len()),
+            });
+        }
+        let mut s = Skeleton {
+            markers: m,
+            reference: [None; M],
+            segment_of: model.segment_of,
+            sides: heapless::Vec::new(),
+            edges: heapless::Vec::new(),
+            spheres: [SphereSums::default(); M],
+            poses: [None; M],
+            pass: 0,
+        };
+        s.reference[..m].copy_from_slice(reference);
+        for (id, seg) in model.segments.iter().enumerate() {
+            let mut side = Side::default();
+            for i in model.members(id as u16).chain(seg.extended.iter().copied()) {
+                // A full set keeps its first MAX_SET markers: plenty for a rigid fit.
+                let _ = side.set.push(i);
+            }
+            side.rigid = kabsch(&side.set, &s.reference[..m], &s.reference[..m]).is_some();
+            // Capacity M ≥ segments: pushes cannot fail.
+            let _ = s.sides.push(side);
+        }
+        for (id, seg) in model.segments.iter().enumerate() {
+            let edge = seg.parent.map(|p| s.edge(model, id as u16, p, method));
+            let _ = s.edges.push(edge);
+        }
+        Ok(s)
+    }
+
+    fn edge(&self, model: &Model<M>, child: u16, parent: u16, method: Method) -> Edge {
+        let centroid = |set: &mut dyn Iterator<Item = u16>| {
+            let (mut c, mut n) = (Vector3::zeros(), 0.0);
+            for i in set {
+                if let Some(p) = self.reference[i as usize] {
+                    c += vector(p);
+                    n += 1.0;
+                }
+            }
+            c / f64::max(n, 1.0)
+        };
+        let a = centroid(&mut self.sides[parent as usize].set.iter().copied());
+        let b = centroid(&mut model.members(child));
+        let rom_marker = model
+            .members(child)
+            .max_by_key(|&i| (model.present[i as usize], core::cmp::Reverse(i)))
+            .unwrap_or(0);
+        let rigid_child = self.sides[child as usize].rigid;
+        Edge {
+            parent,
+            score: method == Method::Score && rigid_child,
+            by_rotation: rigid_child,
+            origin: (a + b) / 2.0,
+            sums: ScoreSums::default(),
+            centre: Vector3::zeros(),
+            centre_child: Vector3::zeros(),
+            free: 0,
+            solved: false,
+            residual2: 0.0,
+            residuals: 0,
+            extreme: Matrix3::identity(),
+            far: -1.0,
+            motion: 0.0,
+            frames: 0,
+            rom_marker,
+        }
+    }
+
+    /// Feeds one frame of the current pass (one entry per marker, `None` when missing); the
+    /// segments' poses in it are then available from [`Skeleton::pose`].
+    pub fn push_frame(&mut self, frame: &[Option<[f32; 3]>]) -> Result<(), Error> {
+        if frame.len() != self.markers {
+            return Err(Error::FrameWidth {
+                expected: count(self.markers),
+                got: count(frame.len()),
+            });
+        }
+        let reference = &self.reference[..self.markers];
+        for (pose, side) in self.poses.iter_mut().zip(self.sides.iter()) {
+            *pose = if side.rigid {
+                kabsch(&side.set, reference, frame)
+            } else {
+                None
+            };
+        }
+        for child in 0..self.edges.len() {
+            self.update(child, frame);
+        }
+        Ok(())
+    }
+
+    fn update(&mut self, child: usize, frame: &[Option<[f32; 3]>]) {
+        let pass = self.pass;
+        let Some(mut e) = self.edges[child] else {
+            return;
+        };
+        let Some(p) = self.poses[e.parent as usize] else {
+            return;
+        };
+        let c = self.poses[child];
+        match (pass, e.score, c) {
+            (0, true, Some(c)) => {
+                e.sums.push(&p, &c, &e.origin);
+                e.frames += 1;
+            }
+            (0, false, _) => {
+                let mut seen = false;
+                for k in 0..self.markers {
+                    if self.segment_of[k] != child as u16 {
+                        continue;
+                    }
+                    if let Some(x) = frame[k] {
+                        self.spheres[k].push(&(p.invert(&vector(x)) - e.origin));
+                        seen = true;
+                    }
+                }
+                e.frames += u32::from(seen);
+            }
+            (1 | 2, _, _) if e.solved => self.measure(&mut e, &p, c.as_ref(), frame, child),
+            _ => {}
+        }
+        self.edges[child] = Some(e);
+    }
+
+    /// Pass 2: residuals and the orientation furthest from the steady pose; pass 3: the
+    /// angle from that orientation.
+    fn measure(
+        &mut self,
+        e: &mut Edge,
+        p: &Pose,
+        c: Option<&Pose>,
+        frame: &[Option<[f32; 3]>],
+        child: usize,
+    ) {
+        let first = self.pass == 1;
+        if first {
+            if let (true, Some(c)) = (e.score, c) {
+                let gap = p.apply(&e.centre) - c.apply(&e.centre_child);
+                e.residual2 += gap.norm_squared();
+                e.residuals += 1;
+            } else if !e.score {
+                for k in self.members(child as u16) {
+                    if let Some(x) = frame[k] {
+                        let s = &self.spheres[k];
+                        let local = p.invert(&vector(x)) - e.origin;
+                        let r = libm::sqrt(s.radius2(&(e.centre - e.origin)).max(0.0));
+                        let d = (local - (e.centre - e.origin)).norm() - r;
+                        e.residual2 += d * d;
+                        e.residuals += 1;
+                    }
+                }
+            }
+        }
+        let now = if e.by_rotation {
+            let Some(c) = c else { return };
+            p.r.transpose() * c.r
+        } else {
+            let Some(x) = frame[e.rom_marker as usize] else {
+                return;
+            };
+            let u = p.invert(&vector(x)) - e.centre;
+            Matrix3::from_columns(&[u, Vector3::zeros(), Vector3::zeros()])
+        };
+        let from = if first { self.rest(e) } else { e.extreme };
+        let angle = if e.by_rotation {
+            rigid::rotation_angle(&from, &now)
+        } else {
+            rigid::direction_angle(&from.column(0).into_owned(), &now.column(0).into_owned())
+        };
+        if first && angle > e.far {
+            e.far = angle;
+            e.extreme = now;
+        }
+        if !first {
+            e.motion = e.motion.max(angle);
+        }
+    }
+
+    /// The steady-pose orientation: no relative rotation, or the ROM marker's direction.
+    fn rest(&self, e: &Edge) -> Matrix3<f64> {
+        if e.by_rotation {
+            return Matrix3::identity();
+        }
+        let x = self.reference[e.rom_marker as usize].map_or(e.centre, vector);
+        Matrix3::from_columns(&[x - e.centre, Vector3::zeros(), Vector3::zeros()])
+    }
+
+    fn members(&self, s: u16) -> impl Iterator<Item = usize> + '_ {
+        (0..self.markers).filter(move |&k| self.segment_of[k] == s)
+    }
+
+    /// Ends a pass; returns whether another pass over the frames is needed.
+    pub fn end_pass(&mut self) -> bool {
+        if self.pass == 0 {
+            for child in 0..self.edges.len() {
+                self.solve(child);
+            }
+        }
+        self.pass = self.pass.saturating_add(1).min(PASSES);
+        self.pass < PASSES
+    }
+
+    fn solve(&mut self, child: usize) {
+        let Some(mut e) = self.edges[child] else {
+            return;
+        };
+        if e.score {
+            if let Some(s) = e.sums.solve() {
+                e.centre = Vector3::new(s.x[0], s.x[1], s.x[2]) + e.origin;
+                e.centre_child = Vector3::new(s.x[3], s.x[4], s.x[5]) + e.origin;
+                e.free = s.free;
+                e.solved = true;
+            }
+        } else {
+            let mut sums = [SphereSums::default(); MAX_SET];
+            for (slot, k) in sums.iter_mut().zip(self.members(child as u16)) {
+                *slot = self.spheres[k];
+            }
+            if let Some(s) = fit::sphere(&sums) {
+                e.centre = s.x + e.origin;
+                e.free = s.free;
+                e.solved = true;
+            }
+        }
+        self.edges[child] = Some(e);
+    }
+
+    /// The joint between segment `child` and its parent, after the last pass (`None` for the
+    /// root or a segment id past the model).
+    pub fn joint(&self, child: u16) -> Option<Result<Joint, Unavailable>> {
+        let e = self.edges.get(child as usize).copied().flatten()?;
+        if !self.sides[e.parent as usize].rigid {
+            return Some(Err(Unavailable::ParentFrame));
+        }
+        if e.frames < MIN_FRAMES {
+            return Some(Err(Unavailable::TooFewFrames { frames: e.frames }));
+        }
+        let motion = e.motion as f32;
+        if !e.solved || self.pass < PASSES || motion < MIN_MOTION {
+            return Some(Err(Unavailable::NoMotion { motion }));
+        }
+        let f = |v: Vector3<f64>| [v.x as f32, v.y as f32, v.z as f32];
+        let residual = libm::sqrt(e.residual2 / (e.residuals.max(1) as f64)) as f32;
+        Some(Ok(Joint {
+            method: if e.score { Method::Score } else { Method::Sphere },
+            centre: f(e.centre),
+            centre_child: e.score.then(|| f(e.centre_child)),
+            hinge: e.free > 0,
+            residual,
+            motion,
+            frames: e.frames,
+        }))
+    }
+
+    /// Segment `s`'s pose in the last frame pushed (`None` without a rigid frame there).
+    pub fn pose(&self, s: u16) -> Option<&Pose> {
+        self.poses.get(s as usize)?.as_ref()
+    }
+
+    /// Joint `child`'s position in the last frame pushed: the centre carried by the parent's
+    /// pose (SCoRE: the mean of both frames' centres where the child has a pose too).
+    pub fn position(&self, child: u16) -> Option<[f32; 3]> {
+        let j = self.joint(child)?.ok()?;
+        let e = self.edges.get(child as usize).copied().flatten()?;
+        let p = self.pose(e.parent)?.apply(&vector(j.centre));
+        let x = match (j.centre_child, self.pose(child)) {
+            (Some(cc), Some(c)) => (p + c.apply(&vector(cc))) / 2.0,
+            _ => p,
+        };
+        Some([x.x as f32, x.y as f32, x.z as f32])
+    }
+}
+
+#[cfg(test)]
+mod tests;
