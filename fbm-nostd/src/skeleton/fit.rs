@@ -173,10 +173,7 @@ impl ScoreSums {
 /// (the minimum-norm least-squares solution); returns the count of dropped ones.
 fn pseudo_solve<V>(values: &[f64], vector: impl Fn(usize) -> V, b: &V, scale: f64) -> (V, u8)
 where
-    V: Clone
-        + core::ops::Mul<f64, Output = V>
-        + core::ops::Add<V, Output = V>
-        + Dot,
+    V: Clone + core::ops::Mul<f64, Output = V> + core::ops::Add<V, Output = V> + Dot,
 {
     let mut x = b.clone() * 0.0;
     let mut free = 0u8;
@@ -218,7 +215,10 @@ mod tests {
     #[test]
     fn sphere_recovers_a_ball_joint_centre() {
         let c = Vector3::new(12.0, -30.0, 45.0);
-        let offsets = [Vector3::new(0.0, 0.0, -200.0), Vector3::new(40.0, 0.0, -150.0)];
+        let offsets = [
+            Vector3::new(0.0, 0.0, -200.0),
+            Vector3::new(40.0, 0.0, -150.0),
+        ];
         let mut sums = [SphereSums::default(); 2];
         for t in 0..200 {
             let f = t as f64 * 0.05;
@@ -238,7 +238,10 @@ mod tests {
         // Rotation about the x axis through (0, 10, 20): the centre is undetermined along x.
         let c = Vector3::new(0.0, 10.0, 20.0);
         let mut sums = [SphereSums::default(); 2];
-        let offsets = [Vector3::new(30.0, 0.0, -200.0), Vector3::new(-30.0, 20.0, -150.0)];
+        let offsets = [
+            Vector3::new(30.0, 0.0, -200.0),
+            Vector3::new(-30.0, 20.0, -150.0),
+        ];
         for t in 0..100 {
             let r = Rotation3::from_euler_angles(1.2 * libm::sin(t as f64 * 0.1), 0.0, 0.0);
             for (s, o) in sums.iter_mut().zip(offsets.iter()) {
@@ -270,9 +273,12 @@ mod tests {
         let o = Vector3::new(0.0, 0.0, -250.0);
         for t in 0..300 {
             let f = t as f64 * 0.03;
-            let rp = *Rotation3::from_euler_angles(0.2 * libm::sin(f), 0.1, 0.3 * libm::cos(f)).matrix();
+            let rp =
+                *Rotation3::from_euler_angles(0.2 * libm::sin(f), 0.1, 0.3 * libm::cos(f)).matrix();
             let tp = Vector3::new(100.0 * f, 5.0, 900.0);
-            let rel = *Rotation3::from_euler_angles(0.7 * libm::sin(2.1 * f), 0.5 * libm::sin(f), 0.2).matrix();
+            let rel =
+                *Rotation3::from_euler_angles(0.7 * libm::sin(2.1 * f), 0.5 * libm::sin(f), 0.2)
+                    .matrix();
             let rc = rp * rel;
             let tc = rp * cp + tp - rc * cc;
             sums.push(&Pose { r: rp, t: tp }, &Pose { r: rc, t: tc }, &o);
@@ -281,6 +287,9 @@ mod tests {
         assert_eq!(got.free, 0);
         let p = Vector3::new(got.x[0], got.x[1], got.x[2]) + o;
         let c = Vector3::new(got.x[3], got.x[4], got.x[5]) + o;
-        assert!((p - cp).norm() < 1e-6 && (c - cc).norm() < 1e-6, "{p:?} {c:?}");
+        assert!(
+            (p - cp).norm() < 1e-6 && (c - cc).norm() < 1e-6,
+            "{p:?} {c:?}"
+        );
     }
 }

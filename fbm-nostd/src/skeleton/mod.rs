@@ -84,7 +84,8 @@ pub struct Joint {
     pub frames: u32,
 }
 
-/// A segment's rigid set and whether its steady pose can carry a frame.
+/// A segment's rigid set (its markers, with its extended set only if they are too few) and
+/// whether its steady pose can carry a frame.
 #[derive(Clone, Debug, Default)]
 struct Side {
     set: heapless::Vec<u16, MAX_SET>,
@@ -158,11 +159,19 @@ impl<const M: usize> Skeleton<M> {
         s.reference[..m].copy_from_slice(reference);
         for (id, seg) in model.segments.iter().enumerate() {
             let mut side = Side::default();
-            for i in model.members(id as u16).chain(seg.extended.iter().copied()) {
-                // A full set keeps its first MAX_SET markers: plenty for a rigid fit.
+            // Its own markers carry the frame; the extended set (the parent's markers near the
+            // joint, which only nearly follow this segment) only where they are too few. A full
+            // set keeps its first MAX_SET markers: plenty for a rigid fit.
+            for i in model.members(id as u16) {
                 let _ = side.set.push(i);
             }
             side.rigid = kabsch(&side.set, &s.reference[..m], &s.reference[..m]).is_some();
+            if !side.rigid {
+                for &i in &seg.extended {
+                    let _ = side.set.push(i);
+                }
+                side.rigid = kabsch(&side.set, &s.reference[..m], &s.reference[..m]).is_some();
+            }
             // Capacity M ≥ segments: pushes cannot fail.
             let _ = s.sides.push(side);
         }
@@ -250,12 +259,10 @@ impl<const M: usize> Skeleton<M> {
             }
             (0, false, _) => {
                 let mut seen = false;
-                for k in 0..self.markers {
-                    if self.segment_of[k] != child as u16 {
-                        continue;
-                    }
-                    if let Some(x) = frame[k] {
-                        self.spheres[k].push(&(p.invert(&vector(x)) - e.origin));
+                let own = self.segment_of.iter().zip(self.spheres.iter_mut());
+                for ((&s, sums), x) in own.zip(frame.iter()) {
+                    if let (true, Some(x)) = (s == child as u16, x) {
+                        sums.push(&(p.invert(&vector(*x)) - e.origin));
                         seen = true;
                     }
                 }
@@ -387,7 +394,11 @@ impl<const M: usize> Skeleton<M> {
         let f = |v: Vector3<f64>| [v.x as f32, v.y as f32, v.z as f32];
         let residual = libm::sqrt(e.residual2 / (e.residuals.max(1) as f64)) as f32;
         Some(Ok(Joint {
-            method: if e.score { Method::Score } else { Method::Sphere },
+            method: if e.score {
+                Method::Score
+            } else {
+                Method::Sphere
+            },
             centre: f(e.centre),
             centre_child: e.score.then(|| f(e.centre_child)),
             hinge: e.free > 0,

@@ -94,8 +94,7 @@ pub fn kabsch(
 /// Whether points with scatter matrix `spread` (n points) spread at least [`MIN_SPREAD`]
 /// across their main line: the scatter's second eigenvalue, from its invariants.
 fn non_collinear(spread: &Matrix3<f64>, n: usize) -> bool {
-    let Some(eig) = nalgebra::SymmetricEigen::try_new(*spread, f64::EPSILON, SVD_ITERATIONS)
-    else {
+    let Some(eig) = nalgebra::SymmetricEigen::try_new(*spread, f64::EPSILON, SVD_ITERATIONS) else {
         return false;
     };
     let mut e = [eig.eigenvalues[0], eig.eigenvalues[1], eig.eigenvalues[2]];
@@ -128,7 +127,12 @@ mod tests {
 
     #[test]
     fn recovers_a_known_motion() {
-        let refs = [[0.0, 0.0, 0.0], [100.0, 0.0, 0.0], [0.0, 80.0, 0.0], [30.0, 20.0, 60.0]];
+        let refs = [
+            [0.0, 0.0, 0.0],
+            [100.0, 0.0, 0.0],
+            [0.0, 80.0, 0.0],
+            [30.0, 20.0, 60.0],
+        ];
         let truth = Pose {
             r: rot(0.3, -0.5, 1.1),
             t: Vector3::new(10.0, -200.0, 900.0),
@@ -146,8 +150,11 @@ mod tests {
 
     #[test]
     fn refuses_collinear_and_too_few_markers() {
-        let line: [Option<[f32; 3]>; 3] =
-            [Some([0.0, 0.0, 0.0]), Some([50.0, 0.0, 0.0]), Some([100.0, 1.0, 0.0])];
+        let line: [Option<[f32; 3]>; 3] = [
+            Some([0.0, 0.0, 0.0]),
+            Some([50.0, 0.0, 0.0]),
+            Some([100.0, 1.0, 0.0]),
+        ];
         assert!(kabsch(&[0, 1, 2], &line, &line).is_none());
         let two = [Some([0.0, 0.0, 0.0]), Some([50.0, 0.0, 0.0]), None];
         assert!(kabsch(&[0, 1, 2], &two, &two).is_none());

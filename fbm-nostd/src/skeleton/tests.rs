@@ -26,7 +26,11 @@ fn chain(amplitude: f64) -> Chain {
     let mut frames = [[None; 8]; 400];
     for (t, f) in frames.iter_mut().enumerate() {
         let s = t as f64 * 0.05;
-        let rp = Rotation3::from_euler_angles(0.1 * libm::sin(s), 0.05 * libm::sin(0.3 * s), 0.2 * libm::sin(0.7 * s));
+        let rp = Rotation3::from_euler_angles(
+            0.1 * libm::sin(s),
+            0.05 * libm::sin(0.3 * s),
+            0.2 * libm::sin(0.7 * s),
+        );
         let tp = Vector3::new(3.0 * t as f64, 0.0, 0.0);
         let move_p = |x: Vector3<f64>| rp * x + tp;
         let a = amplitude * libm::sin(s);
@@ -125,7 +129,10 @@ fn the_joint_follows_the_parent_frame() {
 fn says_why_a_joint_is_missing() {
     let c = chain(0.02);
     let s = run(&c, Method::Sphere);
-    assert!(matches!(s.joint(1), Some(Err(Unavailable::NoMotion { .. }))));
+    assert!(matches!(
+        s.joint(1),
+        Some(Err(Unavailable::NoMotion { .. }))
+    ));
     // A parent seen in too few frames.
     let mut few = Skeleton::new(&model(), &c.frames[0], Method::Sphere).unwrap();
     for _ in 0..PASSES {
@@ -152,4 +159,3 @@ fn refuses_frames_of_the_wrong_width() {
     ));
     assert!(Skeleton::new(&model(), &c.frames[0][..3], Method::Sphere).is_err());
 }
-

@@ -10,6 +10,7 @@ mod eval;
 mod infer;
 mod info;
 mod output;
+mod skeleton;
 mod stream;
 mod sweep;
 mod synth;
@@ -53,6 +54,11 @@ enum Command {
     ///
     /// Example: fbm stream walk.trc --qemu -o walk.device.json
     Stream(stream::StreamArgs),
+    /// Joint centres of the inferred tree (sphere fit or SCoRE), with joint trajectories as a
+    /// TRC and a BVH skeleton that plays in Blender or any BVH viewer.
+    ///
+    /// Example: fbm skeleton walk.c3d -o walk.skeleton.json --trc walk.joints.trc --bvh walk.bvh
+    Skeleton(skeleton::SkeletonArgs),
     /// Infer and compare with an expected model; exits non-zero and lists the differences.
     ///
     /// Example: fbm check fixtures/human.trc --expected fixtures/human.trc.exact.json
@@ -112,6 +118,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Info(a) => a.run(quiet),
         Command::Replay(a) => a.replay(quiet),
         Command::Stream(a) => a.run(quiet),
+        Command::Skeleton(a) => a.run(quiet),
         Command::Check(a) => a.run(quiet),
         Command::Batch(a) => a.run(),
         Command::Bench(a) => a.run(),

@@ -40,6 +40,10 @@ pub(crate) struct SynthArgs {
     /// hardly move).
     #[arg(long, value_enum, default_value = "full")]
     motion: Motion,
+    /// Every joint turns ±DEG about each of its axes (hinges about their one), instead of the
+    /// rig's own ranges: a joint-centre study at a known range of motion.
+    #[arg(long, value_name = "DEG")]
+    amplitude: Option<f64>,
     /// Output recording (.trc, .c3d or .csv, by extension).
     #[arg(short, long)]
     output: PathBuf,
@@ -61,6 +65,7 @@ impl SynthArgs {
             seed: self.seed,
             up: self.up,
             motion: self.motion,
+            amplitude: self.amplitude,
         };
         o.validate()?;
         let (rec, _) = write_synth(&o, &self.output, self.truth.as_deref())?;

@@ -1,6 +1,7 @@
 //! Recordings in and files out: the in-memory [`recording::Recording`], the C3D, TRC and CSV
 //! readers and writers, the reader chosen by the path's extension, and atomic output files.
 
+pub mod bvh;
 pub mod c3d;
 pub mod c3d_write;
 pub mod csv;

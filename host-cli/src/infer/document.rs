@@ -4,6 +4,7 @@
 
 use super::settings::{axis_name, Mode, Settings};
 use crate::formats::recording::Recording;
+use crate::infer::joints::{self, JointJson};
 use crate::infer::pipeline::HostModel;
 use fbm_nostd::model::{MarkerStatus, Measure, Warning};
 use fbm_nostd::params::{Domain, Params, Segmentation};
@@ -91,8 +92,8 @@ pub struct SegmentJson {
     pub parent: Option<u16>,
     /// Extended (multi-parent) set: labels of parent markers moving with this segment.
     pub extended: Vec<String>,
-    /// Joint with the parent (not computed yet: always `null`).
-    pub joint: Option<serde_json::Value>,
+    /// Joint with the parent (`null` for the root, or with the reason in `warnings`).
+    pub joint: Option<JointJson>,
     /// How clearly the segment stands apart from the closest other, 0–1 (`null` for a single
     /// marker): 1 − its markers' typical nearest range ÷ its joining cost to that segment.
     pub confidence: Option<f32>,
@@ -172,11 +173,16 @@ pub fn warning_text(w: &Warning, labels: &[String]) -> String {
 }
 
 /// The sentence of a segment that may hold two: which, how clearly, and what to record.
-fn may_hold_two(model: &HostModel, labels: &[String], g: u16) -> String {
+/// The labels of segment `g`'s markers, space-separated.
+fn segment_names(model: &HostModel, labels: &[String], g: u16) -> String {
     let names: Vec<&str> = model
         .members(g)
         .map(|i| labels.get(i as usize).map_or("?", String::as_str))
         .collect();
+    names.join(" ")
+}
+
+fn may_hold_two(model: &HostModel, labels: &[String], g: u16) -> String {
     let ratio = model
         .segments
         .get(g as usize)
@@ -187,7 +193,7 @@ fn may_hold_two(model: &HostModel, labels: &[String], g: u16) -> String {
          markers fall into two groups {ratio:.1} times further apart than its own soft tissue \
          explains; record a trial with motion at that joint (a range-of-motion trial) and infer \
          both together (fbm infer this.c3d rom.c3d)",
-        names.join(" ")
+        segment_names(model, labels, g)
     )
 }
 
@@ -259,6 +265,13 @@ pub fn to_json(
 ) -> ModelJson {
     let labels = &rec.labels;
     let name = |i: u16| labels[i as usize].clone();
+    let (mut joints, joint_warnings) = match joints::fit(model, rec, joints::MODEL_METHOD) {
+        Ok(sk) => joints::joints_and_warnings(&sk, model.segments.len(), |g| {
+            segment_names(model, labels, g)
+        }),
+        Err(e) => (Vec::new(), vec![format!("joint centres not computed: {e}")]),
+    };
+    joints.resize(model.segments.len(), None);
     let segments = model
         .segments
         .iter()
@@ -268,7 +281,7 @@ pub fn to_json(
             markers: model.members(id as u16).map(name).collect(),
             parent: s.parent,
             extended: s.extended.iter().map(|&i| name(i)).collect(),
-            joint: None,
+            joint: joints[id].take(),
             confidence: s.confidence,
             merge_ratio: s.merge_ratio,
         })
@@ -306,6 +319,7 @@ pub fn to_json(
         Warning::MayHoldTwo { segment } => Some(may_hold_two(model, labels, segment)),
         _ => None,
     }));
+    warnings.extend(joint_warnings);
     if model.warnings_dropped > 0 {
         warnings.push(format!("{} more warnings not kept", model.warnings_dropped));
     }

@@ -4,6 +4,7 @@
 pub mod accuracy;
 pub mod batch;
 pub mod eval;
+pub mod joints;
 pub mod suite;
 pub mod sweep;
 pub mod synth;

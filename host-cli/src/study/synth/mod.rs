@@ -84,6 +84,9 @@ pub struct SynthOptions {
     pub up: SignedAxis,
     /// How much the joints move.
     pub motion: Motion,
+    /// Every joint turns ±this many degrees about each of its axes instead of its own range
+    /// (`None`: the rig's ranges).
+    pub amplitude: Option<f64>,
 }
 
 impl Default for SynthOptions {
@@ -98,6 +101,7 @@ impl Default for SynthOptions {
             seed: 1,
             up: SignedAxis::Z,
             motion: Motion::Full,
+            amplitude: None,
         }
     }
 }
@@ -123,6 +127,9 @@ impl SynthOptions {
                 "--soft {}: must be a finite number of mm in [0, 1000]",
                 self.soft
             );
+        }
+        if let Some(a) = self.amplitude.filter(|&a| !ok(a, 0.0, 90.0)) {
+            anyhow::bail!("--amplitude {a}: must be a finite number of degrees in [0, 90]");
         }
         if !ok(self.gaps, 0.0, 0.95) {
             anyhow::bail!("--gaps {}: must be a share in [0, 0.95]", self.gaps);
@@ -245,7 +252,11 @@ pub fn generate(o: &SynthOptions) -> (Recording, Truth) {
         for (s, seg) in rig.segments.iter().enumerate() {
             let w = &joint_waves[s];
             let rom = o.motion.factor(&seg.name);
-            let angles = [0, 1, 2].map(|d| seg.rest[d] + rom * seg.rom[d] * env * w[d].at(t));
+            let range = |d: usize| {
+                o.amplitude
+                    .map_or(seg.rom[d], |a| a * (seg.rom[d] != 0.0) as u8 as f64)
+            };
+            let angles = [0, 1, 2].map(|d| seg.rest[d] + rom * range(d) * env * w[d].at(t));
             let local = rot(angles);
             let (r, p) = match seg.parent {
                 None => {

@@ -1,0 +1,156 @@
+//! `fbm skeleton`: joint centres of a recording's model, as JSON, joint trajectories (TRC)
+//! and a playable skeleton (BVH).
+
+use super::args::SelectArgs;
+use super::infer::infer;
+use super::output::{check_output, emit, json_bytes};
+use anyhow::{bail, Context, Result};
+use clap::{Args, ValueEnum};
+use fbm::formats::{trc, write_atomic};
+use fbm::infer::document::ModelJson;
+use fbm::infer::export;
+use fbm::infer::joints::{self, method_name};
+use fbm::infer::settings::{parse_axis, Settings};
+use fbm_nostd::skeleton::Method;
+use std::path::PathBuf;
+
+/// How joint centres are found.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub(crate) enum JointMethod {
+    /// Child markers in the parent frame move on spheres about the centre.
+    Sphere,
+    /// SCoRE (Ehrig 2006): the centre is fixed in both frames; the sphere fit where the child
+    /// has fewer than 3 non-collinear markers.
+    Score,
+}
+
+/// The arguments of `skeleton`.
+#[derive(Args, Debug)]
+pub(crate) struct SkeletonArgs {
+    /// Recording (.c3d, .trc, .csv/.tsv).
+    pub(crate) file: PathBuf,
+    #[command(flatten)]
+    pub(crate) select: SelectArgs,
+    /// A model inferred earlier from this recording (fbm infer -o); without it the model is
+    /// inferred now with the default parameters (for others, run fbm infer with them first).
+    #[arg(long, help_heading = "Input selection")]
+    pub(crate) model: Option<PathBuf>,
+    /// How joint centres are found.
+    #[arg(long, value_enum, default_value = "score")]
+    pub(crate) method: JointMethod,
+    /// Write the joint list (fbm-skeleton/1 JSON) here.
+    #[arg(short, long, help_heading = "Output")]
+    pub(crate) output: Option<PathBuf>,
+    /// Write the joint trajectories here as a TRC: one marker `J<child segment id>` per joint.
+    #[arg(long, help_heading = "Output")]
+    pub(crate) trc: Option<PathBuf>,
+    /// Follow the joints in the TRC with the recording's own markers.
+    #[arg(long, requires = "trc", help_heading = "Output")]
+    pub(crate) with_markers: bool,
+    /// Write a BVH of the inferred tree (rest pose = the steady frame) here.
+    #[arg(long, help_heading = "Output")]
+    pub(crate) bvh: Option<PathBuf>,
+    /// The BVH's up axis comes from this lab axis (default: the model's up axis).
+    #[arg(long, value_parser = parse_axis, requires = "bvh", help_heading = "Output")]
+    pub(crate) bvh_up: Option<fbm_nostd::params::SignedAxis>,
+}
+
+impl SkeletonArgs {
+    /// `fbm skeleton`.
+    pub(crate) fn run(&self, quiet: bool) -> Result<()> {
+        for p in [&self.output, &self.trc, &self.bvh].into_iter().flatten() {
+            check_output(p)?;
+        }
+        let rec = self.select.load(&self.file, quiet)?;
+        let name = self.file.display().to_string();
+        let doc: ModelJson = match &self.model {
+            Some(path) => {
+                let text = std::fs::read_to_string(path)
+                    .with_context(|| format!("{}: cannot read the model", path.display()))?;
+                serde_json::from_str(&text).with_context(|| {
+                    format!(
+                        "{}: not an fbm-model/1 JSON (write one with fbm infer -o)",
+                        path.display()
+                    )
+                })?
+            }
+            None => infer(&[&self.file], &rec, &Settings::default(), quiet)?.model,
+        };
+        let model_name = self
+            .model
+            .as_ref()
+            .map_or(name.clone(), |p| p.display().to_string());
+        let model = joints::model_from_json(&doc, &rec, &model_name)?;
+        let method = match self.method {
+            JointMethod::Sphere => Method::Sphere,
+            JointMethod::Score => Method::Score,
+        };
+        let mut sk = joints::fit(&model, &rec, method)?;
+        let file_name = self
+            .file
+            .file_name()
+            .and_then(|n| n.to_str())
+            .unwrap_or("recording");
+        let mut out = export::document(&model, &rec, &sk, file_name);
+        out.method = method_name(method).into();
+        if let Some(o) = &self.output {
+            write_atomic(o, &json_bytes(&out)?)?;
+        }
+        if self.trc.is_some() || self.bvh.is_some() {
+            let motion = export::play(&model, &rec, &mut sk)?;
+            if let Some(t) = &self.trc {
+                let joints = export::joint_recording(&model, &rec, &motion, self.with_markers);
+                let name = t
+                    .file_name()
+                    .and_then(|n| n.to_str())
+                    .unwrap_or("joints.trc");
+                write_atomic(t, trc::render(&joints, name).as_bytes())?;
+            }
+            if let Some(b) = &self.bvh {
+                let up = match self.bvh_up {
+                    Some(a) => a,
+                    None => parse_axis(&doc.axis.up).map_err(anyhow::Error::msg)?,
+                };
+                let skeleton = export::bvh(&model, &rec, &motion, up)?;
+                write_atomic(b, skeleton.render().as_bytes())?;
+            }
+        }
+        if out.joints.is_empty() {
+            bail!("{name}: the model has a single segment: there is no joint to find");
+        }
+        emit(&summary(&out));
+        Ok(())
+    }
+}
+
+/// The joints as a table, then the warnings.
+fn summary(s: &export::SkeletonJson) -> String {
+    let mut t = format!(
+        "{} joints ({}):\n  joint  parent  centre (mm, steady frame)        residual  motion  frames\n",
+        s.joints.len(),
+        s.method
+    );
+    for j in &s.joints {
+        match &j.joint {
+            Some(c) => {
+                t += &format!(
+                    "  J{:<5} {:>6}  {:>8.1} {:>8.1} {:>8.1}{}  {:>6.2} mm {:>5.0}°  {:>6}\n",
+                    j.child,
+                    j.parent,
+                    c.centre[0],
+                    c.centre[1],
+                    c.centre[2],
+                    if c.hinge { " hinge" } else { "      " },
+                    c.residual,
+                    c.motion,
+                    c.frames
+                )
+            }
+            None => t += &format!("  J{:<5} {:>6}  none\n", j.child, j.parent),
+        }
+    }
+    for w in &s.warnings {
+        t += &format!("  warning: {w}\n");
+    }
+    t
+}

@@ -1,0 +1,365 @@
+//! What `fbm skeleton` writes from a fitted [`HostSkeleton`]: the joint list with segment
+//! lengths (JSON), the joint trajectories (one virtual marker per joint, for a TRC) and a BVH
+//! whose hierarchy is the inferred tree.
+
+use crate::formats::bvh::{self, Bvh};
+use crate::formats::recording::Recording;
+use crate::infer::joints::{self, pose_at, HostSkeleton, JointJson};
+use crate::infer::pipeline::HostModel;
+use fbm_nostd::params::SignedAxis;
+use fbm_nostd::skeleton::rigid::{vector, Pose};
+use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
+use serde::{Deserialize, Serialize};
+
+/// `format` of the skeleton document.
+pub const FORMAT: &str = "fbm-skeleton/1";
+
+/// One joint of the skeleton document.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct JointEntry {
+    /// Child segment id (the joint's TRC marker is `J<child>`).
+    pub child: u16,
+    /// Parent segment id.
+    pub parent: u16,
+    /// The child's markers.
+    pub markers: Vec<String>,
+    /// The joint, or `null` with the reason in `unavailable`.
+    pub joint: Option<JointJson>,
+    /// Why there is no centre.
+    pub unavailable: Option<String>,
+}
+
+/// A segment's length from its joint to a child's joint.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Length {
+    /// Segment id.
+    pub segment: u16,
+    /// The child segment whose joint ends it.
+    pub to: u16,
+    /// Joint to joint at the steady frame (mm).
+    pub length: f32,
+}
+
+/// The skeleton document.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SkeletonJson {
+    /// Always [`FORMAT`].
+    pub format: String,
+    /// The recording.
+    pub source: String,
+    /// `sphere` or `score` (SCoRE falls back to the sphere fit where a child has no frame).
+    pub method: String,
+    /// Steady frame (0-based): the pose in which "parent frame" coordinates are lab axes.
+    pub steady_frame: u32,
+    /// One entry per segment with a parent.
+    pub joints: Vec<JointEntry>,
+    /// Joint-to-joint lengths of segments with a joint to their parent and to a child.
+    pub lengths: Vec<Length>,
+    /// Warnings, as sentences.
+    pub warnings: Vec<String>,
+}
+
+/// The document of `s` fitted to `model` on `rec` (labels from `rec`).
+pub fn document(
+    model: &HostModel,
+    rec: &Recording,
+    s: &HostSkeleton,
+    source: &str,
+) -> SkeletonJson {
+    let names = |g: u16| -> Vec<String> {
+        model
+            .members(g)
+            .map(|i| rec.labels[i as usize].clone())
+            .collect()
+    };
+    let (found, warnings) =
+        joints::joints_and_warnings(s, model.segments.len(), |g| names(g).join(" "));
+    let mut entries = Vec::new();
+    for (id, seg) in model.segments.iter().enumerate() {
+        let Some(parent) = seg.parent else { continue };
+        let unavailable = s
+            .joint(id as u16)
+            .and_then(|j| j.err())
+            .map(|u| joints::reason_text(&u));
+        entries.push(JointEntry {
+            child: id as u16,
+            parent,
+            markers: names(id as u16),
+            joint: found[id].clone(),
+            unavailable,
+        });
+    }
+    let centre = |g: usize| found.get(g).cloned().flatten().map(|j| j.centre);
+    let mut lengths = Vec::new();
+    for (id, seg) in model.segments.iter().enumerate() {
+        let (Some(p), Some(c)) = (seg.parent, centre(id)) else {
+            continue;
+        };
+        if let Some(a) = centre(p as usize).filter(|_| model.segments[p as usize].parent.is_some())
+        {
+            lengths.push(Length {
+                segment: p,
+                to: id as u16,
+                length: (vector(a) - vector(c)).norm() as f32,
+            });
+        }
+    }
+    lengths.sort_by_key(|l| (l.segment, l.to));
+    SkeletonJson {
+        format: FORMAT.into(),
+        source: source.into(),
+        method: String::new(),
+        steady_frame: model.steady_frame,
+        joints: entries,
+        lengths,
+        warnings,
+    }
+}
+
+/// Per frame, every segment's joint position (`None` for the root, where the parent has no
+/// frame, or for a joint without a centre) and its rotation from the steady pose.
+pub struct Motion {
+    /// `[frame][segment]` joint positions.
+    pub joints: Vec<Vec<Option<[f32; 3]>>>,
+    /// `[frame][segment]` rigid motions from the steady pose (`None` without a rigid frame).
+    pub poses: Vec<Vec<Option<Pose>>>,
+    /// `[frame][segment]` centroid of the segment's present markers.
+    pub centroids: Vec<Vec<Option<Vector3<f64>>>>,
+}
+
+/// Plays the recording through the fitted skeleton once more.
+pub fn play(model: &HostModel, rec: &Recording, s: &mut HostSkeleton) -> anyhow::Result<Motion> {
+    let g = model.segments.len();
+    let mut m = Motion {
+        joints: Vec::with_capacity(rec.frames()),
+        poses: Vec::with_capacity(rec.frames()),
+        centroids: Vec::with_capacity(rec.frames()),
+    };
+    for frame in rec.iter_frames() {
+        s.push_frame(frame)?;
+        m.joints
+            .push((0..g as u16).map(|c| s.position(c)).collect());
+        m.poses
+            .push((0..g as u16).map(|c| s.pose(c).copied()).collect());
+        m.centroids
+            .push((0..g as u16).map(|c| centroid(model, frame, c)).collect());
+    }
+    Ok(m)
+}
+
+/// Mean of segment `g`'s present markers in `frame`.
+fn centroid(model: &HostModel, frame: &[Option<[f32; 3]>], g: u16) -> Option<Vector3<f64>> {
+    let (mut c, mut n) = (Vector3::zeros(), 0.0);
+    for i in model.members(g) {
+        if let Some(p) = frame[i as usize] {
+            c += vector(p);
+            n += 1.0;
+        }
+    }
+    (n > 0.0).then(|| c / n)
+}
+
+/// The joint trajectories as a recording: `J<child id>` per joint, then (with `markers`) the
+/// original markers; rate and units of `rec`.
+pub fn joint_recording(
+    model: &HostModel,
+    rec: &Recording,
+    motion: &Motion,
+    markers: bool,
+) -> Recording {
+    let with_joint: Vec<usize> = (0..model.segments.len())
+        .filter(|&c| model.segments[c].parent.is_some())
+        .collect();
+    let mut labels: Vec<String> = with_joint.iter().map(|c| format!("J{c}")).collect();
+    if markers {
+        labels.extend(rec.labels.iter().cloned());
+    }
+    let mut samples = Vec::with_capacity(rec.frames() * labels.len());
+    for (f, row) in motion.joints.iter().enumerate() {
+        samples.extend(with_joint.iter().map(|&c| row[c]));
+        if markers {
+            samples.extend_from_slice(rec.frame(f));
+        }
+    }
+    Recording {
+        labels,
+        rate: rec.rate,
+        samples,
+        convention_up: rec.convention_up,
+        dropped: Vec::new(),
+        renamed: Vec::new(),
+        units: rec.units.clone(),
+    }
+}
+
+/// The rotation taking lab axes to BVH axes (up = +Y, right-handed; the identity for +Y).
+///
+/// The identity for +Y up.
+pub fn to_bvh_axes(up: SignedAxis) -> Matrix3<f64> {
+    let u = vector(up.vector());
+    // Lab x stays BVH x (y when x is up): Y-up data keeps its axes, Z-up becomes (x, z, −y).
+    let side = vector(
+        SignedAxis {
+            axis: u8::from(up.axis == 0),
+            negative: false,
+        }
+        .vector(),
+    );
+    let third = side.cross(&u);
+    Matrix3::from_rows(&[side.transpose(), u.transpose(), third.transpose()])
+}
+
+/// The BVH of the tree: segments `S<id>` rooted at the model's root, the rest pose the steady
+/// frame, offsets between joint centres (a joint without a centre sits at its child's marker
+/// nearest the parent), rotations from the segments' rigid frames (a segment without one
+/// swings with the line from its joint to its markers' centroid), axes turned so `up` is +Y.
+pub fn bvh(
+    model: &HostModel,
+    rec: &Recording,
+    motion: &Motion,
+    up: SignedAxis,
+) -> anyhow::Result<Bvh> {
+    let g = model.segments.len();
+    let root = (0..g)
+        .find(|&s| model.segments[s].parent.is_none())
+        .ok_or_else(|| anyhow::anyhow!("the model has no root segment"))?;
+    let order = depth_first(model, root)?;
+    let reference = pose_at(rec, model.steady_frame as usize);
+    let rest_centroid = |s: usize| centroid(model, &reference, s as u16);
+    let steady = model.steady_frame as usize;
+    let anchor: Vec<Vector3<f64>> = (0..g)
+        .map(|s| {
+            if s == root {
+                return rest_centroid(s).unwrap_or_else(Vector3::zeros);
+            }
+            motion.joints[steady][s]
+                .map(vector)
+                .or_else(|| nearest_marker(model, &reference, s))
+                .unwrap_or_else(Vector3::zeros)
+        })
+        .collect();
+    let c = to_bvh_axes(up);
+    let a = |v: Vector3<f64>| {
+        let w = c * v;
+        [w.x, w.y, w.z]
+    };
+    let mut b = Bvh {
+        names: order.iter().map(|s| format!("S{s}")).collect(),
+        parents: Vec::new(),
+        offsets: Vec::new(),
+        ends: Vec::new(),
+        frame_time: 1.0 / rec.rate.max(f32::MIN_POSITIVE) as f64,
+        frames: Vec::with_capacity(rec.frames()),
+    };
+    for &s in &order {
+        let parent = model.segments[s].parent.map(|p| p as usize);
+        b.parents
+            .push(parent.and_then(|p| order.iter().position(|&o| o == p)));
+        b.offsets.push(a(match parent {
+            None => anchor[s],
+            Some(p) => anchor[s] - anchor[p],
+        }));
+        let leaf = !order
+            .iter()
+            .any(|&o| model.segments[o].parent == Some(s as u16));
+        b.ends
+            .push(leaf.then(|| a(rest_centroid(s).unwrap_or(anchor[s]) - anchor[s])));
+    }
+    let mut held = vec![Matrix3::identity(); g];
+    let mut root_at = anchor[root];
+    for f in 0..rec.frames() {
+        let global = globals(model, motion, f, &order, &anchor, &reference, &mut held);
+        root_at = motion.poses[f][root]
+            .map(|p| p.apply(&anchor[root]))
+            .or(motion.centroids[f][root])
+            .unwrap_or(root_at);
+        let mut row = a(root_at).to_vec();
+        for &s in &order {
+            let local = match model.segments[s].parent {
+                None => global[s],
+                Some(p) => global[p as usize].transpose() * global[s],
+            };
+            let m = c * local * c.transpose();
+            let rows = [0, 1, 2].map(|i| [0, 1, 2].map(|j| m[(i, j)]));
+            row.extend(bvh::to_zxy(&rows));
+        }
+        b.frames.push(row);
+    }
+    Ok(b)
+}
+
+/// Segments in depth-first order from `root`; an error for a cycle or a segment not reached.
+fn depth_first(model: &HostModel, root: usize) -> anyhow::Result<Vec<usize>> {
+    let g = model.segments.len();
+    let mut order = Vec::with_capacity(g);
+    let mut stack = vec![root];
+    while let Some(s) = stack.pop() {
+        if order.contains(&s) || order.len() > g {
+            anyhow::bail!("the model's parents form a cycle (a damaged model file)");
+        }
+        order.push(s);
+        let children = (0..g)
+            .rev()
+            .filter(|&c| model.segments[c].parent == Some(s as u16));
+        stack.extend(children);
+    }
+    if order.len() != g {
+        anyhow::bail!("the model's tree does not reach every segment from its root");
+    }
+    Ok(order)
+}
+
+/// The child's marker nearest the parent's centroid at the steady frame.
+fn nearest_marker(model: &HostModel, pose: &[Option<[f32; 3]>], s: usize) -> Option<Vector3<f64>> {
+    let p = model.segments[s].parent?;
+    let target = centroid(model, pose, p)?;
+    model
+        .members(s as u16)
+        .filter_map(|i| pose[i as usize].map(vector))
+        .min_by(|a, b| (a - target).norm().total_cmp(&(b - target).norm()))
+}
+
+/// Every segment's rotation from the steady pose in frame `f` (parents first): its rigid
+/// frame, else the swing of its joint-to-centroid line composed with its parent's rotation,
+/// else the last one it had relative to its parent.
+fn globals(
+    model: &HostModel,
+    motion: &Motion,
+    f: usize,
+    order: &[usize],
+    anchor: &[Vector3<f64>],
+    reference: &[Option<[f32; 3]>],
+    held: &mut [Matrix3<f64>],
+) -> Vec<Matrix3<f64>> {
+    let g = model.segments.len();
+    let mut global = vec![Matrix3::identity(); g];
+    for &s in order {
+        let parent = model.segments[s].parent.map(|p| global[p as usize]);
+        let own = motion.poses[f][s].map(|p| p.r).or_else(|| {
+            let p = parent?;
+            let joint = vector(motion.joints[f][s]?);
+            let rest = centroid(model, reference, s as u16)? - anchor[s];
+            let now = motion.centroids[f][s]? - joint;
+            let from = p * rest;
+            let swing = Rotation3::rotation_between(&from, &now).or_else(|| {
+                // Opposite lines: half a turn about any perpendicular.
+                let axis = Unit::new_normalize(from.cross(&Vector3::x()));
+                Some(Rotation3::from_axis_angle(&axis, std::f64::consts::PI))
+            })?;
+            Some(swing.matrix() * p)
+        });
+        global[s] = match (own, parent) {
+            (Some(r), Some(p)) => {
+                held[s] = p.transpose() * r;
+                r
+            }
+            (Some(r), None) => {
+                held[s] = r;
+                r
+            }
+            (None, Some(p)) => p * held[s],
+            (None, None) => held[s],
+        };
+    }
+    global
+}

@@ -1,0 +1,195 @@
+//! Joint centres of a model on its recording: the core's [`Skeleton`] fed every frame
+//! [`PASSES`] times, the steady pose it needs, and the `joint` entries and warnings of the
+//! model document.
+
+use crate::formats::recording::Recording;
+use crate::infer::pipeline::{HostModel, HOST_CAPACITY};
+use anyhow::Result;
+use fbm_nostd::skeleton::{Joint, Method, Skeleton, Unavailable, LITTLE_MOTION, PASSES};
+use serde::{Deserialize, Serialize};
+
+/// The host's skeleton type.
+pub type HostSkeleton = Skeleton<HOST_CAPACITY>;
+
+/// The method the model document's joints use: SCoRE where both segments carry a rigid frame,
+/// the sphere fit elsewhere (SCoRE is the more accurate where it applies: `docs/joints.md`).
+pub const MODEL_METHOD: Method = Method::Score;
+
+/// A joint as the model document writes it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct JointJson {
+    /// `sphere` or `score`.
+    pub method: String,
+    /// Centre in the parent frame (mm; lab axes at the steady frame).
+    pub centre: [f32; 3],
+    /// Centre in the child frame (SCoRE only).
+    pub centre_child: Option<[f32; 3]>,
+    /// The joint turned about one axis: the centre is the axis point nearest the segments.
+    pub hinge: bool,
+    /// RMS residual (mm).
+    pub residual: f32,
+    /// Range of motion (degrees).
+    pub motion: f32,
+    /// Frames used.
+    pub frames: u32,
+}
+
+impl From<&Joint> for JointJson {
+    fn from(j: &Joint) -> Self {
+        JointJson {
+            method: method_name(j.method).into(),
+            centre: j.centre,
+            centre_child: j.centre_child,
+            hinge: j.hinge,
+            residual: j.residual,
+            motion: j.motion,
+            frames: j.frames,
+        }
+    }
+}
+
+/// `sphere` or `score`.
+pub fn method_name(m: Method) -> &'static str {
+    match m {
+        Method::Sphere => "sphere",
+        Method::Score => "score",
+    }
+}
+
+/// Every marker's position at `frame`; a marker missing there takes its nearest frame in time
+/// (as the core fills the steady pose), `None` if it is never present.
+pub fn pose_at(rec: &Recording, frame: usize) -> Vec<Option<[f32; 3]>> {
+    let n = rec.frames();
+    let at = frame.min(n.saturating_sub(1));
+    (0..rec.markers())
+        .map(|k| {
+            (0..n)
+                .flat_map(|d| [at.checked_sub(d), Some(at + d)])
+                .flatten()
+                .filter(|&f| f < n)
+                .find_map(|f| rec.frame(f)[k])
+        })
+        .collect()
+}
+
+/// The skeleton of `model` on `rec` after every pass (`rec` must be the recording the model
+/// was inferred from, with the same markers).
+pub fn fit(model: &HostModel, rec: &Recording, method: Method) -> Result<Box<HostSkeleton>> {
+    let reference = pose_at(rec, model.steady_frame as usize);
+    let mut s = Box::new(Skeleton::new(model, &reference, method)?);
+    for _ in 0..PASSES {
+        for frame in rec.iter_frames() {
+            s.push_frame(frame)?;
+        }
+        s.end_pass();
+    }
+    Ok(s)
+}
+
+/// Why a joint has no centre, as a sentence ending the warning `segment N (…): no joint centre: `.
+pub fn reason_text(u: &Unavailable) -> String {
+    match u {
+        Unavailable::ParentFrame => {
+            "its parent has fewer than 3 non-collinear markers, so it has no rigid frame".into()
+        }
+        Unavailable::TooFewFrames { frames } => format!(
+            "only {frames} frames show both it and its parent (at least {} are needed)",
+            fbm_nostd::skeleton::MIN_FRAMES
+        ),
+        Unavailable::NoMotion { motion } => format!(
+            "it moved only {motion:.1}° relative to its parent (at least {}° are needed)",
+            fbm_nostd::skeleton::MIN_MOTION
+        ),
+    }
+}
+
+/// The joints of every segment (`None` for the root) and the warnings they raise, each
+/// naming its segment by `name(id)`.
+pub fn joints_and_warnings(
+    s: &HostSkeleton,
+    segments: usize,
+    name: impl Fn(u16) -> String,
+) -> (Vec<Option<JointJson>>, Vec<String>) {
+    let mut warnings = Vec::new();
+    let joints = (0..segments as u16)
+        .map(|id| match s.joint(id)? {
+            Ok(j) => {
+                if j.motion < LITTLE_MOTION {
+                    warnings.push(format!(
+                        "the joint of segment {id} ({}) moved only {:.0}° in this recording: its \
+                         centre is uncertain (record a trial with more motion at that joint)",
+                        name(id),
+                        j.motion
+                    ));
+                }
+                Some(JointJson::from(&j))
+            }
+            Err(u) => {
+                warnings.push(format!(
+                    "segment {id} ({}): no joint centre: {}",
+                    name(id),
+                    reason_text(&u)
+                ));
+                None
+            }
+        })
+        .collect();
+    (joints, warnings)
+}
+
+/// The core model a model document describes, on the recording `rec` (markers matched by
+/// label): what [`fit`] needs to compute joints for a model written earlier.
+pub fn model_from_json(
+    doc: &crate::infer::document::ModelJson,
+    rec: &Recording,
+    name: &str,
+) -> Result<Box<HostModel>> {
+    use anyhow::{bail, Context};
+    let m = rec.markers();
+    if m > HOST_CAPACITY {
+        bail!("{name}: {m} markers, more than the {HOST_CAPACITY} fbm handles");
+    }
+    let index = |label: &String| {
+        rec.labels.iter().position(|l| l == label).with_context(|| {
+            format!(
+                "{name}: the model's marker {label} is not in the recording; give the recording \
+                 the model was inferred from, with the same --markers/--exclude"
+            )
+        })
+    };
+    let mut model = Box::new(HostModel::blank(m, rec.frames() as u32));
+    for frame in rec.iter_frames() {
+        for (k, s) in frame.iter().enumerate() {
+            model.present[k] += u32::from(s.is_some());
+        }
+    }
+    for label in &doc.order {
+        let _ = model.order.push(index(label)? as u16);
+    }
+    for (id, seg) in doc.segments.iter().enumerate() {
+        let members = seg.markers.iter().map(index).collect::<Result<Vec<_>>>()?;
+        for &k in &members {
+            model.segment_of[k] = id as u16;
+        }
+        let mut extended = heapless::Vec::new();
+        for label in &seg.extended {
+            let _ = extended.push(index(label)? as u16);
+        }
+        let segment = fbm_nostd::model::Segment {
+            seed: members.first().copied().unwrap_or(0) as u16,
+            parent: seg.parent,
+            extended,
+            size: members.len() as u16,
+            confidence: seg.confidence,
+            merge_ratio: seg.merge_ratio,
+        };
+        if model.segments.push(segment).is_err() {
+            bail!("{name}: more segments than markers");
+        }
+    }
+    model.steady_frame = doc.steady_frame.min(rec.frames().saturating_sub(1) as u32);
+    if !model.indices_valid() || model.members(0).next().is_none() && !doc.segments.is_empty() {
+        bail!("{name}: the model's segments or parents point outside it (a damaged model file)");
+    }
+    Ok(model)
+}
