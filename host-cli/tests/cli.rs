@@ -44,7 +44,13 @@ fn infer_writes_the_fbm_model_contract() {
             .iter()
             .all(|l| l.is_string()));
         assert!(s["extended"].is_array());
-        assert!(s["joint"].is_null());
+        // The root has no joint; every other segment of a generated rig has a centre.
+        assert_eq!(s["joint"].is_null(), s["parent"].is_null(), "{s}");
+        if !s["parent"].is_null() {
+            for k in ["method", "centre", "residual", "motion", "frames", "hinge"] {
+                assert!(s["joint"].get(k).is_some(), "joint without {k}: {s}");
+            }
+        }
     }
     for k in ["range_e", "range_c"] {
         assert!(m["thresholds"][k].as_f64().unwrap() > 0.0);
@@ -337,17 +343,37 @@ fn golden_models_match_and_a_change_is_explained() {
         }
     }
     // The same quadruped through three readers: the same segments (their confidence figures
-    // follow the readers' last digits).
+    // follow the readers' last digits) and joint centres within 0.01 mm.
+    let read = |f: &str| -> serde_json::Value {
+        serde_json::from_slice(&std::fs::read(fixture(f)).unwrap()).unwrap()
+    };
     let segments = |f: &str| -> serde_json::Value {
-        let mut v: serde_json::Value =
-            serde_json::from_slice(&std::fs::read(fixture(f)).unwrap()).unwrap();
+        let mut v = read(f);
         for s in v["segments"].as_array_mut().unwrap() {
             let s = s.as_object_mut().unwrap();
             s.remove("confidence");
             s.remove("merge_ratio");
+            s.remove("joint");
         }
         v["segments"].clone()
     };
+    let centres = |f: &str| -> Vec<f64> {
+        let v = read(f);
+        let segs = v["segments"].as_array().unwrap();
+        segs.iter()
+            .filter(|s| !s["joint"].is_null())
+            .flat_map(|s| s["joint"]["centre"].as_array().unwrap().clone())
+            .map(|x| x.as_f64().unwrap())
+            .collect()
+    };
+    for other in ["quadruped.c3d.exact.json", "quadruped.csv.exact.json"] {
+        let (a, b) = (centres("quadruped.trc.exact.json"), centres(other));
+        assert_eq!(a.len(), b.len());
+        assert!(
+            a.iter().zip(&b).all(|(x, y)| (x - y).abs() < 0.01),
+            "{other}"
+        );
+    }
     assert_eq!(
         segments("quadruped.trc.exact.json"),
         segments("quadruped.c3d.exact.json")
