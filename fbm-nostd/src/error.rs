@@ -33,6 +33,8 @@ pub enum Invalid {
     SplitRatio,
     /// A statistic the streaming core does not compute.
     Statistic,
+    /// Filter cut-offs that are not 0 < min ≤ max below half the frame rate.
+    Cutoff,
 }
 
 impl fmt::Display for Invalid {
@@ -50,6 +52,9 @@ impl fmt::Display for Invalid {
             Invalid::MinCommon => "min_common must be >= 2",
             Invalid::ScaleNeighbour => "--scale-neighbour must be in 1..=8",
             Invalid::SplitRatio => "--split-ratio must be finite and >= 0",
+            Invalid::Cutoff => {
+                "cut-offs must be finite with 0 < --cutoff-min <= --cutoff-max, below half the frame rate"
+            }
             Invalid::Statistic => {
                 "the distance SD (--method kirk|variance) is computed in exact mode only"
             }

@@ -19,6 +19,7 @@ pub mod cluster;
 pub mod eigen;
 pub mod engine;
 pub mod error;
+pub mod filter;
 pub mod gmm;
 pub mod infer;
 pub mod model;

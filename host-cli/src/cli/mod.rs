@@ -11,6 +11,7 @@ mod infer;
 mod info;
 mod output;
 mod skeleton;
+mod smooth;
 mod stream;
 mod sweep;
 mod synth;
@@ -59,6 +60,11 @@ enum Command {
     ///
     /// Example: fbm skeleton walk.c3d -o walk.skeleton.json --trc walk.joints.trc --bvh walk.bvh
     Skeleton(skeleton::SkeletonArgs),
+    /// Low-pass every marker at a cut-off set by how rigidly it rides its segment (paper
+    /// §5.2): zero-phase Butterworth, gaps kept; the per-marker rigidity and cut-off printed.
+    ///
+    /// Example: fbm smooth walk.c3d -o walk.smooth.c3d --report walk.smooth.json
+    Smooth(smooth::SmoothArgs),
     /// Infer and compare with an expected model; exits non-zero and lists the differences.
     ///
     /// Example: fbm check fixtures/human.trc --expected fixtures/human.trc.exact.json
@@ -93,6 +99,11 @@ enum Command {
     ///
     /// Example: fbm eval-suite --docs docs --data ../shared/data
     EvalSuite(sweep::SuiteArgs),
+    /// Joint centres and smoothing measured on generated rigs (against their truth) and on
+    /// every labelled recording: docs/applications.md and a skeleton picture.
+    ///
+    /// Example: fbm applications --docs docs --data ../shared/data
+    Applications(sweep::ApplicationsArgs),
     /// Print a shell completion script.
     ///
     /// Example: fbm completions bash > /etc/bash_completion.d/fbm
@@ -119,6 +130,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Replay(a) => a.replay(quiet),
         Command::Stream(a) => a.run(quiet),
         Command::Skeleton(a) => a.run(quiet),
+        Command::Smooth(a) => a.run(quiet),
         Command::Check(a) => a.run(quiet),
         Command::Batch(a) => a.run(),
         Command::Bench(a) => a.run(),
@@ -127,6 +139,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Eval(a) => a.run(quiet),
         Command::Sweep(a) => a.run(),
         Command::EvalSuite(a) => a.run(),
+        Command::Applications(a) => a.run(),
         Command::Demo { out } => demo::run(&out),
         Command::Completions { shell } => {
             let mut cmd = <Cli as clap::CommandFactory>::command();

@@ -32,6 +32,26 @@ pub(crate) struct SuiteArgs {
     data: PathBuf,
 }
 
+/// The arguments of `applications`.
+#[derive(Args, Debug)]
+pub(crate) struct ApplicationsArgs {
+    /// Folder of the documents.
+    #[arg(long, default_value = "docs")]
+    docs: PathBuf,
+    /// Folder of real recordings with `<file>.truth.json` label maps.
+    #[arg(long, default_value = "../shared/data")]
+    data: PathBuf,
+}
+
+impl ApplicationsArgs {
+    /// `fbm applications`.
+    pub(crate) fn run(&self) -> Result<()> {
+        fbm::study::applications::applications(&self.docs, &self.data)?;
+        eprintln!("wrote {}", self.docs.join("applications.md").display());
+        Ok(())
+    }
+}
+
 impl SuiteArgs {
     /// `fbm eval-suite`.
     pub(crate) fn run(&self) -> Result<()> {

@@ -1,9 +1,9 @@
 //! `fbm synth`: a generated articulated-rig recording with its ground truth.
 
-use anyhow::{bail, Result};
+use anyhow::Result;
 use clap::Args;
 use fbm::formats::recording::Recording;
-use fbm::formats::{c3d_write, csv, trc, write_atomic};
+use fbm::formats::{output_format, render_recording, write_atomic};
 use fbm::infer::settings::parse_axis;
 use fbm::study::synth::{self, Motion, RigKind, SynthOptions, Truth};
 use fbm_nostd::params::SignedAxis;
@@ -85,27 +85,9 @@ pub(crate) fn write_synth(
     path: &Path,
     truth_path: Option<&Path>,
 ) -> Result<(Recording, Truth)> {
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .unwrap_or("")
-        .to_ascii_lowercase();
-    if !["c3d", "csv", "trc"].contains(&ext.as_str()) {
-        bail!(
-            "{}: unknown output format `.{ext}`; use .trc, .c3d or .csv",
-            path.display()
-        );
-    }
+    output_format(path)?;
     let (rec, truth) = synth::generate(o);
-    let name = path
-        .file_name()
-        .and_then(|n| n.to_str())
-        .unwrap_or("synth.trc");
-    let bytes = match ext.as_str() {
-        "c3d" => c3d_write::render(&rec, c3d_write::Encoding::DEFAULT),
-        "csv" => csv::render(&rec).into_bytes(),
-        _ => trc::render(&rec, name).into_bytes(),
-    };
+    let bytes = render_recording(&rec, path)?;
     write_atomic(path, &bytes)?;
     if let Some(t) = truth_path {
         // Compact: joint trajectories are thousands of numbers.

@@ -9,3 +9,4 @@ pub mod joints;
 pub mod method;
 pub mod pipeline;
 pub mod settings;
+pub mod smooth;

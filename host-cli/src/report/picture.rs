@@ -8,6 +8,7 @@
 
 use crate::formats::recording::Recording;
 use crate::infer::document::{GmmJson, ModelJson};
+use crate::infer::joints::pose_at;
 use crate::report::tree::tree_text;
 use fbm_nostd::params::Domain;
 use fbm_nostd::ranges::PairRanges;
@@ -35,19 +36,11 @@ fn esc(s: &str) -> String {
 /// Position of every model marker at the steady frame; a marker missing there takes its
 /// nearest frame in time (as the core fills the steady pose).
 fn steady_pose(model: &ModelJson, rec: &Recording) -> Vec<Option<[f32; 3]>> {
-    let n = rec.frames();
-    let at = (model.steady_frame as usize).min(n.saturating_sub(1));
+    let pose = pose_at(rec, model.steady_frame as usize);
     model
         .markers
         .iter()
-        .map(|l| {
-            let k = rec.labels.iter().position(|x| x == l)?;
-            (0..n)
-                .flat_map(|d| [at.checked_sub(d), Some(at + d)])
-                .flatten()
-                .filter(|&f| f < n)
-                .find_map(|f| rec.frame(f)[k])
-        })
+        .map(|l| rec.labels.iter().position(|x| x == l).and_then(|k| pose[k]))
         .collect()
 }
 
@@ -144,7 +137,16 @@ pub fn skeleton_svg(model: &ModelJson, rec: &Recording) -> String {
             .iter()
             .map(|p| p.map(|p| (dot(p, *axis), sign * p[up])))
             .collect();
-        let all: Vec<(f32, f32)> = flat.iter().flatten().copied().collect();
+        let joints: Vec<Option<(f32, f32)>> = model
+            .segments
+            .iter()
+            .map(|g| {
+                g.joint
+                    .as_ref()
+                    .map(|j| (dot(j.centre, *axis), sign * j.centre[up]))
+            })
+            .collect();
+        let all: Vec<(f32, f32)> = flat.iter().chain(&joints).flatten().copied().collect();
         let f = Frame::fit(&all, v as f32 * VIEW_W);
         let _ = writeln!(
             s,
@@ -154,6 +156,7 @@ pub fn skeleton_svg(model: &ModelJson, rec: &Recording) -> String {
             esc(&model.axis.up)
         );
         draw_view(&mut s, model, &flat, &seg_of, &f);
+        draw_joints(&mut s, model, &flat, &joints, &f);
     }
     s.push_str("</svg>\n");
     s
@@ -193,8 +196,12 @@ fn draw_view(
     let centres: Vec<Option<(f32, f32)>> = (0..model.segments.len())
         .map(|g| centroid(model, g, flat).map(|c| f.px(c)))
         .collect();
-    // Parent links, then each marker tied to its segment's centre, then the markers.
+    // Parent links (through the joint centre where there is one: drawn by draw_joints), then
+    // each marker tied to its segment's centre, then the markers.
     for (g, seg) in model.segments.iter().enumerate() {
+        if seg.joint.is_some() {
+            continue;
+        }
         if let (Some(p), Some(a)) = (seg.parent, centres[g]) {
             if let Some(Some(b)) = centres.get(p as usize) {
                 let _ = writeln!(s, "<line x1=\"{:.1}\" y1=\"{:.1}\" x2=\"{:.1}\" y2=\"{:.1}\" stroke=\"#444\" stroke-width=\"3\" stroke-opacity=\"0.6\"/>", a.0, a.1, b.0, b.1);
@@ -391,6 +398,42 @@ pub fn report_html(model: &ModelJson, rec: &Recording, ranges: &[PairRanges]) ->
     );
     s.push_str("</body></html>\n");
     s
+}
+
+/// Bones from each parent's centre through the joint centre to the child's centre, and the
+/// joint centres as white diamonds named `J<child id>`.
+fn draw_joints(
+    s: &mut String,
+    model: &ModelJson,
+    flat: &[Option<(f32, f32)>],
+    joints: &[Option<(f32, f32)>],
+    f: &Frame,
+) {
+    for (g, seg) in model.segments.iter().enumerate() {
+        let (Some(p), Some(j)) = (seg.parent, joints[g]) else {
+            continue;
+        };
+        let j = f.px(j);
+        for end in [centroid(model, p as usize, flat), centroid(model, g, flat)]
+            .into_iter()
+            .flatten()
+        {
+            let e = f.px(end);
+            let _ = writeln!(s, "<line x1=\"{:.1}\" y1=\"{:.1}\" x2=\"{:.1}\" y2=\"{:.1}\" stroke=\"#444\" stroke-width=\"3\" stroke-opacity=\"0.6\"/>", j.0, j.1, e.0, e.1);
+        }
+    }
+    for (g, j) in joints.iter().enumerate() {
+        let Some(j) = j else { continue };
+        let (x, y) = f.px(*j);
+        let _ = writeln!(
+            s,
+            "<path d=\"M{:.1} {:.1} l5 5 l-5 5 l-5 -5 z\" fill=\"white\" stroke=\"black\" stroke-width=\"1.2\"><title>J{g}: joint of segment {g}</title></path>\n<text x=\"{:.1}\" y=\"{:.1}\" font-weight=\"bold\" fill=\"black\">J{g}</text>",
+            x,
+            y - 5.0,
+            x + 7.0,
+            y + 11.0
+        );
+    }
 }
 
 #[cfg(test)]

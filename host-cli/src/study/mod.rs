@@ -2,6 +2,7 @@
 //! recordings, scores (ARI, tree edges), accuracy sweeps that write `docs/`, folder batches.
 
 pub mod accuracy;
+pub mod applications;
 pub mod batch;
 pub mod eval;
 pub mod joints;

@@ -1,0 +1,113 @@
+//! `fbm smooth`: every marker low-passed at the cut-off its rigidity on its segment earns.
+
+use super::args::SelectArgs;
+use super::infer::infer;
+use super::output::{check_output, emit, json_bytes};
+use anyhow::{Context, Result};
+use clap::Args;
+use fbm::formats::{output_format, render_recording, write_atomic};
+use fbm::infer::document::ModelJson;
+use fbm::infer::joints::model_from_json;
+use fbm::infer::settings::Settings;
+use fbm::infer::smooth::{smooth, SmoothReport, PAD};
+use fbm_nostd::filter::Cutoffs;
+use std::path::PathBuf;
+
+/// The arguments of `smooth`.
+#[derive(Args, Debug)]
+pub(crate) struct SmoothArgs {
+    /// Recording (.c3d, .trc, .csv/.tsv).
+    pub(crate) file: PathBuf,
+    #[command(flatten)]
+    pub(crate) select: SelectArgs,
+    /// A model inferred earlier from this recording (fbm infer -o); without it the model is
+    /// inferred now with the default parameters.
+    #[arg(long, help_heading = "Input selection")]
+    pub(crate) model: Option<PathBuf>,
+    /// The smoothed recording (.trc, .c3d or .csv by extension): gaps stay gaps, labels,
+    /// rate and frame numbers as read.
+    #[arg(short, long, help_heading = "Output")]
+    pub(crate) output: PathBuf,
+    /// Cut-off of the least rigid marker, Hz.
+    #[arg(long, default_value_t = Cutoffs::DEFAULT.min, value_name = "HZ")]
+    pub(crate) cutoff_min: f32,
+    /// Cut-off of the most rigid marker, Hz (both are kept below 0.45 × the frame rate).
+    #[arg(long, default_value_t = Cutoffs::DEFAULT.max, value_name = "HZ")]
+    pub(crate) cutoff_max: f32,
+    /// One causal pass, as a device filters live (default: zero-phase, forward and backward).
+    #[arg(long)]
+    pub(crate) causal: bool,
+    /// Write the per-marker rigidity and cut-off as JSON here.
+    #[arg(long, help_heading = "Output")]
+    pub(crate) report: Option<PathBuf>,
+}
+
+impl SmoothArgs {
+    /// `fbm smooth`.
+    pub(crate) fn run(&self, quiet: bool) -> Result<()> {
+        output_format(&self.output)?;
+        for p in std::iter::once(&self.output).chain(self.report.as_ref()) {
+            check_output(p)?;
+        }
+        let mut rec = self.select.load(&self.file, quiet)?;
+        let doc: ModelJson = match &self.model {
+            Some(path) => {
+                let text = std::fs::read_to_string(path)
+                    .with_context(|| format!("{}: cannot read the model", path.display()))?;
+                serde_json::from_str(&text).with_context(|| {
+                    format!(
+                        "{}: not an fbm-model/1 JSON (write one with fbm infer -o)",
+                        path.display()
+                    )
+                })?
+            }
+            None => infer(&[&self.file], &rec, &Settings::default(), quiet)?.model,
+        };
+        let name = self
+            .model
+            .as_ref()
+            .unwrap_or(&self.file)
+            .display()
+            .to_string();
+        let model = model_from_json(&doc, &rec, &name)?;
+        let c = Cutoffs {
+            min: self.cutoff_min,
+            max: self.cutoff_max,
+        };
+        let report = smooth(&model, &mut rec, c, self.causal)
+            .with_context(|| format!("{}: cannot smooth", self.file.display()))?;
+        write_atomic(&self.output, &render_recording(&rec, &self.output)?)?;
+        if let Some(r) = &self.report {
+            write_atomic(r, &json_bytes(&report)?)?;
+        }
+        emit(&table(&report));
+        Ok(())
+    }
+}
+
+/// The per-marker table.
+fn table(r: &SmoothReport) -> String {
+    let mut t = format!(
+        "{} low-pass, {}–{} Hz by rigidity:\n  marker            segment   V (mm²)   cut-off   runs\n",
+        r.mode, r.cutoff_min, r.cutoff_max
+    );
+    let mut short = 0;
+    for m in &r.markers {
+        let seg = m.segment.map_or("-".into(), |s| s.to_string());
+        let v = m.variance.map_or("alone".into(), |v| format!("{v:.3}"));
+        let cf = m
+            .cutoff
+            .map_or("not filtered".into(), |c| format!("{c:.2} Hz"));
+        t += &format!(
+            "  {:<16} {:>8}  {:>9}  {:>12}  {:>5}\n",
+            m.marker, seg, v, cf, m.runs
+        );
+        short += m.short_runs;
+    }
+    if short > 0 {
+        t += &format!(
+            "  note: {short} runs of {PAD} samples or fewer were left as recorded (too short to filter without a transient)\n"
+        );
+    }
+    t
+}
