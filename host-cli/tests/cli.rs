@@ -453,13 +453,15 @@ fn pictures_show_every_marker_link_and_threshold() {
             "{l}"
         );
     }
-    let links = m["segments"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .filter(|g| !g["parent"].is_null())
-        .count();
-    assert_eq!(s.matches("stroke=\"#444\"").count(), 2 * links);
+    // A link through a joint centre is two bones (parent centre to joint, joint to child
+    // centre) and a diamond `J<id>`; one without is one line between the centres.
+    let segs = m["segments"].as_array().unwrap();
+    let linked = segs.iter().filter(|g| !g["parent"].is_null());
+    let joints = linked.clone().filter(|g| !g["joint"].is_null()).count();
+    let bones = linked.count() + joints;
+    assert_eq!(s.matches("stroke=\"#444\"").count(), 2 * bones);
+    assert_eq!(s.matches("<path d=").count(), 2 * joints);
+    assert!(joints > 0);
     assert!(s.starts_with("<svg") && s.trim_end().ends_with("</svg>"));
     let h = std::fs::read_to_string(&html).unwrap();
     assert_eq!(h.matches("<svg").count(), 2);
