@@ -29,6 +29,7 @@ fn recording(frames: usize, markers: usize) -> Recording {
         dropped: vec![],
         renamed: Vec::new(),
         units: "mm".into(),
+        first_frame: 1,
     }
 }
 

@@ -131,3 +131,32 @@ fn smooth_keeps_labels_rate_frames_and_gaps() {
     assert!(String::from_utf8_lossy(&r.stderr).contains("--cutoff-min"));
     assert!(!bad.exists());
 }
+
+#[test]
+fn frame_numbers_survive_a_trimmed_smoothed_copy_in_every_format() {
+    let src = fixture("human.trc");
+    for ext in ["trc", "c3d", "csv"] {
+        let out = tmp(&format!("trimmed.{ext}"));
+        let r = fbm(&[
+            "smooth",
+            src.to_str().unwrap(),
+            "--frames",
+            "101..800",
+            "-o",
+            out.to_str().unwrap(),
+        ]);
+        assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+        let back = read_recording(&out).unwrap();
+        assert_eq!((back.first_frame, back.frames()), (101, 700), "{ext}");
+        // And once more through the same format: still numbered from 101.
+        let again = tmp(&format!("again.{ext}"));
+        let r = fbm(&[
+            "smooth",
+            out.to_str().unwrap(),
+            "-o",
+            again.to_str().unwrap(),
+        ]);
+        assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+        assert_eq!(read_recording(&again).unwrap().first_frame, 101, "{ext}");
+    }
+}

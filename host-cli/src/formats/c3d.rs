@@ -236,6 +236,7 @@ pub fn parse_with(b: &[u8], name: &str, bar: &ProgressBar) -> Result<Recording> 
     }
     let fit = (b.len() - data_at) / frame_bytes;
     let mut frames = (last + 1).saturating_sub(first);
+    let mut first_frame = first.max(1) as u32;
     if let Some(f) = get("POINT", "FRAMES").and_then(|p| number(p, proc)) {
         frames = frames.max(f as usize);
     }
@@ -250,6 +251,9 @@ pub fn parse_with(b: &[u8], name: &str, bar: &ProgressBar) -> Result<Recording> 
         };
         if let (Some(s), Some(e)) = (long(s), long(e)) {
             frames = frames.max((e + 1).saturating_sub(s));
+            if s >= 1 {
+                first_frame = s as u32;
+            }
         }
     }
     if frames > fit {
@@ -335,6 +339,7 @@ pub fn parse_with(b: &[u8], name: &str, bar: &ProgressBar) -> Result<Recording> 
         dropped,
         renamed,
         units,
+        first_frame,
     })
 }
 

@@ -156,8 +156,9 @@ pub fn render(rec: &Recording, e: Encoding) -> Vec<u8> {
     params.push((2, "USED".into(), Val::Int(vec![0])));
     params.push((2, "RATE".into(), Val::Float(rec.rate)));
     let split = |x: usize| vec![(x & 0xffff) as u16 as i16, (x >> 16) as u16 as i16];
-    params.push((3, "ACTUAL_START_FIELD".into(), Val::Int(split(1))));
-    params.push((3, "ACTUAL_END_FIELD".into(), Val::Int(split(n))));
+    let first = rec.first_frame.max(1) as usize;
+    params.push((3, "ACTUAL_START_FIELD".into(), Val::Int(split(first))));
+    params.push((3, "ACTUAL_END_FIELD".into(), Val::Int(split(first + n - 1))));
     // Parameter section.
     let mut ps = Out {
         p: e.processor,
@@ -186,8 +187,9 @@ pub fn render(rec: &Recording, e: Encoding) -> Vec<u8> {
     };
     h.i16(m as i16);
     h.i16(0);
-    h.i16(1);
-    h.i16(n.min(65_535) as u16 as i16);
+    // First and last frame numbers (16-bit; TRIAL:ACTUAL_*_FIELD hold them in full).
+    h.i16(first.min(65_535) as u16 as i16);
+    h.i16((first + n - 1).min(65_535) as u16 as i16);
     h.i16(10);
     h.f32(scale);
     h.i16(data_block as u16 as i16);

@@ -87,6 +87,12 @@ fn recording(
         dropped: Vec::new(),
         renamed: Vec::new(),
         units: units.trim().to_string(),
+        // The frame column's first number, as the file counts (1 if it is not a whole number).
+        first_frame: data
+            .first()
+            .and_then(|r| r.first()?.trim().parse::<u32>().ok())
+            .filter(|&f| f >= 1)
+            .unwrap_or(1),
     }
 }
 
@@ -259,8 +265,10 @@ pub fn render(rec: &Recording) -> String {
         let _ = write!(s, ",{l}_x,{l}_y,{l}_z");
     }
     s.push('\n');
+    let first = rec.first_frame.max(1) as usize;
     for (f, frame) in rec.iter_frames().enumerate() {
-        let _ = write!(s, "{},{:.5}", f + 1, f as f64 / rec.rate as f64);
+        let number = first + f;
+        let _ = write!(s, "{number},{:.5}", (number - 1) as f64 / rec.rate as f64);
         for p in frame {
             match p {
                 Some(p) => {
@@ -293,6 +301,7 @@ mod tests {
             dropped: vec![],
             renamed: Vec::new(),
             units: "mm".into(),
+            first_frame: 1,
         };
         assert_eq!(parse(&render(&rec), "x.csv").unwrap(), rec);
     }

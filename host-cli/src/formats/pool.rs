@@ -89,6 +89,7 @@ pub fn pool(mut recs: Vec<(String, Recording)>) -> Result<Recording> {
         dropped,
         renamed: Vec::new(),
         units: first.units.clone(),
+        first_frame: first.first_frame,
     })
 }
 
@@ -109,6 +110,7 @@ mod tests {
             dropped: vec![],
             renamed: vec![],
             units: "mm".into(),
+            first_frame: 1,
         }
     }
 

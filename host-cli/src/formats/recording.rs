@@ -19,6 +19,9 @@ pub struct Recording {
     pub renamed: Vec<(String, String)>,
     /// Coordinate units the file declared (samples are always converted to mm).
     pub units: String,
+    /// The file's number of the first frame (1 unless the file says otherwise): writers
+    /// number the frames from it, so a trimmed or processed copy keeps the original numbers.
+    pub first_frame: u32,
 }
 
 impl Recording {
@@ -138,6 +141,7 @@ impl Recording {
             dropped,
             renamed: self.renamed.clone(),
             units: self.units.clone(),
+            first_frame: self.first_frame.saturating_add(a as u32 - 1),
         })
     }
 }
@@ -156,6 +160,7 @@ mod tests {
             dropped: vec![],
             renamed: Vec::new(),
             units: "mm".into(),
+            first_frame: 1,
         };
         let sel = Selection {
             markers: vec!["*ASI".into(), "LKNE".into()],

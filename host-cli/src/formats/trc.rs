@@ -122,7 +122,18 @@ pub fn parse_with(text: &str, name: &str, bar: &ProgressBar) -> Result<Recording
         dropped: Vec::new(),
         renamed,
         units: units.to_string(),
+        first_frame: first_frame_number(&lines[5..], cells),
     })
+}
+
+/// The `Frame#` of the first data row (1 when it is missing or not a whole number).
+fn first_frame_number(rows: &[&str], cells: Cells) -> u32 {
+    rows.iter()
+        .map(|l| cells.split(l))
+        .find(|c| c.iter().any(|v| !v.trim().is_empty()))
+        .and_then(|c| c.first()?.trim().parse::<u32>().ok())
+        .filter(|&f| f >= 1)
+        .unwrap_or(1)
 }
 
 /// The data rows (from line 6 on): `m` samples each, in mm.
@@ -179,9 +190,10 @@ pub fn render(rec: &Recording, file_name: &str) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "PathFileType\t4\t(X/Y/Z)\t{file_name}");
     s.push_str("DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n");
+    let first = rec.first_frame.max(1) as usize;
     let _ = writeln!(
         s,
-        "{:.2}\t{:.2}\t{n}\t{m}\tmm\t{:.2}\t1\t{n}",
+        "{:.2}\t{:.2}\t{n}\t{m}\tmm\t{:.2}\t{first}\t{n}",
         rec.rate, rec.rate, rec.rate
     );
     s.push_str("Frame#\tTime");
@@ -194,7 +206,8 @@ pub fn render(rec: &Recording, file_name: &str) -> String {
     }
     s.push_str("\n\n");
     for (f, frame) in rec.iter_frames().enumerate() {
-        let _ = write!(s, "{}\t{:.5}", f + 1, f as f64 / rec.rate as f64);
+        let number = first + f;
+        let _ = write!(s, "{number}\t{:.5}", (number - 1) as f64 / rec.rate as f64);
         for p in frame {
             match p {
                 Some(p) => {
@@ -227,6 +240,7 @@ mod tests {
             dropped: Vec::new(),
             renamed: Vec::new(),
             units: "mm".into(),
+            first_frame: 1,
         };
         let text = render(&rec, "x.trc");
         assert_eq!(parse(&text, "x.trc").unwrap(), rec);

@@ -189,6 +189,7 @@ pub fn joint_recording(
         dropped: Vec::new(),
         renamed: Vec::new(),
         units: rec.units.clone(),
+        first_frame: rec.first_frame,
     }
 }
 

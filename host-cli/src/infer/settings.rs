@@ -321,6 +321,7 @@ mod tests {
             dropped: vec![],
             renamed: vec![],
             units: "mm".into(),
+            first_frame: 1,
         }
     }
 

@@ -40,6 +40,8 @@ pub struct Info {
     pub file: String,
     /// Frames.
     pub frames: usize,
+    /// The file's number of the first frame.
+    pub first_frame: u32,
     /// Frame rate (Hz).
     pub rate: f32,
     /// Units the file declared (coordinates are used in mm).
@@ -66,6 +68,7 @@ pub fn info(rec: &Recording, file: &str) -> Info {
     Info {
         file: file.into(),
         frames: n,
+        first_frame: rec.first_frame,
         rate: rec.rate,
         units: rec.units.clone(),
         convention_up: crate::infer::settings::axis_name(rec.convention_up),
@@ -101,9 +104,13 @@ pub fn info(rec: &Recording, file: &str) -> Info {
 /// The summary as text.
 pub fn text(i: &Info) -> String {
     let mut s = format!(
-        "{}: {} frames at {} Hz ({:.2} s), units {}, convention {} up, {} markers\n",
+        "{}: {} frames{} at {} Hz ({:.2} s), units {}, convention {} up, {} markers\n",
         i.file,
         i.frames,
+        match i.first_frame {
+            1 => String::new(),
+            f => format!(" (numbered {f}–{})", f as usize + i.frames.max(1) - 1),
+        },
         i.rate,
         i.frames as f32 / i.rate,
         i.units,

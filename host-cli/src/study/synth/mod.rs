@@ -305,6 +305,7 @@ pub fn generate(o: &SynthOptions) -> (Recording, Truth) {
         dropped: Vec::new(),
         renamed: Vec::new(),
         units: "mm".into(),
+        first_frame: 1,
     };
     (rec, truth_of(&rig, joints))
 }
