@@ -146,3 +146,10 @@ fn cutoffs_run_from_the_most_to_the_least_rigid() {
     assert!(cutoffs(&v, 100.0, bad, &mut out).is_err());
     assert!(cutoffs(&v, 0.0, Cutoffs::DEFAULT, &mut out).is_err());
 }
+
+#[test]
+fn a_marker_filter_is_small() {
+    // Three biquads (each with its coefficients, as the crate keeps them) and a flag:
+    // 108 B a marker, 6.9 KB for 64 markers (docs/embedded.md).
+    assert_eq!(core::mem::size_of::<Causal>(), 108);
+}

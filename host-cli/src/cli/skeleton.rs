@@ -146,7 +146,7 @@ fn summary(s: &export::SkeletonJson) -> String {
                     c.frames
                 )
             }
-            None => t += &format!("  J{:<5} {:>6}  none\n", j.child, j.parent),
+            None => t += &format!("  J{:<5} {:>6}  none (why: below)\n", j.child, j.parent),
         }
     }
     for w in &s.warnings {
