@@ -35,6 +35,8 @@ pub enum Invalid {
     Statistic,
     /// Filter cut-offs that are not 0 < min ≤ max below half the frame rate.
     Cutoff,
+    /// A split floor that is negative or not finite.
+    SplitFloor,
 }
 
 impl fmt::Display for Invalid {
@@ -52,6 +54,7 @@ impl fmt::Display for Invalid {
             Invalid::MinCommon => "min_common must be >= 2",
             Invalid::ScaleNeighbour => "--scale-neighbour must be in 1..=8",
             Invalid::SplitRatio => "--split-ratio must be finite and >= 0",
+            Invalid::SplitFloor => "--split-floor must be finite and >= 0",
             Invalid::Cutoff => {
                 "cut-offs must be finite with 0 < --cutoff-min <= --cutoff-max, below half the frame rate"
             }

@@ -181,6 +181,11 @@ pub struct Params {
     /// Spectral: a cluster splits where its top average-linkage merge exceeds this many times
     /// the median of its members' nearest within-cluster ranges (0 = never).
     pub split_ratio: f32,
+    /// Spectral: the gap split compares with at least this many times the recording's
+    /// median nearest range (its noise floor), so a cluster as tight as the recording's
+    /// tightest pairs is not cut by its own last tenths of a millimetre (0 = the cluster's
+    /// own scale only).
+    pub split_floor: f32,
     /// Streaming: each pair's estimators take every `stride`-th frame, the pairs staggered so
     /// that every frame updates 1/stride of them (1 = every frame; a device trades accuracy
     /// for real time with 2–4). Exact mode always uses every frame.
@@ -227,6 +232,7 @@ impl Params {
         tree: Tree::Spanning,
         scale_neighbour: 2,
         split_ratio: 4.0,
+        split_floor: 1.0,
     };
 
     /// The EM stopping rule of these parameters.
@@ -257,6 +263,7 @@ impl Params {
         crate::spectral::Spectral {
             scale_neighbour: self.scale_neighbour,
             split_ratio: self.split_ratio,
+            split_floor: self.split_floor,
         }
     }
 
@@ -301,6 +308,9 @@ impl Params {
         }
         if !(1..=8).contains(&self.scale_neighbour) {
             return Err(Error::InvalidParameter(Invalid::ScaleNeighbour));
+        }
+        if !(self.split_floor.is_finite() && self.split_floor >= 0.0) {
+            return Err(Error::InvalidParameter(Invalid::SplitFloor));
         }
         if !(self.split_ratio.is_finite() && self.split_ratio >= 0.0) {
             return Err(Error::InvalidParameter(Invalid::SplitRatio));

@@ -186,7 +186,11 @@ proptest! {
         let order: Vec<u16> = (0..m as u16).rev().collect();
         let mut work = vec![0.0f32; workspace_len(m)];
         let (mut of, mut seeds) = (vec![NONE; m], vec![0u16; m]);
-        let s = Spectral { scale_neighbour: 2, split_ratio: split };
+        let s = Spectral {
+            scale_neighbour: 2,
+            split_ratio: split,
+            split_floor: 1.0,
+        };
         let k = segments::<16>(&order, &r, &s, &mut work, &mut of, &mut seeds);
         prop_assert!(k >= 1 && k <= m);
         prop_assert!(of.iter().all(|&g| (g as usize) < k), "{of:?}");

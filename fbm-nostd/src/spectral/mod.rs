@@ -44,6 +44,9 @@ pub struct Spectral {
     pub scale_neighbour: u8,
     /// Gap split ratio (0 = no split).
     pub split_ratio: f32,
+    /// The split's scale is at least this many times the median nearest range over all
+    /// markers (0 = the cluster's own scale only).
+    pub split_floor: f32,
 }
 
 /// Segments of the markers `order` (used markers, TDCB order): each marker's segment into
@@ -81,7 +84,7 @@ pub fn segments<const M: usize>(
     };
     // The affinity and the embedding overwrote the ranges in `a`: the split needs them again.
     fill_ranges(order, r, n, a);
-    let k = split::<M>(a, n, k, s.split_ratio, &mut label[..n], v);
+    let k = split::<M>(a, n, k, s, &mut label[..n], v);
     number(order, &label[..n], k, cluster_of, seeds)
 }
 
@@ -259,12 +262,16 @@ fn split<const M: usize>(
     r: &[f32],
     n: usize,
     k: usize,
-    ratio: f32,
+    s: &Spectral,
     label: &mut [u16],
     d: &mut [f32],
 ) -> usize {
+    let ratio = s.split_ratio;
     let mut count = k;
     let mut c = 0;
+    // The recording's noise floor: its markers' median nearest range.
+    let everyone: [u16; M] = core::array::from_fn(|i| i as u16);
+    let floor = s.split_floor * nearest_median::<M>(r, n, &everyone[..n.min(M)]);
     // Each pass over cluster c either leaves it whole (c advances) or cuts a new cluster
     // off it (count grows by one, at most n clusters in all).
     while c < count && count < n && ratio > 0.0 {
@@ -278,7 +285,9 @@ fn split<const M: usize>(
         }
         let mut group = [0u16; M];
         match top_merge::<M>(r, n, &members[..m], d, &mut group) {
-            Some((height, cut)) if height > ratio * nearest_median::<M>(r, n, &members[..m]) => {
+            Some((height, cut))
+                if height > ratio * nearest_median::<M>(r, n, &members[..m]).max(floor) =>
+            {
                 for (i, &x) in members[..m].iter().enumerate() {
                     if group[i] == cut {
                         label[x as usize] = count as u16;

@@ -31,6 +31,7 @@ fn three_rigid_groups_are_three_segments_numbered_from_the_top() {
     let s = Spectral {
         scale_neighbour: 2,
         split_ratio: 4.0,
+        split_floor: 1.0,
     };
     let k = segments::<16>(&order, &r, &s, &mut work, &mut of, &mut seeds);
     assert_eq!(k, 3);

@@ -164,7 +164,7 @@ pub(crate) struct ParamArgs {
     pub(crate) paper: bool,
     /// A whole method: FBM's default, its threshold variant, the paper, or a peer (Kirk et al.
     /// 2005; a distance-variance threshold). Sets the segment, tree and threshold choices.
-    #[arg(long, value_enum, help_heading = "Segments", conflicts_with_all = ["paper", "segmentation", "tree", "statistic", "scale_neighbour", "split_ratio"])]
+    #[arg(long, value_enum, help_heading = "Segments", conflicts_with_all = ["paper", "segmentation", "tree", "statistic", "scale_neighbour", "split_ratio", "split_floor"])]
     pub(crate) method: Option<Method>,
     /// Which statistic of each pair's distance stands for R^E.
     #[arg(long, value_enum, default_value_t = StatisticArg::of(D.statistic), help_heading = "Segments")]
@@ -179,6 +179,10 @@ pub(crate) struct ParamArgs {
     /// the median of its members' nearest ranges (0 = never).
     #[arg(long, default_value_t = D.split_ratio, help_heading = "Segments")]
     pub(crate) split_ratio: f32,
+    /// Spectral: the split compares with at least this many times the recording's median
+    /// nearest range, its noise floor (0 = the cluster's own scale only).
+    #[arg(long, default_value_t = D.split_floor, help_heading = "Segments")]
+    pub(crate) split_floor: f32,
     /// How segments get their parents.
     #[arg(long, value_enum, default_value_t = TreeArg::of(D.tree), help_heading = "Tree")]
     pub(crate) tree: TreeArg,
@@ -249,6 +253,7 @@ impl ParamArgs {
             },
             scale_neighbour: self.scale_neighbour,
             split_ratio: self.split_ratio,
+            split_floor: self.split_floor,
             statistic: match self.statistic {
                 StatisticArg::Range => Statistic::Range,
                 StatisticArg::Sd => Statistic::Sd,

@@ -52,6 +52,7 @@ impl Method {
             tree: d.tree,
             scale_neighbour: d.scale_neighbour,
             split_ratio: d.split_ratio,
+            split_floor: d.split_floor,
             gmm_domain: d.gmm_domain,
             crossing: d.crossing,
             natural_break: d.natural_break,

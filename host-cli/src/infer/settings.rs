@@ -75,6 +75,11 @@ pub struct Settings {
     pub scale_neighbour: u8,
     /// Spectral: the gap split ratio (0 = no split).
     pub split_ratio: f32,
+    /// Spectral: the split's scale is at least this many times the recording's median
+    /// nearest range (0 = the cluster's own scale only; models written before it existed
+    /// split that way).
+    #[serde(default)]
+    pub split_floor: f32,
 }
 
 impl Default for Settings {
@@ -114,6 +119,7 @@ impl Settings {
             tree,
             scale_neighbour,
             split_ratio,
+            split_floor,
         } = *p;
         Self {
             mode,
@@ -146,6 +152,7 @@ impl Settings {
             tree,
             scale_neighbour,
             split_ratio,
+            split_floor,
         }
     }
 
@@ -183,6 +190,7 @@ impl Settings {
             tree: self.tree,
             scale_neighbour: self.scale_neighbour,
             split_ratio: self.split_ratio,
+            split_floor: self.split_floor,
         };
         p.validate().context("invalid parameters")?;
         Ok(p)

@@ -44,7 +44,14 @@ pub fn variants() -> Vec<Variant> {
         },
         Variant {
             name: "fbm default (spectral segments, spanning tree)",
-            params: d,
+            params: d.clone(),
+        },
+        Variant {
+            name: "fbm without the split's noise floor (--split-floor 0)",
+            params: Settings {
+                split_floor: 0.0,
+                ..d
+            },
         },
         Variant {
             name: "fbm thresholds, threshold clustering, voting",
