@@ -135,17 +135,8 @@ pub fn cutoffs(v: &[Option<f32>], rate: f32, c: Cutoffs, out: &mut [f32]) -> Res
     Ok(())
 }
 
-/// The 2nd-order Butterworth low-pass at `cutoff` Hz for `rate` Hz.
-pub fn lowpass(rate: f32, cutoff: f32) -> Result<Coefficients<f32>, Error> {
-    let bad = Error::InvalidParameter(Invalid::Cutoff);
-    let (fs, f0) = (Hertz::from_hz(rate), Hertz::from_hz(cutoff));
-    let (Ok(fs), Ok(f0)) = (fs, f0) else {
-        return Err(bad);
-    };
-    Coefficients::from_params(Type::LowPass, fs, f0, biquad::Q_BUTTERWORTH_F32).map_err(|_| bad)
-}
-
-/// [`lowpass`] in double precision (the host's zero-phase pass).
+/// The 2nd-order Butterworth low-pass at `cutoff` Hz for `rate` Hz, in double precision (the
+/// host's zero-phase pass).
 pub fn lowpass_f64(rate: f64, cutoff: f64) -> Result<Coefficients<f64>, Error> {
     let bad = Error::InvalidParameter(Invalid::Cutoff);
     let (fs, f0) = (Hertz::from_hz(rate), Hertz::from_hz(cutoff));
@@ -153,6 +144,19 @@ pub fn lowpass_f64(rate: f64, cutoff: f64) -> Result<Coefficients<f64>, Error> {
         return Err(bad);
     };
     Coefficients::from_params(Type::LowPass, fs, f0, biquad::Q_BUTTERWORTH_F64).map_err(|_| bad)
+}
+
+/// [`lowpass_f64`] rounded to single precision (the device's causal filter): designed in
+/// double precision so that host and device round the same numbers.
+pub fn lowpass(rate: f32, cutoff: f32) -> Result<Coefficients<f32>, Error> {
+    let c = lowpass_f64(rate as f64, cutoff as f64)?;
+    Ok(Coefficients {
+        a1: c.a1 as f32,
+        a2: c.a2 as f32,
+        b0: c.b0 as f32,
+        b1: c.b1 as f32,
+        b2: c.b2 as f32,
+    })
 }
 
 /// The direct-form-II-transposed state (s1, s2) of a filter that has seen the value `x` for

@@ -37,6 +37,7 @@ pub const LITTLE_MOTION: f32 = 20.0;
 /// How a joint centre is found.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
 pub enum Method {
     /// Child markers in the parent frame move on spheres about the centre.
     Sphere,

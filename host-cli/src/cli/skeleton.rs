@@ -2,15 +2,14 @@
 //! and a playable skeleton (BVH).
 
 use super::args::SelectArgs;
-use super::infer::infer;
+use super::infer::model_of;
 use super::output::{check_output, emit, json_bytes};
-use anyhow::{bail, Context, Result};
+use anyhow::{bail, Result};
 use clap::{Args, ValueEnum};
 use fbm::formats::{trc, write_atomic};
-use fbm::infer::document::ModelJson;
 use fbm::infer::export;
 use fbm::infer::joints::{self, method_name};
-use fbm::infer::settings::{parse_axis, Settings};
+use fbm::infer::settings::parse_axis;
 use fbm_nostd::skeleton::Method;
 use std::path::PathBuf;
 
@@ -63,24 +62,7 @@ impl SkeletonArgs {
         }
         let rec = self.select.load(&self.file, quiet)?;
         let name = self.file.display().to_string();
-        let doc: ModelJson = match &self.model {
-            Some(path) => {
-                let text = std::fs::read_to_string(path)
-                    .with_context(|| format!("{}: cannot read the model", path.display()))?;
-                serde_json::from_str(&text).with_context(|| {
-                    format!(
-                        "{}: not an fbm-model/1 JSON (write one with fbm infer -o)",
-                        path.display()
-                    )
-                })?
-            }
-            None => infer(&[&self.file], &rec, &Settings::default(), quiet)?.model,
-        };
-        let model_name = self
-            .model
-            .as_ref()
-            .map_or(name.clone(), |p| p.display().to_string());
-        let model = joints::model_from_json(&doc, &rec, &model_name)?;
+        let (doc, model) = model_of(&self.file, &rec, self.model.as_deref(), quiet)?;
         let method = match self.method {
             JointMethod::Sphere => Method::Sphere,
             JointMethod::Score => Method::Score,

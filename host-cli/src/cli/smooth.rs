@@ -1,14 +1,11 @@
 //! `fbm smooth`: every marker low-passed at the cut-off its rigidity on its segment earns.
 
 use super::args::SelectArgs;
-use super::infer::infer;
+use super::infer::model_of;
 use super::output::{check_output, emit, json_bytes};
 use anyhow::{Context, Result};
 use clap::Args;
 use fbm::formats::{output_format, render_recording, write_atomic};
-use fbm::infer::document::ModelJson;
-use fbm::infer::joints::model_from_json;
-use fbm::infer::settings::Settings;
 use fbm::infer::smooth::{smooth, SmoothReport, PAD};
 use fbm_nostd::filter::Cutoffs;
 use std::path::PathBuf;
@@ -50,26 +47,7 @@ impl SmoothArgs {
             check_output(p)?;
         }
         let mut rec = self.select.load(&self.file, quiet)?;
-        let doc: ModelJson = match &self.model {
-            Some(path) => {
-                let text = std::fs::read_to_string(path)
-                    .with_context(|| format!("{}: cannot read the model", path.display()))?;
-                serde_json::from_str(&text).with_context(|| {
-                    format!(
-                        "{}: not an fbm-model/1 JSON (write one with fbm infer -o)",
-                        path.display()
-                    )
-                })?
-            }
-            None => infer(&[&self.file], &rec, &Settings::default(), quiet)?.model,
-        };
-        let name = self
-            .model
-            .as_ref()
-            .unwrap_or(&self.file)
-            .display()
-            .to_string();
-        let model = model_from_json(&doc, &rec, &name)?;
+        let (_, model) = model_of(&self.file, &rec, self.model.as_deref(), quiet)?;
         let c = Cutoffs {
             min: self.cutoff_min,
             max: self.cutoff_max,

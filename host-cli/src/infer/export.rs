@@ -85,7 +85,7 @@ pub fn document(
             child: id as u16,
             parent,
             markers: names(id as u16),
-            joint: found[id].clone(),
+            joint: found[id],
             unavailable,
         });
     }

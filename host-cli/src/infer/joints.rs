@@ -6,7 +6,6 @@ use crate::formats::recording::Recording;
 use crate::infer::pipeline::{HostModel, HOST_CAPACITY};
 use anyhow::Result;
 use fbm_nostd::skeleton::{Joint, Method, Skeleton, Unavailable, LITTLE_MOTION, PASSES};
-use serde::{Deserialize, Serialize};
 
 /// The host's skeleton type.
 pub type HostSkeleton = Skeleton<HOST_CAPACITY>;
@@ -15,38 +14,8 @@ pub type HostSkeleton = Skeleton<HOST_CAPACITY>;
 /// the sphere fit elsewhere (SCoRE is the more accurate where it applies: `docs/joints.md`).
 pub const MODEL_METHOD: Method = Method::Score;
 
-/// A joint as the model document writes it.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct JointJson {
-    /// `sphere` or `score`.
-    pub method: String,
-    /// Centre in the parent frame (mm; lab axes at the steady frame).
-    pub centre: [f32; 3],
-    /// Centre in the child frame (SCoRE only).
-    pub centre_child: Option<[f32; 3]>,
-    /// The joint turned about one axis: the centre is the axis point nearest the segments.
-    pub hinge: bool,
-    /// RMS residual (mm).
-    pub residual: f32,
-    /// Range of motion (degrees).
-    pub motion: f32,
-    /// Frames used.
-    pub frames: u32,
-}
-
-impl From<&Joint> for JointJson {
-    fn from(j: &Joint) -> Self {
-        JointJson {
-            method: method_name(j.method).into(),
-            centre: j.centre,
-            centre_child: j.centre_child,
-            hinge: j.hinge,
-            residual: j.residual,
-            motion: j.motion,
-            frames: j.frames,
-        }
-    }
-}
+/// A joint as the model document writes it: the core's [`Joint`] (method in lower case).
+pub type JointJson = Joint;
 
 /// `sphere` or `score`.
 pub fn method_name(m: Method) -> &'static str {
@@ -122,7 +91,7 @@ pub fn joints_and_warnings(
                         j.motion
                     ));
                 }
-                Some(JointJson::from(&j))
+                Some(j)
             }
             Err(u) => {
                 warnings.push(format!(
