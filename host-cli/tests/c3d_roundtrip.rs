@@ -30,6 +30,7 @@ fn recording(frames: usize, markers: usize) -> Recording {
         renamed: Vec::new(),
         units: "mm".into(),
         first_frame: 1,
+        warnings: Vec::new(),
     }
 }
 

@@ -295,9 +295,17 @@ fn truncated_and_corrupt_c3d_are_refused() {
         );
         return;
     };
+    // Half a file: the frames that are there are read, with a warning; --strict refuses.
     let cut = tmp("cut.c3d");
     std::fs::write(&cut, &bytes[..bytes.len() / 2]).unwrap();
-    assert_refused(&cut, &[], "truncated");
+    let r = fbm(&["info", cut.to_str().unwrap()]);
+    let text = String::from_utf8_lossy(&r.stdout);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    assert!(
+        text.contains("the file is truncated; the ") && text.contains("frames there were read"),
+        "{text}"
+    );
+    assert_refused(&cut, &["--strict"], "truncated");
     let mut bad = bytes.clone();
     bad[1] = 0;
     let bad_path = tmp("bad.c3d");
@@ -408,18 +416,20 @@ fn batch_summarises_every_recording_of_a_folder() {
     std::fs::write(dir.join("notes.md"), "ignored").unwrap();
     let out = dir.join("summary.csv");
     let r = fbm(&["batch", dir.to_str().unwrap(), "-o", out.to_str().unwrap()]);
-    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    // One file failed: the run fails, and says how many, after writing every row.
+    assert!(!r.status.success());
+    assert!(String::from_utf8_lossy(&r.stderr).contains("1 of 2 recordings failed"));
     let text = std::fs::read_to_string(&out).unwrap();
     let lines: Vec<&str> = text.lines().collect();
     assert_eq!(lines.len(), 3, "{text}");
     assert!(lines[0].starts_with("file,markers,frames,rate,segments"));
     assert!(
-        lines[1].starts_with("arm.trc,13,600,100.0,4,") && lines[1].contains(",1.0,"),
+        lines[1].starts_with("arm.trc,13,600,100.0,4,3,") && lines[1].contains(",1.0,3/3,"),
         "{}",
         lines[1]
     );
     assert!(
-        lines[2].starts_with("sub/broken.trc,0,") && lines[2].contains("not a TRC file"),
+        lines[2].starts_with("sub/broken.trc,,,,,,,,,,,") && lines[2].contains("not a TRC file"),
         "{}",
         lines[2]
     );

@@ -246,6 +246,7 @@ fn a_device_error_reads_as_the_local_error() {
         renamed: vec![],
         units: "mm".into(),
         first_frame: 1,
+        warnings: Vec::new(),
     };
     let p = params(&rec);
     let local = format!("{:#}", pipeline::replay(&rec, &p).unwrap_err());

@@ -310,6 +310,10 @@ pub(crate) struct SelectArgs {
     /// Use frames A..B only (1-based, inclusive; either side may be left out).
     #[arg(long, value_parser = parse_frames_arg, help_heading = "Input selection")]
     pub(crate) frames: Option<(usize, usize)>,
+    /// Refuse a recording the reader found damaged (unreadable coordinates, fewer frames
+    /// than its header declares) instead of reading the damaged samples as missing.
+    #[arg(long, help_heading = "Input selection")]
+    pub(crate) strict: bool,
 }
 
 fn parse_frames_arg(s: &str) -> Result<(usize, usize), String> {
@@ -331,6 +335,12 @@ impl SelectArgs {
     pub(crate) fn load(&self, file: &Path, quiet: bool) -> Result<Recording> {
         let bar = progress(quiet, "reading");
         let rec = read_recording_with(file, &bar)?;
+        if self.strict && !rec.warnings.is_empty() {
+            anyhow::bail!(
+                "{}\n(refused because of --strict; without it those samples are read as missing)",
+                rec.warnings.join("\n")
+            );
+        }
         let sel = Selection {
             markers: self.markers.clone(),
             exclude: self.exclude.clone(),

@@ -16,6 +16,9 @@ pub(crate) struct BatchArgs {
     /// Summary CSV.
     #[arg(short, long, help_heading = "Output")]
     output: PathBuf,
+    /// Also write each recording's model into this folder.
+    #[arg(long, help_heading = "Output")]
+    models: Option<PathBuf>,
     #[command(flatten)]
     params: Parameters,
 }
@@ -30,15 +33,23 @@ impl BatchArgs {
             );
         }
         check_output(&self.output)?;
-        let rows = batch::batch(&self.dir, &self.params.settings()?);
+        let rows = batch::batch(&self.dir, &self.params.settings()?, self.models.as_deref());
         write_atomic(&self.output, batch::csv_text(&rows)?.as_bytes())?;
-        let failed = rows.iter().filter(|r| !r.error.is_empty()).count();
+        let failed: Vec<&batch::Row> = rows.iter().filter(|r| !r.error.is_empty()).collect();
         emit(&format!(
             "{} recordings, {} failed; summary in {}\n",
             rows.len(),
-            failed,
+            failed.len(),
             self.output.display()
         ));
+        if let Some(first) = failed.first() {
+            bail!(
+                "{} of {} recordings failed (their rows hold the error); the first: {}",
+                failed.len(),
+                rows.len(),
+                first.error
+            );
+        }
         Ok(())
     }
 }

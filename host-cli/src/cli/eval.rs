@@ -30,6 +30,19 @@ impl EvalArgs {
         let settings = self.params.settings()?;
         let truth = read_truth(&self.truth)?;
         let rec = self.select.load_all(&self.files, quiet)?;
+        let listed = truth
+            .segments
+            .values()
+            .flatten()
+            .filter(|l| !truth.ignore.contains(l));
+        if !listed.clone().any(|l| rec.labels.contains(l)) {
+            let some: Vec<&String> = listed.take(4).collect();
+            anyhow::bail!(
+                "{}: none of the truth's labels ({}…) is a marker of the recording: the truth belongs to another recording, or the labels carry a prefix the truth lacks",
+                self.truth.display(),
+                some.iter().map(|s| s.as_str()).collect::<Vec<_>>().join(", ")
+            );
+        }
         let model = super::infer::infer(&self.files, &rec, &settings, quiet)?.model;
         emit(&tree_text(&model));
         emit(&score_text(&eval::score(&model, &truth)));

@@ -226,20 +226,43 @@ pub fn parse_with(b: &[u8], name: &str, bar: &ProgressBar) -> Result<Recording> 
     }
     let float = scale < 0.0;
     let word = if float { 4 } else { 2 };
-    let frame_bytes = (4 * points + analog_words) * word;
-    let data_at = data_block.saturating_sub(1) * 512;
+    let corrupt = || {
+        anyhow::anyhow!(
+            "{name}: corrupt header: the point data's size overflows; the file is damaged"
+        )
+    };
+    let frame_bytes = points
+        .checked_mul(4)
+        .and_then(|v| v.checked_add(analog_words))
+        .and_then(|v| v.checked_mul(word))
+        .ok_or_else(corrupt)?;
+    let data_at = data_block
+        .saturating_sub(1)
+        .checked_mul(512)
+        .ok_or_else(corrupt)?;
     if data_at > b.len() {
         bail!("{name}: the point data (block {data_block}) lie past the end of the file; the file is truncated");
     }
-    if frame_bytes == 0 {
-        bail!("{name}: the file holds no point channels");
+    if points == 0 {
+        bail!(
+            "{name}: the file holds no marker data (0 point channels{}); fbm infers structure from marker trajectories",
+            if analog_words > 0 { ", analog channels only" } else { "" }
+        );
     }
     let fit = (b.len() - data_at) / frame_bytes;
+    // The header's first and last frame numbers are the count, as the standard and ezc3d
+    // have it. POINT:FRAMES (16 bits) and the 32-bit TRIAL:ACTUAL_*_FIELD exist for what the
+    // header cannot say: no count (0) or more than 65 535 frames. Where a file's POINT:FRAMES
+    // disagrees with its header (C3D.ORG's Dance1 and golfswing1 say one frame more than
+    // their first–last range) the header wins.
     let mut frames = (last + 1).saturating_sub(first);
     let mut first_frame = first.max(1) as u32;
-    if let Some(f) = get("POINT", "FRAMES").and_then(|p| number(p, proc)) {
-        frames = frames.max(f as usize);
+    if frames == 0 || last >= 65_535 {
+        if let Some(f) = get("POINT", "FRAMES").and_then(|p| number(p, proc)) {
+            frames = frames.max(f as usize);
+        }
     }
+    let counted = frames;
     if let (Some(s), Some(e)) = (
         get("TRIAL", "ACTUAL_START_FIELD"),
         get("TRIAL", "ACTUAL_END_FIELD"),
@@ -250,14 +273,23 @@ pub fn parse_with(b: &[u8], name: &str, bar: &ProgressBar) -> Result<Recording> 
             })
         };
         if let (Some(s), Some(e)) = (long(s), long(e)) {
-            frames = frames.max((e + 1).saturating_sub(s));
+            if counted >= 65_535 || counted == 0 {
+                frames = frames.max((e + 1).saturating_sub(s));
+            }
             if s >= 1 {
                 first_frame = s as u32;
             }
         }
     }
+    if frames == 0 {
+        bail!("{name}: the file holds no frames of marker data (header frames {first}–{last}); fbm infers structure from marker trajectories");
+    }
+    let mut warnings = Vec::new();
     if frames > fit {
-        bail!("{name}: the header announces {frames} frames but the file holds {fit}; the file is truncated");
+        warnings.push(format!(
+            "{name}: the header announces {frames} frames but the file holds {fit}: the file is truncated; the {fit} frames there were read"
+        ));
+        frames = fit;
     }
     let mut labels: Vec<String> = get("POINT", "LABELS").map(strings).unwrap_or_default();
     for k in 2.. {
@@ -340,6 +372,7 @@ pub fn parse_with(b: &[u8], name: &str, bar: &ProgressBar) -> Result<Recording> 
         renamed,
         units,
         first_frame,
+        warnings,
     })
 }
 

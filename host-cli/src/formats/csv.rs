@@ -10,7 +10,7 @@
 //! a `Frame,Sub Frame,X,Y,Z,…` row, a units row, then data until an empty line. Other blocks
 //! (Devices, Model Outputs) are ignored; the `Subject:` prefix is kept.
 
-use crate::formats::recording::Recording;
+use crate::formats::recording::{Recording, Unreadable};
 use anyhow::{bail, Context, Result};
 use fbm_nostd::params::SignedAxis;
 use indicatif::ProgressBar;
@@ -55,19 +55,39 @@ fn delimiter(header: &str) -> u8 {
         .unwrap_or(b',')
 }
 
-/// Samples of `m` markers from data rows whose coordinates start at column `first`.
-fn samples(data: &[Vec<String>], first: usize, m: usize, scale: f32) -> Vec<Option<[f32; 3]>> {
+/// Samples of `m` markers from data rows whose coordinates start at column `first`, and the
+/// cells that were not numbers (named by data row and column).
+fn samples(
+    data: &[Vec<String>],
+    first: usize,
+    m: usize,
+    scale: f32,
+) -> (Vec<Option<[f32; 3]>>, Unreadable) {
     let mut out = Vec::with_capacity(data.len() * m);
-    for row in data {
+    let mut bad = Unreadable::default();
+    for (r, row) in data.iter().enumerate() {
         for k in 0..m {
-            let c = |d: usize| field(row.get(first + 3 * k + d).map(String::as_str));
+            let mut c = |d: usize| {
+                let cell = row.get(first + 3 * k + d).map(String::as_str);
+                let v = field(cell);
+                if let (None, Some(t)) = (v, cell) {
+                    let t = t.trim();
+                    if !t.is_empty() && !t.eq_ignore_ascii_case("nan") {
+                        bad.add(
+                            || format!("data row {}, column {}", r + 1, first + 3 * k + d + 1),
+                            t,
+                        );
+                    }
+                }
+                v
+            };
             out.push(match (c(0), c(1), c(2)) {
                 (Some(x), Some(y), Some(z)) => Some([x * scale, y * scale, z * scale]),
                 _ => None,
             });
         }
     }
-    out
+    (out, bad)
 }
 
 /// The recording of both layouts: coordinates from column 2 on, Z up (as C3D, the format
@@ -78,9 +98,11 @@ fn recording(
     rate: f32,
     scale: f32,
     units: &str,
+    name: &str,
 ) -> Recording {
+    let (samples, bad) = samples(data, 2, labels.len(), scale);
     Recording {
-        samples: samples(data, 2, labels.len(), scale),
+        samples,
         labels,
         rate,
         convention_up: SignedAxis::Z,
@@ -93,6 +115,7 @@ fn recording(
             .and_then(|r| r.first()?.trim().parse::<u32>().ok())
             .filter(|&f| f >= 1)
             .unwrap_or(1),
+        warnings: bad.warning(name).into_iter().collect(),
     }
 }
 
@@ -157,7 +180,7 @@ fn parse_plain(text: &str, name: &str, bar: &ProgressBar) -> Result<Recording> {
         Some(r) => r,
         None => rate_from_times(data, name)?,
     };
-    Ok(recording(data, labels, rate, scale, &units))
+    Ok(recording(data, labels, rate, scale, &units, name))
 }
 
 fn rate_from_times(data: &[Vec<String>], name: &str) -> Result<f32> {
@@ -219,7 +242,7 @@ fn parse_nexus(text: &str, name: &str, bar: &ProgressBar) -> Result<Recording> {
     if labels.is_empty() || data.is_empty() {
         bail!("{name}: the Trajectories block names no markers or has no data rows");
     }
-    Ok(recording(data, labels, rate, scale, units))
+    Ok(recording(data, labels, rate, scale, units, name))
 }
 
 /// Parses CSV text of either layout.
@@ -302,6 +325,7 @@ mod tests {
             renamed: Vec::new(),
             units: "mm".into(),
             first_frame: 1,
+            warnings: Vec::new(),
         };
         assert_eq!(parse(&render(&rec), "x.csv").unwrap(), rec);
     }

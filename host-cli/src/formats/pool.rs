@@ -63,6 +63,7 @@ pub fn pool(mut recs: Vec<(String, Recording)>) -> Result<Recording> {
     let frames: usize = recs.iter().map(|(_, r)| r.frames() + 1).sum();
     let mut samples = Vec::with_capacity(frames * m);
     let mut dropped = Vec::new();
+    let mut warnings = Vec::new();
     for (i, (_, r)) in recs.iter().enumerate() {
         if i > 0 {
             samples.extend(std::iter::repeat_n(None, m));
@@ -80,6 +81,7 @@ pub fn pool(mut recs: Vec<(String, Recording)>) -> Result<Recording> {
                 dropped.push(d.clone());
             }
         }
+        warnings.extend(r.warnings.iter().cloned());
     }
     Ok(Recording {
         labels,
@@ -90,6 +92,7 @@ pub fn pool(mut recs: Vec<(String, Recording)>) -> Result<Recording> {
         renamed: Vec::new(),
         units: first.units.clone(),
         first_frame: first.first_frame,
+        warnings,
     })
 }
 
@@ -111,6 +114,7 @@ mod tests {
             renamed: vec![],
             units: "mm".into(),
             first_frame: 1,
+            warnings: Vec::new(),
         }
     }
 

@@ -22,6 +22,10 @@ pub struct Recording {
     /// The file's number of the first frame (1 unless the file says otherwise): writers
     /// number the frames from it, so a trimmed or processed copy keeps the original numbers.
     pub first_frame: u32,
+    /// What the reader found damaged but could read past (unreadable coordinates, fewer
+    /// frames than the header declares), one sentence each naming where; `--strict` refuses
+    /// a recording that has any.
+    pub warnings: Vec<String>,
 }
 
 impl Recording {
@@ -44,6 +48,37 @@ impl Recording {
     /// Iterates over frames.
     pub fn iter_frames(&self) -> impl Iterator<Item = &[Option<[f32; 3]>]> {
         self.samples.chunks_exact(self.markers().max(1))
+    }
+}
+
+/// Cells a reader could not read as numbers: how many, and where the first was.
+#[derive(Debug, Default)]
+pub struct Unreadable {
+    /// Cells.
+    pub count: usize,
+    /// Where the first was (`line 7, column 5`) and its text.
+    pub first: Option<(String, String)>,
+}
+
+impl Unreadable {
+    /// Counts one cell; `place` names it (called for the first only).
+    pub fn add(&mut self, place: impl FnOnce() -> String, text: &str) {
+        self.count += 1;
+        if self.first.is_none() {
+            self.first = Some((place(), text.to_string()));
+        }
+    }
+
+    /// The warning, if any cell was unreadable.
+    pub fn warning(&self, name: &str) -> Option<String> {
+        let (place, text) = self.first.as_ref()?;
+        let what = match self.count {
+            1 => "1 coordinate is not a number and was".to_string(),
+            n => format!("{n} coordinates are not numbers and were"),
+        };
+        Some(format!(
+            "{name}: {what} read as missing; the first is `{text}` at {place}"
+        ))
     }
 }
 
@@ -124,6 +159,36 @@ impl Recording {
         }
         let n = self.frames();
         let (a, b) = sel.frames.unwrap_or((1, n));
+        if self.labels.is_empty() {
+            anyhow::bail!(
+                "the file holds no marker trajectories{}; fbm infers structure from markers",
+                match self.dropped.first() {
+                    None => String::new(),
+                    Some((l, why)) => format!(
+                        " ({} channels were left out as not markers, the first {l}: {why})",
+                        self.dropped.len()
+                    ),
+                }
+            );
+        }
+        if cols.is_empty() {
+            let shown: Vec<&str> = self.labels.iter().take(8).map(String::as_str).collect();
+            anyhow::bail!(
+                "no marker is left by --markers {} --exclude {}; the recording's labels are {}{}",
+                if sel.markers.is_empty() {
+                    "(all)".into()
+                } else {
+                    sel.markers.join(",")
+                },
+                if sel.exclude.is_empty() {
+                    "(none)".into()
+                } else {
+                    sel.exclude.join(",")
+                },
+                shown.join(", "),
+                if self.labels.len() > 8 { ", …" } else { "" }
+            );
+        }
         if a > n {
             anyhow::bail!("--frames starts at {a} but the recording has {n} frames");
         }
@@ -142,6 +207,7 @@ impl Recording {
             renamed: self.renamed.clone(),
             units: self.units.clone(),
             first_frame: self.first_frame.saturating_add(a as u32 - 1),
+            warnings: self.warnings.clone(),
         })
     }
 }
@@ -161,6 +227,7 @@ mod tests {
             renamed: Vec::new(),
             units: "mm".into(),
             first_frame: 1,
+            warnings: Vec::new(),
         };
         let sel = Selection {
             markers: vec!["*ASI".into(), "LKNE".into()],

@@ -9,7 +9,7 @@
 //! the data; short rows (blank trailing columns); missing samples as empty fields, `NaN`, or
 //! exactly (0, 0, 0).
 
-use crate::formats::recording::{unique_labels, Recording};
+use crate::formats::recording::{unique_labels, Recording, Unreadable};
 use anyhow::{bail, Context, Result};
 use fbm_nostd::params::SignedAxis;
 use indicatif::ProgressBar;
@@ -110,9 +110,17 @@ pub fn parse_with(text: &str, name: &str, bar: &ProgressBar) -> Result<Recording
         bail!("{name}: line 4 names no markers and line 5 has no X1 Y1 Z1 columns");
     }
     let renamed = unique_labels(&mut labels);
-    let samples = rows(&lines[5..], cells, labels.len(), scale, name, bar)?;
+    let (samples, bad, frames) = rows(&lines[5..], cells, labels.len(), scale, name, bar)?;
     if samples.is_empty() {
         bail!("{name}: the header is there but no data rows follow");
+    }
+    let mut warnings: Vec<String> = bad.warning(name).into_iter().collect();
+    if let Some(declared) = get("NumFrames").and_then(|v| v.trim().parse::<usize>().ok()) {
+        if declared > frames {
+            warnings.push(format!(
+                "{name}: the header declares {declared} frames (NumFrames) but {frames} rows follow: the file may be truncated"
+            ));
+        }
     }
     Ok(Recording {
         labels,
@@ -123,6 +131,7 @@ pub fn parse_with(text: &str, name: &str, bar: &ProgressBar) -> Result<Recording
         renamed,
         units: units.to_string(),
         first_frame: first_frame_number(&lines[5..], cells),
+        warnings,
     })
 }
 
@@ -144,8 +153,10 @@ fn rows(
     scale: f32,
     name: &str,
     bar: &ProgressBar,
-) -> Result<Vec<Option<[f32; 3]>>> {
+) -> Result<(Vec<Option<[f32; 3]>>, Unreadable, usize)> {
     let mut samples = Vec::with_capacity(lines.len() * m);
+    let mut bad = Unreadable::default();
+    let mut frames = 0;
     bar.set_length(lines.len() as u64);
     for (ln, line) in lines.iter().enumerate() {
         if ln % 4096 == 0 {
@@ -154,6 +165,7 @@ fn rows(
         if line.trim().is_empty() {
             continue;
         }
+        frames += 1;
         let row = cells.split(line);
         if row[0].parse::<f64>().is_err() {
             bail!(
@@ -163,7 +175,17 @@ fn rows(
             );
         }
         for k in 0..m {
-            let coord = |d: usize| row.get(2 + 3 * k + d).and_then(|v| v.parse::<f32>().ok());
+            let mut coord = |d: usize| {
+                let cell = row.get(2 + 3 * k + d)?;
+                let v = cell.parse::<f32>().ok();
+                if v.is_none() && !cell.trim().is_empty() {
+                    bad.add(
+                        || format!("line {}, column {}", ln + 6, 3 + 3 * k + d),
+                        cell,
+                    );
+                }
+                v
+            };
             let xyz = match (coord(0), coord(1), coord(2)) {
                 (Some(x), Some(y), Some(z)) => Some([x, y, z]),
                 _ => None,
@@ -174,7 +196,7 @@ fn rows(
             );
         }
     }
-    Ok(samples)
+    Ok((samples, bad, frames))
 }
 
 /// Reads a TRC file, advancing `bar` over its rows.
@@ -241,6 +263,7 @@ mod tests {
             renamed: Vec::new(),
             units: "mm".into(),
             first_frame: 1,
+            warnings: Vec::new(),
         };
         let text = render(&rec, "x.trc");
         assert_eq!(parse(&text, "x.trc").unwrap(), rec);

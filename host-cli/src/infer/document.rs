@@ -319,6 +319,7 @@ pub fn to_json(
         Warning::MayHoldTwo { segment } => Some(may_hold_two(model, labels, segment)),
         _ => None,
     }));
+    warnings.extend(rec.warnings.iter().cloned());
     warnings.extend(joint_warnings);
     if model.warnings_dropped > 0 {
         warnings.push(format!("{} more warnings not kept", model.warnings_dropped));

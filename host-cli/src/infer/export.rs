@@ -190,6 +190,7 @@ pub fn joint_recording(
         renamed: Vec::new(),
         units: rec.units.clone(),
         first_frame: rec.first_frame,
+        warnings: Vec::new(),
     }
 }
 

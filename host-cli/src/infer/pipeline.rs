@@ -44,6 +44,19 @@ pub struct Outcome {
     pub ranges: Vec<PairRanges>,
 }
 
+/// Refuses a recording with fewer frames than a pair's range needs samples: no pair could
+/// ever be measured, and saying so beats "no pair is visible together often enough".
+fn too_short(rec: &Recording, p: &Params) -> Result<()> {
+    let n = rec.frames();
+    if n > 0 && n < p.min_common as usize {
+        bail!(
+            "{n} frames are too few: inference needs at least {} (each pair's range needs that many frames with both markers); use a longer recording or a wider --frames",
+            p.min_common
+        );
+    }
+    Ok(())
+}
+
 /// The per-marker pass of the core over the whole recording: every frame's samples.
 pub fn marker_pass(
     rec: &Recording,
@@ -128,6 +141,7 @@ pub fn prepare_with(
     mode: Mode,
     bar: &ProgressBar,
 ) -> Result<(Box<MarkerSummary<HOST_CAPACITY>>, Vec<PairRanges>)> {
+    too_short(rec, params)?;
     let (summary, samples) = marker_pass(rec, params)?;
     let m = rec.markers();
     let mut ranges = if m < 2 {

@@ -330,6 +330,7 @@ mod tests {
             renamed: vec![],
             units: "mm".into(),
             first_frame: 1,
+            warnings: Vec::new(),
         }
     }
 

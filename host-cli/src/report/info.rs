@@ -54,6 +54,8 @@ pub struct Info {
     pub excluded: Vec<ExcludedInfo>,
     /// Labels made usable (empty) or distinct (repeated).
     pub renamed: Vec<RenamedInfo>,
+    /// What the reader found damaged and read past.
+    pub warnings: Vec<String>,
 }
 
 /// Summarises `rec`.
@@ -98,6 +100,7 @@ pub fn info(rec: &Recording, file: &str) -> Info {
                 used: u.clone(),
             })
             .collect(),
+        warnings: rec.warnings.clone(),
     }
 }
 
@@ -136,6 +139,9 @@ pub fn text(i: &Info) -> String {
             format!("`{}` appears more than once", r.label)
         };
         let _ = writeln!(s, "  renamed: {} ({why})", r.used);
+    }
+    for w in &i.warnings {
+        let _ = writeln!(s, "  warning: {w}");
     }
     s
 }

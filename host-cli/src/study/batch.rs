@@ -36,75 +36,88 @@ pub fn recordings(dir: &Path) -> Vec<PathBuf> {
     out
 }
 
-/// One summary row.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+/// One summary row: every measured cell empty where the recording failed.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
 pub struct Row {
     /// File, relative to the folder.
     pub file: String,
-    /// Markers used by inference.
-    pub markers: usize,
+    /// Markers in the recording.
+    pub markers: Option<usize>,
     /// Frames.
-    pub frames: usize,
-    /// Frame rate.
-    pub rate: f32,
+    pub frames: Option<usize>,
+    /// Frame rate (Hz).
+    pub rate: Option<f32>,
     /// Segments found.
-    pub segments: usize,
-    /// T_R (mm).
-    pub t_r: f32,
-    /// T_C (mm).
-    pub t_c: f32,
+    pub segments: Option<usize>,
+    /// Tree edges (segments with a parent).
+    pub edges: Option<usize>,
+    /// T_R (mm, 4 digits).
+    pub t_r: Option<f64>,
+    /// T_C (mm, 4 digits).
+    pub t_c: Option<f64>,
     /// Warnings.
-    pub warnings: usize,
-    /// ARI against `<file>.truth.json`, when present.
+    pub warnings: Option<usize>,
+    /// ARI against `<file>.truth.json`, when present (4 digits).
     pub ari: Option<f64>,
+    /// True tree edges found, as `found/total`, when a truth is present.
+    pub true_edges: Option<String>,
     /// Why inference failed, if it did.
     pub error: String,
 }
 
-fn row(dir: &Path, path: &Path, settings: &Settings) -> Row {
+/// `x` rounded to 4 decimals (what a summary table needs; the model files keep every digit).
+fn round4(x: f64) -> f64 {
+    (x * 1e4).round() / 1e4
+}
+
+fn row(dir: &Path, path: &Path, settings: &Settings, models: Option<&Path>) -> Row {
     let file = path.strip_prefix(dir).unwrap_or(path).display().to_string();
     let mut r = Row {
         file,
-        markers: 0,
-        frames: 0,
-        rate: 0.0,
-        segments: 0,
-        t_r: 0.0,
-        t_c: 0.0,
-        warnings: 0,
-        ari: None,
-        error: String::new(),
+        ..Row::default()
     };
     let result = (|| -> anyhow::Result<()> {
         let rec = read_recording(path)?;
-        (r.markers, r.frames, r.rate) = (rec.markers(), rec.frames(), rec.rate);
         let fail = |e: anyhow::Error| anyhow::anyhow!("{}: {e:#}", path.display());
         let p = settings.params(&rec).map_err(fail)?;
         let out = infer(&rec, &p, settings.mode).map_err(fail)?;
         let json = to_json(&out.model, &rec, &r.file, &p, settings.mode);
-        (r.segments, r.t_r, r.t_c, r.warnings) = (
-            json.segments.len(),
-            json.thresholds.range_e,
-            json.thresholds.range_c,
-            json.warnings.len(),
-        );
+        (r.markers, r.frames, r.rate) = (Some(rec.markers()), Some(rec.frames()), Some(rec.rate));
+        r.segments = Some(json.segments.len());
+        r.edges = Some(json.segments.iter().filter(|s| s.parent.is_some()).count());
+        r.t_r = Some(round4(json.thresholds.range_e as f64));
+        r.t_c = Some(round4(json.thresholds.range_c as f64));
+        r.warnings = Some(json.warnings.len());
         let truth = PathBuf::from(format!("{}.truth.json", path.display()));
         if truth.exists() {
-            r.ari = Some(score(&json, &read_truth(&truth)?).ari);
+            let s = score(&json, &read_truth(&truth)?);
+            r.ari = Some(round4(s.ari));
+            r.true_edges = Some(format!("{}/{}", s.edges_found, s.edges_total));
+        }
+        if let Some(dir) = models {
+            let name = format!("{}.model.json", r.file.replace(['/', '\\'], "__"));
+            let mut bytes = serde_json::to_vec_pretty(&json)?;
+            bytes.push(b'\n');
+            crate::formats::write_atomic(&dir.join(name), &bytes)?;
         }
         Ok(())
     })();
     if let Err(e) = result {
-        r.error = format!("{e:#}");
+        r = Row {
+            file: r.file,
+            error: format!("{e:#}"),
+            ..Row::default()
+        };
     }
     r
 }
 
-/// Runs every recording under `dir`; rows in file order.
-pub fn batch(dir: &Path, settings: &Settings) -> Vec<Row> {
+/// Runs every recording under `dir`; rows in file order. With `models`, each model is
+/// written there too (`<file with / as __>.model.json`).
+pub fn batch(dir: &Path, settings: &Settings, models: Option<&Path>) -> Vec<Row> {
     recordings(dir)
         .par_iter()
-        .map(|p| row(dir, p, settings))
+        .map(|p| row(dir, p, settings, models))
         .collect()
 }
 

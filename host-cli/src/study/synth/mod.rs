@@ -306,6 +306,7 @@ pub fn generate(o: &SynthOptions) -> (Recording, Truth) {
         renamed: Vec::new(),
         units: "mm".into(),
         first_frame: 1,
+        warnings: Vec::new(),
     };
     (rec, truth_of(&rig, joints))
 }

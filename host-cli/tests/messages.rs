@@ -1,0 +1,185 @@
+//! What a lab engineer reads when something is off: the cause named, the place named, no
+//! silent damage (issue 11's list, each with the message it must now give).
+
+mod common;
+use common::{fbm, fixture, tmp};
+use std::path::Path;
+
+fn stderr_of(args: &[&str]) -> String {
+    let r = fbm(args);
+    assert!(!r.status.success(), "{args:?} succeeded");
+    let e = String::from_utf8_lossy(&r.stderr).to_string();
+    assert!(!e.contains("panicked"), "{e}");
+    e
+}
+
+#[test]
+fn a_selection_that_leaves_nothing_says_so() {
+    let f = fixture("human.trc");
+    let e = stderr_of(&["infer", f.to_str().unwrap(), "--markers", "NOPE*"]);
+    assert!(e.contains("no marker is left by --markers NOPE*"), "{e}");
+    assert!(e.contains("LASI"), "the labels are shown: {e}");
+    let e = stderr_of(&["infer", f.to_str().unwrap(), "--frames", "1..5"]);
+    assert!(
+        e.contains("5 frames are too few: inference needs at least 16"),
+        "{e}"
+    );
+}
+
+const TRC_HEAD: &str = "PathFileType\t4\t(X/Y/Z)\tt.trc\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n100\t100\t100\t3\tmm\t100\t1\t100\nFrame#\tTime\tA\t\t\tB\t\t\tC\t\t\n\t\tX1\tY1\tZ1\tX2\tY2\tZ2\tX3\tY3\tZ3\n\n";
+
+/// A 3-marker TRC of `frames` rows declaring 100, with `12.3abc` at frame 2's B.x.
+fn damaged_trc(frames: usize) -> std::path::PathBuf {
+    let mut s = String::from(TRC_HEAD);
+    for f in 1..=frames {
+        let t = f as f32 * 0.01;
+        let bx = if f == 2 {
+            "12.3abc".to_string()
+        } else {
+            format!("{}", 100.0 + t)
+        };
+        s += &format!(
+            "{f}\t{t}\t{}\t0\t0\t{bx}\t0\t0\t0\t{}\t0\n",
+            10.0 * t,
+            50.0 + t
+        );
+    }
+    let p = tmp(&format!("damaged{frames}.trc"));
+    std::fs::write(&p, s).unwrap();
+    p
+}
+
+#[test]
+fn damaged_trc_cells_and_short_files_are_counted_and_placed() {
+    let p = damaged_trc(55);
+    let r = fbm(&["info", p.to_str().unwrap()]);
+    let out = String::from_utf8_lossy(&r.stdout);
+    assert!(r.status.success());
+    assert!(
+        out.contains("1 coordinate is not a number and was read as missing; the first is `12.3abc` at line 8, column 6"),
+        "{out}"
+    );
+    assert!(
+        out.contains("declares 100 frames (NumFrames) but 55 rows follow"),
+        "{out}"
+    );
+    let e = stderr_of(&["info", p.to_str().unwrap(), "--strict"]);
+    assert!(e.contains("12.3abc") && e.contains("--strict"), "{e}");
+}
+
+#[test]
+fn damaged_csv_cells_are_counted_and_placed() {
+    let p = tmp("damaged.csv");
+    let mut s = String::from("frame,time,A_x,A_y,A_z\n");
+    for f in 1..=20 {
+        let x = if f == 4 {
+            "x".to_string()
+        } else {
+            f.to_string()
+        };
+        s += &format!("{f},{},{x},0,0\n", f as f32 / 100.0);
+    }
+    std::fs::write(&p, s).unwrap();
+    let r = fbm(&["info", p.to_str().unwrap()]);
+    let out = String::from_utf8_lossy(&r.stdout);
+    assert!(
+        out.contains("the first is `x` at data row 4, column 3"),
+        "{out}"
+    );
+    let e = stderr_of(&["info", p.to_str().unwrap(), "--strict"]);
+    assert!(e.contains("`x`"), "{e}");
+}
+
+#[test]
+fn the_model_carries_the_reader_warnings() {
+    let p = damaged_trc(400);
+    let json = tmp("damaged.model.json");
+    let r = fbm(&["infer", p.to_str().unwrap(), "-o", json.to_str().unwrap()]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let m: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
+    let warnings: Vec<&str> = m["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|w| w.as_str().unwrap())
+        .collect();
+    assert!(
+        warnings
+            .iter()
+            .any(|w| w.contains("`12.3abc` at line 8, column 6")),
+        "{warnings:?}"
+    );
+}
+
+#[test]
+fn eval_refuses_a_truth_of_another_recording() {
+    let e = stderr_of(&[
+        "eval",
+        fixture("arm.trc").to_str().unwrap(),
+        "--truth",
+        fixture("human.truth.json").to_str().unwrap(),
+    ]);
+    assert!(e.contains("none of the truth's labels"), "{e}");
+}
+
+#[test]
+fn batch_fails_loudly_and_keeps_failed_cells_empty() {
+    let dir = tmp("batch-in");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::copy(fixture("arm.trc"), dir.join("arm.trc")).unwrap();
+    std::fs::copy(damaged_trc(5), dir.join("short.trc")).unwrap();
+    let (csv, models) = (tmp("batch.csv"), tmp("batch-models"));
+    let r = fbm(&[
+        "batch",
+        dir.to_str().unwrap(),
+        "-o",
+        csv.to_str().unwrap(),
+        "--models",
+        models.to_str().unwrap(),
+    ]);
+    assert!(!r.status.success(), "a failed file must fail the run");
+    assert!(String::from_utf8_lossy(&r.stderr).contains("1 of 2 recordings failed"));
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let short = text.lines().find(|l| l.starts_with("short.trc")).unwrap();
+    assert!(short.starts_with("short.trc,,,,,,,,,,,"), "{short}");
+    assert!(short.contains("too few"), "{short}");
+    assert!(models.join("arm.trc.model.json").exists());
+}
+
+/// The C3D.ORG sample suite (skipped with a notice when absent): frame counts where the
+/// first frame is not 1, a truncated file read as far as it goes, analog-only files named as
+/// such.
+#[test]
+fn c3d_org_samples_that_were_misread() {
+    let s = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/c3d.org-samples");
+    if !s.is_dir() {
+        println!(
+            "NOTICE: {} not found; C3D.ORG sample test skipped",
+            s.display()
+        );
+        return;
+    }
+    let info = |f: &str| {
+        let r = fbm(&["info", s.join(f).to_str().unwrap()]);
+        (
+            r.status.success(),
+            String::from_utf8_lossy(&r.stdout).to_string() + &String::from_utf8_lossy(&r.stderr),
+        )
+    };
+    // Header first/last frames 2..499 and 2..514 (read with Python from bytes 6–9).
+    for (f, want) in [
+        ("sample_13/Dance1.c3d", "498 frames (numbered 2–499)"),
+        ("sample_13/golfswing1.c3d", "513 frames (numbered 2–514)"),
+        ("sample_13/Dance.c3d", "499 frames at"),
+    ] {
+        let (ok, text) = info(f);
+        assert!(ok && text.contains(want), "{f}: {text}");
+    }
+    let (ok, text) = info("sample_27/kyowadengyo.c3d");
+    assert!(
+        ok && text.contains("announces 152 frames but the file holds 145"),
+        "{text}"
+    );
+    let (ok, text) = info("sample_00/Cometa_Systems/EMG_Data_Cometa.c3d");
+    assert!(!ok && text.contains("holds no marker data"), "{text}");
+}
