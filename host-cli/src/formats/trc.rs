@@ -110,7 +110,11 @@ pub fn parse_with(text: &str, name: &str, bar: &ProgressBar) -> Result<Recording
         bail!("{name}: line 4 names no markers and line 5 has no X1 Y1 Z1 columns");
     }
     let renamed = unique_labels(&mut labels);
-    let (samples, bad, frames) = rows(&lines[5..], cells, labels.len(), scale, name, bar)?;
+    let Rows {
+        samples,
+        bad,
+        frames,
+    } = rows(&lines[5..], cells, labels.len(), scale, name, bar)?;
     if samples.is_empty() {
         bail!("{name}: the header is there but no data rows follow");
     }
@@ -146,6 +150,13 @@ fn first_frame_number(rows: &[&str], cells: Cells) -> u32 {
 }
 
 /// The data rows (from line 6 on): `m` samples each, in mm.
+/// The data rows read: samples, unreadable cells, and how many rows there were.
+struct Rows {
+    samples: Vec<Option<[f32; 3]>>,
+    bad: Unreadable,
+    frames: usize,
+}
+
 fn rows(
     lines: &[&str],
     cells: Cells,
@@ -153,7 +164,7 @@ fn rows(
     scale: f32,
     name: &str,
     bar: &ProgressBar,
-) -> Result<(Vec<Option<[f32; 3]>>, Unreadable, usize)> {
+) -> Result<Rows> {
     let mut samples = Vec::with_capacity(lines.len() * m);
     let mut bad = Unreadable::default();
     let mut frames = 0;
@@ -196,7 +207,11 @@ fn rows(
             );
         }
     }
-    Ok((samples, bad, frames))
+    Ok(Rows {
+        samples,
+        bad,
+        frames,
+    })
 }
 
 /// Reads a TRC file, advancing `bar` over its rows.
