@@ -247,3 +247,35 @@ fn a_missing_serial_port_is_a_clear_error() {
     );
     assert!(!out.exists());
 }
+
+#[test]
+fn a_shared_cargo_target_dir_does_not_lose_the_firmware() {
+    // Lab machines and CI runners often set CARGO_TARGET_DIR; `--qemu` must still find the
+    // image it builds.
+    let Some(_) = firmware() else { return };
+    let (dev, rep) = (tmp("arm.shared.device.json"), tmp("arm.shared.replay.json"));
+    let file = fixture("arm.trc");
+    let s = Command::new(env!("CARGO_BIN_EXE_fbm"))
+        .args([
+            "stream",
+            file.to_str().unwrap(),
+            "--qemu",
+            "-o",
+            dev.to_str().unwrap(),
+        ])
+        .env("CARGO_TARGET_DIR", tmp("shared-target"))
+        .output()
+        .unwrap();
+    assert!(s.status.success(), "{}", String::from_utf8_lossy(&s.stderr));
+    let r = fbm(&[
+        "replay",
+        file.to_str().unwrap(),
+        "-o",
+        rep.to_str().unwrap(),
+    ]);
+    assert!(r.status.success());
+    assert_eq!(std::fs::read(&dev).unwrap(), std::fs::read(&rep).unwrap());
+    // The image was built where fbm looks for it, not into the shared folder (where an old
+    // image in the default place would have been run instead of the current one).
+    assert!(!shared.join("thumbv7em-none-eabihf").exists());
+}

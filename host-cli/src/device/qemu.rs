@@ -32,7 +32,9 @@ pub fn default_firmware() -> PathBuf {
     firmware_crate().join("target/thumbv7em-none-eabihf/release/firmware-example")
 }
 
-/// Builds the firmware image (cargo keeps it up to date) and returns its path.
+/// Builds the firmware image (cargo keeps it up to date) and returns its path. The target
+/// folder is given explicitly: with `CARGO_TARGET_DIR` set (a shared build cache) cargo would
+/// otherwise put the image there, not where [`default_firmware`] looks.
 pub fn build_firmware() -> Result<PathBuf> {
     let manifest = firmware_crate().join("Cargo.toml");
     if !manifest.exists() {
@@ -51,6 +53,8 @@ pub fn build_firmware() -> Result<PathBuf> {
             "--manifest-path",
         ])
         .arg(&manifest)
+        .arg("--target-dir")
+        .arg(firmware_crate().join("target"))
         .stdout(Stdio::null())
         .output()
         .context("cannot run cargo to build the firmware; pass --firmware ELF")?;
