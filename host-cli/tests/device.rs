@@ -255,6 +255,7 @@ fn a_shared_cargo_target_dir_does_not_lose_the_firmware() {
     let Some(_) = firmware() else { return };
     let (dev, rep) = (tmp("arm.shared.device.json"), tmp("arm.shared.replay.json"));
     let file = fixture("arm.trc");
+    let shared = tmp("shared-target");
     let s = Command::new(env!("CARGO_BIN_EXE_fbm"))
         .args([
             "stream",
@@ -263,7 +264,7 @@ fn a_shared_cargo_target_dir_does_not_lose_the_firmware() {
             "-o",
             dev.to_str().unwrap(),
         ])
-        .env("CARGO_TARGET_DIR", tmp("shared-target"))
+        .env("CARGO_TARGET_DIR", &shared)
         .output()
         .unwrap();
     assert!(s.status.success(), "{}", String::from_utf8_lossy(&s.stderr));
