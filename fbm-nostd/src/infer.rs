@@ -84,7 +84,13 @@ pub fn infer_from_ranges_with<const M: usize>(
         });
     }
     let floor_sd = summary.floor.map(|w| w.sd());
-    let axis = tdcb::main_axis(params, &summary.steady_pose[..m], &used, &floor_sd)?;
+    let axis = tdcb::main_axis(
+        params,
+        &summary.steady_pose[..m],
+        &used,
+        &floor_sd,
+        &summary.floor_switches,
+    )?;
     model.axis = axis;
     if axis.up_from_data {
         model.warn(Warning::UpFromData { axis: axis.up.axis });

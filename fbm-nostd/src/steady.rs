@@ -33,6 +33,12 @@ pub struct MarkerSummary<const M: usize> {
     pub steady_filled: u16,
     /// Per-frame lowest marker along +x, +y, +z, −x, −y, −z: running statistics.
     pub floor: [Welford; 6],
+    /// Per signed axis, how often the lowest marker was another one than in the frame before:
+    /// a floor people stand on is touched by one foot, then the other; a motionless object
+    /// holding the extreme (a prop, starting blocks) keeps it frame after frame.
+    pub floor_switches: [u32; 6],
+    /// The lowest marker of the last counted frame, per signed axis.
+    pub floor_last: [u16; 6],
 }
 
 /// Running mean and variance (Welford), in f32 with a fixed update order.
@@ -101,6 +107,8 @@ impl<const M: usize> Tracker<M> {
                 steady_known: [false; M],
                 steady_filled: 0,
                 floor: [Welford::default(); 6],
+                floor_switches: [0; 6],
+                floor_last: [u16::MAX; 6],
             },
             samples: [MarkerSample::MISSING; M],
             need: need.max(1),
@@ -125,6 +133,7 @@ impl<const M: usize> Tracker<M> {
         let n = self.summary.frames;
         let (mut tracked, mut sum, mut present) = (0u16, 0.0f32, 0u16);
         let mut low = [f32::INFINITY; 6];
+        let mut who = [u16::MAX; 6];
         for (k, pos) in frame.iter().enumerate() {
             let s = MarkerSample::next(&self.samples[k], *pos);
             self.samples[k] = s;
@@ -132,8 +141,11 @@ impl<const M: usize> Tracker<M> {
                 self.summary.present[k] += 1;
                 present += 1;
                 for d in 0..3 {
-                    low[d] = low[d].min(s.pos[d]);
-                    low[d + 3] = low[d + 3].min(-s.pos[d]);
+                    for (i, v) in [(d, s.pos[d]), (d + 3, -s.pos[d])] {
+                        if v < low[i] {
+                            (low[i], who[i]) = (v, k as u16);
+                        }
+                    }
                 }
             }
             if s.tracked {
@@ -146,6 +158,13 @@ impl<const M: usize> Tracker<M> {
         if present >= self.need {
             for (w, &x) in self.summary.floor.iter_mut().zip(low.iter()) {
                 w.push(x);
+            }
+            let s = &mut self.summary;
+            for ((last, n), &now) in s.floor_last.iter_mut().zip(&mut s.floor_switches).zip(&who) {
+                if *last != u16::MAX && *last != now {
+                    *n = n.saturating_add(1);
+                }
+                *last = now;
             }
         }
         let key = (

@@ -6,7 +6,11 @@
 //! frame stays at nearly the same height, while along a horizontal direction the most extreme
 //! marker follows every turn, step and reach. For each of the six signed axes the core keeps
 //! the standard deviation of the per-frame lowest marker; another axis replaces the
-//! convention only when its deviation is less than half the convention's.
+//! convention only when its deviation is less than half the convention's, and only if its
+//! lowest marker changed at least once: a motionless object holding an extreme frame after
+//! frame (starting blocks behind a sprinter, a wheelchair's fixed marker, a mounted base) is
+//! steady there without being a floor. The host gives a file's own statement of up (C3D
+//! `POINT:Y_SCREEN`) as a fixed axis, ahead of both.
 //! A body that is then horizontal (|PC1·up| < 0.3, a quadruped) is oriented by `root_marker`
 //! if given, else towards the end whose extreme markers are higher (heads are carried above
 //! tails), with a warning.
@@ -99,9 +103,11 @@ fn floor_index(a: SignedAxis) -> usize {
 }
 
 /// The up direction by the rule of this module's documentation; `floor_sd[i]` is the standard
-/// deviation of the per-frame lowest marker along signed axis `i`. True when the data overrode
-/// the convention.
-pub fn choose_up(p: &Params, floor_sd: &[f32; 6]) -> (SignedAxis, bool) {
+/// deviation of the per-frame lowest marker along signed axis `i`, `floor_switches[i]` how
+/// often that marker changed. An axis whose lowest marker never changed is held by a
+/// motionless object (starting blocks, a prop, a fixed mount), not a floor people stand on, and
+/// cannot replace the convention. True when the data overrode the convention.
+pub fn choose_up(p: &Params, floor_sd: &[f32; 6], floor_switches: &[u32; 6]) -> (SignedAxis, bool) {
     let conv = match p.up {
         Up::Fixed(a) => return (a, false),
         Up::Auto => p.convention_up,
@@ -112,7 +118,8 @@ pub fn choose_up(p: &Params, floor_sd: &[f32; 6]) -> (SignedAxis, bool) {
             axis: i % 3,
             negative: i >= 3,
         };
-        if floor_sd[i as usize] < floor_sd[floor_index(best)] {
+        let floor = floor_switches[i as usize] > 0;
+        if floor && floor_sd[i as usize] < floor_sd[floor_index(best)] {
             best = a;
         }
     }
@@ -150,9 +157,10 @@ pub fn main_axis(
     pose: &[[f32; 3]],
     used: &[u16],
     floor_sd: &[f32; 6],
+    floor_switches: &[u32; 6],
 ) -> Result<Axis, Error> {
     let mut a = pc1(pose, used)?;
-    let (up, up_from_data) = choose_up(p, floor_sd);
+    let (up, up_from_data) = choose_up(p, floor_sd, floor_switches);
     let u = up.vector();
     let along = dot(a, u);
     let horizontal = libm::fabsf(along) < HORIZONTAL;
@@ -265,7 +273,7 @@ mod tests {
             up: Up::Fixed(SignedAxis::Z),
             ..Params::default()
         };
-        let axis = main_axis(&p, &pose, &used, &[1.0; 6]).unwrap();
+        let axis = main_axis(&p, &pose, &used, &[1.0; 6], &[1; 6]).unwrap();
         assert!(axis.pc1[2] > 0.999, "{:?}", axis.pc1);
         assert_eq!(axis.top, 0);
         let mut o = [0u16; 10];
@@ -285,10 +293,24 @@ mod tests {
         };
         // Lowest marker along +z barely moves; along +y (the convention) it moves a lot.
         let sd = [300.0, 200.0, 20.0, 300.0, 250.0, 90.0];
-        assert_eq!(choose_up(&p, &sd), (SignedAxis::Z, true));
+        let moving = [5; 6];
+        assert_eq!(choose_up(&p, &sd, &moving), (SignedAxis::Z, true));
         // Not clearly steadier (more than half the convention's deviation): keep +y.
         let sd = [300.0, 30.0, 20.0, 300.0, 250.0, 90.0];
-        assert_eq!(choose_up(&p, &sd), (SignedAxis::Y, false));
+        assert_eq!(choose_up(&p, &sd, &moving), (SignedAxis::Y, false));
+        // Steadiest along −x, but one marker held that extreme in every frame (starting
+        // blocks, a fixed prop): no floor; the next steadiest, +z, is a floor and wins.
+        let sd = [300.0, 200.0, 20.0, 1.0, 250.0, 90.0];
+        assert_eq!(
+            choose_up(&p, &sd, &[5, 5, 5, 0, 5, 5]),
+            (SignedAxis::Z, true)
+        );
+        // The same with +z not clearly steadier than +y: the convention stays.
+        let sd = [300.0, 30.0, 20.0, 1.0, 250.0, 90.0];
+        assert_eq!(
+            choose_up(&p, &sd, &[5, 5, 5, 0, 5, 5]),
+            (SignedAxis::Y, false)
+        );
         // A fixed axis is never overridden.
         let fixed = Params {
             up: Up::Fixed(SignedAxis {
@@ -297,7 +319,7 @@ mod tests {
             }),
             ..p
         };
-        assert!(!choose_up(&fixed, &[300.0, 200.0, 20.0, 300.0, 250.0, 90.0]).1);
+        assert!(!choose_up(&fixed, &[300.0, 200.0, 20.0, 300.0, 250.0, 90.0], &[5; 6]).1);
     }
 
     #[test]
@@ -316,7 +338,7 @@ mod tests {
             convention_up: SignedAxis::Z,
             ..Params::default()
         };
-        let axis = main_axis(&p, &pose, &used, &[1.0; 6]).unwrap();
+        let axis = main_axis(&p, &pose, &used, &[1.0; 6], &[1; 6]).unwrap();
         assert!(axis.horizontal);
         assert!(!axis.up_from_data);
         assert!(axis.pc1[0] > 0.0);

@@ -31,6 +31,7 @@ fn recording(frames: usize, markers: usize) -> Recording {
         units: "mm".into(),
         first_frame: 1,
         warnings: Vec::new(),
+        declared_up: None,
     }
 }
 

@@ -247,6 +247,7 @@ fn a_device_error_reads_as_the_local_error() {
         units: "mm".into(),
         first_frame: 1,
         warnings: Vec::new(),
+        declared_up: None,
     };
     let p = params(&rec);
     let local = format!("{:#}", pipeline::replay(&rec, &p).unwrap_err());

@@ -228,3 +228,34 @@ fn streaming_segments_equal_exact_ones_on_real_trials() {
         );
     }
 }
+
+/// `--up auto` on every shared recording (measured by hand from head-above-feet, see
+/// docs/design-changes.md): the file's POINT:Y_SCREEN where it has one, the convention where
+/// the floor rule has no clear floor, and the floor where the format's convention is wrong
+/// (the sprint TRC is Z-up, its Y is lateral; its starting blocks, the steadiest extreme of
+/// all, are a motionless object, not a floor).
+#[test]
+fn auto_up_is_right_on_every_shared_recording() {
+    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data");
+    if !data.is_dir() {
+        println!("NOTICE: {} not found; up-axis test skipped", data.display());
+        return;
+    }
+    let cases = [
+        ("Biomechanical-ToolKit-BTKData/PiG_Motion-FlatFoot-Full.c3d", "+z", "Y_SCREEN"),
+        ("Biomechanical-ToolKit-BTKData/SprintMotion.trc", "+z", "the floor"),
+        ("Biomechanical-ToolKit-BTKData/ballet_reduced.trc", "+y", "convention"),
+        ("cadop-pyCGM/Movement_trial.c3d", "+z", "Y_SCREEN"),
+        ("kineticstoolkit/kinematics_racing_propulsion.c3d", "+z", "convention"),
+        ("kineticstoolkit/kinematics_tennis_serve.c3d", "+z", "convention"),
+        ("pyomeca-pyomeca/markers_analogs.c3d", "+z", "Y_SCREEN"),
+    ];
+    for (file, up, why) in cases {
+        let rec = read_recording(&data.join(file)).unwrap();
+        let p = Settings::default().params(&rec).unwrap();
+        let out = fbm::infer::pipeline::infer(&rec, &p, Mode::Exact).unwrap();
+        let doc = fbm::infer::document::to_json(&out.model, &rec, file, &p, Mode::Exact);
+        assert_eq!(doc.axis.up, up, "{file}: {}", doc.axis.up_source);
+        assert!(doc.axis.up_source.contains(why), "{file}: {}", doc.axis.up_source);
+    }
+}

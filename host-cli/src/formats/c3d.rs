@@ -373,6 +373,9 @@ pub fn parse_with(b: &[u8], name: &str, bar: &ProgressBar) -> Result<Recording> 
         units,
         first_frame,
         warnings,
+        declared_up: get("POINT", "Y_SCREEN")
+            .and_then(|p| strings(p).into_iter().next())
+            .and_then(|s| crate::infer::settings::parse_axis(s.trim()).ok()),
     })
 }
 

@@ -116,6 +116,7 @@ fn recording(
             .filter(|&f| f >= 1)
             .unwrap_or(1),
         warnings: bad.warning(name).into_iter().collect(),
+        declared_up: None,
     }
 }
 
@@ -326,6 +327,7 @@ mod tests {
             units: "mm".into(),
             first_frame: 1,
             warnings: Vec::new(),
+            declared_up: None,
         };
         assert_eq!(parse(&render(&rec), "x.csv").unwrap(), rec);
     }

@@ -93,6 +93,7 @@ pub fn pool(mut recs: Vec<(String, Recording)>) -> Result<Recording> {
         units: first.units.clone(),
         first_frame: first.first_frame,
         warnings,
+        declared_up: first.declared_up,
     })
 }
 
@@ -115,6 +116,7 @@ mod tests {
             units: "mm".into(),
             first_frame: 1,
             warnings: Vec::new(),
+            declared_up: None,
         }
     }
 

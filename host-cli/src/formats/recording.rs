@@ -26,6 +26,9 @@ pub struct Recording {
     /// frames than the header declares), one sentence each naming where; `--strict` refuses
     /// a recording that has any.
     pub warnings: Vec<String>,
+    /// The up axis the file itself states (C3D `POINT:Y_SCREEN`, the axis drawn upward on
+    /// screen), which `--up auto` takes as given.
+    pub declared_up: Option<SignedAxis>,
 }
 
 impl Recording {
@@ -208,6 +211,7 @@ impl Recording {
             units: self.units.clone(),
             first_frame: self.first_frame.saturating_add(a as u32 - 1),
             warnings: self.warnings.clone(),
+            declared_up: self.declared_up,
         })
     }
 }
@@ -228,6 +232,7 @@ mod tests {
             units: "mm".into(),
             first_frame: 1,
             warnings: Vec::new(),
+            declared_up: None,
         };
         let sel = Selection {
             markers: vec!["*ASI".into(), "LKNE".into()],

@@ -136,6 +136,7 @@ pub fn parse_with(text: &str, name: &str, bar: &ProgressBar) -> Result<Recording
         units: units.to_string(),
         first_frame: first_frame_number(&lines[5..], cells),
         warnings,
+        declared_up: None,
     })
 }
 
@@ -279,6 +280,7 @@ mod tests {
             units: "mm".into(),
             first_frame: 1,
             warnings: Vec::new(),
+            declared_up: None,
         };
         let text = render(&rec, "x.trc");
         assert_eq!(parse(&text, "x.trc").unwrap(), rec);

@@ -75,6 +75,9 @@ pub struct AxisJson {
     pub up: String,
     /// Up was taken from the data rather than the file's convention.
     pub up_from_data: bool,
+    /// Why this up: `--up`, the file's `POINT:Y_SCREEN`, the floor in the data, or the
+    /// format's convention.
+    pub up_source: String,
     /// The body lies horizontally.
     pub horizontal: bool,
     /// Top marker P0.
@@ -173,6 +176,19 @@ pub fn warning_text(w: &Warning, labels: &[String]) -> String {
 }
 
 /// The sentence of a segment that may hold two: which, how clearly, and what to record.
+/// Why the model's up axis is the one it is.
+fn up_source(model: &HostModel, rec: &Recording, p: &Params) -> String {
+    use fbm_nostd::params::Up;
+    match p.up {
+        Up::Fixed(a) if rec.declared_up == Some(a) => "the file's POINT:Y_SCREEN".into(),
+        Up::Fixed(_) => "given (--up)".into(),
+        Up::Auto if model.axis.up_from_data => {
+            "the floor: the lowest marker is clearly steadiest along it, and changes (feet, not a fixed object)".into()
+        }
+        Up::Auto => format!("the format's convention ({} up)", axis_name(rec.convention_up)),
+    }
+}
+
 /// The labels of segment `g`'s markers, space-separated.
 fn segment_names(model: &HostModel, labels: &[String], g: u16) -> String {
     let names: Vec<&str> = model
@@ -312,7 +328,16 @@ pub fn to_json(
                 Warning::SingleMarkerSegments { .. } | Warning::MayHoldTwo { .. }
             )
         })
-        .map(|w| warning_text(w, labels))
+        .map(|w| match w {
+            // The variant holds only the axis index; the model holds the signed axis used.
+            Warning::UpFromData { .. } => format!(
+                "up axis taken from the data ({}), not the file's convention ({}): {}",
+                axis_name(model.axis.up),
+                axis_name(rec.convention_up),
+                up_source(model, rec, p)
+            ),
+            w => warning_text(w, labels),
+        })
         .collect();
     warnings.extend(single_marker_warning(model, labels, p.segmentation));
     warnings.extend(model.warnings.iter().filter_map(|w| match *w {
@@ -344,6 +369,7 @@ pub fn to_json(
             pc1: model.axis.pc1,
             up: axis_name(model.axis.up),
             up_from_data: model.axis.up_from_data,
+            up_source: up_source(model, rec, p),
             horizontal: model.axis.horizontal,
             top: name(model.axis.top),
         },

@@ -191,6 +191,7 @@ pub fn joint_recording(
         units: rec.units.clone(),
         first_frame: rec.first_frame,
         warnings: Vec::new(),
+        declared_up: rec.declared_up,
     }
 }
 

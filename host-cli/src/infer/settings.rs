@@ -178,7 +178,11 @@ impl Settings {
             natural_break: self.natural_break,
             t_r: self.t_r,
             t_c: self.t_c,
-            up: self.up,
+            // A file's own statement of up (C3D POINT:Y_SCREEN) stands for `auto`.
+            up: match (self.up, rec.declared_up) {
+                (Up::Auto, Some(a)) => Up::Fixed(a),
+                (up, _) => up,
+            },
             convention_up: rec.convention_up,
             root_marker,
             min_visibility: self.min_visibility,
@@ -331,6 +335,7 @@ mod tests {
             units: "mm".into(),
             first_frame: 1,
             warnings: Vec::new(),
+            declared_up: None,
         }
     }
 

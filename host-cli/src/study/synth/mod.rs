@@ -307,6 +307,7 @@ pub fn generate(o: &SynthOptions) -> (Recording, Truth) {
         units: "mm".into(),
         first_frame: 1,
         warnings: Vec::new(),
+        declared_up: None,
     };
     (rec, truth_of(&rig, joints))
 }
