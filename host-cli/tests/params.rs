@@ -170,14 +170,16 @@ fn batch_takes_a_root_marker_by_its_label_in_each_recording() {
     std::fs::copy(fixture("arm.trc"), dir.join("arm.trc")).unwrap();
     std::fs::copy(fixture("human.trc"), dir.join("human.trc")).unwrap();
     let out = tmp("batch-root.csv");
-    ok(&fbm(&[
+    // human.trc fails (no BAS1), so the run fails after writing every row.
+    let r = fbm(&[
         "batch",
         dir.to_str().unwrap(),
         "-o",
         out.to_str().unwrap(),
         "--root-marker",
         "BAS1",
-    ]));
+    ]);
+    assert!(!r.status.success());
     let csv = std::fs::read_to_string(&out).unwrap();
     let rows: Vec<&str> = csv.lines().collect();
     assert_eq!(rows.len(), 3, "{csv}");
