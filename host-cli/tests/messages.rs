@@ -183,3 +183,55 @@ fn c3d_org_samples_that_were_misread() {
     let (ok, text) = info("sample_00/Cometa_Systems/EMG_Data_Cometa.c3d");
     assert!(!ok && text.contains("holds no marker data"), "{text}");
 }
+
+#[test]
+fn documents_can_go_to_stdout_for_a_pipeline() {
+    let f = fixture("arm.trc");
+    // -o -: stdout holds only the model, the tree goes to stderr.
+    let r = fbm(&["infer", f.to_str().unwrap(), "-o", "-"]);
+    assert!(r.status.success());
+    let m: serde_json::Value = serde_json::from_slice(&r.stdout).expect("stdout is the JSON");
+    assert_eq!(m["format"], "fbm-model/1");
+    assert!(String::from_utf8_lossy(&r.stderr).contains("4 segments"));
+    assert!(!Path::new("-").exists(), "no file called `-`");
+    // eval --format json: the scores alone.
+    let r = fbm(&[
+        "eval",
+        f.to_str().unwrap(),
+        "--truth",
+        fixture("arm.truth.json").to_str().unwrap(),
+        "--format",
+        "json",
+    ]);
+    let s: serde_json::Value = serde_json::from_slice(&r.stdout).expect("stdout is the JSON");
+    assert_eq!(
+        (s["ari"].as_f64(), s["edges_found"].as_u64()),
+        (Some(1.0), Some(3))
+    );
+}
+
+#[test]
+fn check_compares_within_a_tolerance_and_names_no_developer_script() {
+    let f = fixture("arm.trc");
+    let golden = fixture("arm.trc.exact.json");
+    let mut m: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(&golden).unwrap()).unwrap();
+    let t = m["thresholds"]["range_e"].as_f64().unwrap();
+    m["thresholds"]["range_e"] = serde_json::json!(t * 1.0001);
+    let edited = tmp("arm.tolerance.json");
+    std::fs::write(&edited, serde_json::to_vec_pretty(&m).unwrap()).unwrap();
+    let args = [
+        "check",
+        f.to_str().unwrap(),
+        "--expected",
+        edited.to_str().unwrap(),
+    ];
+    let e = stderr_of(&args);
+    assert!(
+        e.contains(".thresholds.range_e") && !e.contains("regenerate.sh"),
+        "{e}"
+    );
+    let mut loose = args.to_vec();
+    loose.extend(["--tolerance", "1e-3"]);
+    assert!(fbm(&loose).status.success());
+}

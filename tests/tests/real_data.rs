@@ -242,12 +242,32 @@ fn auto_up_is_right_on_every_shared_recording() {
         return;
     }
     let cases = [
-        ("Biomechanical-ToolKit-BTKData/PiG_Motion-FlatFoot-Full.c3d", "+z", "Y_SCREEN"),
-        ("Biomechanical-ToolKit-BTKData/SprintMotion.trc", "+z", "the floor"),
-        ("Biomechanical-ToolKit-BTKData/ballet_reduced.trc", "+y", "convention"),
+        (
+            "Biomechanical-ToolKit-BTKData/PiG_Motion-FlatFoot-Full.c3d",
+            "+z",
+            "Y_SCREEN",
+        ),
+        (
+            "Biomechanical-ToolKit-BTKData/SprintMotion.trc",
+            "+z",
+            "the floor",
+        ),
+        (
+            "Biomechanical-ToolKit-BTKData/ballet_reduced.trc",
+            "+y",
+            "convention",
+        ),
         ("cadop-pyCGM/Movement_trial.c3d", "+z", "Y_SCREEN"),
-        ("kineticstoolkit/kinematics_racing_propulsion.c3d", "+z", "convention"),
-        ("kineticstoolkit/kinematics_tennis_serve.c3d", "+z", "convention"),
+        (
+            "kineticstoolkit/kinematics_racing_propulsion.c3d",
+            "+z",
+            "convention",
+        ),
+        (
+            "kineticstoolkit/kinematics_tennis_serve.c3d",
+            "+z",
+            "convention",
+        ),
         ("pyomeca-pyomeca/markers_analogs.c3d", "+z", "Y_SCREEN"),
     ];
     for (file, up, why) in cases {
@@ -256,6 +276,10 @@ fn auto_up_is_right_on_every_shared_recording() {
         let out = fbm::infer::pipeline::infer(&rec, &p, Mode::Exact).unwrap();
         let doc = fbm::infer::document::to_json(&out.model, &rec, file, &p, Mode::Exact);
         assert_eq!(doc.axis.up, up, "{file}: {}", doc.axis.up_source);
-        assert!(doc.axis.up_source.contains(why), "{file}: {}", doc.axis.up_source);
+        assert!(
+            doc.axis.up_source.contains(why),
+            "{file}: {}",
+            doc.axis.up_source
+        );
     }
 }

@@ -1,7 +1,7 @@
 //! `fbm eval`: a recording's model scored against its ground truth.
 
 use super::args::{Parameters, SelectArgs};
-use super::output::emit;
+use super::output::{emit, json_bytes, Format};
 use anyhow::Result;
 use clap::Args;
 use fbm::report::tree::tree_text;
@@ -20,6 +20,9 @@ pub(crate) struct EvalArgs {
     /// Truth JSON (`segments`, `parents`, `ignore`).
     #[arg(long)]
     truth: PathBuf,
+    /// Output format: the tree and the scores as text, or the scores as JSON on stdout.
+    #[arg(long, value_enum, default_value = "text", help_heading = "Output")]
+    format: Format,
     #[command(flatten)]
     params: Parameters,
 }
@@ -44,8 +47,14 @@ impl EvalArgs {
             );
         }
         let model = super::infer::infer(&self.files, &rec, &settings, quiet)?.model;
-        emit(&tree_text(&model));
-        emit(&score_text(&eval::score(&model, &truth)));
+        let s = eval::score(&model, &truth);
+        match self.format {
+            Format::Text => {
+                emit(&tree_text(&model));
+                emit(&score_text(&s));
+            }
+            Format::Json => emit(&String::from_utf8(json_bytes(&score_json(&s))?)?),
+        }
         Ok(())
     }
 }
@@ -68,4 +77,23 @@ pub(crate) fn score_text(s: &eval::Score) -> String {
         );
     }
     out
+}
+
+/// A score as JSON: ARI, edges, and each true segment's share in its best inferred one.
+fn score_json(s: &eval::Score) -> serde_json::Value {
+    let segments: Vec<serde_json::Value> = s
+        .per_segment
+        .iter()
+        .map(|(name, n, seg, share)| {
+            serde_json::json!({"truth": name, "markers": n, "segment": seg, "share": share})
+        })
+        .collect();
+    serde_json::json!({
+        "ari": s.ari,
+        "edges_found": s.edges_found,
+        "edges_total": s.edges_total,
+        "edge_share": s.edge_share(),
+        "scored": s.scored,
+        "segments": segments,
+    })
 }

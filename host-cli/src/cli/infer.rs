@@ -3,12 +3,12 @@
 
 use super::args::{Parameters, SelectArgs};
 use super::output::{
-    check_output, emit, json_bytes, parse_picture, progress, write_picture, Inferred, PicturePath,
+    check_output, emit, emit_beside, is_stdout, json_bytes, parse_picture, progress, write_output,
+    write_picture, Inferred, PicturePath,
 };
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use fbm::formats::recording::Recording;
-use fbm::formats::write_atomic;
 use fbm::infer::document::document;
 use fbm::infer::pipeline;
 use fbm::infer::settings::{Mode, Settings};
@@ -24,7 +24,7 @@ pub(crate) struct InferArgs {
     pub(crate) files: Vec<PathBuf>,
     #[command(flatten)]
     pub(crate) select: SelectArgs,
-    /// Write the fbm-model/1 JSON here.
+    /// Write the fbm-model/1 JSON here (`-`: to stdout, the tree then goes to stderr).
     #[arg(short, long, help_heading = "Output")]
     pub(crate) output: Option<PathBuf>,
     /// Write a picture: FILE.svg the skeleton over the steady pose, FILE.html a report with
@@ -50,6 +50,9 @@ pub(crate) struct CheckArgs {
     /// Compare against the frame-by-frame replay (as `fbm replay`).
     #[arg(long)]
     pub(crate) replay: bool,
+    /// Numbers within this relative difference count as equal (0: exact, as golden files).
+    #[arg(long, default_value_t = 0.0)]
+    pub(crate) tolerance: f64,
 }
 
 /// Differences shown at most.
@@ -88,12 +91,13 @@ impl InferArgs {
     /// Writes the outputs asked for and prints the tree.
     fn write(&self, got: &Inferred, rec: &Recording) -> Result<()> {
         if let Some(o) = &self.output {
-            write_atomic(o, &json_bytes(&got.model)?)?;
+            write_output(o, &json_bytes(&got.model)?)?;
         }
         if let Some(p) = &self.picture {
             write_picture(p, got, rec)?;
         }
-        emit(&tree_text(&got.model));
+        let piped = self.output.as_deref().is_some_and(is_stdout);
+        emit_beside(&tree_text(&got.model), piped);
         Ok(())
     }
 }
@@ -112,10 +116,10 @@ impl CheckArgs {
         };
         // Through text, as the golden file was: f32 values compare by their printed form.
         let got: serde_json::Value = serde_json::from_slice(&json_bytes(&model)?)?;
-        let diff = fbm::infer::check::differences(&want, &got, SHOWN);
+        let diff = fbm::infer::check::differences(&want, &got, SHOWN, self.tolerance);
         if !diff.is_empty() {
             bail!(
-                "{}: the model differs from {} in {}{} places:\n  {}\nIf the change is intended, regenerate the golden files (bash fixtures/regenerate.sh) and review the diff.",
+                "{}: the model differs from {} in {}{} places:\n  {}\nIf the change is intended, write the expected model again (fbm infer FILE -o EXPECTED, with the same parameters) and review the difference.",
                 self.file.display(),
                 self.expected.display(),
                 diff.len(),

@@ -1,19 +1,10 @@
 //! `fbm info`: what a recording holds, before any inference.
 
 use super::args::SelectArgs;
-use super::output::emit;
+use super::output::{emit, Format};
 use anyhow::Result;
-use clap::{Args, ValueEnum};
+use clap::Args;
 use std::path::PathBuf;
-
-/// `--format` of `info`.
-#[derive(Clone, Copy, Debug, ValueEnum)]
-pub(crate) enum Format {
-    /// Readable text.
-    Text,
-    /// JSON.
-    Json,
-}
 
 /// The arguments of `info`.
 #[derive(Args, Debug)]

@@ -10,6 +10,16 @@ use fbm_nostd::ranges::PairRanges;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
 
+/// `--format` of the commands that print a result: text for a person, JSON for a pipeline
+/// (stdout then carries only the JSON document).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub(crate) enum Format {
+    /// Readable text.
+    Text,
+    /// JSON.
+    Json,
+}
+
 /// A progress bar on stderr: drawn only on a terminal and without `--quiet`.
 pub(crate) fn progress(quiet: bool, what: &str) -> ProgressBar {
     if quiet {
@@ -82,6 +92,31 @@ pub(crate) fn write_picture(p: &PicturePath, got: &Inferred, rec: &Recording) ->
         PictureKind::Report => picture::report_html(&got.model, rec, &got.ranges),
     };
     write_atomic(&p.path, text.as_bytes())
+}
+
+/// Whether `path` is `-`: the document goes to stdout (and the readable text to stderr).
+pub(crate) fn is_stdout(path: &Path) -> bool {
+    path.as_os_str() == "-"
+}
+
+/// Writes a document to `path` atomically, or to stdout for `-`.
+pub(crate) fn write_output(path: &Path, bytes: &[u8]) -> Result<()> {
+    if is_stdout(path) {
+        use std::io::Write;
+        let mut out = std::io::stdout().lock();
+        let _ = out.write_all(bytes).and_then(|()| out.flush());
+        return Ok(());
+    }
+    write_atomic(path, bytes)
+}
+
+/// Readable text: to stdout, or to stderr when stdout carries the document (`-o -`).
+pub(crate) fn emit_beside(text: &str, document_on_stdout: bool) {
+    if document_on_stdout {
+        eprint!("{text}");
+    } else {
+        emit(text);
+    }
 }
 
 /// Refuses an output path that is a folder, before any work.

@@ -3,7 +3,7 @@
 
 use super::args::SelectArgs;
 use super::infer::model_of;
-use super::output::{check_output, emit, json_bytes};
+use super::output::{check_output, emit_beside, is_stdout, json_bytes, write_output};
 use anyhow::{bail, Result};
 use clap::{Args, ValueEnum};
 use fbm::formats::{trc, write_atomic};
@@ -37,7 +37,7 @@ pub(crate) struct SkeletonArgs {
     /// How joint centres are found.
     #[arg(long, value_enum, default_value = "score")]
     pub(crate) method: JointMethod,
-    /// Write the joint list (fbm-skeleton/1 JSON) here.
+    /// Write the joint list (fbm-skeleton/1 JSON) here (`-`: to stdout).
     #[arg(short, long, help_heading = "Output")]
     pub(crate) output: Option<PathBuf>,
     /// Write the joint trajectories here as a TRC: one marker `J<child segment id>` per joint.
@@ -76,7 +76,7 @@ impl SkeletonArgs {
         let mut out = export::document(&model, &rec, &sk, file_name);
         out.method = method_name(method).into();
         if let Some(o) = &self.output {
-            write_atomic(o, &json_bytes(&out)?)?;
+            write_output(o, &json_bytes(&out)?)?;
         }
         if self.trc.is_some() || self.bvh.is_some() {
             let motion = export::play(&model, &rec, &mut sk)?;
@@ -100,7 +100,10 @@ impl SkeletonArgs {
         if out.joints.is_empty() {
             bail!("{name}: the model has a single segment: there is no joint to find");
         }
-        emit(&summary(&out));
+        emit_beside(
+            &summary(&out),
+            self.output.as_deref().is_some_and(is_stdout),
+        );
         Ok(())
     }
 }

@@ -2,12 +2,11 @@
 //! serial port) and its model back, byte for byte what `fbm replay` writes.
 
 use super::args::{Parameters, SelectArgs};
-use super::output::{check_output, emit, json_bytes, progress};
+use super::output::{check_output, emit_beside, is_stdout, json_bytes, progress, write_output};
 use anyhow::{Context, Result};
 use clap::Args;
 use fbm::device::qemu::{build_firmware, Qemu};
 use fbm::device::session::{self, IoLink, Session};
-use fbm::formats::write_atomic;
 use fbm::infer::document::document;
 use fbm::infer::settings::Mode;
 use fbm::report::tree::tree_text;
@@ -92,10 +91,11 @@ impl StreamArgs {
         };
         let model = document(&[&self.file], &s.model, &rec, &p, Mode::Streaming);
         if let Some(o) = &self.output {
-            write_atomic(o, &json_bytes(&model)?)?;
+            write_output(o, &json_bytes(&model)?)?;
         }
-        emit(&tree_text(&model));
-        emit(&device_text(&s, self.icount));
+        let piped = self.output.as_deref().is_some_and(is_stdout);
+        emit_beside(&tree_text(&model), piped);
+        emit_beside(&device_text(&s, self.icount), piped);
         Ok(())
     }
 }
