@@ -235,3 +235,56 @@ fn check_compares_within_a_tolerance_and_names_no_developer_script() {
     loose.extend(["--tolerance", "1e-3"]);
     assert!(fbm(&loose).status.success());
 }
+
+#[test]
+fn flags_mean_the_same_everywhere() {
+    // budget counts with --count (--markers elsewhere takes label patterns), within reason.
+    assert!(fbm(&["budget", "--count", "53"]).status.success());
+    for bad in ["0", "2", "100000"] {
+        assert!(!fbm(&["budget", "--count", bad]).status.success(), "{bad}");
+    }
+    // replay and stream always stream: --streaming there is a mistake, said so.
+    let f = fixture("arm.trc");
+    let e = stderr_of(&["replay", f.to_str().unwrap(), "--streaming"]);
+    assert!(e.contains("--streaming is what replay always does"), "{e}");
+    // synth writes each format's convention unless told: C3D is Z-up.
+    let c3d = tmp("synth-up.c3d");
+    let r = fbm(&[
+        "synth",
+        "--rig",
+        "arm",
+        "--frames",
+        "50",
+        "-o",
+        c3d.to_str().unwrap(),
+    ]);
+    assert!(r.status.success());
+    let info = fbm(&["info", c3d.to_str().unwrap(), "--format", "json"]);
+    let i: serde_json::Value = serde_json::from_slice(&info.stdout).unwrap();
+    assert_eq!(i["convention_up"], "+z");
+    // demo takes -o like every other command.
+    let help = fbm(&["demo", "--help"]);
+    assert!(String::from_utf8_lossy(&help.stdout).contains("-o, --output"));
+}
+
+#[test]
+fn excluded_channels_are_summarised_by_reason() {
+    let f = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../shared/data/cadop-pyCGM/Movement_trial.c3d");
+    if !f.exists() {
+        println!("NOTICE: {} not found; summary test skipped", f.display());
+        return;
+    }
+    let text = String::from_utf8_lossy(&fbm(&["info", f.to_str().unwrap()]).stdout).to_string();
+    assert!(
+        text.contains("excluded: 42 channels, an unlabelled channel: *"),
+        "{text}"
+    );
+    assert!(
+        text.lines().filter(|l| l.contains("excluded:")).count() <= 4,
+        "{text}"
+    );
+    let all = String::from_utf8_lossy(&fbm(&["info", f.to_str().unwrap(), "--verbose"]).stdout)
+        .to_string();
+    assert!(all.lines().filter(|l| l.contains("excluded:")).count() >= 150);
+}

@@ -70,6 +70,9 @@ impl InferArgs {
 
     /// `fbm replay`: always the streaming engine, frame by frame.
     pub(crate) fn replay(&self, quiet: bool) -> Result<()> {
+        if self.params.flags.streaming {
+            bail!("--streaming is what replay always does; it is a choice of fbm infer");
+        }
         self.check_outputs()?;
         let settings = self.params.settings()?;
         let rec = self.select.load_all(&self.files, quiet)?;

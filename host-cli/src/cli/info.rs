@@ -16,6 +16,9 @@ pub(crate) struct InfoArgs {
     /// Output format.
     #[arg(long, value_enum, default_value = "text")]
     format: Format,
+    /// List every excluded channel (by default they are summarised by reason).
+    #[arg(long, short)]
+    verbose: bool,
 }
 
 impl InfoArgs {
@@ -24,7 +27,7 @@ impl InfoArgs {
         let rec = self.select.load(&self.file, quiet)?;
         let i = fbm::report::info::info(&rec, &self.file.display().to_string());
         emit(&match self.format {
-            Format::Text => fbm::report::info::text(&i),
+            Format::Text => fbm::report::info::text(&i, self.verbose),
             Format::Json => format!("{}\n", serde_json::to_string_pretty(&i)?),
         });
         Ok(())

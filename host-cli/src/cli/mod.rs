@@ -116,7 +116,12 @@ enum Command {
     /// Example: fbm demo
     Demo {
         /// Output folder.
-        #[arg(long, default_value = "fbm-demo")]
+        #[arg(
+            short,
+            long = "output",
+            visible_alias = "out",
+            default_value = "fbm-demo"
+        )]
         out: PathBuf,
     },
 }

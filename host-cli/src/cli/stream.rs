@@ -59,6 +59,9 @@ impl StreamArgs {
         if let Some(o) = &self.output {
             check_output(o)?;
         }
+        if self.params.flags.streaming {
+            anyhow::bail!("--streaming is what a device always does; it is a choice of fbm infer");
+        }
         let settings = self.params.settings()?;
         let rec = self.select.load(&self.file, quiet)?;
         let p = settings.params(&rec)?;

@@ -33,9 +33,10 @@ pub(crate) struct SynthArgs {
     /// Random seed.
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// Up axis of the written coordinates: x, y, z, -x, -y or -z.
-    #[arg(long, default_value = "y", value_parser = parse_axis, allow_hyphen_values = true)]
-    up: SignedAxis,
+    /// Up axis of the written coordinates: x, y, z, -x, -y or -z (default: the output
+    /// format's convention, +y for TRC, +z for C3D and CSV).
+    #[arg(long, value_parser = parse_axis, allow_hyphen_values = true)]
+    up: Option<SignedAxis>,
     /// How much the joints move: full (a range-of-motion trial) or walk (elbows and wrists
     /// hardly move).
     #[arg(long, value_enum, default_value = "full")]
@@ -63,7 +64,10 @@ impl SynthArgs {
             gaps: self.gaps,
             soft: self.soft,
             seed: self.seed,
-            up: self.up,
+            up: self.up.unwrap_or(match output_format(&self.output)? {
+                "trc" => SignedAxis::Y,
+                _ => SignedAxis::Z,
+            }),
             motion: self.motion,
             amplitude: self.amplitude,
         };

@@ -104,8 +104,8 @@ pub fn info(rec: &Recording, file: &str) -> Info {
     }
 }
 
-/// The summary as text.
-pub fn text(i: &Info) -> String {
+/// The summary as text; excluded channels one per line with `verbose`, else a line per reason.
+pub fn text(i: &Info, verbose: bool) -> String {
     let mut s = format!(
         "{}: {} frames{} at {} Hz ({:.2} s), units {}, convention {} up, {} markers\n",
         i.file,
@@ -129,8 +129,36 @@ pub fn text(i: &Info) -> String {
             m.present
         );
     }
-    for e in &i.excluded {
-        let _ = writeln!(s, "  excluded: {} ({})", e.label, e.reason);
+    if verbose {
+        for e in &i.excluded {
+            let _ = writeln!(s, "  excluded: {}: {}", e.label, e.reason);
+        }
+    } else {
+        let mut reasons: Vec<(&str, Vec<&str>)> = Vec::new();
+        for e in &i.excluded {
+            match reasons.iter_mut().find(|(r, _)| *r == e.reason) {
+                Some((_, v)) => v.push(&e.label),
+                None => reasons.push((&e.reason, vec![&e.label])),
+            }
+        }
+        for (reason, labels) in &reasons {
+            let more = if labels.len() > 4 { ", …" } else { "" };
+            let shown: Vec<&str> = labels.iter().take(4).copied().collect();
+            let _ = writeln!(
+                s,
+                "  excluded: {} {}, {reason}: {}{more}",
+                labels.len(),
+                if labels.len() == 1 {
+                    "channel"
+                } else {
+                    "channels"
+                },
+                shown.join(", ")
+            );
+        }
+        if !i.excluded.is_empty() {
+            let _ = writeln!(s, "  (--verbose lists every excluded channel)");
+        }
     }
     for r in &i.renamed {
         let why = if r.label.is_empty() {

@@ -230,7 +230,7 @@ fn draw_view(
             esc(&model.markers[k]),
             q.0 + 5.0,
             q.1 - 3.0,
-            esc(&model.markers[k])
+            esc(crate::report::tree::short_label(&model.markers[k]))
         );
     }
 }

@@ -6,6 +6,22 @@ use fbm_nostd::params::Domain;
 use fbm_nostd::spectral::MAY_HOLD_TWO;
 use std::fmt::Write as _;
 
+/// A label without its subject prefix (`Derrick:LKNE` → `LKNE`), as the tree and the
+/// pictures show it; the model file keeps the full label.
+pub fn short_label(l: &str) -> &str {
+    l.rsplit_once(':')
+        .map_or(l, |(_, s)| if s.is_empty() { l } else { s })
+}
+
+/// The subject prefix every marker label shares, if any (`Derrick:`).
+fn common_prefix(m: &ModelJson) -> Option<&str> {
+    let first = m.markers.first()?.rsplit_once(':')?.0;
+    m.markers
+        .iter()
+        .all(|l| l.rsplit_once(':').is_some_and(|(p, _)| p == first))
+        .then_some(first)
+}
+
 /// The readable tree: segments indented under their parents.
 pub fn tree_text(m: &ModelJson) -> String {
     let mut s = String::new();
@@ -24,6 +40,15 @@ pub fn tree_text(m: &ModelJson) -> String {
             Domain::Log => "log",
         }
     );
+    if let Some(p) = common_prefix(m) {
+        let _ = writeln!(s, "  (labels shown without their subject prefix `{p}:`)");
+    }
+    let short = |v: &[String]| -> String {
+        v.iter()
+            .map(|l| short_label(l))
+            .collect::<Vec<_>>()
+            .join(" ")
+    };
     // Iterative depth-first walk (bounded by the number of segments).
     let mut stack: Vec<(u16, usize)> = m
         .segments
@@ -41,7 +66,7 @@ pub fn tree_text(m: &ModelJson) -> String {
         let ext = if seg.extended.is_empty() {
             String::new()
         } else {
-            format!("  (+ {})", seg.extended.join(" "))
+            format!("  (+ {})", short(&seg.extended))
         };
         let mut notes = Vec::new();
         if let Some(c) = seg.confidence {
@@ -60,13 +85,19 @@ pub fn tree_text(m: &ModelJson) -> String {
             "{}[{}] {}{}{}",
             "  ".repeat(depth + 1),
             seg.id,
-            seg.markers.join(" "),
+            short(&seg.markers),
             ext,
             notes
         );
         for c in m.segments.iter().rev().filter(|x| x.parent == Some(id)) {
             stack.push((c.id, depth + 1));
         }
+    }
+    if m.segments.iter().any(|g| !g.extended.is_empty()) {
+        let _ = writeln!(
+            s,
+            "  (+ …): markers of the parent segment that also move with this one (its extended set)"
+        );
     }
     for e in &m.excluded {
         let _ = writeln!(s, "  excluded: {} ({})", e.marker, e.reason);
