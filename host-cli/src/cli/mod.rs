@@ -80,7 +80,7 @@ enum Command {
     Bench(bench::BenchArgs),
     /// Print the core's memory budget for a marker count as JSON.
     ///
-    /// Example: fbm budget --markers 53
+    /// Example: fbm budget --count 53
     Budget(budget::BudgetArgs),
     /// Generate a synthetic articulated-rig recording with its ground truth.
     ///
