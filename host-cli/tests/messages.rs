@@ -288,3 +288,65 @@ fn excluded_channels_are_summarised_by_reason() {
         .to_string();
     assert!(all.lines().filter(|l| l.contains("excluded:")).count() >= 150);
 }
+
+#[test]
+fn batch_takes_the_selection_flags_for_every_file() {
+    let dir = tmp("batch-select");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::copy(fixture("arm.trc"), dir.join("arm.trc")).unwrap();
+    let csv = tmp("batch-select.csv");
+    let r = fbm(&[
+        "batch",
+        dir.to_str().unwrap(),
+        "-o",
+        csv.to_str().unwrap(),
+        "--frames",
+        "1..300",
+        "--exclude",
+        "HD*",
+    ]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let text = std::fs::read_to_string(&csv).unwrap();
+    // 13 markers less the 3 hand ones, 300 frames.
+    assert!(
+        text.lines().nth(1).unwrap().starts_with("arm.trc,10,300,"),
+        "{text}"
+    );
+}
+
+#[test]
+fn a_failed_run_leaves_existing_outputs_as_they_were() {
+    let f = fixture("human.trc");
+    // Inference fails: the model file from before is untouched, and no temporary is left.
+    let out = tmp("kept.model.json");
+    std::fs::write(&out, "previous").unwrap();
+    let e = stderr_of(&[
+        "infer",
+        f.to_str().unwrap(),
+        "--frames",
+        "1..5",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(e.contains("too few"));
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), "previous");
+    // Writing fails (the output's folder is a file): an error naming it, nothing written.
+    let blocker = tmp("not-a-folder");
+    std::fs::write(&blocker, "x").unwrap();
+    let target = blocker.join("model.json");
+    let e = stderr_of(&["infer", f.to_str().unwrap(), "-o", target.to_str().unwrap()]);
+    assert!(e.contains("not-a-folder"), "{e}");
+    assert_eq!(std::fs::read_to_string(&blocker).unwrap(), "x");
+    let dir = out.parent().unwrap();
+    let leftovers = std::fs::read_dir(dir)
+        .unwrap()
+        .flatten()
+        .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
+        .count();
+    assert_eq!(
+        leftovers,
+        0,
+        "a temporary file was left in {}",
+        dir.display()
+    );
+}

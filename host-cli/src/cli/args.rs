@@ -331,6 +331,15 @@ impl SelectArgs {
         fbm::formats::pool::pool(recs)
     }
 
+    /// The selection these flags ask for.
+    pub(crate) fn selection(&self) -> Selection {
+        Selection {
+            markers: self.markers.clone(),
+            exclude: self.exclude.clone(),
+            frames: self.frames,
+        }
+    }
+
     /// Reads `file` (a progress bar unless `quiet`) and applies the selection.
     pub(crate) fn load(&self, file: &Path, quiet: bool) -> Result<Recording> {
         let bar = progress(quiet, "reading");
@@ -341,12 +350,7 @@ impl SelectArgs {
                 rec.warnings.join("\n")
             );
         }
-        let sel = Selection {
-            markers: self.markers.clone(),
-            exclude: self.exclude.clone(),
-            frames: self.frames,
-        };
-        rec.select(&sel)
+        rec.select(&self.selection())
             .with_context(|| format!("{}", file.display()))
     }
 }

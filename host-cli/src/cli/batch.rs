@@ -1,6 +1,6 @@
 //! `fbm batch`: every recording of a folder, one summary row each.
 
-use super::args::Parameters;
+use super::args::{Parameters, SelectArgs};
 use super::output::{check_output, emit};
 use anyhow::{bail, Result};
 use clap::Args;
@@ -20,6 +20,8 @@ pub(crate) struct BatchArgs {
     #[arg(long, help_heading = "Output")]
     models: Option<PathBuf>,
     #[command(flatten)]
+    select: SelectArgs,
+    #[command(flatten)]
     params: Parameters,
 }
 
@@ -33,7 +35,12 @@ impl BatchArgs {
             );
         }
         check_output(&self.output)?;
-        let rows = batch::batch(&self.dir, &self.params.settings()?, self.models.as_deref());
+        let reading = batch::Reading {
+            selection: self.select.selection(),
+            strict: self.select.strict,
+            models: self.models.clone(),
+        };
+        let rows = batch::batch(&self.dir, &self.params.settings()?, &reading);
         write_atomic(&self.output, batch::csv_text(&rows)?.as_bytes())?;
         let failed: Vec<&batch::Row> = rows.iter().filter(|r| !r.error.is_empty()).collect();
         emit(&format!(

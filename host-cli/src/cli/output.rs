@@ -119,13 +119,26 @@ pub(crate) fn emit_beside(text: &str, document_on_stdout: bool) {
     }
 }
 
-/// Refuses an output path that is a folder, before any work.
+/// Refuses an output path that is a folder or lies under a file, before any work.
 pub(crate) fn check_output(path: &Path) -> Result<()> {
+    if is_stdout(path) {
+        return Ok(());
+    }
     if path.is_dir() {
         bail!(
             "{}: is a folder; give a file name for the output",
             path.display()
         );
+    }
+    // The nearest existing ancestor must be a folder (the rest is created when writing).
+    if let Some(a) = path.ancestors().skip(1).find(|a| a.exists()) {
+        if !a.is_dir() {
+            bail!(
+                "{}: cannot write there, {} is a file, not a folder",
+                path.display(),
+                a.display()
+            );
+        }
     }
     Ok(())
 }

@@ -1,6 +1,7 @@
 //! `fbm batch`: every recording in a folder, one summary row each, files spread over all cores.
 
 use crate::formats::read_recording;
+use crate::formats::recording::Selection;
 use crate::infer::document::to_json;
 use crate::infer::pipeline::infer;
 use crate::infer::settings::Settings;
@@ -70,15 +71,31 @@ fn round4(x: f64) -> f64 {
     (x * 1e4).round() / 1e4
 }
 
-fn row(dir: &Path, path: &Path, settings: &Settings, models: Option<&Path>) -> Row {
+/// What every recording of a batch is read with: the marker and frame selection, whether a
+/// damaged file is refused, and where each model goes (if anywhere).
+#[derive(Clone, Debug, Default)]
+pub struct Reading {
+    /// `--markers`, `--exclude`, `--frames`.
+    pub selection: Selection,
+    /// `--strict`: refuse a file the reader found damaged.
+    pub strict: bool,
+    /// `--models DIR`.
+    pub models: Option<PathBuf>,
+}
+
+fn row(dir: &Path, path: &Path, settings: &Settings, reading: &Reading) -> Row {
     let file = path.strip_prefix(dir).unwrap_or(path).display().to_string();
     let mut r = Row {
         file,
         ..Row::default()
     };
     let result = (|| -> anyhow::Result<()> {
-        let rec = read_recording(path)?;
         let fail = |e: anyhow::Error| anyhow::anyhow!("{}: {e:#}", path.display());
+        let rec = read_recording(path)?;
+        if reading.strict && !rec.warnings.is_empty() {
+            anyhow::bail!("{} (refused because of --strict)", rec.warnings.join("; "));
+        }
+        let rec = rec.select(&reading.selection).map_err(fail)?;
         let p = settings.params(&rec).map_err(fail)?;
         let out = infer(&rec, &p, settings.mode).map_err(fail)?;
         let json = to_json(&out.model, &rec, &r.file, &p, settings.mode);
@@ -94,7 +111,7 @@ fn row(dir: &Path, path: &Path, settings: &Settings, models: Option<&Path>) -> R
             r.ari = Some(round4(s.ari));
             r.true_edges = Some(format!("{}/{}", s.edges_found, s.edges_total));
         }
-        if let Some(dir) = models {
+        if let Some(dir) = &reading.models {
             let name = format!("{}.model.json", r.file.replace(['/', '\\'], "__"));
             let mut bytes = serde_json::to_vec_pretty(&json)?;
             bytes.push(b'\n');
@@ -114,10 +131,10 @@ fn row(dir: &Path, path: &Path, settings: &Settings, models: Option<&Path>) -> R
 
 /// Runs every recording under `dir`; rows in file order. With `models`, each model is
 /// written there too (`<file with / as __>.model.json`).
-pub fn batch(dir: &Path, settings: &Settings, models: Option<&Path>) -> Vec<Row> {
+pub fn batch(dir: &Path, settings: &Settings, reading: &Reading) -> Vec<Row> {
     recordings(dir)
         .par_iter()
-        .map(|p| row(dir, p, settings, models))
+        .map(|p| row(dir, p, settings, reading))
         .collect()
 }
 
