@@ -21,18 +21,12 @@ fn recording(frames: usize, markers: usize) -> Recording {
             })
         })
         .collect();
-    Recording {
-        labels: (0..markers).map(|k| format!("M{k:03}")).collect(),
-        rate: 120.0,
+    Recording::new(
+        (0..markers).map(|k| format!("M{k:03}")).collect(),
+        120.0,
         samples,
-        convention_up: SignedAxis::Z,
-        dropped: vec![],
-        renamed: Vec::new(),
-        units: "mm".into(),
-        first_frame: 1,
-        warnings: Vec::new(),
-        declared_up: None,
-    }
+        SignedAxis::Z,
+    )
 }
 
 fn assert_round_trip(rec: &Recording, e: Encoding) {

@@ -188,7 +188,7 @@ fn a_serial_port_session_equals_the_replay() {
         })
         .expect("QEMU names its pty");
     let file = fixture("arm.trc");
-    let (dev, rep) = (tmp("arm.serial.json"), tmp("arm.serial.replay.json"));
+    let dev = tmp("arm.serial.json");
     let host = {
         let (pty, file, dev) = (pty.clone(), file.clone(), dev.clone());
         std::thread::spawn(move || {
@@ -215,17 +215,24 @@ fn a_serial_port_session_equals_the_replay() {
     let _ = qemu.kill();
     let _ = qemu.wait();
     assert!(s.status.success(), "{}", String::from_utf8_lossy(&s.stderr));
+    assert!(
+        std::fs::read(&dev).unwrap() == replay_bytes(&file),
+        "serial model differs from the replay"
+    );
+}
+
+/// The model `fbm replay` writes for `file`: what a device's must equal byte for byte.
+fn replay_bytes(file: &std::path::Path) -> Vec<u8> {
+    let name = file.file_name().unwrap().to_string_lossy();
+    let rep = tmp(&format!("{name}.replay-reference.json"));
     let r = fbm(&[
         "replay",
         file.to_str().unwrap(),
         "-o",
         rep.to_str().unwrap(),
     ]);
-    assert!(r.status.success());
-    assert!(
-        std::fs::read(&dev).unwrap() == std::fs::read(&rep).unwrap(),
-        "serial model differs from the replay"
-    );
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    std::fs::read(&rep).unwrap()
 }
 
 #[test]
@@ -253,7 +260,7 @@ fn a_shared_cargo_target_dir_does_not_lose_the_firmware() {
     // Lab machines and CI runners often set CARGO_TARGET_DIR; `--qemu` must still find the
     // image it builds.
     let Some(_) = firmware() else { return };
-    let (dev, rep) = (tmp("arm.shared.device.json"), tmp("arm.shared.replay.json"));
+    let dev = tmp("arm.shared.device.json");
     let file = fixture("arm.trc");
     let shared = tmp("shared-target");
     let s = Command::new(env!("CARGO_BIN_EXE_fbm"))
@@ -268,14 +275,7 @@ fn a_shared_cargo_target_dir_does_not_lose_the_firmware() {
         .output()
         .unwrap();
     assert!(s.status.success(), "{}", String::from_utf8_lossy(&s.stderr));
-    let r = fbm(&[
-        "replay",
-        file.to_str().unwrap(),
-        "-o",
-        rep.to_str().unwrap(),
-    ]);
-    assert!(r.status.success());
-    assert_eq!(std::fs::read(&dev).unwrap(), std::fs::read(&rep).unwrap());
+    assert_eq!(std::fs::read(&dev).unwrap(), replay_bytes(&file));
     // The image was built where fbm looks for it, not into the shared folder (where an old
     // image in the default place would have been run instead of the current one).
     assert!(!shared.join("thumbv7em-none-eabihf").exists());

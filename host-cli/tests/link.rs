@@ -237,18 +237,12 @@ fn a_device_error_reads_as_the_local_error() {
     let still: Vec<Option<[f32; 3]>> = (0..200)
         .flat_map(|_| (0..6).map(|k| Some([100.0 * k as f32, 50.0 * (k % 2) as f32, 900.0])))
         .collect();
-    let rec = fbm::formats::recording::Recording {
-        labels: (0..6).map(|k| format!("M{k}")).collect(),
-        rate: 100.0,
-        samples: still,
-        convention_up: fbm_nostd::params::SignedAxis::Z,
-        dropped: vec![],
-        renamed: vec![],
-        units: "mm".into(),
-        first_frame: 1,
-        warnings: Vec::new(),
-        declared_up: None,
-    };
+    let rec = fbm::formats::recording::Recording::new(
+        (0..6).map(|k| format!("M{k}")).collect(),
+        100.0,
+        still,
+        fbm_nostd::params::SignedAxis::Z,
+    );
     let p = params(&rec);
     let local = format!("{:#}", pipeline::replay(&rec, &p).unwrap_err());
     let device = format!(

@@ -1,7 +1,7 @@
 //! `--up auto`: the file's convention unless the data clearly say otherwise. Rigs are recorded
 //! with Y up and with Z up and read as TRC (convention +Y) and as C3D would be (+Z).
 
-use fbm::infer::document::to_json;
+use fbm::infer::document::segments_json;
 use fbm::infer::pipeline::{infer, Mode};
 use fbm::study::accuracy::rig_name;
 use fbm::study::eval::score;
@@ -42,7 +42,7 @@ fn auto_up_finds_the_recorded_up_axis_under_either_convention() {
                 if rig == RigKind::Human {
                     assert!(!m.axis.horizontal);
                 }
-                let s = score(&to_json(m, &rec, "x", &p, Mode::Exact), &truth);
+                let s = score(&segments_json(m, &rec, "x", &p, Mode::Exact), &truth);
                 assert!(
                     s.ari > 0.95 && s.edge_share() > 0.95,
                     "ARI {} edges {}",

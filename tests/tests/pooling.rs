@@ -2,7 +2,7 @@
 //! joints a walk leaves still separates the segments the walk alone merges.
 
 use fbm::formats::pool::pool;
-use fbm::infer::document::to_json;
+use fbm::infer::document::segments_json;
 use fbm::infer::pipeline::{infer, Mode};
 use fbm::infer::settings::Settings;
 use fbm::study::eval::score;
@@ -26,7 +26,7 @@ fn a_range_of_motion_trial_separates_what_a_walk_merges() {
     let run = |rec: &fbm::formats::recording::Recording, mode: Mode| {
         let p = Settings::default().params(rec).unwrap();
         let out = infer(rec, &p, mode).unwrap();
-        score(&to_json(&out.model, rec, "x", &p, mode), &truth)
+        score(&segments_json(&out.model, rec, "x", &p, mode), &truth)
     };
     let alone = run(&walk_rec, Mode::Exact);
     println!(

@@ -274,7 +274,7 @@ fn auto_up_is_right_on_every_shared_recording() {
         let rec = read_recording(&data.join(file)).unwrap();
         let p = Settings::default().params(&rec).unwrap();
         let out = fbm::infer::pipeline::infer(&rec, &p, Mode::Exact).unwrap();
-        let doc = fbm::infer::document::to_json(&out.model, &rec, file, &p, Mode::Exact);
+        let doc = fbm::infer::document::segments_json(&out.model, &rec, file, &p, Mode::Exact);
         assert_eq!(doc.axis.up, up, "{file}: {}", doc.axis.up_source);
         assert!(
             doc.axis.up_source.contains(why),

@@ -86,7 +86,9 @@ pub struct Solution<V> {
 
 /// The sphere-fit centre over the markers' sums, or `None` when fewer than two directions are
 /// determined (no motion to speak of).
-pub fn sphere(sums: &[SphereSums]) -> Option<Solution<Vector3<f64>>> {
+pub fn sphere<'a>(
+    sums: impl IntoIterator<Item = &'a SphereSums>,
+) -> Option<Solution<Vector3<f64>>> {
     let (mut a, mut b) = (Matrix3::zeros(), Vector3::zeros());
     for s in sums {
         let (sa, sb) = s.normal();

@@ -365,11 +365,8 @@ impl<const M: usize> Skeleton<M> {
                 e.solved = true;
             }
         } else {
-            let mut sums = [SphereSums::default(); MAX_SET];
-            for (slot, k) in sums.iter_mut().zip(self.members(child as u16)) {
-                *slot = self.spheres[k];
-            }
-            if let Some(s) = fit::sphere(&sums) {
+            // Every child marker's sums, as accumulated (not only a rigid set's first MAX_SET).
+            if let Some(s) = fit::sphere(self.members(child as u16).map(|k| &self.spheres[k])) {
                 e.centre = s.x + e.origin;
                 e.free = s.free;
                 e.solved = true;

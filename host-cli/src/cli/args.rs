@@ -355,6 +355,55 @@ impl SelectArgs {
     }
 }
 
+/// A recording and the model a later stage works on (`skeleton`, `smooth`).
+#[derive(Args, Debug)]
+pub(crate) struct ModelInput {
+    /// Recording (.c3d, .trc, .csv/.tsv).
+    pub(crate) file: PathBuf,
+    #[command(flatten)]
+    pub(crate) select: SelectArgs,
+    /// A model inferred earlier from this recording (fbm infer -o); without it the model is
+    /// inferred now with the default parameters (for others, run fbm infer with them first).
+    #[arg(long, help_heading = "Input selection")]
+    pub(crate) model: Option<PathBuf>,
+}
+
+impl ModelInput {
+    /// The recording (selection applied), the model document at `--model` (checked against
+    /// the recording's labels) or one inferred now, and the core model it describes.
+    pub(crate) fn load(
+        &self,
+        quiet: bool,
+    ) -> Result<(
+        Recording,
+        fbm::infer::document::ModelJson,
+        Box<fbm::infer::pipeline::HostModel>,
+    )> {
+        let rec = self.select.load(&self.file, quiet)?;
+        let doc: fbm::infer::document::ModelJson = match &self.model {
+            Some(path) => {
+                let text = std::fs::read_to_string(path)
+                    .with_context(|| format!("{}: cannot read the model", path.display()))?;
+                serde_json::from_str(&text).with_context(|| {
+                    format!(
+                        "{}: not an fbm-model/1 JSON (write one with fbm infer -o)",
+                        path.display()
+                    )
+                })?
+            }
+            None => super::infer::infer(&[&self.file], &rec, &Settings::default(), quiet)?.model,
+        };
+        let name = self
+            .model
+            .as_ref()
+            .unwrap_or(&self.file)
+            .display()
+            .to_string();
+        let core = fbm::infer::joints::model_from_json(&doc, &rec, &name)?;
+        Ok((rec, doc, core))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

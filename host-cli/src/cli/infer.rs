@@ -185,30 +185,3 @@ pub(crate) fn replay<P: AsRef<Path>>(
         ranges: out.ranges,
     })
 }
-
-/// The model of `rec` (read from `file`) that a later stage works on: the document at
-/// `model` when given (checked against the recording's labels), else one inferred now with
-/// the default parameters; with the core model it describes.
-pub(crate) fn model_of(
-    file: &Path,
-    rec: &Recording,
-    model: Option<&Path>,
-    quiet: bool,
-) -> Result<(fbm::infer::document::ModelJson, Box<pipeline::HostModel>)> {
-    let doc: fbm::infer::document::ModelJson = match model {
-        Some(path) => {
-            let text = std::fs::read_to_string(path)
-                .with_context(|| format!("{}: cannot read the model", path.display()))?;
-            serde_json::from_str(&text).with_context(|| {
-                format!(
-                    "{}: not an fbm-model/1 JSON (write one with fbm infer -o)",
-                    path.display()
-                )
-            })?
-        }
-        None => infer(&[file], rec, &Settings::default(), quiet)?.model,
-    };
-    let name = model.unwrap_or(file).display().to_string();
-    let core = fbm::infer::joints::model_from_json(&doc, rec, &name)?;
-    Ok((doc, core))
-}

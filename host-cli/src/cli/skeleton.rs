@@ -1,8 +1,7 @@
 //! `fbm skeleton`: joint centres of a recording's model, as JSON, joint trajectories (TRC)
 //! and a playable skeleton (BVH).
 
-use super::args::SelectArgs;
-use super::infer::model_of;
+use super::args::ModelInput;
 use super::output::{check_output, emit_beside, is_stdout, json_bytes, write_output};
 use anyhow::{bail, Result};
 use clap::{Args, ValueEnum};
@@ -26,14 +25,8 @@ pub(crate) enum JointMethod {
 /// The arguments of `skeleton`.
 #[derive(Args, Debug)]
 pub(crate) struct SkeletonArgs {
-    /// Recording (.c3d, .trc, .csv/.tsv).
-    pub(crate) file: PathBuf,
     #[command(flatten)]
-    pub(crate) select: SelectArgs,
-    /// A model inferred earlier from this recording (fbm infer -o); without it the model is
-    /// inferred now with the default parameters (for others, run fbm infer with them first).
-    #[arg(long, help_heading = "Input selection")]
-    pub(crate) model: Option<PathBuf>,
+    pub(crate) input: ModelInput,
     /// How joint centres are found.
     #[arg(long, value_enum, default_value = "score")]
     pub(crate) method: JointMethod,
@@ -60,15 +53,15 @@ impl SkeletonArgs {
         for p in [&self.output, &self.trc, &self.bvh].into_iter().flatten() {
             check_output(p)?;
         }
-        let rec = self.select.load(&self.file, quiet)?;
-        let name = self.file.display().to_string();
-        let (doc, model) = model_of(&self.file, &rec, self.model.as_deref(), quiet)?;
+        let (rec, doc, model) = self.input.load(quiet)?;
+        let name = self.input.file.display().to_string();
         let method = match self.method {
             JointMethod::Sphere => Method::Sphere,
             JointMethod::Score => Method::Score,
         };
         let mut sk = joints::fit(&model, &rec, method)?;
         let file_name = self
+            .input
             .file
             .file_name()
             .and_then(|n| n.to_str())

@@ -1,7 +1,6 @@
 //! `fbm smooth`: every marker low-passed at the cut-off its rigidity on its segment earns.
 
-use super::args::SelectArgs;
-use super::infer::model_of;
+use super::args::ModelInput;
 use super::output::{check_output, emit, json_bytes};
 use anyhow::{Context, Result};
 use clap::Args;
@@ -13,14 +12,8 @@ use std::path::PathBuf;
 /// The arguments of `smooth`.
 #[derive(Args, Debug)]
 pub(crate) struct SmoothArgs {
-    /// Recording (.c3d, .trc, .csv/.tsv).
-    pub(crate) file: PathBuf,
     #[command(flatten)]
-    pub(crate) select: SelectArgs,
-    /// A model inferred earlier from this recording (fbm infer -o); without it the model is
-    /// inferred now with the default parameters.
-    #[arg(long, help_heading = "Input selection")]
-    pub(crate) model: Option<PathBuf>,
+    pub(crate) input: ModelInput,
     /// The smoothed recording (.trc, .c3d or .csv by extension): gaps stay gaps, labels,
     /// rate and frame numbers as read.
     #[arg(short, long, help_heading = "Output")]
@@ -46,14 +39,13 @@ impl SmoothArgs {
         for p in std::iter::once(&self.output).chain(self.report.as_ref()) {
             check_output(p)?;
         }
-        let mut rec = self.select.load(&self.file, quiet)?;
-        let (_, model) = model_of(&self.file, &rec, self.model.as_deref(), quiet)?;
+        let (mut rec, _, model) = self.input.load(quiet)?;
         let c = Cutoffs {
             min: self.cutoff_min,
             max: self.cutoff_max,
         };
         let report = smooth(&model, &mut rec, c, self.causal)
-            .with_context(|| format!("{}: cannot smooth", self.file.display()))?;
+            .with_context(|| format!("{}: cannot smooth", self.input.file.display()))?;
         write_atomic(&self.output, &render_recording(&rec, &self.output)?)?;
         if let Some(r) = &self.report {
             write_atomic(r, &json_bytes(&report)?)?;

@@ -102,12 +102,6 @@ fn recording(
 ) -> Recording {
     let (samples, bad) = samples(data, 2, labels.len(), scale);
     Recording {
-        samples,
-        labels,
-        rate,
-        convention_up: SignedAxis::Z,
-        dropped: Vec::new(),
-        renamed: Vec::new(),
         units: units.trim().to_string(),
         // The frame column's first number, as the file counts (1 if it is not a whole number).
         first_frame: data
@@ -116,7 +110,7 @@ fn recording(
             .filter(|&f| f >= 1)
             .unwrap_or(1),
         warnings: bad.warning(name).into_iter().collect(),
-        declared_up: None,
+        ..Recording::new(labels, rate, samples, SignedAxis::Z)
     }
 }
 
@@ -312,23 +306,17 @@ mod tests {
 
     #[test]
     fn plain_layout_round_trips_with_missing_samples() {
-        let rec = Recording {
-            labels: vec!["A".into(), "B".into()],
-            rate: 50.0,
-            samples: vec![
+        let rec = Recording::new(
+            vec!["A".into(), "B".into()],
+            50.0,
+            vec![
                 Some([1.0, 2.0, 3.0]),
                 None,
                 Some([4.5, 5.0, -6.25]),
                 Some([0.0, 0.0, 1.0]),
             ],
-            convention_up: SignedAxis::Z,
-            dropped: vec![],
-            renamed: Vec::new(),
-            units: "mm".into(),
-            first_frame: 1,
-            warnings: Vec::new(),
-            declared_up: None,
-        };
+            SignedAxis::Z,
+        );
         assert_eq!(parse(&render(&rec), "x.csv").unwrap(), rec);
     }
 

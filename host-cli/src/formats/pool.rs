@@ -104,20 +104,14 @@ mod tests {
 
     fn rec(labels: &[&str], frames: usize, rate: f32) -> Recording {
         let m = labels.len();
-        Recording {
-            labels: labels.iter().map(|s| s.to_string()).collect(),
+        Recording::new(
+            labels.iter().map(|s| s.to_string()).collect(),
             rate,
-            samples: (0..frames * m)
+            (0..frames * m)
                 .map(|i| Some([i as f32, 0.0, 0.0]))
                 .collect(),
-            convention_up: SignedAxis::Z,
-            dropped: vec![],
-            renamed: vec![],
-            units: "mm".into(),
-            first_frame: 1,
-            warnings: Vec::new(),
-            declared_up: None,
-        }
+            SignedAxis::Z,
+        )
     }
 
     #[test]

@@ -32,6 +32,29 @@ pub struct Recording {
 }
 
 impl Recording {
+    /// A recording in mm of these labels and samples, with nothing dropped, renamed or
+    /// damaged, frames numbered from 1 and no up axis stated by the file (what generated and
+    /// test recordings are; readers set the rest with `..Recording::new(…)`).
+    pub fn new(
+        labels: Vec<String>,
+        rate: f32,
+        samples: Vec<Option<[f32; 3]>>,
+        convention_up: SignedAxis,
+    ) -> Self {
+        Recording {
+            labels,
+            rate,
+            samples,
+            convention_up,
+            dropped: Vec::new(),
+            renamed: Vec::new(),
+            units: "mm".into(),
+            first_frame: 1,
+            warnings: Vec::new(),
+            declared_up: None,
+        }
+    }
+
     /// Number of markers.
     pub fn markers(&self) -> usize {
         self.labels.len()
@@ -222,18 +245,12 @@ mod tests {
 
     #[test]
     fn selection_by_pattern_and_frames() {
-        let rec = Recording {
-            labels: vec!["LASI".into(), "RASI".into(), "LKNE".into()],
-            rate: 100.0,
-            samples: (0..12).map(|i| Some([i as f32, 0.0, 0.0])).collect(),
-            convention_up: SignedAxis::Z,
-            dropped: vec![],
-            renamed: Vec::new(),
-            units: "mm".into(),
-            first_frame: 1,
-            warnings: Vec::new(),
-            declared_up: None,
-        };
+        let rec = Recording::new(
+            vec!["LASI".into(), "RASI".into(), "LKNE".into()],
+            100.0,
+            (0..12).map(|i| Some([i as f32, 0.0, 0.0])).collect(),
+            SignedAxis::Z,
+        );
         let sel = Selection {
             markers: vec!["*ASI".into(), "LKNE".into()],
             exclude: vec!["R*".into()],

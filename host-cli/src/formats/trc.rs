@@ -127,16 +127,11 @@ pub fn parse_with(text: &str, name: &str, bar: &ProgressBar) -> Result<Recording
         }
     }
     Ok(Recording {
-        labels,
-        rate,
-        samples,
-        convention_up: SignedAxis::Y,
-        dropped: Vec::new(),
         renamed,
         units: units.to_string(),
         first_frame: first_frame_number(&lines[5..], cells),
         warnings,
-        declared_up: None,
+        ..Recording::new(labels, rate, samples, SignedAxis::Y)
     })
 }
 
@@ -265,23 +260,17 @@ mod tests {
 
     #[test]
     fn round_trip_with_missing_and_units() {
-        let rec = Recording {
-            labels: vec!["A".into(), "B".into()],
-            rate: 120.0,
-            samples: vec![
+        let rec = Recording::new(
+            vec!["A".into(), "B".into()],
+            120.0,
+            vec![
                 Some([1.0, 2.0, 3.0]),
                 None,
                 Some([4.5, 5.0, -6.25]),
                 Some([0.0, 0.0, 1.0]),
             ],
-            convention_up: SignedAxis::Y,
-            dropped: Vec::new(),
-            renamed: Vec::new(),
-            units: "mm".into(),
-            first_frame: 1,
-            warnings: Vec::new(),
-            declared_up: None,
-        };
+            SignedAxis::Y,
+        );
         let text = render(&rec, "x.trc");
         assert_eq!(parse(&text, "x.trc").unwrap(), rec);
         let metres = text.replacen("\tmm\t", "\tm\t", 1);

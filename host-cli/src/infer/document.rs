@@ -156,14 +156,25 @@ fn gmm_json(r: &Relationship) -> GmmJson {
     }
 }
 
-/// A warning as a sentence with labels.
-pub fn warning_text(w: &Warning, labels: &[String]) -> String {
-    let l = |i: u16| labels.get(i as usize).map(String::as_str).unwrap_or("?");
+/// A warning of `model` (inferred from `rec` with `p`) as a sentence with labels.
+fn warning_text(w: &Warning, model: &HostModel, rec: &Recording, p: &Params) -> String {
+    let l = |i: u16| {
+        rec.labels
+            .get(i as usize)
+            .map(String::as_str)
+            .unwrap_or("?")
+    };
     match *w {
         Warning::LowVisibility { marker } => format!("marker {} excluded: present in too few frames", l(marker)),
         Warning::SingleMarkerSegments { segments } => format!("{segments} segments have a single marker"),
         Warning::HorizontalBody => "the body lies horizontally and no --root-marker was given: the top of the body was taken as the higher end".into(),
-        Warning::UpFromData { axis } => format!("up axis taken from the data (+{}), not the file's convention", ['x', 'y', 'z'][axis as usize % 3]),
+        // The warning holds only the axis index; the model holds the signed axis used.
+        Warning::UpFromData { .. } => format!(
+            "up axis taken from the data ({}), not the file's convention ({}): {}",
+            axis_name(model.axis.up),
+            axis_name(rec.convention_up),
+            up_source(model, rec, p)
+        ),
         Warning::GmmOverlap { measure } => format!(
             "the first two GMM components of {} overlap: the threshold is uncertain",
             if measure == Measure::Distance { "R^E" } else { "R^C" }
@@ -279,13 +290,38 @@ pub fn to_json(
     p: &Params,
     mode: Mode,
 ) -> ModelJson {
+    document_with(model, rec, file, p, mode, true)
+}
+
+/// [`to_json`] without the joint centres (every `joint` `null`, no joint warnings): what the
+/// accuracy studies score, where three more passes over the frames per variant buy nothing.
+pub fn segments_json(
+    model: &HostModel,
+    rec: &Recording,
+    file: &str,
+    p: &Params,
+    mode: Mode,
+) -> ModelJson {
+    document_with(model, rec, file, p, mode, false)
+}
+
+fn document_with(
+    model: &HostModel,
+    rec: &Recording,
+    file: &str,
+    p: &Params,
+    mode: Mode,
+    with_joints: bool,
+) -> ModelJson {
     let labels = &rec.labels;
     let name = |i: u16| labels[i as usize].clone();
-    let (mut joints, joint_warnings) = match joints::fit(model, rec, joints::MODEL_METHOD) {
-        Ok(sk) => joints::joints_and_warnings(&sk, model.segments.len(), |g| {
+    let fitted = with_joints.then(|| joints::fit(model, rec, joints::MODEL_METHOD));
+    let (mut joints, joint_warnings) = match fitted {
+        Some(Ok(sk)) => joints::joints_and_warnings(&sk, model.segments.len(), |g| {
             segment_names(model, labels, g)
         }),
-        Err(e) => (Vec::new(), vec![format!("joint centres not computed: {e}")]),
+        Some(Err(e)) => (Vec::new(), vec![format!("joint centres not computed: {e}")]),
+        None => (Vec::new(), Vec::new()),
     };
     joints.resize(model.segments.len(), None);
     let segments = model
@@ -328,16 +364,7 @@ pub fn to_json(
                 Warning::SingleMarkerSegments { .. } | Warning::MayHoldTwo { .. }
             )
         })
-        .map(|w| match w {
-            // The variant holds only the axis index; the model holds the signed axis used.
-            Warning::UpFromData { .. } => format!(
-                "up axis taken from the data ({}), not the file's convention ({}): {}",
-                axis_name(model.axis.up),
-                axis_name(rec.convention_up),
-                up_source(model, rec, p)
-            ),
-            w => warning_text(w, labels),
-        })
+        .map(|w| warning_text(w, model, rec, p))
         .collect();
     warnings.extend(single_marker_warning(model, labels, p.segmentation));
     warnings.extend(model.warnings.iter().filter_map(|w| match *w {

@@ -268,10 +268,14 @@ pub fn bvh(
         b.ends
             .push(leaf.then(|| a(rest_centroid(s).unwrap_or(anchor[s]) - anchor[s])));
     }
+    // Each segment's line from its joint to its markers' centroid in the steady pose.
+    let bones: Vec<Option<Vector3<f64>>> = (0..g)
+        .map(|s| rest_centroid(s).map(|c| c - anchor[s]))
+        .collect();
     let mut held = vec![Matrix3::identity(); g];
     let mut root_at = anchor[root];
     for f in 0..rec.frames() {
-        let global = globals(model, motion, f, &order, &anchor, &reference, &mut held);
+        let global = globals(model, motion, f, &order, &bones, &mut held);
         root_at = motion.poses[f][root]
             .map(|p| p.apply(&anchor[root]))
             .or(motion.centroids[f][root])
@@ -330,8 +334,7 @@ fn globals(
     motion: &Motion,
     f: usize,
     order: &[usize],
-    anchor: &[Vector3<f64>],
-    reference: &[Option<[f32; 3]>],
+    bones: &[Option<Vector3<f64>>],
     held: &mut [Matrix3<f64>],
 ) -> Vec<Matrix3<f64>> {
     let g = model.segments.len();
@@ -341,7 +344,7 @@ fn globals(
         let own = motion.poses[f][s].map(|p| p.r).or_else(|| {
             let p = parent?;
             let joint = vector(motion.joints[f][s]?);
-            let rest = centroid(model, reference, s as u16)? - anchor[s];
+            let rest = bones[s]?;
             let now = motion.centroids[f][s]? - joint;
             let from = p * rest;
             let swing = Rotation3::rotation_between(&from, &now).or_else(|| {
@@ -351,17 +354,12 @@ fn globals(
             })?;
             Some(swing.matrix() * p)
         });
-        global[s] = match (own, parent) {
-            (Some(r), Some(p)) => {
-                held[s] = p.transpose() * r;
+        global[s] = match own {
+            Some(r) => {
+                held[s] = parent.map_or(r, |p| p.transpose() * r);
                 r
             }
-            (Some(r), None) => {
-                held[s] = r;
-                r
-            }
-            (None, Some(p)) => p * held[s],
-            (None, None) => held[s],
+            None => parent.map_or(held[s], |p| p * held[s]),
         };
     }
     global

@@ -325,18 +325,12 @@ mod tests {
     use super::*;
 
     fn rec(labels: &[&str]) -> Recording {
-        Recording {
-            labels: labels.iter().map(|s| s.to_string()).collect(),
-            rate: 100.0,
-            samples: vec![],
-            convention_up: SignedAxis::Y,
-            dropped: vec![],
-            renamed: vec![],
-            units: "mm".into(),
-            first_frame: 1,
-            warnings: Vec::new(),
-            declared_up: None,
-        }
+        Recording::new(
+            labels.iter().map(|s| s.to_string()).collect(),
+            100.0,
+            vec![],
+            SignedAxis::Y,
+        )
     }
 
     #[test]

@@ -67,7 +67,7 @@ pub fn smooth(
     let v = variances(model, rec)?;
     let mut cf = vec![0.0f32; v.len()];
     cutoffs(&v, rec.rate, c, &mut cf)?;
-    let (m, frames) = (rec.markers(), rec.frames());
+    let m = rec.markers();
     let mut markers = Vec::with_capacity(m);
     for k in 0..m {
         let segment = model.segment(k);
@@ -97,7 +97,6 @@ pub fn smooth(
         }
         markers.push(row);
     }
-    debug_assert_eq!(rec.frames(), frames);
     Ok(SmoothReport {
         mode: if causal { "causal" } else { "zero-phase" }.into(),
         cutoff_min: c.min,

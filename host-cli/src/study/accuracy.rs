@@ -3,7 +3,7 @@
 //! writes the tables in `docs/`.
 
 use crate::formats::recording::Recording;
-use crate::infer::document::to_json;
+use crate::infer::document::segments_json;
 use crate::infer::method::Method;
 use crate::infer::pipeline::{self, HostModel, Mode};
 use crate::infer::settings::Settings;
@@ -161,7 +161,7 @@ impl Prepared {
     pub fn score(&self, settings: &Settings, truth: &Truth) -> Result<(Score, usize)> {
         let m = self.model(settings)?;
         let p = settings.params(&self.rec)?;
-        let json = to_json(&m, &self.rec, "recording", &p, self.mode);
+        let json = segments_json(&m, &self.rec, "recording", &p, self.mode);
         Ok((score(&json, truth), json.segments.len()))
     }
 }

@@ -6,7 +6,7 @@
 use crate::formats::read_recording;
 use crate::formats::recording::Recording;
 use crate::formats::write_atomic;
-use crate::infer::document::to_json;
+use crate::infer::document::segments_json;
 use crate::infer::method::Method;
 use crate::infer::pipeline::{infer, Mode};
 use crate::infer::settings::Settings;
@@ -47,7 +47,7 @@ pub fn run(method: Method, rec: &Recording, truth: &Truth) -> Run {
     let seconds = started.elapsed().as_secs_f64();
     match result {
         Ok((out, p)) => {
-            let json = to_json(&out.model, rec, "recording", &p, Mode::Exact);
+            let json = segments_json(&out.model, rec, "recording", &p, Mode::Exact);
             let s = score(&json, truth);
             Run {
                 ari: s.ari,

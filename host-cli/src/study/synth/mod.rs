@@ -297,18 +297,12 @@ pub fn generate(o: &SynthOptions) -> (Recording, Truth) {
         }
     }
     punch_gaps(&mut samples, m, o, &mut rng);
-    let rec = Recording {
-        labels: markers.iter().map(|(_, mk)| mk.label.clone()).collect(),
-        rate: o.rate as f32,
+    let rec = Recording::new(
+        markers.iter().map(|(_, mk)| mk.label.clone()).collect(),
+        o.rate as f32,
         samples,
-        convention_up: o.up,
-        dropped: Vec::new(),
-        renamed: Vec::new(),
-        units: "mm".into(),
-        first_frame: 1,
-        warnings: Vec::new(),
-        declared_up: None,
-    };
+        o.up,
+    );
     (rec, truth_of(&rig, joints))
 }
 
