@@ -146,9 +146,9 @@ fn batch_fails_loudly_and_keeps_failed_cells_empty() {
     assert!(models.join("arm.trc.model.json").exists());
 }
 
-/// The C3D.ORG sample suite (skipped with a notice when absent): frame counts where the
-/// first frame is not 1, a truncated file read as far as it goes, analog-only files named as
-/// such.
+/// The C3D.ORG sample suite (skipped with a notice when absent), as a user sees it: frame
+/// counts where the first frame is not 1, analog-only files named as such (every file is
+/// checked in `c3d_suite.rs`).
 #[test]
 fn c3d_org_samples_that_were_misread() {
     let s = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/c3d.org-samples");
@@ -175,11 +175,6 @@ fn c3d_org_samples_that_were_misread() {
         let (ok, text) = info(f);
         assert!(ok && text.contains(want), "{f}: {text}");
     }
-    let (ok, text) = info("sample_27/kyowadengyo.c3d");
-    assert!(
-        ok && text.contains("announces 152 frames but the file holds 145"),
-        "{text}"
-    );
     let (ok, text) = info("sample_00/Cometa_Systems/EMG_Data_Cometa.c3d");
     assert!(!ok && text.contains("holds no marker data"), "{text}");
 }

@@ -3,8 +3,10 @@
 //! no `LABELS2`, a residual sign bug), and the format is small: this reader decodes Intel, DEC
 //! and MIPS files, integer and float storage, more than 65 535 frames (from the data size and
 //! `POINT:FRAMES`/`TRIAL`), more than 255 points (`LABELS2…`), `POINT:UNITS` m/cm/mm.
-//! A sample is missing when a coordinate is NaN or it is exactly (0, 0, 0), the rule that
-//! matched the specification on every sample of 24 real files. Non-marker point channels
+//! A sample is missing when its fourth word is negative (the standard's invalid point), a
+//! coordinate is not finite, or it is exactly (0, 0, 0) (writers that store a gap with a
+//! residual of 0); a file whose every sample is marked invalid has its residuals ignored, with
+//! a warning. The cases where this differs from ezc3d are in `docs/c3d.md`. Non-marker point channels
 //! (labels listed in `POINT:ANGLES`, `FORCES`, `MOMENTS`, `POWERS`, `SCALARS`, `REACTIONS`,
 //! unlabelled `*NN` channels) are dropped and reported.
 
@@ -130,15 +132,14 @@ fn parse_params(b: &[u8], start: usize, proc: Processor, name: &str) -> Result<P
                 .iter()
                 .map(|&d| d as usize)
                 .collect();
-            let count: usize = if dims.is_empty() {
-                1
-            } else {
-                dims.iter().product()
-            };
-            let size = count * kind.unsigned_abs() as usize;
+            // Checked: a damaged record's dimensions can multiply past usize (then, like a
+            // record running past the file, it has no value).
+            let size = dims
+                .iter()
+                .try_fold(kind.unsigned_abs() as usize, |a, &d| a.checked_mul(d));
             let data_at = body + 2 + nd;
-            let data = b
-                .get(data_at..data_at + size)
+            let data = size
+                .and_then(|n| b.get(data_at..data_at.checked_add(n)?))
                 .map(<[u8]>::to_vec)
                 .unwrap_or_default();
             raw.push((gid, pname, Param { kind, dims, data }));
@@ -206,18 +207,23 @@ pub fn parse_with(b: &[u8], name: &str, bar: &ProgressBar) -> Result<Recording> 
     };
     let params = parse_params(b, ps, proc, name)?;
     let get = |g: &str, n: &str| params.get(&(g.to_string(), n.to_string()));
-    let mut points = proc.u16(&b[2..4]) as usize;
-    if let Some(u) = get("POINT", "USED").and_then(|p| number(p, proc)) {
-        points = u as usize;
-    }
+    let (points, used_note) = point_count(
+        proc.u16(&b[2..4]) as usize,
+        get("POINT", "USED").and_then(|p| number(p, proc)),
+        name,
+    );
     let analog_words = proc.u16(&b[4..6]) as usize;
     let (first, last) = (proc.u16(&b[6..8]) as usize, proc.u16(&b[8..10]) as usize);
-    let scale = get("POINT", "SCALE")
-        .and_then(|p| number(p, proc))
-        .unwrap_or_else(|| proc.f32(&b[12..16]));
-    let data_block = get("POINT", "DATA_START")
-        .and_then(|p| number(p, proc))
-        .map_or(proc.u16(&b[16..18]) as usize, |v| v as usize);
+    let (scale, scale_note) = point_scale(
+        proc.f32(&b[12..16]),
+        get("POINT", "SCALE").and_then(|p| number(p, proc)),
+        name,
+    );
+    let data_block = data_start(
+        proc.u16(&b[16..18]) as usize,
+        get("POINT", "DATA_START").and_then(|p| number(p, proc)),
+        pblock,
+    );
     let rate = get("POINT", "RATE")
         .and_then(|p| number(p, proc))
         .unwrap_or_else(|| proc.f32(&b[20..24]));
@@ -284,7 +290,7 @@ pub fn parse_with(b: &[u8], name: &str, bar: &ProgressBar) -> Result<Recording> 
     if frames == 0 {
         bail!("{name}: the file holds no frames of marker data (header frames {first}–{last}); fbm infers structure from marker trajectories");
     }
-    let mut warnings = Vec::new();
+    let mut warnings: Vec<String> = scale_note.into_iter().chain(used_note).collect();
     if frames > fit {
         warnings.push(format!(
             "{name}: the header announces {frames} frames but the file holds {fit}: the file is truncated; the {fit} frames there were read"
@@ -318,10 +324,21 @@ pub fn parse_with(b: &[u8], name: &str, bar: &ProgressBar) -> Result<Recording> 
         .collect();
     let mut keep = Vec::new();
     let mut dropped = Vec::new();
+    // A file of unlabelled trajectories only (`*1` … `*10`, as Vicon writes before
+    // labelling) is still a recording of markers: fbm needs no labels.
+    // A file without POINT:LABELS (C3D.ORG's PhaseSpace sample) likewise: its channels are
+    // named `M1` … by position, as empty labels are everywhere.
+    let unlabelled_only = labels.iter().all(|l| l.is_empty() || l.starts_with('*'));
+    if unlabelled_only {
+        let shown = if labels[0].is_empty() { "M1" } else { &labels[0] };
+        warnings.push(format!(
+            "{name}: no point channel has a label; they were read as markers named {shown} …"
+        ));
+    }
     for (i, l) in labels.iter().enumerate() {
         let reason = if non_marker.contains(l) {
             Some("a computed quantity (listed in a POINT group of non-marker channels)")
-        } else if l.is_empty() || l.starts_with('*') {
+        } else if !unlabelled_only && (l.is_empty() || l.starts_with('*')) {
             Some("an unlabelled channel")
         } else if is_model_output(l, &labels) {
             Some("a model output (Plug-in Gait bone point or centre of mass)")
@@ -342,24 +359,32 @@ pub fn parse_with(b: &[u8], name: &str, bar: &ProgressBar) -> Result<Recording> 
     }
     let mut kept: Vec<String> = keep.iter().map(|(_, l)| l.clone()).collect();
     let renamed = crate::formats::recording::unique_labels(&mut kept);
-    let mut samples = Vec::with_capacity(frames * keep.len());
-    let read = |at: usize| -> f32 {
-        if float {
-            proc.f32(&b[at..at + 4])
-        } else {
-            proc.i16(&b[at..at + 2]) as f32
-        }
+    let data = PointData {
+        b,
+        proc,
+        float,
+        at: data_at,
+        frame_bytes,
+        word,
     };
+    let channels: Vec<usize> = keep.iter().map(|(i, _)| *i).collect();
+    let honour_residual = data.residuals_informative(frames, &channels);
+    if !honour_residual {
+        warnings.push(format!(
+            "{name}: every sample's residual is negative (the standard's mark of an invalid point) while the coordinates vary: the writer did not fill the residual, so it was ignored and only (0, 0, 0) or non-finite coordinates read as missing"
+        ));
+    }
     bar.set_length(frames as u64);
+    let mut samples = Vec::with_capacity(frames * keep.len());
     for f in 0..frames {
         if f % 4096 == 0 {
             bar.set_position(f as u64);
         }
-        let base = data_at + f * frame_bytes;
-        for (i, _) in &keep {
-            let at = base + 4 * i * word;
-            let xyz = [read(at), read(at + word), read(at + 2 * word)];
-            let missing = xyz.iter().any(|c| !c.is_finite()) || xyz == [0.0, 0.0, 0.0];
+        for &i in &channels {
+            let (xyz, invalid) = data.point(f, i);
+            let missing = (honour_residual && invalid)
+                || xyz.iter().any(|c| !c.is_finite())
+                || xyz == [0.0, 0.0, 0.0];
             samples.push((!missing).then(|| xyz.map(|c| c * coord_scale)));
         }
     }
@@ -377,6 +402,111 @@ pub fn parse_with(b: &[u8], name: &str, bar: &ProgressBar) -> Result<Recording> 
             .and_then(|p| strings(p).into_iter().next())
             .and_then(|s| crate::infer::settings::parse_axis(s.trim()).ok()),
     })
+}
+
+/// The number of point channels: the header's (word 2, the layout of every frame), unless it
+/// is 0, then `POINT:USED`. C3D.ORG's kyowadengyo says 11 in the header and 12 in
+/// `POINT:USED` (with 11 labels): read with 12 channels a frame, its markers jump 6 800 units
+/// a frame (median); with 11, 368 (1.2 m/s at 60 Hz), and the header's 152 frames fit.
+fn point_count(header: usize, param: Option<f32>, name: &str) -> (usize, Option<String>) {
+    match param.map(|v| v as usize) {
+        Some(p) if header == 0 => (p, None),
+        Some(p) if p != header => (
+            header,
+            Some(format!(
+                "{name}: the header says {header} point channels and POINT:USED {p}; the header's, which lays out every frame, was used"
+            )),
+        ),
+        _ => (header, None),
+    }
+}
+
+/// The point scale: the header's (word 7, the scale the data were stored with), unless it is
+/// 0 or not finite, then `POINT:SCALE`. Where the two disagree a note says which was used:
+/// C3D.ORG's MACsample says 0.0551 in the header and 0.0215 in `POINT:SCALE`; the header's
+/// gives a 1.5 m tall walker, the parameter's a 0.6 m one.
+fn point_scale(header: f32, param: Option<f32>, name: &str) -> (f32, Option<String>) {
+    let usable = |v: f32| v.is_finite() && v != 0.0;
+    match param {
+        Some(p) if !usable(header) && usable(p) => (p, None),
+        Some(p) if usable(p) && (p - header).abs() > 1e-6 * header.abs() => (
+            header,
+            Some(format!(
+                "{name}: the header's point scale {header} and POINT:SCALE {p} disagree; the header's, which the data were stored with, was used"
+            )),
+        ),
+        _ => (header, None),
+    }
+}
+
+/// The first block of the point data: the header's word 9, as ezc3d and the standard read
+/// it, unless it is 0 or points into the header or parameter section, then `POINT:DATA_START`.
+/// (C3D.ORG's Dance1 and golfswing1 say `DATA_START` 1, the header block: taken, the frames
+/// would be shifted by nine and start with the parameter bytes.)
+fn data_start(header: usize, param: Option<f32>, pblock: usize) -> usize {
+    let valid = |v: usize| v > pblock;
+    match param.map(|v| v as usize) {
+        Some(p) if !valid(header) && valid(p) => p,
+        _ => header,
+    }
+}
+
+/// The point section of a C3D file: where frame `f`'s channel `i` lies and how to decode it.
+struct PointData<'a> {
+    b: &'a [u8],
+    proc: Processor,
+    float: bool,
+    at: usize,
+    frame_bytes: usize,
+    word: usize,
+}
+
+impl PointData<'_> {
+    fn value(&self, at: usize) -> f32 {
+        if self.float {
+            self.proc.f32(&self.b[at..at + 4])
+        } else {
+            self.proc.i16(&self.b[at..at + 2]) as f32
+        }
+    }
+
+    /// Raw coordinates of frame `f`, channel `i`, and whether its fourth word marks it invalid.
+    /// The fourth word holds the camera mask (high byte) and the residual (low byte); the
+    /// standard marks an invalid point by a negative word. In float files the word is stored
+    /// as a float: negative (−1.0; −32 768.0 in Codamotion's file) or the unsigned value of a
+    /// word with its sign bit set (65 535.0 in Qualisys and DEC files) is invalid.
+    fn point(&self, f: usize, i: usize) -> ([f32; 3], bool) {
+        let at = self.at + f * self.frame_bytes + 4 * i * self.word;
+        let w = self.word;
+        let xyz = [self.value(at), self.value(at + w), self.value(at + 2 * w)];
+        let fourth = self.value(at + 3 * w);
+        let invalid = if self.float {
+            // A float that is no 16-bit word (1.7e38 in C3D.ORG's sample_30) says nothing.
+            fourth < 0.0 || ((32_768.0..=65_535.0).contains(&fourth) && fourth.fract() == 0.0)
+        } else {
+            fourth < 0.0
+        };
+        (xyz, invalid)
+    }
+
+    /// False when every non-zero sample of `channels` is marked invalid: a writer that never
+    /// fills the residual (C3D.ORG's sample_16 files: every residual −1, the coordinates a
+    /// smooth motion). A file with no such sample keeps the standard's rule.
+    fn residuals_informative(&self, frames: usize, channels: &[usize]) -> bool {
+        let mut nonzero = 0usize;
+        for f in 0..frames {
+            for &i in channels {
+                let (xyz, invalid) = self.point(f, i);
+                if xyz != [0.0, 0.0, 0.0] && xyz.iter().all(|c| c.is_finite()) {
+                    if !invalid {
+                        return true;
+                    }
+                    nonzero += 1;
+                }
+            }
+        }
+        nonzero == 0
+    }
 }
 
 /// Reads a C3D file, advancing `bar` over its frames.
