@@ -7,4 +7,5 @@ pub mod device;
 pub mod formats;
 pub mod infer;
 pub mod report;
+pub mod robust;
 pub mod study;

@@ -49,8 +49,14 @@ const WARN: [(&str, &str); 7] = [
     ("sample_16/basketball.c3d", "residual"),
     ("sample_16/giant.c3d", "residual"),
     ("sample_16/golf.c3d", "residual"),
-    ("sample_17/128analogchannels.c3d", "no point channel has a label"),
-    ("sample_20/phasespace_sample.c3d", "no point channel has a label"),
+    (
+        "sample_17/128analogchannels.c3d",
+        "no point channel has a label",
+    ),
+    (
+        "sample_20/phasespace_sample.c3d",
+        "no point channel has a label",
+    ),
     ("sample_27/kyowadengyo.c3d", "POINT:USED"),
 ];
 
@@ -58,7 +64,10 @@ const WARN: [(&str, &str); 7] = [
 fn every_sample_file_reads_as_derived_independently() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/c3d.org-samples");
     if !root.is_dir() {
-        println!("NOTICE: {} not found; C3D suite test skipped", root.display());
+        println!(
+            "NOTICE: {} not found; C3D suite test skipped",
+            root.display()
+        );
         return;
     }
     let rows = table();

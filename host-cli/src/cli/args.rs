@@ -5,8 +5,8 @@
 use super::output::progress;
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
-use fbm::formats::read_recording_with;
 use fbm::formats::recording::{parse_frames, Recording, Selection};
+use fbm::formats::Input;
 use fbm::infer::method::Method;
 use fbm::infer::settings::{parse_up, Mode, Settings};
 use fbm_nostd::params::{
@@ -314,6 +314,10 @@ pub(crate) struct SelectArgs {
     /// than its header declares) instead of reading the damaged samples as missing.
     #[arg(long, help_heading = "Input selection")]
     pub(crate) strict: bool,
+    /// Keep single-frame spikes (a sample thrown ≥ 25 mm off its neighbours' path and back)
+    /// instead of reading them as missing.
+    #[arg(long, help_heading = "Input selection")]
+    pub(crate) keep_spikes: bool,
 }
 
 fn parse_frames_arg(s: &str) -> Result<(usize, usize), String> {
@@ -331,27 +335,22 @@ impl SelectArgs {
         fbm::formats::pool::pool(recs)
     }
 
-    /// The selection these flags ask for.
-    pub(crate) fn selection(&self) -> Selection {
-        Selection {
-            markers: self.markers.clone(),
-            exclude: self.exclude.clone(),
-            frames: self.frames,
+    /// How these flags ask for a recording to be read.
+    pub(crate) fn input(&self) -> Input {
+        Input {
+            selection: Selection {
+                markers: self.markers.clone(),
+                exclude: self.exclude.clone(),
+                frames: self.frames,
+            },
+            strict: self.strict,
+            keep_spikes: self.keep_spikes,
         }
     }
 
-    /// Reads `file` (a progress bar unless `quiet`) and applies the selection.
+    /// Reads `file` (a progress bar unless `quiet`) as the flags ask.
     pub(crate) fn load(&self, file: &Path, quiet: bool) -> Result<Recording> {
-        let bar = progress(quiet, "reading");
-        let rec = read_recording_with(file, &bar)?;
-        if self.strict && !rec.warnings.is_empty() {
-            anyhow::bail!(
-                "{}\n(refused because of --strict; without it those samples are read as missing)",
-                rec.warnings.join("\n")
-            );
-        }
-        rec.select(&self.selection())
-            .with_context(|| format!("{}", file.display()))
+        self.input().load_with(file, &progress(quiet, "reading"))
     }
 }
 

@@ -36,8 +36,7 @@ impl BatchArgs {
         }
         check_output(&self.output)?;
         let reading = batch::Reading {
-            selection: self.select.selection(),
-            strict: self.select.strict,
+            input: self.select.input(),
             models: self.models.clone(),
         };
         let rows = batch::batch(&self.dir, &self.params.settings()?, &reading);

@@ -104,6 +104,12 @@ enum Command {
     ///
     /// Example: fbm applications --docs docs --data ../shared/data
     Applications(sweep::ApplicationsArgs),
+    /// Inference on a generated human with one kind of damage at a time (gaps, noise,
+    /// phantoms, a label swap, props, spikes, short recordings, little motion):
+    /// docs/robustness.md.
+    ///
+    /// Example: fbm robustness --docs docs --seeds 3
+    Robustness(sweep::RobustnessArgs),
     /// Print a shell completion script.
     ///
     /// Example: fbm completions bash > /etc/bash_completion.d/fbm
@@ -145,6 +151,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Sweep(a) => a.run(),
         Command::EvalSuite(a) => a.run(),
         Command::Applications(a) => a.run(),
+        Command::Robustness(a) => a.run(),
         Command::Demo { out } => demo::run(&out),
         Command::Completions { shell } => {
             let mut cmd = <Cli as clap::CommandFactory>::command();

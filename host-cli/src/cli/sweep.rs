@@ -43,6 +43,26 @@ pub(crate) struct ApplicationsArgs {
     data: PathBuf,
 }
 
+/// The arguments of `robustness`.
+#[derive(Args, Debug)]
+pub(crate) struct RobustnessArgs {
+    /// Folder of the documents.
+    #[arg(long, default_value = "docs")]
+    docs: PathBuf,
+    /// Generated subjects per case.
+    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u64).range(1..=20))]
+    seeds: u64,
+}
+
+impl RobustnessArgs {
+    /// `fbm robustness`.
+    pub(crate) fn run(&self) -> Result<()> {
+        fbm::study::robustness::robustness(&self.docs, self.seeds)?;
+        eprintln!("wrote {}", self.docs.join("robustness.md").display());
+        Ok(())
+    }
+}
+
 impl ApplicationsArgs {
     /// `fbm applications`.
     pub(crate) fn run(&self) -> Result<()> {

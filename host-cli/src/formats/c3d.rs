@@ -103,7 +103,7 @@ fn number(p: &Param, proc: Processor) -> Option<f32> {
 
 /// Walks the parameter records; ends at a zero-length name or a zero offset, as ezc3d does.
 fn parse_params(b: &[u8], start: usize, proc: Processor, name: &str) -> Result<Params> {
-    let mut groups: BTreeMap<i8, String> = BTreeMap::new();
+    let mut groups: BTreeMap<u8, String> = BTreeMap::new();
     let mut raw: Vec<(i8, String, Param)> = Vec::new();
     let mut at = start + 4;
     while at + 2 <= b.len() {
@@ -122,7 +122,7 @@ fn parse_params(b: &[u8], start: usize, proc: Processor, name: &str) -> Result<P
         let offset = proc.i16(&b[name_end..name_end + 2]);
         let body = name_end + 2;
         if gid < 0 {
-            groups.insert(-gid, pname);
+            groups.insert(gid.unsigned_abs(), pname);
         } else if body + 2 <= b.len() {
             let kind = b[body] as i8;
             let nd = b[body + 1] as usize;
@@ -151,7 +151,7 @@ fn parse_params(b: &[u8], start: usize, proc: Processor, name: &str) -> Result<P
     }
     Ok(raw
         .into_iter()
-        .filter_map(|(g, n, p)| groups.get(&g).map(|gn| ((gn.clone(), n), p)))
+        .filter_map(|(g, n, p)| groups.get(&g.unsigned_abs()).map(|gn| ((gn.clone(), n), p)))
         .collect())
 }
 
@@ -330,7 +330,11 @@ pub fn parse_with(b: &[u8], name: &str, bar: &ProgressBar) -> Result<Recording> 
     // named `M1` … by position, as empty labels are everywhere.
     let unlabelled_only = labels.iter().all(|l| l.is_empty() || l.starts_with('*'));
     if unlabelled_only {
-        let shown = if labels[0].is_empty() { "M1" } else { &labels[0] };
+        let shown = if labels[0].is_empty() {
+            "M1"
+        } else {
+            &labels[0]
+        };
         warnings.push(format!(
             "{name}: no point channel has a label; they were read as markers named {shown} …"
         ));

@@ -5,6 +5,7 @@ pub mod bvh;
 pub mod c3d;
 pub mod c3d_write;
 pub mod csv;
+pub mod despike;
 pub mod pool;
 pub mod recording;
 pub mod trc;
@@ -41,6 +42,40 @@ pub fn read_recording_with(path: &Path, bar: &ProgressBar) -> Result<Recording> 
     };
     bar.finish_and_clear();
     rec
+}
+
+/// How a recording is read for inference: which markers and frames, whether a damaged file
+/// is refused, whether single-frame spikes are kept. Every command and `fbm batch` read
+/// through it.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Input {
+    /// `--markers`, `--exclude`, `--frames`.
+    pub selection: recording::Selection,
+    /// `--strict`: refuse a file the reader found damaged.
+    pub strict: bool,
+    /// `--keep-spikes`: keep single-frame spikes ([`despike`]) as recorded.
+    pub keep_spikes: bool,
+}
+
+impl Input {
+    /// Reads `path` (progress on `bar`), refuses it under `--strict` if the reader found
+    /// damage, applies the selection, then reads spikes as missing unless asked to keep them.
+    pub fn load_with(&self, path: &Path, bar: &ProgressBar) -> Result<Recording> {
+        let rec = read_recording_with(path, bar)?;
+        if self.strict && !rec.warnings.is_empty() {
+            bail!(
+                "{}\n(refused because of --strict; without it those samples are read as missing)",
+                rec.warnings.join("\n")
+            );
+        }
+        let mut rec = rec
+            .select(&self.selection)
+            .with_context(|| format!("{}", path.display()))?;
+        if !self.keep_spikes {
+            despike::despike_with_warning(&mut rec, &path.display().to_string());
+        }
+        Ok(rec)
+    }
 }
 
 /// Writes `bytes` to `path` through a temporary file in the same folder and a rename, so a

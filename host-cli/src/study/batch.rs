@@ -1,7 +1,5 @@
 //! `fbm batch`: every recording in a folder, one summary row each, files spread over all cores.
 
-use crate::formats::read_recording;
-use crate::formats::recording::Selection;
 use crate::infer::document::to_json;
 use crate::infer::pipeline::infer;
 use crate::infer::settings::Settings;
@@ -75,10 +73,8 @@ fn round4(x: f64) -> f64 {
 /// damaged file is refused, and where each model goes (if anywhere).
 #[derive(Clone, Debug, Default)]
 pub struct Reading {
-    /// `--markers`, `--exclude`, `--frames`.
-    pub selection: Selection,
-    /// `--strict`: refuse a file the reader found damaged.
-    pub strict: bool,
+    /// `--markers`, `--exclude`, `--frames`, `--strict`, `--keep-spikes`.
+    pub input: crate::formats::Input,
     /// `--models DIR`.
     pub models: Option<PathBuf>,
 }
@@ -91,11 +87,9 @@ fn row(dir: &Path, path: &Path, settings: &Settings, reading: &Reading) -> Row {
     };
     let result = (|| -> anyhow::Result<()> {
         let fail = |e: anyhow::Error| anyhow::anyhow!("{}: {e:#}", path.display());
-        let rec = read_recording(path)?;
-        if reading.strict && !rec.warnings.is_empty() {
-            anyhow::bail!("{} (refused because of --strict)", rec.warnings.join("; "));
-        }
-        let rec = rec.select(&reading.selection).map_err(fail)?;
+        let rec = reading
+            .input
+            .load_with(path, &indicatif::ProgressBar::hidden())?;
         let p = settings.params(&rec).map_err(fail)?;
         let out = infer(&rec, &p, settings.mode).map_err(fail)?;
         let json = to_json(&out.model, &rec, &r.file, &p, settings.mode);

@@ -6,6 +6,7 @@ pub mod applications;
 pub mod batch;
 pub mod eval;
 pub mod joints;
+pub mod robustness;
 pub mod suite;
 pub mod sweep;
 pub mod synth;
