@@ -1,3 +1,4 @@
+//! Counts the single-frame spikes `fbm` reads as missing in each recording given (a study tool for `formats::despike`).
 fn main() {
     for f in std::env::args().skip(1) {
         let mut rec = fbm::formats::read_recording(std::path::Path::new(&f)).unwrap();

@@ -9,7 +9,9 @@ use super::output::{
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use fbm::formats::recording::Recording;
-use fbm::infer::document::document;
+use fbm::formats::stream::Streamed;
+use fbm::infer::document::{document, document_fitted};
+use fbm::infer::joints::{self, Nearest};
 use fbm::infer::pipeline;
 use fbm::infer::settings::{Mode, Settings};
 use fbm::report::tree::tree_text;
@@ -75,6 +77,13 @@ impl InferArgs {
         }
         self.check_outputs()?;
         let settings = self.params.settings()?;
+        // One C3D file without a picture is read frame by frame, never whole.
+        if let ([file], None) = (&self.files[..], &self.picture) {
+            if let Some(mut s) = Streamed::open(file, &self.select.input())? {
+                let got = replay_streamed(file, &mut s, &settings, quiet)?;
+                return self.write(&got, &s.header);
+            }
+        }
         let rec = self.select.load_all(&self.files, quiet)?;
         let got = replay(&self.files, &rec, &settings)?;
         self.write(&got, &rec)
@@ -172,6 +181,50 @@ pub(crate) fn infer<P: AsRef<Path>>(
 }
 
 /// Replays the recording through the engine, as a device: the model a device must equal.
+/// [`replay`] of a recording streamed from its file: the engine pass, the steady pose, then
+/// the joint passes, each reading the file again; the same document, byte for byte.
+fn replay_streamed(
+    file: &Path,
+    s: &mut Streamed,
+    settings: &Settings,
+    quiet: bool,
+) -> Result<Inferred> {
+    let p = settings.params(&s.header)?;
+    let bar = super::output::progress(quiet, "replaying");
+    bar.set_length(s.frames() as u64);
+    let out = pipeline::replay_with(s.header.markers(), &p, |f| {
+        s.walk(|frame| {
+            bar.inc(1);
+            f(frame)
+        })
+    })
+    .with_context(|| format!("{}: inference failed", file.display()))?;
+    bar.finish_and_clear();
+    let mut nearest = Nearest::new(out.model.steady_frame as usize, s.header.markers());
+    s.walk(|frame| {
+        nearest.push(frame);
+        Ok(())
+    })?;
+    let fitted = joints::fit_with(&out.model, &nearest.pose(), joints::MODEL_METHOD, |f| {
+        s.walk(f)
+    });
+    let name = file
+        .file_name()
+        .and_then(|n| n.to_str())
+        .unwrap_or("recording");
+    Ok(Inferred {
+        model: document_fitted(
+            &out.model,
+            &s.header,
+            name,
+            &p,
+            Mode::Streaming,
+            Some(fitted),
+        ),
+        ranges: out.ranges,
+    })
+}
+
 pub(crate) fn replay<P: AsRef<Path>>(
     files: &[P],
     rec: &Recording,

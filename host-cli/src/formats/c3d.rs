@@ -189,6 +189,78 @@ pub fn parse(b: &[u8], name: &str) -> Result<Recording> {
 
 /// [`parse`], advancing `bar` over the frames.
 pub fn parse_with(b: &[u8], name: &str, bar: &ProgressBar) -> Result<Recording> {
+    let mut layout = layout(b, b.len(), name)?;
+    let (at, fb) = (layout.data_at, layout.frame_bytes);
+    let frame = |f: usize| &b[at + f * fb..at + (f + 1) * fb];
+    let mut tally = MarkTally::default();
+    for f in 0..layout.frames {
+        layout.tally_marks(frame(f), &mut tally);
+    }
+    let honour = tally.informative();
+    if !honour {
+        layout.note_residuals_ignored();
+    }
+    bar.set_length(layout.frames as u64);
+    let mut samples = Vec::with_capacity(layout.frames * layout.channels.len());
+    for f in 0..layout.frames {
+        if f % 4096 == 0 {
+            bar.set_position(f as u64);
+        }
+        layout.decode(frame(f), honour, &mut samples);
+    }
+    Ok(Recording {
+        samples,
+        ..layout.header
+    })
+}
+
+/// Samples with real coordinates, valid and marked invalid by their fourth word.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct MarkTally {
+    valid: usize,
+    marked: usize,
+}
+
+impl MarkTally {
+    /// False when every sample with real coordinates is marked invalid: a writer that never
+    /// fills the residual (C3D.ORG's sample_16 files: every residual −1, the coordinates a
+    /// smooth motion), whose marks are then ignored. A file with no such sample keeps the
+    /// standard's rule.
+    pub fn informative(&self) -> bool {
+        self.valid > 0 || self.marked == 0
+    }
+}
+
+/// Where a C3D file's frames lie and how to decode them, with everything else the file says
+/// as a [`Recording`] without samples (`header`): what [`parse`] and the streamed reading
+/// (`formats::stream`) share.
+pub struct Layout {
+    /// Labels, rate, units, dropped channels, warnings …; `samples` empty.
+    pub header: Recording,
+    /// Byte offset of the first frame.
+    pub data_at: usize,
+    /// Bytes per frame (points and analog samples).
+    pub frame_bytes: usize,
+    /// Frames to read.
+    pub frames: usize,
+    proc: Processor,
+    float: bool,
+    word: usize,
+    channels: Vec<usize>,
+    coord_scale: f32,
+    name: String,
+}
+
+/// How many of a C3D file's first bytes hold its header and parameter section, all
+/// [`layout`] reads: the parameters start at block `first_byte` and span at most 255 blocks
+/// (their count is one byte), so never more than 256 blocks past it (`len`: the file's length).
+pub fn prefix_len(first_byte: u8, len: usize) -> usize {
+    ((first_byte.max(1) as usize - 1 + 256) * 512).min(len)
+}
+
+/// Reads the header and parameters in `b` (at least the file's first [`prefix_len`] bytes)
+/// of a file of `len` bytes.
+pub fn layout(b: &[u8], len: usize, name: &str) -> Result<Layout> {
     if b.len() < 512 || b[1] != 0x50 {
         bail!("{name}: not a C3D file (byte 2 of the header must be 0x50)");
     }
@@ -246,7 +318,7 @@ pub fn parse_with(b: &[u8], name: &str, bar: &ProgressBar) -> Result<Recording> 
         .saturating_sub(1)
         .checked_mul(512)
         .ok_or_else(corrupt)?;
-    if data_at > b.len() {
+    if data_at > len {
         bail!("{name}: the point data (block {data_block}) lie past the end of the file; the file is truncated");
     }
     if points == 0 {
@@ -255,7 +327,7 @@ pub fn parse_with(b: &[u8], name: &str, bar: &ProgressBar) -> Result<Recording> 
             if analog_words > 0 { ", analog channels only" } else { "" }
         );
     }
-    let fit = (b.len() - data_at) / frame_bytes;
+    let fit = (len - data_at) / frame_bytes;
     // The header's first and last frame numbers are the count, as the standard and ezc3d
     // have it. POINT:FRAMES (16 bits) and the 32-bit TRIAL:ACTUAL_*_FIELD exist for what the
     // header cannot say: no count (0) or more than 65 535 frames. Where a file's POINT:FRAMES
@@ -363,49 +435,96 @@ pub fn parse_with(b: &[u8], name: &str, bar: &ProgressBar) -> Result<Recording> 
     }
     let mut kept: Vec<String> = keep.iter().map(|(_, l)| l.clone()).collect();
     let renamed = crate::formats::recording::unique_labels(&mut kept);
-    let data = PointData {
-        b,
+    let channels: Vec<usize> = keep.iter().map(|(i, _)| *i).collect();
+    Ok(Layout {
+        header: Recording {
+            labels: kept,
+            rate,
+            samples: Vec::new(),
+            convention_up: SignedAxis::Z,
+            dropped,
+            renamed,
+            units,
+            first_frame,
+            warnings,
+            declared_up: get("POINT", "Y_SCREEN")
+                .and_then(|p| strings(p).into_iter().next())
+                .and_then(|s| crate::infer::settings::parse_axis(s.trim()).ok()),
+        },
+        data_at,
+        frame_bytes,
+        frames,
         proc,
         float,
-        at: data_at,
-        frame_bytes,
         word,
-    };
-    let channels: Vec<usize> = keep.iter().map(|(i, _)| *i).collect();
-    let honour_residual = data.residuals_informative(frames, &channels);
-    if !honour_residual {
-        warnings.push(format!(
-            "{name}: every sample's residual is negative (the standard's mark of an invalid point) while the coordinates vary: the writer did not fill the residual, so it was ignored and only (0, 0, 0) or non-finite coordinates read as missing"
+        channels,
+        coord_scale,
+        name: name.to_string(),
+    })
+}
+
+impl Layout {
+    fn value(&self, b: &[u8], at: usize) -> f32 {
+        if self.float {
+            self.proc.f32(&b[at..at + 4])
+        } else {
+            self.proc.i16(&b[at..at + 2]) as f32
+        }
+    }
+
+    /// Raw coordinates of channel `i` in `frame` (one frame's bytes), and whether its fourth
+    /// word marks it invalid. The fourth word holds the camera mask (high byte) and the
+    /// residual (low byte); the standard marks an invalid point by a negative word. In float
+    /// files the word is stored as a float: negative (−1.0; −32 768.0 in Codamotion's file)
+    /// or the unsigned value of a word with its sign bit set (65 535.0 in Qualisys and DEC
+    /// files) is invalid.
+    fn point(&self, frame: &[u8], i: usize) -> ([f32; 3], bool) {
+        let (at, w) = (4 * i * self.word, self.word);
+        let xyz = [
+            self.value(frame, at),
+            self.value(frame, at + w),
+            self.value(frame, at + 2 * w),
+        ];
+        let fourth = self.value(frame, at + 3 * w);
+        let invalid = if self.float {
+            // A float that is no 16-bit word (1.7e38 in C3D.ORG's sample_30) says nothing.
+            fourth < 0.0 || ((32_768.0..=65_535.0).contains(&fourth) && fourth.fract() == 0.0)
+        } else {
+            fourth < 0.0
+        };
+        (xyz, invalid)
+    }
+
+    /// Counts `frame`'s kept samples with non-zero, finite coordinates into `t`: valid ones
+    /// and those marked invalid.
+    pub fn tally_marks(&self, frame: &[u8], t: &mut MarkTally) {
+        for &i in &self.channels {
+            let (xyz, invalid) = self.point(frame, i);
+            if xyz != [0.0, 0.0, 0.0] && xyz.iter().all(|c| c.is_finite()) {
+                t.marked += invalid as usize;
+                t.valid += !invalid as usize;
+            }
+        }
+    }
+
+    /// Adds the warning that the file's invalid marks were ignored.
+    pub fn note_residuals_ignored(&mut self) {
+        self.header.warnings.push(format!(
+            "{}: every sample's residual is negative (the standard's mark of an invalid point) while the coordinates vary: the writer did not fill the residual, so it was ignored and only (0, 0, 0) or non-finite coordinates read as missing",
+            self.name
         ));
     }
-    bar.set_length(frames as u64);
-    let mut samples = Vec::with_capacity(frames * keep.len());
-    for f in 0..frames {
-        if f % 4096 == 0 {
-            bar.set_position(f as u64);
-        }
-        for &i in &channels {
-            let (xyz, invalid) = data.point(f, i);
-            let missing = (honour_residual && invalid)
-                || xyz.iter().any(|c| !c.is_finite())
-                || xyz == [0.0, 0.0, 0.0];
-            samples.push((!missing).then(|| xyz.map(|c| c * coord_scale)));
+
+    /// Appends the kept channels' samples of `frame` (mm; `None` where missing; the fourth
+    /// word's mark taken only when `honour`).
+    pub fn decode(&self, frame: &[u8], honour: bool, out: &mut Vec<Option<[f32; 3]>>) {
+        for &i in &self.channels {
+            let (xyz, invalid) = self.point(frame, i);
+            let missing =
+                (honour && invalid) || xyz.iter().any(|c| !c.is_finite()) || xyz == [0.0, 0.0, 0.0];
+            out.push((!missing).then(|| xyz.map(|c| c * self.coord_scale)));
         }
     }
-    Ok(Recording {
-        labels: kept,
-        rate,
-        samples,
-        convention_up: SignedAxis::Z,
-        dropped,
-        renamed,
-        units,
-        first_frame,
-        warnings,
-        declared_up: get("POINT", "Y_SCREEN")
-            .and_then(|p| strings(p).into_iter().next())
-            .and_then(|s| crate::infer::settings::parse_axis(s.trim()).ok()),
-    })
 }
 
 /// The number of point channels: the header's (word 2, the layout of every frame), unless it
@@ -452,64 +571,6 @@ fn data_start(header: usize, param: Option<f32>, pblock: usize) -> usize {
     match param.map(|v| v as usize) {
         Some(p) if !valid(header) && valid(p) => p,
         _ => header,
-    }
-}
-
-/// The point section of a C3D file: where frame `f`'s channel `i` lies and how to decode it.
-struct PointData<'a> {
-    b: &'a [u8],
-    proc: Processor,
-    float: bool,
-    at: usize,
-    frame_bytes: usize,
-    word: usize,
-}
-
-impl PointData<'_> {
-    fn value(&self, at: usize) -> f32 {
-        if self.float {
-            self.proc.f32(&self.b[at..at + 4])
-        } else {
-            self.proc.i16(&self.b[at..at + 2]) as f32
-        }
-    }
-
-    /// Raw coordinates of frame `f`, channel `i`, and whether its fourth word marks it invalid.
-    /// The fourth word holds the camera mask (high byte) and the residual (low byte); the
-    /// standard marks an invalid point by a negative word. In float files the word is stored
-    /// as a float: negative (−1.0; −32 768.0 in Codamotion's file) or the unsigned value of a
-    /// word with its sign bit set (65 535.0 in Qualisys and DEC files) is invalid.
-    fn point(&self, f: usize, i: usize) -> ([f32; 3], bool) {
-        let at = self.at + f * self.frame_bytes + 4 * i * self.word;
-        let w = self.word;
-        let xyz = [self.value(at), self.value(at + w), self.value(at + 2 * w)];
-        let fourth = self.value(at + 3 * w);
-        let invalid = if self.float {
-            // A float that is no 16-bit word (1.7e38 in C3D.ORG's sample_30) says nothing.
-            fourth < 0.0 || ((32_768.0..=65_535.0).contains(&fourth) && fourth.fract() == 0.0)
-        } else {
-            fourth < 0.0
-        };
-        (xyz, invalid)
-    }
-
-    /// False when every non-zero sample of `channels` is marked invalid: a writer that never
-    /// fills the residual (C3D.ORG's sample_16 files: every residual −1, the coordinates a
-    /// smooth motion). A file with no such sample keeps the standard's rule.
-    fn residuals_informative(&self, frames: usize, channels: &[usize]) -> bool {
-        let mut nonzero = 0usize;
-        for f in 0..frames {
-            for &i in channels {
-                let (xyz, invalid) = self.point(f, i);
-                if xyz != [0.0, 0.0, 0.0] && xyz.iter().all(|c| c.is_finite()) {
-                    if !invalid {
-                        return true;
-                    }
-                    nonzero += 1;
-                }
-            }
-        }
-        nonzero == 0
     }
 }
 

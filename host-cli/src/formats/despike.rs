@@ -28,40 +28,83 @@ pub fn is_spike(prev: [f32; 3], s: [f32; 3], next: [f32; 3]) -> bool {
     dev > FLOOR_MM && dev > RATIO * dist(prev, next)
 }
 
-/// Reads every spike of `rec` as missing (decided on the samples as recorded, so a spike
-/// next to another is judged against the original neighbours); returns the count per marker.
-pub fn despike(rec: &mut Recording) -> Vec<usize> {
-    let (m, frames) = (rec.markers(), rec.frames());
-    let mut found = vec![0usize; m];
-    let mut spikes = Vec::new();
-    for f in 1..frames.saturating_sub(1) {
-        for (k, n) in found.iter_mut().enumerate() {
-            let at = |g: usize| rec.samples[g * m + k];
-            if let (Some(p), Some(s), Some(q)) = (at(f - 1), at(f), at(f + 1)) {
-                if is_spike(p, s, q) {
-                    spikes.push(f * m + k);
-                    *n += 1;
-                }
-            }
-        }
-    }
-    for i in spikes {
-        rec.samples[i] = None;
-    }
-    found
+/// Spikes removed from a stream of frames: each frame comes out one frame later, judged
+/// against its neighbours as recorded (a spike beside another is judged against the
+/// original samples); the first and last frames pass as they are.
+#[derive(Clone, Debug, Default)]
+pub struct Despiker {
+    prev: Option<Vec<Option<[f32; 3]>>>,
+    cur: Option<Vec<Option<[f32; 3]>>>,
+    /// Spikes found per marker so far.
+    pub found: Vec<usize>,
 }
 
-/// [`despike`], with a warning on `rec` naming how many samples of which markers were spikes.
-pub fn despike_with_warning(rec: &mut Recording, name: &str) {
-    let found = despike(rec);
+impl Despiker {
+    /// Takes the next frame; hands the one before it, cleaned, to `out`.
+    pub fn push<E>(
+        &mut self,
+        next: &[Option<[f32; 3]>],
+        out: &mut impl FnMut(&[Option<[f32; 3]>]) -> Result<(), E>,
+    ) -> Result<(), E> {
+        self.found.resize(next.len(), 0);
+        if let Some(cur) = &self.cur {
+            let mut clean = cur.clone();
+            if let Some(prev) = &self.prev {
+                for (k, s) in clean.iter_mut().enumerate() {
+                    if let (Some(p), Some(c), Some(q)) = (prev[k], cur[k], next[k]) {
+                        if is_spike(p, c, q) {
+                            *s = None;
+                            self.found[k] += 1;
+                        }
+                    }
+                }
+            }
+            out(&clean)?;
+        }
+        self.prev = self.cur.take();
+        self.cur = Some(next.to_vec());
+        Ok(())
+    }
+
+    /// Hands the last frame to `out`.
+    pub fn finish<E>(
+        &mut self,
+        out: &mut impl FnMut(&[Option<[f32; 3]>]) -> Result<(), E>,
+    ) -> Result<(), E> {
+        match self.cur.take() {
+            Some(cur) => out(&cur),
+            None => Ok(()),
+        }
+    }
+}
+
+/// Reads every spike of `rec` as missing; returns the count per marker.
+pub fn despike(rec: &mut Recording) -> Vec<usize> {
+    let mut d = Despiker::default();
+    let mut samples = Vec::with_capacity(rec.samples.len());
+    let mut out = |f: &[Option<[f32; 3]>]| -> Result<(), ()> {
+        samples.extend_from_slice(f);
+        Ok(())
+    };
+    for f in rec.iter_frames() {
+        let _ = d.push(f, &mut out);
+    }
+    let _ = d.finish(&mut out);
+    rec.samples = samples;
+    d.found.resize(rec.markers(), 0);
+    d.found
+}
+
+/// The warning naming how many samples of which markers were spikes (`None` if none were).
+pub fn spike_warning(found: &[usize], labels: &[String], name: &str) -> Option<String> {
     let total: usize = found.iter().sum();
     if total == 0 {
-        return;
+        return None;
     }
     let mut worst: Vec<(usize, &String)> = found
         .iter()
         .copied()
-        .zip(&rec.labels)
+        .zip(labels)
         .filter(|(n, _)| *n > 0)
         .collect();
     worst.sort_by(|a, b| b.0.cmp(&a.0).then(a.1.cmp(b.1)));
@@ -71,9 +114,17 @@ pub fn despike_with_warning(rec: &mut Recording, name: &str) {
         .map(|(n, l)| format!("{l} {n}"))
         .collect();
     let more = if worst.len() > 3 { " …" } else { "" };
-    rec.warnings.push(format!(
+    Some(format!(
         "{name}: {total} samples of {} markers were single-frame spikes and were read as missing ({}{more}); --keep-spikes keeps them",
         worst.len(),
         shown.join(", ")
-    ));
+    ))
+}
+
+/// [`despike`], with a warning on `rec` naming how many samples of which markers were spikes.
+pub fn despike_with_warning(rec: &mut Recording, name: &str) {
+    let found = despike(rec);
+    if let Some(w) = spike_warning(&found, &rec.labels, name) {
+        rec.warnings.push(w);
+    }
 }

@@ -8,6 +8,7 @@ pub mod csv;
 pub mod despike;
 pub mod pool;
 pub mod recording;
+pub mod stream;
 pub mod trc;
 
 use crate::formats::recording::Recording;
@@ -81,6 +82,15 @@ impl Input {
 /// Writes `bytes` to `path` through a temporary file in the same folder and a rename, so a
 /// reader never sees a half-written file.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    write_atomic_with(path, |f| f.write_all(bytes))
+}
+
+/// [`write_atomic`] of what `write` puts into the temporary file: on any error (creating it,
+/// `write` itself, syncing, renaming) the temporary is removed and `path` is left as it was.
+pub fn write_atomic_with(
+    path: &Path,
+    write: impl FnOnce(&mut std::fs::File) -> std::io::Result<()>,
+) -> Result<()> {
     let dir = path
         .parent()
         .filter(|d| !d.as_os_str().is_empty())
@@ -91,7 +101,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
     let result = (|| -> std::io::Result<()> {
         let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
+        write(&mut f)?;
         f.sync_all()?;
         std::fs::rename(&tmp, path)
     })();
@@ -100,6 +110,64 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
         return Err(e).with_context(|| format!("{}: cannot write the file", path.display()));
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn temporaries(dir: &Path) -> usize {
+        std::fs::read_dir(dir)
+            .unwrap()
+            .filter(|e| {
+                e.as_ref()
+                    .unwrap()
+                    .file_name()
+                    .to_string_lossy()
+                    .ends_with(".tmp")
+            })
+            .count()
+    }
+
+    #[test]
+    fn a_writer_error_leaves_the_old_file_and_no_temporary() {
+        let dir = std::env::temp_dir().join(format!("fbm-atomic-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("model.json");
+        std::fs::write(&path, b"old").unwrap();
+        let err = write_atomic_with(&path, |f| {
+            f.write_all(b"half of the new")?;
+            Err(std::io::Error::other("disk full (injected)"))
+        })
+        .unwrap_err();
+        assert!(
+            format!("{err:#}").contains("model.json: cannot write the file"),
+            "{err:#}"
+        );
+        assert!(format!("{err:#}").contains("injected"), "{err:#}");
+        assert_eq!(std::fs::read(&path).unwrap(), b"old");
+        assert_eq!(temporaries(&dir), 0);
+        write_atomic(&path, b"new").unwrap();
+        assert_eq!(std::fs::read(&path).unwrap(), b"new");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_read_only_folder_is_an_error_naming_the_file() {
+        // /proc takes no new files, even from root (CI runs as root, where a chmod-ed
+        // folder would still be writable).
+        let path = Path::new("/proc/fbm-model.json");
+        if !Path::new("/proc/self").exists() {
+            println!("NOTICE: no /proc; read-only folder test skipped");
+            return;
+        }
+        let err = write_atomic(path, b"{}").unwrap_err();
+        assert!(
+            format!("{err:#}").contains("/proc/fbm-model.json: cannot write"),
+            "{err:#}"
+        );
+        assert!(!path.exists());
+    }
 }
 
 /// The writer for `path`'s extension (`.trc`, `.c3d`, `.csv`), or an error naming the choices.

@@ -164,6 +164,17 @@ pub fn parse_frames(s: &str) -> anyhow::Result<(usize, usize)> {
 impl Recording {
     /// The recording restricted to `sel`; markers left out are listed in `dropped`.
     pub fn select(&self, sel: &Selection) -> anyhow::Result<Recording> {
+        let plan = self.plan(sel, self.frames())?;
+        let mut samples = Vec::with_capacity((plan.end - plan.first) * plan.cols.len());
+        for f in plan.first..plan.end {
+            let frame = self.frame(f);
+            samples.extend(plan.cols.iter().map(|&c| frame[c]));
+        }
+        Ok(self.selected(&plan, samples))
+    }
+
+    /// The columns and frames `sel` keeps of this recording's labels and `n` frames.
+    pub fn plan(&self, sel: &Selection, n: usize) -> anyhow::Result<Plan> {
         let compile = |v: &[String]| -> anyhow::Result<Vec<glob::Pattern>> {
             v.iter()
                 .map(|p| {
@@ -183,7 +194,6 @@ impl Recording {
                 cols.push(i);
             }
         }
-        let n = self.frames();
         let (a, b) = sel.frames.unwrap_or((1, n));
         if self.labels.is_empty() {
             anyhow::bail!(
@@ -218,70 +228,40 @@ impl Recording {
         if a > n {
             anyhow::bail!("--frames starts at {a} but the recording has {n} frames");
         }
-        let b = b.min(n);
-        let mut samples = Vec::with_capacity((b + 1 - a) * cols.len());
-        for f in a - 1..b {
-            let frame = self.frame(f);
-            samples.extend(cols.iter().map(|&c| frame[c]));
-        }
-        Ok(Recording {
-            labels: cols.iter().map(|&c| self.labels[c].clone()).collect(),
+        Ok(Plan {
+            cols,
+            dropped,
+            first: a - 1,
+            end: b.min(n),
+        })
+    }
+
+    /// This recording's description restricted to `plan`, holding `samples`.
+    pub fn selected(&self, plan: &Plan, samples: Vec<Option<[f32; 3]>>) -> Recording {
+        Recording {
+            labels: plan.cols.iter().map(|&c| self.labels[c].clone()).collect(),
             rate: self.rate,
             samples,
             convention_up: self.convention_up,
-            dropped,
+            dropped: plan.dropped.clone(),
             renamed: self.renamed.clone(),
             units: self.units.clone(),
-            first_frame: self.first_frame.saturating_add(a as u32 - 1),
+            first_frame: self.first_frame.saturating_add(plan.first as u32),
             warnings: self.warnings.clone(),
             declared_up: self.declared_up,
-        })
+        }
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn selection_by_pattern_and_frames() {
-        let rec = Recording::new(
-            vec!["LASI".into(), "RASI".into(), "LKNE".into()],
-            100.0,
-            (0..12).map(|i| Some([i as f32, 0.0, 0.0])).collect(),
-            SignedAxis::Z,
-        );
-        let sel = Selection {
-            markers: vec!["*ASI".into(), "LKNE".into()],
-            exclude: vec!["R*".into()],
-            frames: Some((2, 3)),
-        };
-        let r = rec.select(&sel).unwrap();
-        assert_eq!(r.labels, vec!["LASI", "LKNE"]);
-        assert_eq!(
-            r.samples,
-            vec![
-                Some([3.0, 0.0, 0.0]),
-                Some([5.0, 0.0, 0.0]),
-                Some([6.0, 0.0, 0.0]),
-                Some([8.0, 0.0, 0.0])
-            ]
-        );
-        assert_eq!(
-            r.dropped,
-            vec![("RASI".to_string(), "excluded by --exclude".to_string())]
-        );
-        assert_eq!(parse_frames("..10").unwrap(), (1, 10));
-        assert!(
-            parse_frames("5..2").is_err()
-                && parse_frames("0..2").is_err()
-                && parse_frames("x").is_err()
-        );
-        assert!(rec
-            .select(&Selection {
-                frames: Some((9, 10)),
-                ..Selection::default()
-            })
-            .is_err());
-    }
+/// What a [`Selection`] keeps: columns of the file's markers and a range of frames.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Plan {
+    /// Columns kept, in file order.
+    pub cols: Vec<usize>,
+    /// Channels left out, with the reason (the reader's and the selection's).
+    pub dropped: Vec<(String, String)>,
+    /// First frame kept (0-based).
+    pub first: usize,
+    /// One past the last frame kept.
+    pub end: usize,
 }

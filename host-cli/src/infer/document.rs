@@ -313,9 +313,23 @@ fn document_with(
     mode: Mode,
     with_joints: bool,
 ) -> ModelJson {
+    let fitted = with_joints.then(|| joints::fit(model, rec, joints::MODEL_METHOD));
+    document_fitted(model, rec, file, p, mode, fitted)
+}
+
+/// The document of `model` with the joint centres of `fitted` (`None`: no joints computed):
+/// what [`to_json`] writes, where `rec` may hold no samples (a streamed recording, whose
+/// skeleton was fitted while its file was read again).
+pub fn document_fitted(
+    model: &HostModel,
+    rec: &Recording,
+    file: &str,
+    p: &Params,
+    mode: Mode,
+    fitted: Option<anyhow::Result<Box<joints::HostSkeleton>>>,
+) -> ModelJson {
     let labels = &rec.labels;
     let name = |i: u16| labels[i as usize].clone();
-    let fitted = with_joints.then(|| joints::fit(model, rec, joints::MODEL_METHOD));
     let (mut joints, joint_warnings) = match fitted {
         Some(Ok(sk)) => joints::joints_and_warnings(&sk, model.segments.len(), |g| {
             segment_names(model, labels, g)

@@ -45,14 +45,66 @@ pub fn pose_at(rec: &Recording, frame: usize) -> Vec<Option<[f32; 3]>> {
 /// was inferred from, with the same markers).
 pub fn fit(model: &HostModel, rec: &Recording, method: Method) -> Result<Box<HostSkeleton>> {
     let reference = pose_at(rec, model.steady_frame as usize);
-    let mut s = Box::new(Skeleton::new(model, &reference, method)?);
+    fit_with(model, &reference, method, |f| {
+        rec.iter_frames().try_for_each(f)
+    })
+}
+
+/// [`fit`] on frames that `walk` hands over once per pass (a file read again each time),
+/// with the steady `reference` pose ([`pose_at`]) found beforehand.
+pub fn fit_with(
+    model: &HostModel,
+    reference: &[Option<[f32; 3]>],
+    method: Method,
+    mut walk: impl FnMut(&mut dyn FnMut(&[Option<[f32; 3]>]) -> Result<()>) -> Result<()>,
+) -> Result<Box<HostSkeleton>> {
+    let mut s = Box::new(Skeleton::new(model, reference, method)?);
     for _ in 0..PASSES {
-        for frame in rec.iter_frames() {
-            s.push_frame(frame)?;
-        }
+        walk(&mut |frame| Ok(s.push_frame(frame)?))?;
         s.end_pass();
     }
     Ok(s)
+}
+
+/// [`pose_at`] built while frames stream past: feed every frame in order, then take
+/// [`Nearest::pose`].
+#[derive(Clone, Debug)]
+pub struct Nearest {
+    at: usize,
+    seen: usize,
+    best: Vec<Option<(usize, [f32; 3])>>,
+}
+
+impl Nearest {
+    /// Looks for the samples nearest frame `at` of `markers` markers.
+    pub fn new(at: usize, markers: usize) -> Self {
+        Self {
+            at,
+            seen: 0,
+            best: vec![None; markers],
+        }
+    }
+
+    /// Takes the next frame.
+    pub fn push(&mut self, frame: &[Option<[f32; 3]>]) {
+        let f = self.seen;
+        self.seen += 1;
+        let d = f.abs_diff(self.at);
+        for (b, s) in self.best.iter_mut().zip(frame) {
+            if let Some(s) = s {
+                // Nearer wins; at equal distance the earlier frame, as `pose_at` has it.
+                if b.is_none_or(|(bd, _)| d < bd) {
+                    *b = Some((d, *s));
+                }
+            }
+        }
+    }
+
+    /// The pose: each marker's sample nearest the frame (the frame itself clamped to the last
+    /// one seen, as `pose_at` does).
+    pub fn pose(&self) -> Vec<Option<[f32; 3]>> {
+        self.best.iter().map(|b| b.map(|(_, s)| s)).collect()
+    }
 }
 
 /// Why a joint has no centre, as a sentence ending the warning `segment N (…): no joint centre: `.

@@ -194,20 +194,26 @@ pub fn infer_with(
 /// The core engine fed frame by frame, exactly as a device is: the reference a device's
 /// model must equal.
 pub fn replay(rec: &Recording, params: &Params) -> Result<Outcome> {
-    let n = pairs(rec.markers());
+    replay_with(rec.markers(), params, |f| rec.iter_frames().try_for_each(f))
+}
+
+/// [`replay`] of `markers` markers on the frames `walk` hands over once, in order (a file
+/// read frame by frame).
+pub fn replay_with(
+    markers: usize,
+    params: &Params,
+    walk: impl FnOnce(&mut dyn FnMut(&[Option<[f32; 3]>]) -> Result<()>) -> Result<()>,
+) -> Result<Outcome> {
+    let n = pairs(markers);
     let (mut table, mut ranges) = (vec![PairState::EMPTY; n], vec![PairRanges::UNKNOWN; n]);
     let storage = fbm_nostd::engine::Storage {
         pairs: &mut table,
         ranges: &mut ranges,
     };
     let mut engine = Box::new(fbm_nostd::Engine::<HOST_CAPACITY>::new(
-        *params,
-        rec.markers(),
-        storage,
+        *params, markers, storage,
     )?);
-    for frame in rec.iter_frames() {
-        engine.push_frame(frame)?;
-    }
+    walk(&mut |frame| Ok(engine.push_frame(frame)?))?;
     let model = Box::new(engine.finish()?);
     Ok(Outcome { model, ranges })
 }

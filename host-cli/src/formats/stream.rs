@@ -1,0 +1,131 @@
+//! A C3D recording read frame by frame from its file, each time it is walked, never whole:
+//! what `fbm replay` uses on one C3D file, so that the host holds the core's budget and one
+//! frame, not the recording (`docs/scale.md`). The frames are those [`super::Input`] gives
+//! in memory (the same selection, the same spikes read as missing), in the same order.
+
+use crate::formats::c3d::{self, Layout, MarkTally};
+use crate::formats::despike::{spike_warning, Despiker};
+use crate::formats::recording::{Plan, Recording};
+use crate::formats::Input;
+use anyhow::{bail, Context, Result};
+use std::fs::File;
+use std::io::{BufReader, Read, Seek, SeekFrom};
+use std::path::{Path, PathBuf};
+
+/// A C3D file opened for streamed reading.
+pub struct Streamed {
+    /// Everything but the samples, as the selection leaves it (`samples` empty); after a walk
+    /// with spikes read as missing, its warnings count them.
+    pub header: Recording,
+    path: PathBuf,
+    layout: Layout,
+    honour: bool,
+    plan: Plan,
+    despike: bool,
+}
+
+impl Streamed {
+    /// Opens `path` as `input` asks, when it is a C3D file (`None` for the formats that are
+    /// read whole). Reads the header and parameters, then the frames once to learn whether
+    /// the file fills its invalid marks.
+    pub fn open(path: &Path, input: &Input) -> Result<Option<Streamed>> {
+        let c3d = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .is_some_and(|e| e.eq_ignore_ascii_case("c3d"));
+        if !c3d {
+            return Ok(None);
+        }
+        let name = path.display().to_string();
+        let cannot = || format!("{name}: cannot read the file");
+        let mut f = File::open(path).with_context(cannot)?;
+        let len = f.metadata().with_context(cannot)?.len() as usize;
+        let mut first = [0u8; 1];
+        f.read_exact(&mut first).with_context(cannot)?;
+        let mut prefix = vec![0u8; c3d::prefix_len(first[0], len)];
+        f.seek(SeekFrom::Start(0)).with_context(cannot)?;
+        f.read_exact(&mut prefix).with_context(cannot)?;
+        let mut layout = c3d::layout(&prefix, len, &name)?;
+        let mut tally = MarkTally::default();
+        each_frame(path, &layout, 0, layout.frames, |b| {
+            layout.tally_marks(b, &mut tally);
+            Ok(())
+        })?;
+        let honour = tally.informative();
+        if !honour {
+            layout.note_residuals_ignored();
+        }
+        if input.strict && !layout.header.warnings.is_empty() {
+            bail!(
+                "{}\n(refused because of --strict; without it those samples are read as missing)",
+                layout.header.warnings.join("\n")
+            );
+        }
+        let plan = layout
+            .header
+            .plan(&input.selection, layout.frames)
+            .with_context(|| name.clone())?;
+        Ok(Some(Streamed {
+            header: layout.header.selected(&plan, Vec::new()),
+            path: path.to_path_buf(),
+            layout,
+            honour,
+            plan,
+            despike: !input.keep_spikes,
+        }))
+    }
+
+    /// Frames the walk gives.
+    pub fn frames(&self) -> usize {
+        self.plan.end - self.plan.first
+    }
+
+    /// Reads the file again and hands every selected frame to `f`, in order; then, if spikes
+    /// were read as missing, counts them in the header's warnings (once).
+    pub fn walk(&mut self, mut f: impl FnMut(&[Option<[f32; 3]>]) -> Result<()>) -> Result<()> {
+        let (layout, plan) = (&self.layout, &self.plan);
+        let mut all = Vec::with_capacity(layout.header.labels.len());
+        let mut frame = Vec::with_capacity(plan.cols.len());
+        let mut despiker = self.despike.then(Despiker::default);
+        each_frame(&self.path, layout, plan.first, plan.end, |b| {
+            all.clear();
+            layout.decode(b, self.honour, &mut all);
+            frame.clear();
+            frame.extend(plan.cols.iter().map(|&c| all[c]));
+            match despiker.as_mut() {
+                Some(d) => d.push(&frame, &mut f),
+                None => f(&frame),
+            }
+        })?;
+        if let Some(mut d) = despiker {
+            d.finish(&mut f)?;
+            let name = self.path.display().to_string();
+            let w = spike_warning(&d.found, &self.header.labels, &name);
+            if let Some(w) = w.filter(|w| !self.header.warnings.contains(w)) {
+                self.header.warnings.push(w);
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Reads frames `first..end` of the C3D file at `path` one at a time into a reused buffer.
+fn each_frame(
+    path: &Path,
+    layout: &Layout,
+    first: usize,
+    end: usize,
+    mut f: impl FnMut(&[u8]) -> Result<()>,
+) -> Result<()> {
+    let cannot = || format!("{}: cannot read the file", path.display());
+    let mut file = File::open(path).with_context(cannot)?;
+    let at = layout.data_at + first * layout.frame_bytes;
+    file.seek(SeekFrom::Start(at as u64)).with_context(cannot)?;
+    let mut r = BufReader::with_capacity(1 << 20, file);
+    let mut buf = vec![0u8; layout.frame_bytes];
+    for _ in first..end {
+        r.read_exact(&mut buf).with_context(cannot)?;
+        f(&buf)?;
+    }
+    Ok(())
+}
