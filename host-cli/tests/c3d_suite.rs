@@ -77,7 +77,7 @@ fn every_sample_file_reads_as_derived_independently() {
         let path = root.join(&row.file);
         let got = c3d::parse(&std::fs::read(&path).unwrap(), &row.file);
         if row.source == "no-points" {
-            let err = format!("{:#}", got.err().expect("a file without points is refused"));
+            let err = format!("{:#}", got.expect_err("a file without points is refused"));
             assert!(err.contains("holds no marker data"), "{}: {err}", row.file);
             continue;
         }

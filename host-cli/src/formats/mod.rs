@@ -112,6 +112,35 @@ pub fn write_atomic_with(
     Ok(())
 }
 
+/// The writer for `path`'s extension (`.trc`, `.c3d`, `.csv`), or an error naming the choices.
+pub fn output_format(path: &Path) -> Result<&'static str> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .unwrap_or("")
+        .to_ascii_lowercase();
+    match ext.as_str() {
+        "trc" => Ok("trc"),
+        "c3d" => Ok("c3d"),
+        "csv" => Ok("csv"),
+        _ => bail!(
+            "{}: unknown output format `.{ext}`; use .trc, .c3d or .csv",
+            path.display()
+        ),
+    }
+}
+
+/// The bytes of `rec` in the format of `path`'s extension (TRC +Y or as recorded, C3D with
+/// the default encoding, CSV).
+pub fn render_recording(rec: &Recording, path: &Path) -> Result<Vec<u8>> {
+    let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("out");
+    Ok(match output_format(path)? {
+        "c3d" => c3d_write::render(rec, c3d_write::Encoding::DEFAULT),
+        "csv" => csv::render(rec).into_bytes(),
+        _ => trc::render(rec, name).into_bytes(),
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -168,33 +197,4 @@ mod tests {
         );
         assert!(!path.exists());
     }
-}
-
-/// The writer for `path`'s extension (`.trc`, `.c3d`, `.csv`), or an error naming the choices.
-pub fn output_format(path: &Path) -> Result<&'static str> {
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .unwrap_or("")
-        .to_ascii_lowercase();
-    match ext.as_str() {
-        "trc" => Ok("trc"),
-        "c3d" => Ok("c3d"),
-        "csv" => Ok("csv"),
-        _ => bail!(
-            "{}: unknown output format `.{ext}`; use .trc, .c3d or .csv",
-            path.display()
-        ),
-    }
-}
-
-/// The bytes of `rec` in the format of `path`'s extension (TRC +Y or as recorded, C3D with
-/// the default encoding, CSV).
-pub fn render_recording(rec: &Recording, path: &Path) -> Result<Vec<u8>> {
-    let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("out");
-    Ok(match output_format(path)? {
-        "c3d" => c3d_write::render(rec, c3d_write::Encoding::DEFAULT),
-        "csv" => csv::render(rec).into_bytes(),
-        _ => trc::render(rec, name).into_bytes(),
-    })
 }

@@ -203,8 +203,8 @@ fn add_spikes(rec: &mut Recording, share: f64, rng: &mut Lcg) {
         if (rng.next() as f64) < share {
             let (r, a, b) = (
                 100.0 + 200.0 * rng.next(),
-                rng.next() * 6.283,
-                rng.next() * 3.1416,
+                rng.next() * std::f32::consts::TAU,
+                rng.next() * std::f32::consts::PI,
             );
             *s = [
                 s[0] + r * a.cos() * b.sin(),
@@ -266,6 +266,8 @@ fn kinds(warnings: &[String]) -> String {
     for w in warnings {
         let k = if w.contains("spikes") {
             "spikes read as missing"
+        } else if w.contains("single marker") {
+            "single-marker segment"
         } else if w.contains("may hold two") {
             "may hold two"
         } else if w.contains("excluded") {
