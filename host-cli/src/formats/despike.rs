@@ -114,9 +114,13 @@ pub fn spike_warning(found: &[usize], labels: &[String], name: &str) -> Option<S
         .map(|(n, l)| format!("{l} {n}"))
         .collect();
     let more = if worst.len() > 3 { " …" } else { "" };
+    let what = match (total, worst.len()) {
+        (1, _) => "1 sample was a single-frame spike and was".to_string(),
+        (n, 1) => format!("{n} samples of 1 marker were single-frame spikes and were"),
+        (n, k) => format!("{n} samples of {k} markers were single-frame spikes and were"),
+    };
     Some(format!(
-        "{name}: {total} samples of {} markers were single-frame spikes and were read as missing ({}{more}); --keep-spikes keeps them",
-        worst.len(),
+        "{name}: {what} read as missing ({}{more}); --keep-spikes keeps them",
         shown.join(", ")
     ))
 }
@@ -126,5 +130,39 @@ pub fn despike_with_warning(rec: &mut Recording, name: &str) {
     let found = despike(rec);
     if let Some(w) = spike_warning(&found, &rec.labels, name) {
         rec.warnings.push(w);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fast_or_turning_motion_is_no_spike_and_a_jump_and_back_is() {
+        // 100 mm a frame in a line (10 m/s at 100 Hz): no spike.
+        assert!(!is_spike([0.0; 3], [100.0, 0.0, 0.0], [200.0, 0.0, 0.0]));
+        // A hand on a 300 mm circle at 2 turns/s sampled at 50 Hz: 38 m/s², no spike.
+        let at = |t: f32| {
+            let a = std::f32::consts::TAU * 2.0 * t;
+            [300.0 * a.cos(), 300.0 * a.sin(), 0.0]
+        };
+        assert!(!is_spike(at(0.0), at(0.02), at(0.04)));
+        // Out 30 mm and back while the marker stands: a spike; 20 mm is below the floor.
+        assert!(is_spike([0.0; 3], [30.0, 0.0, 0.0], [0.5, 0.0, 0.0]));
+        assert!(!is_spike([0.0; 3], [20.0, 0.0, 0.0], [0.5, 0.0, 0.0]));
+    }
+
+    #[test]
+    fn neighbouring_spikes_are_judged_on_the_samples_as_recorded() {
+        let frames = [[0.0f32; 3], [200.0, 0.0, 0.0], [0.0; 3], [0.0; 3]];
+        let mut rec = Recording::new(
+            vec!["A".into()],
+            100.0,
+            frames.iter().map(|&p| Some(p)).collect(),
+            fbm_nostd::params::SignedAxis::Z,
+        );
+        assert_eq!(despike(&mut rec), vec![1]);
+        assert_eq!(rec.samples[1], None);
+        assert!(rec.samples[0].is_some() && rec.samples[2].is_some() && rec.samples[3].is_some());
     }
 }
