@@ -5,13 +5,13 @@
 //! nightly) and the stable proptest properties (`tests/robust_inputs.rs`) check.
 
 use crate::formats::{c3d as c3d_reader, csv as csv_reader, trc as trc_reader};
-use fbm_nostd::engine::{Engine, Storage};
-use fbm_nostd::ranges::{PairRanges, PairState};
+use crate::infer::pipeline::Buffers;
+use fbm_nostd::engine::Engine;
 use fbm_nostd::wire::device::{Device, NoClock};
 use fbm_nostd::wire::link::{encode, Decoder};
 use fbm_nostd::wire::model::{Builder, ModelPart};
 use fbm_nostd::wire::{Body, Packet, MAX_ENCODED};
-use fbm_nostd::{pairs, Params};
+use fbm_nostd::Params;
 
 /// Markers of the engine and device the drivers build.
 pub const MARKERS: usize = 8;
@@ -68,14 +68,8 @@ fn packets(data: &[u8], mut each: impl FnMut(Result<Packet, fbm_nostd::wire::Lin
 
 /// The device's session (`MARKERS` markers) receiving the packets of `data`.
 pub fn wire_device(data: &[u8]) {
-    let n = pairs(MARKERS);
-    let mut table = vec![PairState::EMPTY; n];
-    let mut ranges = vec![PairRanges::UNKNOWN; n];
-    let storage = Storage {
-        pairs: &mut table,
-        ranges: &mut ranges,
-    };
-    let mut device = Device::<MARKERS, _>::new(storage, NoClock, 0);
+    let mut buffers = Buffers::new(MARKERS);
+    let mut device = Device::<MARKERS, _>::new(buffers.storage(), NoClock, 0);
     let mut sent = 0usize;
     let mut send = |_: &Packet| sent += 1;
     device.hello(&mut send);
@@ -112,14 +106,8 @@ pub fn engine(data: &[u8]) {
         return;
     };
     let m = 2 + first as usize % (MARKERS - 1);
-    let n = pairs(m);
-    let mut table = vec![PairState::EMPTY; n];
-    let mut ranges = vec![PairRanges::UNKNOWN; n];
-    let storage = Storage {
-        pairs: &mut table,
-        ranges: &mut ranges,
-    };
-    let Ok(mut engine) = Engine::<MARKERS>::new(Params::default(), m, storage) else {
+    let mut buffers = Buffers::new(m);
+    let Ok(mut engine) = Engine::<MARKERS>::new(Params::default(), m, buffers.storage()) else {
         return;
     };
     let f32_at = |c: &[u8], i: usize| f32::from_le_bytes([c[i], c[i + 1], c[i + 2], c[i + 3]]);

@@ -167,6 +167,32 @@ pub fn prepare_with(
     Ok((summary, ranges))
 }
 
+/// The engine's storage for `m` markers, owned (the core takes it as slices).
+pub struct Buffers {
+    /// Pair states.
+    pub pairs: Vec<PairState>,
+    /// The ranges, once the engine has finished.
+    pub ranges: Vec<PairRanges>,
+}
+
+impl Buffers {
+    /// Zeroed buffers for `m` markers.
+    pub fn new(m: usize) -> Self {
+        Self {
+            pairs: vec![PairState::EMPTY; pairs(m)],
+            ranges: vec![PairRanges::UNKNOWN; pairs(m)],
+        }
+    }
+
+    /// The core's view of them.
+    pub fn storage(&mut self) -> fbm_nostd::engine::Storage<'_> {
+        fbm_nostd::engine::Storage {
+            pairs: &mut self.pairs,
+            ranges: &mut self.ranges,
+        }
+    }
+}
+
 /// Runs inference on a recording.
 pub fn infer(rec: &Recording, params: &Params, mode: Mode) -> Result<Outcome> {
     infer_with(rec, params, mode, &ProgressBar::hidden())
@@ -204,16 +230,16 @@ pub fn replay_with(
     params: &Params,
     walk: impl FnOnce(&mut dyn FnMut(&[Option<[f32; 3]>]) -> Result<()>) -> Result<()>,
 ) -> Result<Outcome> {
-    let n = pairs(markers);
-    let (mut table, mut ranges) = (vec![PairState::EMPTY; n], vec![PairRanges::UNKNOWN; n]);
-    let storage = fbm_nostd::engine::Storage {
-        pairs: &mut table,
-        ranges: &mut ranges,
-    };
+    let mut buffers = Buffers::new(markers);
     let mut engine = Box::new(fbm_nostd::Engine::<HOST_CAPACITY>::new(
-        *params, markers, storage,
+        *params,
+        markers,
+        buffers.storage(),
     )?);
     walk(&mut |frame| Ok(engine.push_frame(frame)?))?;
     let model = Box::new(engine.finish()?);
-    Ok(Outcome { model, ranges })
+    Ok(Outcome {
+        model,
+        ranges: buffers.ranges,
+    })
 }
