@@ -5,6 +5,8 @@
 
 use crate::formats::c3d::Processor;
 use crate::formats::recording::Recording;
+use crate::infer::settings::axis_name;
+use fbm_nostd::params::SignedAxis;
 
 /// How a file is encoded.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -145,6 +147,17 @@ pub fn render(rec: &Recording, e: Encoding) -> Vec<u8> {
         ),
         (1, "UNITS".into(), Val::Strings(vec!["mm".into()])),
     ];
+    // The axes drawn right and up on screen, as Vicon and Qualisys write them: up is the
+    // recording's own (the samples are written in its axes), so a reader need not guess.
+    let up = rec.declared_up.unwrap_or(rec.convention_up);
+    let right = SignedAxis {
+        axis: if up.axis == 0 { 1 } else { 0 },
+        negative: false,
+    };
+    for (name, a) in [("X_SCREEN", right), ("Y_SCREEN", up)] {
+        let text = axis_name(a).to_ascii_uppercase();
+        params.push((1, name.into(), Val::Strings(vec![text])));
+    }
     for (k, chunk) in labels.chunks(255).enumerate() {
         let name = if k == 0 {
             "LABELS".to_string()
