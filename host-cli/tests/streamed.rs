@@ -39,7 +39,7 @@ fn a_streamed_replay_equals_the_whole_reading() {
 }
 
 #[test]
-fn spikes_are_removed_alike_when_streamed() {
+fn spikes_and_swaps_are_found_alike_when_streamed() {
     let (mut rec, _) = generate(&SynthOptions {
         rig: RigKind::Arm,
         frames: 1500,
@@ -51,6 +51,11 @@ fn spikes_are_removed_alike_when_streamed() {
             p[0] += 150.0;
         }
     }
+    // And the first and last markers' labels swapped from frame 751 on.
+    let m = rec.markers();
+    for f in 750..rec.frames() {
+        rec.samples.swap(f * m, f * m + m - 1);
+    }
     let path = tmp("spiked.c3d");
     let rec: Recording = rec;
     std::fs::write(&path, fbm::formats::render_recording(&rec, &path).unwrap()).unwrap();
@@ -61,6 +66,7 @@ fn spikes_are_removed_alike_when_streamed() {
         text.contains("single-frame spikes"),
         "the warning is in the model"
     );
+    assert!(text.contains("exchange places at frame 751"), "{text}");
     let (s, w) = replay_both(path.to_str().unwrap(), &["--keep-spikes"]);
     assert_eq!(s, w);
     assert!(!String::from_utf8(s)

@@ -59,10 +59,17 @@ fn spikes_are_read_as_missing_and_would_otherwise_ruin_the_ranges() {
 }
 
 #[test]
-fn where_it_breaks_a_label_swap_and_joints_that_hardly_move() {
+fn a_label_swap_is_named_and_joints_that_hardly_move_merge() {
     // Half a recording with two hand markers swapped: both leave their hands (ARI 0.95).
     let c = case(Damage::LabelSwap);
     assert!(c.score.ari > 0.9 && c.score.ari < 1.0, "{}", c.score.ari);
+    assert!(
+        c.warnings
+            .iter()
+            .any(|w| w.contains("markers LHDA and RHDA exchange places at frame 1501")),
+        "the swap is named: {:?}",
+        c.warnings
+    );
     // ± 10° at every joint is enough; ± 5° merges segments.
     assert!(exact(&case(Damage::Rom(10.0))));
     assert!(case(Damage::Rom(5.0)).score.ari < 0.9);

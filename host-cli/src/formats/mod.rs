@@ -9,6 +9,7 @@ pub mod despike;
 pub mod pool;
 pub mod recording;
 pub mod stream;
+pub mod swaps;
 pub mod trc;
 
 use crate::formats::recording::Recording;
@@ -60,7 +61,8 @@ pub struct Input {
 
 impl Input {
     /// Reads `path` (progress on `bar`), refuses it under `--strict` if the reader found
-    /// damage, applies the selection, then reads spikes as missing unless asked to keep them.
+    /// damage, applies the selection, reads spikes as missing unless asked to keep them, and
+    /// warns of label swaps.
     pub fn load_with(&self, path: &Path, bar: &ProgressBar) -> Result<Recording> {
         let rec = read_recording_with(path, bar)?;
         if self.strict && !rec.warnings.is_empty() {
@@ -72,9 +74,11 @@ impl Input {
         let mut rec = rec
             .select(&self.selection)
             .with_context(|| format!("{}", path.display()))?;
+        let name = path.display().to_string();
         if !self.keep_spikes {
-            despike::despike_with_warning(&mut rec, &path.display().to_string());
+            despike::despike_with_warning(&mut rec, &name);
         }
+        swaps::warn_swaps(&mut rec, &name);
         Ok(rec)
     }
 }

@@ -6,6 +6,7 @@
 use crate::formats::c3d::{self, Layout, MarkTally};
 use crate::formats::despike::{spike_warning, Despiker};
 use crate::formats::recording::{Plan, Recording};
+use crate::formats::swaps::SwapFinder;
 use crate::formats::Input;
 use anyhow::{bail, Context, Result};
 use std::fs::File;
@@ -80,28 +81,38 @@ impl Streamed {
         self.plan.end - self.plan.first
     }
 
-    /// Reads the file again and hands every selected frame to `f`, in order; then, if spikes
-    /// were read as missing, counts them in the header's warnings (once).
+    /// Reads the file again and hands every selected frame to `f`, in order; then puts the
+    /// warnings of spikes read as missing and of label swaps in the header (once).
     pub fn walk(&mut self, mut f: impl FnMut(&[Option<[f32; 3]>]) -> Result<()>) -> Result<()> {
         let (layout, plan) = (&self.layout, &self.plan);
         let mut all = Vec::with_capacity(layout.header.labels.len());
         let mut frame = Vec::with_capacity(plan.cols.len());
         let mut despiker = self.despike.then(Despiker::default);
+        let mut swaps = SwapFinder::default();
+        let mut out = |fr: &[Option<[f32; 3]>]| {
+            swaps.push(fr);
+            f(fr)
+        };
         each_frame(&self.path, layout, plan.first, plan.end, |b| {
             all.clear();
             layout.decode(b, self.honour, &mut all);
             frame.clear();
             frame.extend(plan.cols.iter().map(|&c| all[c]));
             match despiker.as_mut() {
-                Some(d) => d.push(&frame, &mut f),
-                None => f(&frame),
+                Some(d) => d.push(&frame, &mut out),
+                None => out(&frame),
             }
         })?;
+        let name = self.path.display().to_string();
+        let mut found = Vec::new();
         if let Some(mut d) = despiker {
-            d.finish(&mut f)?;
-            let name = self.path.display().to_string();
-            let w = spike_warning(&d.found, &self.header.labels, &name);
-            if let Some(w) = w.filter(|w| !self.header.warnings.contains(w)) {
+            d.finish(&mut out)?;
+            found.extend(spike_warning(&d.found, &self.header.labels, &name));
+        }
+        let h = &self.header;
+        found.extend(swaps.warning(&h.labels, h.first_frame, &name));
+        for w in found {
+            if !self.header.warnings.contains(&w) {
                 self.header.warnings.push(w);
             }
         }

@@ -240,6 +240,7 @@ pub fn run(d: Damage, seed: u64) -> Result<Case> {
     if !matches!(d, Damage::SpikesKept(_)) {
         crate::formats::despike::despike_with_warning(&mut rec, "robustness");
     }
+    crate::formats::swaps::warn_swaps(&mut rec, "robustness");
     let body = damaged(Damage::None, seed).0.labels;
     let p = Settings::default().params(&rec)?;
     let out = infer(&rec, &p, Mode::Exact)?;
@@ -264,7 +265,9 @@ pub fn run(d: Damage, seed: u64) -> Result<Case> {
 fn kinds(warnings: &[String]) -> String {
     let mut out: Vec<&str> = Vec::new();
     for w in warnings {
-        let k = if w.contains("spikes") {
+        let k = if w.contains("exchange places") {
+            "label swap"
+        } else if w.contains("spikes") {
             "spikes read as missing"
         } else if w.contains("single marker") {
             "single-marker segment"
