@@ -206,6 +206,78 @@ fn documents_can_go_to_stdout_for_a_pipeline() {
 }
 
 #[test]
+fn format_json_puts_only_the_document_on_stdout() {
+    let f = fixture("arm.trc");
+    let file = tmp("arm.model.json");
+    let r = fbm(&[
+        "infer",
+        f.to_str().unwrap(),
+        "--format",
+        "json",
+        "-o",
+        file.to_str().unwrap(),
+    ]);
+    assert!(r.status.success());
+    assert_eq!(
+        r.stdout,
+        std::fs::read(&file).unwrap(),
+        "stdout is the model -o wrote"
+    );
+    assert!(
+        String::from_utf8_lossy(&r.stderr).contains("4 segments"),
+        "the tree on stderr"
+    );
+    let golden = fixture("arm.trc.exact.json");
+    let r = fbm(&[
+        "check",
+        f.to_str().unwrap(),
+        "--expected",
+        golden.to_str().unwrap(),
+        "--format",
+        "json",
+    ]);
+    assert!(r.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&r.stdout).expect("stdout is JSON");
+    assert_eq!(
+        (
+            v["matches"].as_bool(),
+            v["differences"].as_array().map(Vec::len)
+        ),
+        (Some(true), Some(0))
+    );
+    let other = fixture("human.trc.exact.json");
+    let r = fbm(&[
+        "check",
+        f.to_str().unwrap(),
+        "--expected",
+        other.to_str().unwrap(),
+        "--format",
+        "json",
+    ]);
+    assert!(!r.status.success(), "a difference still fails the run");
+    let v: serde_json::Value = serde_json::from_slice(&r.stdout).expect("stdout is JSON");
+    assert_eq!(v["matches"].as_bool(), Some(false));
+    let dir = tmp("batch-json");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::copy(&f, dir.join("arm.trc")).unwrap();
+    let csv = tmp("batch-json.csv");
+    let r = fbm(&[
+        "batch",
+        dir.to_str().unwrap(),
+        "-o",
+        csv.to_str().unwrap(),
+        "--format",
+        "json",
+    ]);
+    assert!(r.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&r.stdout).expect("stdout is JSON");
+    assert_eq!(
+        (v[0]["file"].as_str(), v[0]["segments"].as_u64()),
+        (Some("arm.trc"), Some(4))
+    );
+}
+
+#[test]
 fn check_compares_within_a_tolerance_and_names_no_developer_script() {
     let f = fixture("arm.trc");
     let golden = fixture("arm.trc.exact.json");

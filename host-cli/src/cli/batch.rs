@@ -1,7 +1,7 @@
 //! `fbm batch`: every recording of a folder, one summary row each.
 
 use super::args::{Parameters, SelectArgs};
-use super::output::{check_output, emit};
+use super::output::{check_output, emit, emit_beside, json_bytes, Format};
 use anyhow::{bail, Result};
 use clap::Args;
 use fbm::formats::write_atomic;
@@ -19,6 +19,9 @@ pub(crate) struct BatchArgs {
     /// Also write each recording's model into this folder.
     #[arg(long, help_heading = "Output")]
     models: Option<PathBuf>,
+    /// `json`: the summary rows also as a JSON array on stdout (the counts go to stderr).
+    #[arg(long, value_enum, default_value = "text", help_heading = "Output")]
+    format: Format,
     #[command(flatten)]
     select: SelectArgs,
     #[command(flatten)]
@@ -42,12 +45,19 @@ impl BatchArgs {
         let rows = batch::batch(&self.dir, &self.params.settings()?, &reading);
         write_atomic(&self.output, batch::csv_text(&rows)?.as_bytes())?;
         let failed: Vec<&batch::Row> = rows.iter().filter(|r| !r.error.is_empty()).collect();
-        emit(&format!(
-            "{} recordings, {} failed; summary in {}\n",
-            rows.len(),
-            failed.len(),
-            self.output.display()
-        ));
+        let json = self.format == Format::Json;
+        if json {
+            emit(&String::from_utf8(json_bytes(&rows)?)?);
+        }
+        emit_beside(
+            &format!(
+                "{} recordings, {} failed; summary in {}\n",
+                rows.len(),
+                failed.len(),
+                self.output.display()
+            ),
+            json,
+        );
         if let Some(first) = failed.first() {
             bail!(
                 "{} of {} recordings failed (their rows hold the error); the first: {}",

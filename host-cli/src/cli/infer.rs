@@ -4,7 +4,7 @@
 use super::args::{Parameters, SelectArgs};
 use super::output::{
     check_output, emit, emit_beside, is_stdout, json_bytes, parse_picture, progress, write_output,
-    write_picture, Inferred, PicturePath,
+    write_picture, Format, Inferred, PicturePath,
 };
 use anyhow::{bail, Context, Result};
 use clap::Args;
@@ -33,6 +33,9 @@ pub(crate) struct InferArgs {
     /// the tree, the skeleton and the relationship classes (histograms, mixture, thresholds).
     #[arg(long, value_parser = parse_picture, help_heading = "Output")]
     pub(crate) picture: Option<PicturePath>,
+    /// `json`: the model on stdout (as `-o -`; the tree goes to stderr), besides any `-o` file.
+    #[arg(long, value_enum, default_value = "text", help_heading = "Output")]
+    pub(crate) format: Format,
     #[command(flatten)]
     pub(crate) params: Parameters,
 }
@@ -55,6 +58,9 @@ pub(crate) struct CheckArgs {
     /// Numbers within this relative difference count as equal (0: exact, as golden files).
     #[arg(long, default_value_t = 0.0)]
     pub(crate) tolerance: f64,
+    /// `json`: `{file, expected, matches, differences}` on stdout (the exit code as ever).
+    #[arg(long, value_enum, default_value = "text", help_heading = "Output")]
+    pub(crate) format: Format,
 }
 
 /// Differences shown at most.
@@ -102,13 +108,18 @@ impl InferArgs {
 
     /// Writes the outputs asked for and prints the tree.
     fn write(&self, got: &Inferred, rec: &Recording) -> Result<()> {
+        let bytes = json_bytes(&got.model)?;
         if let Some(o) = &self.output {
-            write_output(o, &json_bytes(&got.model)?)?;
+            write_output(o, &bytes)?;
         }
         if let Some(p) = &self.picture {
             write_picture(p, got, rec)?;
         }
-        let piped = self.output.as_deref().is_some_and(is_stdout);
+        let json = self.format == Format::Json;
+        if json && !self.output.as_deref().is_some_and(is_stdout) {
+            write_output(Path::new("-"), &bytes)?;
+        }
+        let piped = json || self.output.as_deref().is_some_and(is_stdout);
         emit_beside(&tree_text(&got.model), piped);
         Ok(())
     }
@@ -129,6 +140,23 @@ impl CheckArgs {
         // Through text, as the golden file was: f32 values compare by their printed form.
         let got: serde_json::Value = serde_json::from_slice(&json_bytes(&model)?)?;
         let diff = fbm::infer::check::differences(&want, &got, SHOWN, self.tolerance);
+        if self.format == Format::Json {
+            let v = serde_json::json!({
+                "file": self.file.display().to_string(),
+                "expected": self.expected.display().to_string(),
+                "matches": diff.is_empty(),
+                "differences": diff,
+            });
+            emit(&String::from_utf8(json_bytes(&v)?)?);
+            if !diff.is_empty() {
+                bail!(
+                    "{}: the model differs from {}",
+                    self.file.display(),
+                    self.expected.display()
+                );
+            }
+            return Ok(());
+        }
         if !diff.is_empty() {
             bail!(
                 "{}: the model differs from {} in {}{} places:\n  {}\nIf the change is intended, write the expected model again (fbm infer FILE -o EXPECTED, with the same parameters) and review the difference.",
