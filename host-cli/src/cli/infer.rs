@@ -228,14 +228,22 @@ fn replay_streamed(
     })
     .with_context(|| format!("{}: inference failed", file.display()))?;
     bar.finish_and_clear();
+    // The steady pose and the joint passes: more readings of the file.
+    let bar = super::output::progress(quiet, "joint centres");
+    bar.set_length((1 + fbm_nostd::skeleton::PASSES) as u64 * s.frames() as u64);
     let mut nearest = Nearest::new(out.model.steady_frame as usize, s.header.markers());
     s.walk(|frame| {
+        bar.inc(1);
         nearest.push(frame);
         Ok(())
     })?;
     let fitted = joints::fit_with(&out.model, &nearest.pose(), joints::MODEL_METHOD, |f| {
-        s.walk(f)
+        s.walk(|frame| {
+            bar.inc(1);
+            f(frame)
+        })
     });
+    bar.finish_and_clear();
     let name = file
         .file_name()
         .and_then(|n| n.to_str())
