@@ -9,7 +9,7 @@ mkdir -p corpus/{c3d,trc,csv,wire_device,wire_model,engine}
 # Short recordings of the fixtures' rigs (small seeds run fast), and the fixtures' headers.
 fbm=(cargo run --quiet --release --manifest-path ../Cargo.toml -p fbm --)
 for f in c3d trc csv; do
-  "${fbm[@]}" synth --rig arm --frames 40 --seed 1 -o "corpus/$f/arm.$f" --truth /dev/null -q
+  "${fbm[@]}" synth --rig arm --frames 40 --seed 1 -o "corpus/$f/arm.$f" --truth corpus/arm.truth.json -q
   head -c 3000 "../fixtures/quadruped.$f" > "corpus/$f/quadruped-head.$f"
 done
 head -c 4000 ../fixtures/arm.trc > corpus/engine/arm-bytes

@@ -95,6 +95,18 @@ pub fn write_atomic_with(
     path: &Path,
     write: impl FnOnce(&mut std::fs::File) -> std::io::Result<()>,
 ) -> Result<()> {
+    // A device, a FIFO or a terminal (`/dev/null`, `/dev/stdout`, a named pipe) is written
+    // in place: a rename would replace it with a regular file (as root, even /dev/null).
+    if let Ok(meta) = std::fs::metadata(path) {
+        if !meta.is_file() && !meta.is_dir() {
+            let mut f = std::fs::OpenOptions::new()
+                .write(true)
+                .open(path)
+                .with_context(|| format!("{}: cannot open it for writing", path.display()))?;
+            return write(&mut f)
+                .with_context(|| format!("{}: cannot write the file", path.display()));
+        }
+    }
     let dir = path
         .parent()
         .filter(|d| !d.as_os_str().is_empty())
@@ -183,6 +195,26 @@ mod tests {
         write_atomic(&path, b"new").unwrap();
         assert_eq!(std::fs::read(&path).unwrap(), b"new");
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_named_pipe_is_written_in_place_not_replaced() {
+        use std::os::unix::fs::FileTypeExt;
+        let path = std::env::temp_dir().join(format!("fbm-fifo-{}", std::process::id()));
+        let made = std::process::Command::new("mkfifo").arg(&path).status();
+        if !made.is_ok_and(|s| s.success()) {
+            println!("NOTICE: mkfifo unavailable; named pipe test skipped");
+            return;
+        }
+        let reader = {
+            let path = path.clone();
+            std::thread::spawn(move || std::fs::read(path).unwrap())
+        };
+        write_atomic(&path, b"through the pipe").unwrap();
+        assert_eq!(reader.join().unwrap(), b"through the pipe");
+        let kind = std::fs::metadata(&path).unwrap().file_type();
+        assert!(kind.is_fifo(), "still a pipe, not a regular file");
+        std::fs::remove_file(&path).unwrap();
     }
 
     #[test]
