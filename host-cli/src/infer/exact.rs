@@ -159,19 +159,50 @@ pub fn exact_ranges_with(
 ) -> Vec<PairRanges> {
     let frames = samples.len() / m.max(1);
     bar.set_length(frames as u64);
-    let mut tails: Vec<PairTails> = (0..pairs(m))
-        .map(|_| PairTails {
-            e: Tails::new(p.levels_e, frames),
-            c: Tails::new(p.levels_c, frames),
-        })
-        .collect();
-    let chunk = pairs(m).div_ceil(rayon::current_num_threads() * 4).max(1);
-    let mut cols = Vec::with_capacity(BLOCK * m);
+    let mut pass = ExactPass::new(m, p, frames);
     for block in samples.chunks(BLOCK * m.max(1)) {
-        columns(block, m, &mut cols);
-        let len = block.len() / m;
+        pass.push_block(block);
+        bar.inc((block.len() / m.max(1)) as u64);
+    }
+    pass.finish(p)
+}
+
+/// The exact ranges built block by block ([`BLOCK`] frames at a time, in order), so that a
+/// caller can make each block's marker samples as it goes instead of holding every frame's.
+pub struct ExactPass {
+    tails: Vec<PairTails>,
+    m: usize,
+    chunk: usize,
+    cols: Vec<MarkerSample>,
+}
+
+impl ExactPass {
+    /// Frames per block: push blocks of this many frames (the last may be shorter).
+    pub const BLOCK: usize = BLOCK;
+
+    /// A pass over `frames` frames of `m` markers.
+    pub fn new(m: usize, p: &Params, frames: usize) -> Self {
+        Self {
+            tails: (0..pairs(m))
+                .map(|_| PairTails {
+                    e: Tails::new(p.levels_e, frames),
+                    c: Tails::new(p.levels_c, frames),
+                })
+                .collect(),
+            m,
+            chunk: pairs(m).div_ceil(rayon::current_num_threads() * 4).max(1),
+            cols: Vec::with_capacity(BLOCK * m),
+        }
+    }
+
+    /// Adds one block of frames (frame-major, `m` samples a frame).
+    pub fn push_block(&mut self, block: &[MarkerSample]) {
+        let m = self.m;
+        columns(block, m, &mut self.cols);
+        let len = block.len() / m.max(1);
+        let (cols, chunk) = (&self.cols, self.chunk);
         let col = |a: usize| &cols[a * len..(a + 1) * len];
-        tails
+        self.tails
             .par_chunks_mut(chunk)
             .enumerate()
             .for_each(|(ci, part)| {
@@ -180,9 +211,12 @@ pub fn exact_ranges_with(
                     t.push_block(col(a), col(b));
                 }
             });
-        bar.inc(len as u64);
     }
-    tails.into_par_iter().map(|t| t.ranges(p)).collect()
+
+    /// The ranges of every pair.
+    pub fn finish(self, p: &Params) -> Vec<PairRanges> {
+        self.tails.into_par_iter().map(|t| t.ranges(p)).collect()
+    }
 }
 
 #[cfg(test)]

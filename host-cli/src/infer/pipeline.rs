@@ -124,6 +124,35 @@ pub fn distance_sd(samples: &[MarkerSample], m: usize, min_common: u32) -> Vec<f
         .collect()
 }
 
+/// The marker pass and the exact ranges together, a block of frames at a time: the marker
+/// samples of one block are held, never every frame's (the same ranges as
+/// [`exact_ranges`] on all of them, block for block).
+fn exact_by_blocks(
+    rec: &Recording,
+    params: &Params,
+    bar: &ProgressBar,
+) -> Result<(Box<MarkerSummary<HOST_CAPACITY>>, Vec<PairRanges>)> {
+    let m = rec.markers();
+    let mut tracker = Box::new(Tracker::<HOST_CAPACITY>::new(m, params.min_visibility)?);
+    let mut pass = crate::infer::exact::ExactPass::new(m, params, rec.frames());
+    let block_len = crate::infer::exact::ExactPass::BLOCK * m;
+    let mut block = Vec::with_capacity(block_len);
+    bar.set_length(rec.frames() as u64);
+    for frame in rec.iter_frames() {
+        block.extend_from_slice(tracker.push(frame)?);
+        if block.len() == block_len {
+            pass.push_block(&block);
+            bar.inc(crate::infer::exact::ExactPass::BLOCK as u64);
+            block.clear();
+        }
+    }
+    if !block.is_empty() {
+        pass.push_block(&block);
+    }
+    bar.finish_and_clear();
+    Ok((Box::new(tracker.summary().clone()), pass.finish(params)))
+}
+
 /// The marker pass and the ranges of every pair: everything before the stages of
 /// `infer_from_ranges`.
 pub fn prepare(
@@ -142,8 +171,11 @@ pub fn prepare_with(
     bar: &ProgressBar,
 ) -> Result<(Box<MarkerSummary<HOST_CAPACITY>>, Vec<PairRanges>)> {
     too_short(rec, params)?;
-    let (summary, samples) = marker_pass(rec, params)?;
     let m = rec.markers();
+    if mode == Mode::Exact && params.statistic == Statistic::Range && m >= 2 {
+        return exact_by_blocks(rec, params, bar);
+    }
+    let (summary, samples) = marker_pass(rec, params)?;
     let mut ranges = if m < 2 {
         Vec::new()
     } else {
