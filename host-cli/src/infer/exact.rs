@@ -167,7 +167,7 @@ pub fn exact_ranges_with(
     pass.finish(p)
 }
 
-/// The exact ranges built block by block ([`BLOCK`] frames at a time, in order), so that a
+/// The exact ranges built block by block ([`Self::BLOCK`] frames at a time, in order), so that a
 /// caller can make each block's marker samples as it goes instead of holding every frame's.
 pub struct ExactPass {
     tails: Vec<PairTails>,
