@@ -8,7 +8,13 @@ use fbm::formats::recording::Recording;
 use fbm::study::synth::{generate, RigKind, SynthOptions};
 
 fn replay_both(file: &str, extra: &[&str]) -> (Vec<u8>, Vec<u8>) {
-    let (a, b) = (tmp("streamed.json"), tmp("whole.json"));
+    // Files of their own per call: the tests run in parallel threads of one process.
+    static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let n = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let (a, b) = (
+        tmp(&format!("streamed{n}.json")),
+        tmp(&format!("whole{n}.json")),
+    );
     let run = |out: &std::path::Path, more: &[&str]| {
         let mut args = vec!["replay", file, "-o", out.to_str().unwrap()];
         args.extend(extra);
@@ -17,7 +23,7 @@ fn replay_both(file: &str, extra: &[&str]) -> (Vec<u8>, Vec<u8>) {
         assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
     };
     run(&a, &[]);
-    let svg = tmp("whole.svg");
+    let svg = tmp(&format!("whole{n}.svg"));
     run(&b, &["--picture", svg.to_str().unwrap()]);
     (std::fs::read(a).unwrap(), std::fs::read(b).unwrap())
 }
