@@ -265,3 +265,50 @@ pub struct Plan {
     /// One past the last frame kept.
     pub end: usize,
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn selection_by_pattern_and_frames() {
+        let rec = Recording::new(
+            vec!["LASI".into(), "RASI".into(), "LKNE".into()],
+            100.0,
+            (0..12).map(|i| Some([i as f32, 0.0, 0.0])).collect(),
+            SignedAxis::Z,
+        );
+        let sel = Selection {
+            markers: vec!["*ASI".into(), "LKNE".into()],
+            exclude: vec!["R*".into()],
+            frames: Some((2, 3)),
+        };
+        let r = rec.select(&sel).unwrap();
+        assert_eq!(r.labels, vec!["LASI", "LKNE"]);
+        assert_eq!(
+            r.samples,
+            vec![
+                Some([3.0, 0.0, 0.0]),
+                Some([5.0, 0.0, 0.0]),
+                Some([6.0, 0.0, 0.0]),
+                Some([8.0, 0.0, 0.0])
+            ]
+        );
+        assert_eq!(
+            r.dropped,
+            vec![("RASI".to_string(), "excluded by --exclude".to_string())]
+        );
+        assert_eq!(parse_frames("..10").unwrap(), (1, 10));
+        assert!(
+            parse_frames("5..2").is_err()
+                && parse_frames("0..2").is_err()
+                && parse_frames("x").is_err()
+        );
+        assert!(rec
+            .select(&Selection {
+                frames: Some((9, 10)),
+                ..Selection::default()
+            })
+            .is_err());
+    }
+}
