@@ -9,7 +9,7 @@ use crate::infer::pipeline::Buffers;
 use fbm_nostd::engine::Engine;
 use fbm_nostd::wire::device::{Device, NoClock};
 use fbm_nostd::wire::link::{encode, Decoder};
-use fbm_nostd::wire::model::{Builder, ModelPart};
+use fbm_nostd::wire::model::Builder;
 use fbm_nostd::wire::{Body, Packet, MAX_ENCODED};
 use fbm_nostd::Params;
 
@@ -87,16 +87,12 @@ pub fn wire_model(data: &[u8]) {
             ..
         }) = r
         {
-            broken |= push(&mut builder, part);
+            broken |= builder.push(part).is_err();
         }
     });
     if !broken {
         let _ = builder.finish();
     }
-}
-
-fn push(builder: &mut Builder<64>, part: ModelPart) -> bool {
-    builder.push(part).is_err()
 }
 
 /// The core's engine: the first byte picks 2–`MARKERS` markers, then every 13 bytes are one

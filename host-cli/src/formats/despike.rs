@@ -17,7 +17,8 @@ pub const FLOOR_MM: f32 = 25.0;
 /// A spike lies further from its neighbours' midpoint than this many times their distance.
 pub const RATIO: f32 = 2.0;
 
-fn dist(a: [f32; 3], b: [f32; 3]) -> f32 {
+/// Distance between two points (mm).
+pub(crate) fn dist(a: [f32; 3], b: [f32; 3]) -> f32 {
     ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
 }
 

@@ -65,12 +65,7 @@ impl Input {
     /// warns of label swaps.
     pub fn load_with(&self, path: &Path, bar: &ProgressBar) -> Result<Recording> {
         let rec = read_recording_with(path, bar)?;
-        if self.strict && !rec.warnings.is_empty() {
-            bail!(
-                "{}\n(refused because of --strict; without it those samples are read as missing)",
-                rec.warnings.join("\n")
-            );
-        }
+        self.refuse_damage(&rec.warnings)?;
         let mut rec = rec
             .select(&self.selection)
             .with_context(|| format!("{}", path.display()))?;
@@ -80,6 +75,17 @@ impl Input {
         }
         swaps::warn_swaps(&mut rec, &name);
         Ok(rec)
+    }
+
+    /// Under `--strict`, refuses a recording whose reader found damage (its `warnings`).
+    pub fn refuse_damage(&self, warnings: &[String]) -> Result<()> {
+        if self.strict && !warnings.is_empty() {
+            bail!(
+                "{}\n(refused because of --strict; without it those samples are read as missing)",
+                warnings.join("\n")
+            );
+        }
+        Ok(())
     }
 }
 

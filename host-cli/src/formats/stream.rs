@@ -8,7 +8,7 @@ use crate::formats::despike::{spike_warning, Despiker};
 use crate::formats::recording::{Plan, Recording};
 use crate::formats::swaps::SwapFinder;
 use crate::formats::Input;
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result};
 use std::fs::File;
 use std::io::{BufReader, Read, Seek, SeekFrom};
 use std::path::{Path, PathBuf};
@@ -23,6 +23,9 @@ pub struct Streamed {
     honour: bool,
     plan: Plan,
     despike: bool,
+    /// Whether a walk has put the spike and swap warnings in the header (every walk gives
+    /// the same frames, so the first one tells).
+    warned: bool,
 }
 
 impl Streamed {
@@ -56,12 +59,7 @@ impl Streamed {
         if !honour {
             layout.note_residuals_ignored();
         }
-        if input.strict && !layout.header.warnings.is_empty() {
-            bail!(
-                "{}\n(refused because of --strict; without it those samples are read as missing)",
-                layout.header.warnings.join("\n")
-            );
-        }
+        input.refuse_damage(&layout.header.warnings)?;
         let plan = layout
             .header
             .plan(&input.selection, layout.frames)
@@ -73,6 +71,7 @@ impl Streamed {
             honour,
             plan,
             despike: !input.keep_spikes,
+            warned: false,
         }))
     }
 
@@ -81,16 +80,19 @@ impl Streamed {
         self.plan.end - self.plan.first
     }
 
-    /// Reads the file again and hands every selected frame to `f`, in order; then puts the
-    /// warnings of spikes read as missing and of label swaps in the header (once).
+    /// Reads the file again and hands every selected frame to `f`, in order; the first walk
+    /// also looks for label swaps and puts the warnings of spikes read as missing and of swaps
+    /// in the header.
     pub fn walk(&mut self, mut f: impl FnMut(&[Option<[f32; 3]>]) -> Result<()>) -> Result<()> {
         let (layout, plan) = (&self.layout, &self.plan);
         let mut all = Vec::with_capacity(layout.header.labels.len());
         let mut frame = Vec::with_capacity(plan.cols.len());
         let mut despiker = self.despike.then(Despiker::default);
-        let mut swaps = SwapFinder::default();
+        let mut swaps = (!self.warned).then(SwapFinder::default);
         let mut out = |fr: &[Option<[f32; 3]>]| {
-            swaps.push(fr);
+            if let Some(s) = swaps.as_mut() {
+                s.push(fr);
+            }
             f(fr)
         };
         each_frame(&self.path, layout, plan.first, plan.end, |b| {
@@ -103,18 +105,15 @@ impl Streamed {
                 None => out(&frame),
             }
         })?;
-        let name = self.path.display().to_string();
-        let mut found = Vec::new();
-        if let Some(mut d) = despiker {
+        if let Some(d) = despiker.as_mut() {
             d.finish(&mut out)?;
-            found.extend(spike_warning(&d.found, &self.header.labels, &name));
         }
-        let h = &self.header;
-        found.extend(swaps.warning(&h.labels, h.first_frame, &name));
-        for w in found {
-            if !self.header.warnings.contains(&w) {
-                self.header.warnings.push(w);
-            }
+        if let Some(swaps) = swaps {
+            let (name, h) = (self.path.display().to_string(), &mut self.header);
+            let spikes = despiker.and_then(|d| spike_warning(&d.found, &h.labels, &name));
+            let swapped = swaps.warning(&h.labels, h.first_frame, &name);
+            h.warnings.extend(spikes.into_iter().chain(swapped));
+            self.warned = true;
         }
         Ok(())
     }

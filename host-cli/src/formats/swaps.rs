@@ -13,9 +13,7 @@ pub const MIN_APART_MM: f32 = 50.0;
 /// Each must land this close to the other's last place, as a share of their separation.
 pub const TOLERANCE: f32 = 0.1;
 
-fn dist(a: [f32; 3], b: [f32; 3]) -> f32 {
-    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
-}
+use crate::formats::despike::dist;
 
 /// Finds swaps in frames fed one at a time.
 #[derive(Clone, Debug, Default)]

@@ -290,7 +290,8 @@ pub fn to_json(
     p: &Params,
     mode: Mode,
 ) -> ModelJson {
-    document_with(model, rec, file, p, mode, true)
+    let fitted = joints::fit(model, rec, joints::MODEL_METHOD);
+    document_fitted(model, rec, file, p, mode, Some(fitted))
 }
 
 /// [`to_json`] without the joint centres (every `joint` `null`, no joint warnings): what the
@@ -302,19 +303,7 @@ pub fn segments_json(
     p: &Params,
     mode: Mode,
 ) -> ModelJson {
-    document_with(model, rec, file, p, mode, false)
-}
-
-fn document_with(
-    model: &HostModel,
-    rec: &Recording,
-    file: &str,
-    p: &Params,
-    mode: Mode,
-    with_joints: bool,
-) -> ModelJson {
-    let fitted = with_joints.then(|| joints::fit(model, rec, joints::MODEL_METHOD));
-    document_fitted(model, rec, file, p, mode, fitted)
+    document_fitted(model, rec, file, p, mode, None)
 }
 
 /// The document of `model` with the joint centres of `fitted` (`None`: no joints computed):

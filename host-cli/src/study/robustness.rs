@@ -261,29 +261,27 @@ pub fn run(d: Damage, seed: u64) -> Result<Case> {
     })
 }
 
+/// Words of a warning and the kind of warning they mark, tried in order.
+const KINDS: [(&str, &str); 9] = [
+    ("exchange places", "label swap"),
+    ("single-frame spike", "spikes read as missing"),
+    ("single marker", "single-marker segment"),
+    ("may hold two", "may hold two"),
+    ("excluded", "marker excluded"),
+    ("steady frame", "steady frame filled"),
+    ("up axis", "up axis"),
+    ("over-split", "many singletons"),
+    ("singleton", "many singletons"),
+];
+
 /// The kinds of warning a case gave, shortened (marker lists and numbers dropped).
 fn kinds(warnings: &[String]) -> String {
     let mut out: Vec<&str> = Vec::new();
     for w in warnings {
-        let k = if w.contains("exchange places") {
-            "label swap"
-        } else if w.contains("spikes") {
-            "spikes read as missing"
-        } else if w.contains("single marker") {
-            "single-marker segment"
-        } else if w.contains("may hold two") {
-            "may hold two"
-        } else if w.contains("excluded") {
-            "marker excluded"
-        } else if w.contains("steady frame") {
-            "steady frame filled"
-        } else if w.contains("up axis") {
-            "up axis"
-        } else if w.contains("over-split") || w.contains("singleton") {
-            "many singletons"
-        } else {
-            "other"
-        };
+        let k = KINDS
+            .iter()
+            .find(|(words, _)| w.contains(words))
+            .map_or("other", |(_, kind)| kind);
         if !out.contains(&k) {
             out.push(k);
         }
