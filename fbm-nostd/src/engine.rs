@@ -4,7 +4,7 @@ use crate::error::{count, Buffer, Error};
 use crate::infer::infer_from_ranges;
 use crate::model::Model;
 use crate::params::Params;
-use crate::ranges::{self, PairRanges, PairState, RangeConfig};
+use crate::ranges::{self, MarkerSample, PairRanges, PairState, RangeConfig};
 use crate::steady::Tracker;
 
 /// Caller-owned buffers sized for `m` markers (see [`Storage::check`]).
@@ -77,6 +77,45 @@ impl<'a, const M: usize> Engine<'a, M> {
         let samples = self.tracker.push(frame)?;
         let n = crate::pairs(samples.len());
         ranges::update_pairs(&self.cfg, samples, &mut self.storage.pairs[..n], 0, index);
+        Ok(())
+    }
+
+    /// Feeds a block of consecutive frames (`markers` entries each, laid end to end), the
+    /// pair table split through `join` (a host's threads; [`crate::gmm::Serial`] on a device):
+    /// the same state, bit for bit, as [`Engine::push_frame`] on each frame. `samples` holds
+    /// the block's marker samples (at least `frames.len()` entries).
+    pub fn push_block<J: crate::gmm::Join + Sync>(
+        &mut self,
+        frames: &[Option<[f32; 3]>],
+        samples: &mut [MarkerSample],
+        join: &J,
+    ) -> Result<(), Error> {
+        let m = self.tracker.summary().markers;
+        if m == 0 || samples.len() < frames.len() {
+            return Err(Error::BufferTooSmall {
+                what: Buffer::Scratch,
+                needed: count(frames.len()),
+                got: count(samples.len()),
+            });
+        }
+        let first = self.frames();
+        for (frame, out) in frames.chunks(m).zip(samples.chunks_mut(m)) {
+            out[..frame.len()].copy_from_slice(self.tracker.push(frame)?);
+        }
+        let n = crate::pairs(m);
+        // Parts of a few hundred pairs: each takes the whole block per call.
+        let grain = n.div_ceil(16).max(64);
+        let used = frames.len() / m * m;
+        ranges::update_block(
+            &self.cfg,
+            &samples[..used],
+            m,
+            &mut self.storage.pairs[..n],
+            0,
+            first,
+            grain,
+            join,
+        );
         Ok(())
     }
 

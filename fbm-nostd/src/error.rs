@@ -137,7 +137,7 @@ pub enum Error {
 }
 
 /// A count as the error's `u32` (saturating: counts that large are errors anyway).
-pub(crate) fn count(n: usize) -> u32 {
+pub fn count(n: usize) -> u32 {
     u32::try_from(n).unwrap_or(u32::MAX)
 }
 

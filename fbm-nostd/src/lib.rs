@@ -22,6 +22,7 @@ pub mod error;
 pub mod filter;
 pub mod gmm;
 pub mod infer;
+pub mod math;
 pub mod model;
 pub mod params;
 pub mod parents;

@@ -8,7 +8,11 @@
 
 #![no_std]
 #![no_main]
+// A `bench` image times the pair update and never serves the UART.
+#![cfg_attr(feature = "bench", allow(dead_code))]
 
+#[cfg(feature = "bench")]
+mod bench;
 mod clock;
 mod uart;
 
@@ -46,6 +50,15 @@ fn main() -> ! {
         exit(false)
     };
     let clock = clock::SysTickClock::start(core.SYST);
+    #[cfg(feature = "bench")]
+    bench::run(storage, &clock);
+    #[cfg(not(feature = "bench"))]
+    serve(storage, clock);
+    exit(true)
+}
+
+/// The device session over UART0; exits with its outcome.
+fn serve(storage: Storage<'static>, clock: clock::SysTickClock) {
     uart::init();
     let mut device = Device::<MARKERS, _>::new(storage, clock, STATIC_BYTES as u32);
     log_start();

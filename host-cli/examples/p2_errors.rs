@@ -1,5 +1,5 @@
 //! Relative error of streaming vs exact ranges by pair class (study tool).
-//! Usage: cargo run --release -p fbm --example p2_errors -- FRAMES [STRIDE]
+//! Usage: cargo run --release -p fbm --example p2_errors -- FRAMES [STRIDE] [baseline] [quadruped] [seed N]
 use fbm::infer::pipeline;
 use fbm::infer::settings::Settings;
 use fbm::study::synth::{generate, RigKind, SynthOptions};
@@ -9,12 +9,23 @@ fn main() {
         .nth(1)
         .and_then(|a| a.parse().ok())
         .unwrap_or(10_000);
+    let args: Vec<String> = std::env::args().collect();
+    let has = |w: &str| args.iter().any(|a| a == w);
+    let seed = args
+        .iter()
+        .position(|a| a == "seed")
+        .and_then(|i| args.get(i + 1)?.parse().ok())
+        .unwrap_or(1);
     let o = SynthOptions {
-        rig: RigKind::Human,
+        rig: if has("quadruped") {
+            RigKind::Quadruped
+        } else {
+            RigKind::Human
+        },
         frames,
         noise: 1.0,
         gaps: 0.1,
-        seed: 1,
+        seed,
         ..SynthOptions::default()
     };
     let (rec, truth) = generate(&o);
@@ -31,7 +42,11 @@ fn main() {
     let (_, samples) = pipeline::marker_pass(&rec, &p).unwrap();
     let m = rec.markers();
     let ex = pipeline::exact_ranges(&samples, m, &p);
-    let st = pipeline::streaming_ranges(&samples, m, &p);
+    let st = if has("baseline") {
+        pipeline::baseline_ranges(&samples, m, &p)
+    } else {
+        pipeline::streaming_ranges(&samples, m, &p)
+    };
     let seg = |l: &str| {
         truth
             .segments
@@ -52,7 +67,7 @@ fn main() {
             let e = by.entry(class).or_default();
             e.0.push(((st[k].e - ex[k].e) / ex[k].e).abs() as f64);
             e.1.push(((st[k].c - ex[k].c) / ex[k].c).abs() as f64);
-            if stride == 1 && class == "same" && ((st[k].c - ex[k].c) / ex[k].c).abs() > 0.1 {
+            if has("verbose") && ((st[k].c - ex[k].c) / ex[k].c).abs() > 0.1 {
                 println!(
                     "{} {} exact {} streaming {}",
                     rec.labels[a], rec.labels[b], ex[k].c, st[k].c

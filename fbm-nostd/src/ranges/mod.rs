@@ -5,9 +5,11 @@
 //! feeds them to its [`PairState`]. [`update_pairs`] works on any contiguous chunk of the pair
 //! table, so a host can split the table over threads and get bit-identical results.
 
-mod p2;
+pub mod p2;
+mod tails;
 
-pub use p2::{percentile_type7, DualQuantile, QuantileConfig};
+pub use p2::percentile_type7;
+pub use tails::{QuantileConfig, Tails, SPAN};
 
 use crate::params::Params;
 
@@ -39,9 +41,12 @@ impl MarkerSample {
         moving: false,
     };
 
-    /// The sample of a marker at `pos` (or missing), given its previous-frame sample.
+    /// The sample of a marker at `pos` (or missing), given its previous-frame sample. A
+    /// coordinate that is not finite or beyond ±[`MAX_COORD`] makes the marker missing, and
+    /// a displacement of at most [`MIN_MOVE`] has no direction: so every distance and
+    /// coherence sample of present markers is finite, and the pair loop checks nothing.
     pub fn next(prev: &MarkerSample, pos: Option<[f32; 3]>) -> Self {
-        let Some(p) = pos.filter(|p| p.iter().all(|c| c.is_finite())) else {
+        let Some(p) = pos.filter(|p| p.iter().all(|c| c.abs() <= MAX_COORD)) else {
             return Self::MISSING;
         };
         let mut s = Self {
@@ -52,43 +57,56 @@ impl MarkerSample {
         if prev.present {
             let g = [p[0] - prev.pos[0], p[1] - prev.pos[1], p[2] - prev.pos[2]];
             let len = norm(g);
-            if len.is_finite() {
-                s.grad = g;
-                s.len = len;
-                s.tracked = true;
-                s.moving = len > 0.0;
-            }
+            s.grad = g;
+            s.len = len;
+            s.tracked = true;
+            s.moving = len > MIN_MOVE;
         }
         s
     }
 }
 
+/// Coordinates beyond ±10⁹ mm (a thousand kilometres) are glitches: the marker is missing.
+/// Differences of such coordinates square and sum far below `f32::MAX`.
+pub const MAX_COORD: f32 = 1.0e9;
+
+/// Displacements of at most 10⁻¹² mm have no direction (the product of two lengths stays a
+/// normal float, so the cosine's division is finite).
+pub const MIN_MOVE: f32 = 1.0e-12;
+
 fn norm(v: [f32; 3]) -> f32 {
-    libm::sqrtf(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+    crate::math::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
 }
 
-/// D^E (eq. 1a): distance of two present markers, if finite.
+/// D^E (eq. 1a): distance of two present markers (finite, see [`MarkerSample::next`]).
+#[inline(always)]
 pub fn distance(a: &MarkerSample, b: &MarkerSample) -> Option<f32> {
-    if !(a.present && b.present) {
-        return None;
-    }
-    let d = norm([
+    (a.present && b.present).then(|| distance_of(a, b))
+}
+
+/// D^E of two markers known to be present.
+#[inline(always)]
+fn distance_of(a: &MarkerSample, b: &MarkerSample) -> f32 {
+    norm([
         a.pos[0] - b.pos[0],
         a.pos[1] - b.pos[1],
         a.pos[2] - b.pos[2],
-    ]);
-    d.is_finite().then_some(d)
+    ])
 }
 
-/// D^C (eq. 3–5): w·(1 − cos) of two moving markers' gradients, w = mean gradient length.
+/// D^C (eq. 3–5): w·(1 − cos) of two moving markers' gradients, w = mean gradient length
+/// (finite, see [`MarkerSample::next`]).
+#[inline(always)]
 pub fn cosine(a: &MarkerSample, b: &MarkerSample) -> Option<f32> {
-    if !(a.moving && b.moving) {
-        return None;
-    }
+    (a.moving && b.moving).then(|| cosine_of(a, b))
+}
+
+/// D^C of two markers known to be moving.
+#[inline(always)]
+fn cosine_of(a: &MarkerSample, b: &MarkerSample) -> f32 {
     let dot = a.grad[0] * b.grad[0] + a.grad[1] * b.grad[1] + a.grad[2] * b.grad[2];
     let cos = (dot / (a.len * b.len)).clamp(-1.0, 1.0);
-    let d = 0.5 * (a.len + b.len) * (1.0 - cos);
-    d.is_finite().then_some(d)
+    0.5 * (a.len + b.len) * (1.0 - cos)
 }
 
 /// Streaming state of one pair: both measures, 112 bytes (plain bytes, so that a finished
@@ -97,16 +115,16 @@ pub fn cosine(a: &MarkerSample, b: &MarkerSample) -> Option<f32> {
 #[repr(C)]
 pub struct PairState {
     /// Percentiles of D^E.
-    pub e: DualQuantile,
+    pub e: Tails,
     /// Percentiles of D^C.
-    pub c: DualQuantile,
+    pub c: Tails,
 }
 
 impl PairState {
     /// An empty pair.
     pub const EMPTY: Self = Self {
-        e: DualQuantile::new(),
-        c: DualQuantile::new(),
+        e: Tails::new(),
+        c: Tails::new(),
     };
 }
 
@@ -161,6 +179,87 @@ pub fn update_pairs(
     first: usize,
     frame: u32,
 ) {
+    if cfg.stride > 1 {
+        walk(samples, pairs, first, frame, cfg.stride, |state, sa, sb| {
+            pair_step(cfg, state, sa, sb)
+        });
+        return;
+    }
+    // Every pair takes every frame: one row of pairs (a, a+1..m) at a time, marker a's
+    // sample held in registers, no stride test and no bounds checks in the inner loop.
+    let m = samples.len();
+    if m < 2 {
+        return;
+    }
+    let (mut a, mut b) = crate::pair_at(m, first);
+    let mut rest = pairs;
+    while !rest.is_empty() && b < m {
+        let sa = samples[a];
+        let row = &samples[b..];
+        let (chunk, tail) = rest.split_at_mut(row.len().min(rest.len()));
+        for (state, sb) in chunk.iter_mut().zip(row) {
+            pair_step(cfg, state, &sa, sb);
+        }
+        rest = tail;
+        a += 1;
+        b = a + 1;
+    }
+}
+
+/// Feeds `frames` consecutive frames of samples (`m` markers each, the first numbered
+/// `frame`) to the chunk `pairs` (from pair number `first`), split in halves through `join`
+/// down to about `grain` pairs: each part takes the frames in order, so the result is
+/// bit-identical to one [`update_pairs`] per frame on the whole table.
+#[allow(clippy::too_many_arguments)]
+pub fn update_block<J: crate::gmm::Join + Sync>(
+    cfg: &RangeConfig,
+    samples: &[MarkerSample],
+    m: usize,
+    pairs: &mut [PairState],
+    first: usize,
+    frame: u32,
+    grain: usize,
+    join: &J,
+) {
+    if m == 0 {
+        return;
+    }
+    if pairs.len() <= grain.max(1) {
+        for (f, samples) in samples.chunks_exact(m).enumerate() {
+            update_pairs(cfg, samples, pairs, first, frame.wrapping_add(f as u32));
+        }
+        return;
+    }
+    let mid = pairs.len() / 2;
+    let (a, b) = pairs.split_at_mut(mid);
+    join.join(
+        || update_block(cfg, samples, m, a, first, frame, grain, join),
+        || update_block(cfg, samples, m, b, first + mid, frame, grain, join),
+    );
+}
+
+/// One pair's update from its two markers' samples.
+#[inline(always)]
+fn pair_step(cfg: &RangeConfig, state: &mut PairState, sa: &MarkerSample, sb: &MarkerSample) {
+    if sa.present && sb.present {
+        state.e.push(&cfg.e, distance_of(sa, sb));
+    }
+    if sa.moving && sb.moving {
+        state.c.push(&cfg.c, cosine_of(sa, sb));
+    }
+}
+
+/// Calls `step` with every pair state of the chunk `pairs` (from pair number `first`) that
+/// takes frame `frame` at `stride`, and the two markers' samples.
+#[inline(always)]
+pub fn walk<S>(
+    samples: &[MarkerSample],
+    pairs: &mut [S],
+    first: usize,
+    frame: u32,
+    stride: u32,
+    mut step: impl FnMut(&mut S, &MarkerSample, &MarkerSample),
+) {
     let m = samples.len();
     if m < 2 || pairs.is_empty() {
         return;
@@ -168,20 +267,14 @@ pub fn update_pairs(
     let (mut a, mut b) = crate::pair_at(m, first);
     // Pair k takes frame f when (k + f) % stride == 0: each frame updates 1/stride of the
     // pairs, the same ones every stride frames.
-    let stride = cfg.stride.max(1) as usize;
+    let stride = stride.max(1) as usize;
     let mut phase = (first % stride + frame as usize % stride) % stride;
     for state in pairs.iter_mut() {
         if b >= m {
             break;
         }
         if phase == 0 {
-            let (sa, sb) = (&samples[a], &samples[b]);
-            if let Some(d) = distance(sa, sb) {
-                state.e.push(&cfg.e, d);
-            }
-            if let Some(d) = cosine(sa, sb) {
-                state.c.push(&cfg.c, d);
-            }
+            step(state, &samples[a], &samples[b]);
         }
         phase += 1;
         if phase == stride {

@@ -621,3 +621,64 @@ impl<const N: usize> Knots<N> {
         self.interpolate(i, d.clamp(-1.0, 1.0))
     }
 }
+
+/// The previous range estimator's pair state (two [`DualQuantile`]s, 112 bytes): the
+/// baseline that `fbm bench-ranges` and the accuracy study measure [`super::Tails`] against.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct BaselinePair {
+    /// Percentiles of D^E.
+    pub e: DualQuantile,
+    /// Percentiles of D^C.
+    pub c: DualQuantile,
+}
+
+/// Constants of the baseline estimator for both measures.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BaselineConfig {
+    /// R^E.
+    pub e: QuantileConfig,
+    /// R^C.
+    pub c: QuantileConfig,
+    /// Fewest samples for a finite range.
+    pub min_common: u32,
+    /// Each pair takes every `stride`-th frame.
+    pub stride: u32,
+}
+
+impl BaselineConfig {
+    /// Derives the constants from the parameters.
+    pub fn new(p: &crate::params::Params) -> Self {
+        Self {
+            e: QuantileConfig::new(p.levels_e),
+            c: QuantileConfig::new(p.levels_c),
+            min_common: p.min_common,
+            stride: p.stride.max(1) as u32,
+        }
+    }
+}
+
+/// [`super::update_pairs`] with the baseline estimator.
+pub fn update_pairs(
+    cfg: &BaselineConfig,
+    samples: &[super::MarkerSample],
+    pairs: &mut [BaselinePair],
+    first: usize,
+    frame: u32,
+) {
+    super::walk(samples, pairs, first, frame, cfg.stride, |state, sa, sb| {
+        if let Some(d) = super::distance(sa, sb) {
+            state.e.push(&cfg.e, d);
+        }
+        if let Some(d) = super::cosine(sa, sb) {
+            state.c.push(&cfg.c, d);
+        }
+    });
+}
+
+/// [`super::finish_pair`] with the baseline estimator.
+pub fn finish_pair(cfg: &BaselineConfig, s: &BaselinePair) -> super::PairRanges {
+    super::PairRanges {
+        e: super::range_of(s.e.estimate(&cfg.e), s.e.count(), cfg.min_common),
+        c: super::range_of(s.c.estimate(&cfg.c), s.c.count(), cfg.min_common),
+    }
+}

@@ -51,13 +51,13 @@ fn exact_while_tails_fit() {
         hi: 0.995,
     };
     let cfg = QuantileConfig::new(levels);
-    assert_eq!(cfg.exact_max(), 1200);
-    let v = stream(1200, 9);
-    let mut q = DualQuantile::new();
+    assert_eq!(cfg.exact_max(), 1152);
+    let v = stream(1151, 9);
+    let mut q = Tails::new();
     for (i, &x) in v.iter().enumerate() {
         q.push(&cfg, x);
         let n = i + 1;
-        if n % 37 == 0 || n == 1200 || n < 30 {
+        if n % 37 == 0 || n == 1151 || n < 30 || (380..390).contains(&n) {
             let (lo, hi) = q.estimate(&cfg).unwrap();
             let w = &v[..n];
             let span = w.iter().cloned().fold(f32::MIN, f32::max)
@@ -78,24 +78,31 @@ fn exact_while_tails_fit() {
 }
 
 #[test]
-fn cosine_levels_exact_up_to_600() {
+fn cosine_levels_exact_below_576() {
     let cfg = QuantileConfig::new(Levels { lo: 0.01, hi: 0.99 });
-    assert_eq!(cfg.exact_max(), 600);
+    assert_eq!(cfg.exact_max(), 576);
 }
 
 #[test]
-fn p2_tracks_sorted_percentiles_on_long_streams() {
-    let cfg = QuantileConfig::new(Levels {
+fn tails_track_sorted_percentiles_on_long_streams() {
+    let levels = Levels {
         lo: 0.005,
         hi: 0.995,
-    });
+    };
+    let cfg = QuantileConfig::new(levels);
+    let base = p2::QuantileConfig::new(levels);
     for seed in 0..8 {
         let v = stream(20_000, seed);
-        let mut q = DualQuantile::new();
+        let mut q = Tails::new();
+        let mut b = p2::DualQuantile::new();
         for &x in &v {
             q.push(&cfg, x);
+            b.push(&base, x);
         }
         let (lo, hi) = q.estimate(&cfg).unwrap();
+        let (blo, bhi) = b.estimate(&base).unwrap();
+        let base_err = ((bhi - blo) - (hi - lo)).abs() / (bhi - blo);
+        assert!(base_err < 0.03, "seed {seed}: {base_err} from the baseline");
         let (elo, ehi) = (
             numpy_percentile(&v, 0.005) as f32,
             numpy_percentile(&v, 0.995) as f32,
@@ -104,6 +111,67 @@ fn p2_tracks_sorted_percentiles_on_long_streams() {
         assert!(range_err < 0.03, "seed {seed}: range error {range_err}");
         assert!(lo >= v.iter().cloned().fold(f32::MAX, f32::min));
     }
+}
+
+/// A still rest pose, then motion: the upper tail of a rigid pair's coherence is set by
+/// the first tenth of the stream (the case that decides the estimator's layout).
+fn rest_then_motion(n: usize) -> Vec<f32> {
+    (0..n)
+        .map(|i| {
+            let h = (i as u32).wrapping_mul(2_654_435_761) >> 8;
+            let u = h as f32 / (1u32 << 24) as f32;
+            if i < n / 10 {
+                2.0 + 4.0 * u
+            } else {
+                0.6 * u * u + 0.2 * libm::sinf(i as f32 * 0.01).abs()
+            }
+        })
+        .collect()
+}
+
+#[test]
+fn tails_follow_a_drifting_stream() {
+    let levels = Levels { lo: 0.01, hi: 0.99 };
+    let cfg = QuantileConfig::new(levels);
+    for n in [600, 2_000, 10_000, 40_000] {
+        let v = rest_then_motion(n);
+        let mut q = Tails::new();
+        v.iter().for_each(|&x| q.push(&cfg, x));
+        let (lo, hi) = q.estimate(&cfg).unwrap();
+        let (elo, ehi) = (numpy_percentile(&v, 0.01), numpy_percentile(&v, 0.99));
+        let err = ((hi - lo) as f64 - (ehi - elo)).abs() / (ehi - elo);
+        assert!(
+            err < 0.03,
+            "n {n}: range {} vs exact {}",
+            hi - lo,
+            ehi - elo
+        );
+    }
+}
+
+#[test]
+fn tails_handle_constant_negative_and_tied_streams() {
+    let cfg = QuantileConfig::new(Levels {
+        lo: 0.005,
+        hi: 0.995,
+    });
+    let mut c = Tails::new();
+    let mut neg = Tails::new();
+    let mut tied = Tails::new();
+    for i in 0..5_000u32 {
+        c.push(&cfg, 3.5);
+        neg.push(&cfg, -1000.0 + (i % 97) as f32);
+        tied.push(&cfg, (i % 3) as f32);
+    }
+    assert_eq!(c.estimate(&cfg), Some((3.5, 3.5)));
+    let (lo, hi) = neg.estimate(&cfg).unwrap();
+    assert!(
+        (lo + 1000.0).abs() < 1.0 && (hi + 904.0).abs() < 1.0,
+        "{lo} {hi}"
+    );
+    let (lo, hi) = tied.estimate(&cfg).unwrap();
+    assert!(lo.abs() < 0.05 && (hi - 2.0).abs() < 0.05, "{lo} {hi}");
+    assert_eq!(c.count(), 5_000);
 }
 
 #[test]

@@ -71,6 +71,32 @@ fn exact_stages(rec: &Recording, p: &Params, repeat: usize) -> Result<[f64; 3]> 
     Ok([t_pass, t_ranges, t_rest])
 }
 
+/// Pair-frames per second of the streaming range stage with the previous estimator (the
+/// baseline) and with today's, on the same marker samples, and of the whole `fbm replay`.
+fn ranges_speed(rec: &Recording, p: &Params, repeat: usize) -> Result<String> {
+    let (_, samples) = pipeline::marker_pass(rec, p)?;
+    let m = rec.markers();
+    let pair_frames = (fbm_nostd::pairs(m) * rec.frames()) as f64;
+    let rate = |secs: f64| pair_frames / secs / 1e6;
+    let base = fastest(repeat, || {
+        std::hint::black_box(pipeline::baseline_ranges(&samples, m, p));
+        Ok(())
+    })?;
+    let new = fastest(repeat, || {
+        std::hint::black_box(pipeline::streaming_ranges(&samples, m, p));
+        Ok(())
+    })?;
+    let replay = fastest(repeat, || pipeline::replay(rec, p).map(|_| ()))?;
+    Ok(format!(
+        "  streaming ranges, previous estimator (baseline): {:.1} M pair-frames/s\n  streaming ranges, this estimator:                 {:.1} M pair-frames/s ({:.1}x the baseline)\n  fbm replay (marker pass, ranges by blocks over the threads, later stages): {:.3} s, {:.1} M pair-frames/s\n",
+        rate(base),
+        rate(new),
+        base / new,
+        replay,
+        rate(replay)
+    ))
+}
+
 fn bench(file: &Path, repeat: usize, reference: &Path) -> Result<String> {
     let rec = read_recording(file)?;
     let p = Settings::default().params(&rec)?;
@@ -93,6 +119,7 @@ fn bench(file: &Path, repeat: usize, reference: &Path) -> Result<String> {
         streaming,
         pair_frames / streaming / 1e6
     );
+    out += &ranges_speed(&rec, &p, repeat)?;
     out += &format!(
         "  exact stages:  marker pass {:.1} ms, ranges {:.1} ms, classes and tree {:.1} ms\n",
         stages[0] * 1e3,

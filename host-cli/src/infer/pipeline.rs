@@ -87,7 +87,44 @@ pub fn streaming_ranges_with(
     bar: &ProgressBar,
 ) -> Vec<PairRanges> {
     let cfg = RangeConfig::new(p);
-    let mut table = vec![PairState::EMPTY; pairs(m)];
+    let table = stream_table(
+        samples,
+        m,
+        PairState::EMPTY,
+        bar,
+        |frame, part, first, f| ranges::update_pairs(&cfg, frame, part, first, f),
+    );
+    table.iter().map(|s| ranges::finish_pair(&cfg, s)).collect()
+}
+
+/// [`streaming_ranges`] with the previous estimator ([`ranges::p2`]): the baseline of the
+/// benchmarks and the accuracy study.
+pub fn baseline_ranges(samples: &[MarkerSample], m: usize, p: &Params) -> Vec<PairRanges> {
+    let cfg = ranges::p2::BaselineConfig::new(p);
+    let empty = ranges::p2::BaselinePair::default();
+    let table = stream_table(
+        samples,
+        m,
+        empty,
+        &ProgressBar::hidden(),
+        |frame, part, first, f| ranges::p2::update_pairs(&cfg, frame, part, first, f),
+    );
+    table
+        .iter()
+        .map(|s| ranges::p2::finish_pair(&cfg, s))
+        .collect()
+}
+
+/// A pair table of `empty` states fed every frame of `samples`, split in chunks over the
+/// threads (each chunk takes the frames in order: bit-identical to one table fed whole).
+fn stream_table<S: Copy + Send>(
+    samples: &[MarkerSample],
+    m: usize,
+    empty: S,
+    bar: &ProgressBar,
+    update: impl Fn(&[MarkerSample], &mut [S], usize, u32) + Sync,
+) -> Vec<S> {
+    let mut table = vec![empty; pairs(m)];
     let chunk = pairs(m).div_ceil(rayon::current_num_threads() * 4).max(1);
     bar.set_length((pairs(m) * samples.len() / m.max(1)) as u64);
     table
@@ -95,13 +132,13 @@ pub fn streaming_ranges_with(
         .enumerate()
         .for_each(|(c, part)| {
             for (f, frame) in samples.chunks_exact(m).enumerate() {
-                ranges::update_pairs(&cfg, frame, part, c * chunk, f as u32);
+                update(frame, part, c * chunk, f as u32);
                 if f % 256 == 255 {
                     bar.inc(256 * part.len() as u64);
                 }
             }
         });
-    table.iter().map(|s| ranges::finish_pair(&cfg, s)).collect()
+    table
 }
 
 /// Standard deviation of every pair's distance over its common frames (two-pass in `f64`,
@@ -249,6 +286,10 @@ pub fn infer_with(
     Ok(Outcome { model, ranges })
 }
 
+/// Frames the host replay hands the engine at a time (256 frames of 64 markers are 2 MB of
+/// samples).
+pub const REPLAY_BLOCK: usize = 256;
+
 /// The core engine fed frame by frame, exactly as a device is: the reference a device's
 /// model must equal.
 pub fn replay(rec: &Recording, params: &Params) -> Result<Outcome> {
@@ -268,7 +309,28 @@ pub fn replay_with(
         markers,
         buffers.storage(),
     )?);
-    walk(&mut |frame| Ok(engine.push_frame(frame)?))?;
+    // Frames go in by blocks, the pair table split over the threads: the same state, bit for
+    // bit, as one push_frame per frame (the device's way).
+    let block_len = REPLAY_BLOCK * markers.max(1);
+    let mut block: Vec<Option<[f32; 3]>> = Vec::with_capacity(block_len);
+    let mut samples = vec![MarkerSample::MISSING; block_len];
+    walk(&mut |frame| {
+        if frame.len() != markers {
+            bail!(fbm_nostd::Error::FrameWidth {
+                expected: fbm_nostd::error::count(markers),
+                got: fbm_nostd::error::count(frame.len()),
+            });
+        }
+        block.extend_from_slice(frame);
+        if block.len() >= block_len {
+            engine.push_block(&block, &mut samples, &Threads)?;
+            block.clear();
+        }
+        Ok(())
+    })?;
+    if !block.is_empty() {
+        engine.push_block(&block, &mut samples, &Threads)?;
+    }
     let model = Box::new(engine.finish()?);
     Ok(Outcome {
         model,
