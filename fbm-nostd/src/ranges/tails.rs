@@ -9,10 +9,10 @@
 //! Three phases share the same bytes (p is the level, e.g. 0.5 %; a tail's knots sit at
 //! p/2, p, 1.5p and 3p from its end):
 //!
-//! 1. *Held* (while the ranks at 3p are among the seven smallest: 416 samples at 0.5 %,
+//! 1. *Held* (while the ranks at 3p are among the seven smallest: 384 samples at 0.5 %,
 //!    192 at 1 %): the seven smallest and largest samples are held (min and max as `f32`,
 //!    the others as 16-bit fractions of [min, max]); the hot fields are the seventh of each.
-//! 2. *Shoulders* (until the held samples stop giving exact percentiles: 1 184 samples at
+//! 2. *Shoulders* (until the held samples stop giving exact percentiles: 1 152 samples at
 //!    0.5 %, 576 at 1 %): the held samples go on, and per tail the P² knots (Jain &
 //!    Chlamtac 1985) at 1.5p and 3p start at exact heights and count their positions
 //!    exactly; the hot fields are the 3p knots. Estimates are still the type-7 percentile of
@@ -22,8 +22,10 @@
 //!
 //! Positions are counted from each tail's own end (the upper tail mirrored), so a sample
 //! between the hot fields changes no position at all. A tail's positions move when a sample
-//! lands in it; the knots are brought to their desired positions on ticks (at most `SPAN`
-//! samples late). The innermost knot of each tail interpolates towards the other tail's.
+//! lands in it (a sample between the 1.5p and 3p knots only adds one to the 3p knot's rank);
+//! the knots are brought to their desired positions on the tail's ticks, every 2·`SPAN`
+//! samples, the two tails' ticks `SPAN` apart. The innermost knot of each tail interpolates
+//! towards the other tail's.
 //!
 //! Why this shape, measured on generated rigs (`docs/embedded.md`): P² never corrects a
 //! knot's rank once it is wrong, it only dilutes the error as the count grows, so what
