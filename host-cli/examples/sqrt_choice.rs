@@ -19,11 +19,19 @@ fn range(mut v: Vec<f32>, lo: f32, hi: f32) -> f32 {
 fn report(what: &str, mut err: Vec<f64>) {
     err.sort_by(f64::total_cmp);
     let q = |p: f64| err[((err.len() - 1) as f64 * p) as usize] * 100.0;
-    println!("{what:<44} range error median {:.2} %, p95 {:.2} %, max {:.2} %", q(0.5), q(0.95), q(1.0));
+    println!(
+        "{what:<44} range error median {:.2} %, p95 {:.2} %, max {:.2} %",
+        q(0.5),
+        q(0.95),
+        q(1.0)
+    );
 }
 
 fn main() {
-    let frames = std::env::args().nth(1).and_then(|a| a.parse().ok()).unwrap_or(5000);
+    let frames = std::env::args()
+        .nth(1)
+        .and_then(|a| a.parse().ok())
+        .unwrap_or(5000);
     let (rec, _) = generate(&SynthOptions {
         rig: RigKind::Human,
         frames,
@@ -47,12 +55,17 @@ fn main() {
             for f in &frames {
                 let (sa, sb) = (&f[a], &f[b]);
                 if let Some(x) = ranges::distance(sa, sb) {
-                    let g = [sa.pos[0] - sb.pos[0], sa.pos[1] - sb.pos[1], sa.pos[2] - sb.pos[2]];
+                    let g = [
+                        sa.pos[0] - sb.pos[0],
+                        sa.pos[1] - sb.pos[1],
+                        sa.pos[2] - sb.pos[2],
+                    ];
                     d.push(x);
                     d_fast.push(F32Ext::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]));
                 }
                 if let Some(x) = ranges::cosine(sa, sb) {
-                    let dot = sa.grad[0] * sb.grad[0] + sa.grad[1] * sb.grad[1] + sa.grad[2] * sb.grad[2];
+                    let dot =
+                        sa.grad[0] * sb.grad[0] + sa.grad[1] * sb.grad[1] + sa.grad[2] * sb.grad[2];
                     let w = 0.5 * (sa.len + sb.len);
                     let cos1 = (dot * F32Ext::inv(sa.len * sb.len)).clamp(-1.0, 1.0);
                     let n2 = sa.len * sa.len * sb.len * sb.len;

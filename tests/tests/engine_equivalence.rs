@@ -62,8 +62,10 @@ fn blocks_over_threads_equal_frame_by_frame() {
             b.push_block(&flat, &mut samples, &Threads).unwrap();
         }
         assert_eq!(a.frames(), b.frames());
-        drop((a, b));
-        assert!(one.pairs == blocks.pairs, "stride {stride}: pair states differ");
+        assert!(
+            one.pairs == blocks.pairs,
+            "stride {stride}: pair states differ"
+        );
     }
 }
 

@@ -5,6 +5,7 @@
 //! feeds them to its [`PairState`]. [`update_pairs`] works on any contiguous chunk of the pair
 //! table, so a host can split the table over threads and get bit-identical results.
 
+mod held;
 pub mod p2;
 mod tails;
 

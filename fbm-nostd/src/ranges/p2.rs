@@ -28,6 +28,7 @@
 //!
 //! Hand-written because no crate offers a fixed-size, allocation-free P² with this layout.
 
+use super::held::{self, f32_at, set_f32, set_frac};
 use crate::params::Levels;
 
 /// Samples held in each tail during the early phase.
@@ -103,18 +104,7 @@ impl QuantileConfig {
 
     /// Largest n for which both levels need only ranks held in the tails.
     fn find_exact_max(&self) -> u32 {
-        let p = self.levels.lo.min(1.0 - self.levels.hi);
-        let mut n = (((TAIL - 1) as f32 / p) as u32 + 2).min(1 << 24);
-        while n > 2 * TAIL as u32 + 1 && !self.tails_suffice(n) {
-            n -= 1;
-        }
-        n
-    }
-
-    fn tails_suffice(&self, n: u32) -> bool {
-        let lo_idx = ((n - 1) as f32 * self.levels.lo) as u32;
-        let hi_idx = ((n - 1) as f32 * self.levels.hi) as u32;
-        lo_idx + 1 < TAIL as u32 && n - 1 - hi_idx.min(n - 1) < TAIL as u32
+        held::exact_max::<TAIL>(self.levels.lo, self.levels.hi)
     }
 
     /// The percentile levels.
@@ -142,6 +132,22 @@ pub fn percentile_type7(n: u32, p: f32, sorted: impl Fn(u32) -> f32) -> f32 {
         lower
     } else {
         lower + frac * (sorted(i + 1) - lower)
+    }
+}
+
+/// P²'s piecewise-parabolic height at offset `d` from the middle of three knots at ranks
+/// `n` and heights `h`; linear where the parabola is not monotone.
+pub(super) fn step_height(n: [f32; 3], h: [f32; 3], d: f32) -> f32 {
+    let ([np, n, nn], [hp, hi, hn]) = (n, h);
+    let parabolic = hi
+        + d / (nn - np)
+            * ((n - np + d) * (hn - hi) / (nn - n) + (nn - n - d) * (hi - hp) / (n - np));
+    if hp <= parabolic && parabolic <= hn {
+        parabolic
+    } else if d > 0.0 {
+        hi + d * (hn - hi) / (nn - n)
+    } else {
+        hi + d * (hi - hp) / (n - np)
     }
 }
 
@@ -260,40 +266,19 @@ impl DualQuantile {
         }
     }
 
-    fn min_max(&self) -> (f32, f32) {
-        (f32_at(&self.b, 0), f32_at(&self.b, 4))
-    }
-
     /// The j-th smallest held value (early phase).
     fn low(&self, j: usize) -> f32 {
-        let (min, max) = self.min_max();
-        if j == 0 {
-            min
-        } else {
-            min + (max - min) * frac_at(&self.b, LOW_AT + 2 * (j - 1))
-        }
+        held::low(&self.b, LOW_AT, j)
     }
 
     /// The j-th largest held value (early phase).
     fn high(&self, j: usize) -> f32 {
-        let (min, max) = self.min_max();
-        if j == 0 {
-            max
-        } else {
-            max - (max - min) * frac_at(&self.b, HIGH_AT + 2 * (j - 1))
-        }
+        held::high(&self.b, HIGH_AT, j)
     }
 
     /// The i-th smallest sample (0-based) in the early phase; nearest held value if not held.
     fn exact_rank(&self, i: u32) -> f32 {
-        let n = self.count;
-        let held = n.min(TAIL as u32);
-        if i < held {
-            self.low(i as usize)
-        } else {
-            let from_top = (n - 1 - i.min(n - 1)).min(held - 1);
-            self.high(from_top as usize)
-        }
+        held::rank::<TAIL>(&self.b, LOW_AT, HIGH_AT, self.count, i)
     }
 
     /// Early phase: tails change only when the sample falls into one of them; the body
@@ -324,41 +309,10 @@ impl DualQuantile {
         }
     }
 
-    /// Decodes both tails, inserts `x` and re-encodes them against the new [min, max]. The
-    /// body fractions are re-encoded by the body estimator right after.
+    /// Inserts `x` into both held tails. The body fractions are re-encoded by the body
+    /// estimator right after.
     fn insert_tails(&mut self, x: f32, held: usize) {
-        let mut lo = [0.0f32; TAIL + 1];
-        let mut hi = [0.0f32; TAIL + 1];
-        for j in 0..held {
-            lo[j] = self.low(j);
-            hi[j] = self.high(j);
-        }
-        let mut j = held;
-        while j > 0 && lo[j - 1] > x {
-            lo[j] = lo[j - 1];
-            j -= 1;
-        }
-        lo[j] = x;
-        let mut j = held;
-        while j > 0 && hi[j - 1] < x {
-            hi[j] = hi[j - 1];
-            j -= 1;
-        }
-        hi[j] = x;
-        let keep = (held + 1).min(TAIL);
-        let (min, max) = (lo[0], hi[0]);
-        let span = max - min;
-        set_f32(&mut self.b, 0, min);
-        set_f32(&mut self.b, 4, max);
-        for j in 1..keep {
-            let (fl, fh) = if span > 0.0 {
-                ((lo[j] - min) / span, (max - hi[j]) / span)
-            } else {
-                (0.0, 0.0)
-            };
-            set_frac(&mut self.b, LOW_AT + 2 * (j - 1), fl);
-            set_frac(&mut self.b, HIGH_AT + 2 * (j - 1), fh);
-        }
+        held::insert::<TAIL>(&mut self.b, held, x, LOW_AT, HIGH_AT);
     }
 
     /// Knots at the rounded desired positions of `q` with heights at those ranks: held
@@ -418,23 +372,6 @@ impl DualQuantile {
         }
         self.knots_from_ranks::<K>(&cfg.q, Some(&body))
     }
-}
-
-fn f32_at(b: &[u8; BYTES], at: usize) -> f32 {
-    f32::from_le_bytes([b[at], b[at + 1], b[at + 2], b[at + 3]])
-}
-
-fn set_f32(b: &mut [u8; BYTES], at: usize, x: f32) {
-    b[at..at + 4].copy_from_slice(&x.to_le_bytes());
-}
-
-fn frac_at(b: &[u8; BYTES], at: usize) -> f32 {
-    u16::from_le_bytes([b[at], b[at + 1]]) as f32 / 65535.0
-}
-
-fn set_frac(b: &mut [u8; BYTES], at: usize, f: f32) {
-    let q = (f * 65535.0 + 0.5).clamp(0.0, 65535.0) as u16;
-    b[at..at + 2].copy_from_slice(&q.to_le_bytes());
 }
 
 impl<const N: usize> Knots<N> {
@@ -586,16 +523,7 @@ impl<const N: usize> Knots<N> {
         let n = self.n[i] as f32;
         let (np, nn) = (self.n[i - 1] as f32, self.n[i + 1] as f32);
         let (hp, hi, hn) = (self.height(i - 1), self.height(i), self.height(i + 1));
-        let parabolic = hi
-            + d / (nn - np)
-                * ((n - np + d) * (hn - hi) / (nn - n) + (nn - n - d) * (hi - hp) / (n - np));
-        if hp <= parabolic && parabolic <= hn {
-            parabolic
-        } else if d > 0.0 {
-            hi + d * (hn - hi) / (nn - n)
-        } else {
-            hi + d * (hi - hp) / (n - np)
-        }
+        step_height([np, n, nn], [hp, hi, hn], d)
     }
 
     /// Moves knot `i` one step towards its desired position when it is off by ≥ 1.

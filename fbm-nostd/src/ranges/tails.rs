@@ -40,6 +40,7 @@
 //! this layout. The previous estimator ([`super::p2::DualQuantile`], 14 packed P² knots
 //! stepped on every sample) is kept as the benchmark baseline.
 
+use super::held::{self, f32_at, set_f32};
 use super::p2::percentile_type7;
 use crate::params::Levels;
 
@@ -141,18 +142,7 @@ impl QuantileConfig {
 
     /// Largest tick count for which both levels need only ranks held in the tails.
     fn find_exact_max(&self) -> u32 {
-        let p = self.levels.lo.min(1.0 - self.levels.hi);
-        let mut n = (((T - 1) as f32 / p) as u32 + 2).min(1 << 24);
-        while n > 2 * T as u32 + 1 && !self.tails_suffice(n) {
-            n -= 1;
-        }
-        (n & !MASK).max(SPAN)
-    }
-
-    fn tails_suffice(&self, n: u32) -> bool {
-        let lo_idx = ((n - 1) as f32 * self.levels.lo) as u32;
-        let hi_idx = ((n - 1) as f32 * self.levels.hi) as u32;
-        lo_idx + 1 < T as u32 && n - 1 - hi_idx.min(n - 1) < T as u32
+        (held::exact_max::<T>(self.levels.lo, self.levels.hi) & !MASK).max(SPAN)
     }
 
     /// Last tick (not after `exact_max`) at which both 3p knots' ranks are held.
@@ -270,34 +260,17 @@ impl Tails {
 
     /// The j-th smallest held value.
     fn low(&self, j: usize) -> f32 {
-        let (min, max) = self.min_max();
-        if j == 0 {
-            min
-        } else {
-            min + (max - min) * frac_at(&self.b, H_LOW + 2 * (j - 1))
-        }
+        held::low(&self.b, H_LOW, j)
     }
 
     /// The j-th largest held value.
     fn high(&self, j: usize) -> f32 {
-        let (min, max) = self.min_max();
-        if j == 0 {
-            max
-        } else {
-            max - (max - min) * frac_at(&self.b, H_HIGH + 2 * (j - 1))
-        }
+        held::high(&self.b, H_HIGH, j)
     }
 
     /// The i-th smallest sample (0-based) while held; nearest held value if not held.
     fn exact_rank(&self, i: u32) -> f32 {
-        let n = self.count;
-        let held = self.held() as u32;
-        if i < held {
-            self.low(i as usize)
-        } else {
-            let from_top = (n - 1 - i.min(n - 1)).min(held - 1);
-            self.high(from_top as usize)
-        }
+        held::rank::<T>(&self.b, H_LOW, H_HIGH, self.count, i)
     }
 
     /// Held value at rank `r` (1-based) from `tail`'s end, mirrored for the upper tail.
@@ -325,41 +298,10 @@ impl Tails {
         }
     }
 
-    /// Inserts `x` into both held tails and re-encodes them against the new [min, max].
+    /// Inserts `x` into both held tails.
     fn insert(&mut self, x: f32) {
         let held = self.held();
-        let mut lo = [0.0f32; T + 1];
-        let mut hi = [0.0f32; T + 1];
-        for j in 0..held {
-            lo[j] = self.low(j);
-            hi[j] = self.high(j);
-        }
-        let mut j = held;
-        while j > 0 && lo[j - 1] > x {
-            lo[j] = lo[j - 1];
-            j -= 1;
-        }
-        lo[j] = x;
-        let mut j = held;
-        while j > 0 && hi[j - 1] < x {
-            hi[j] = hi[j - 1];
-            j -= 1;
-        }
-        hi[j] = x;
-        let keep = (held + 1).min(T);
-        let (min, max) = (lo[0], hi[0]);
-        let span = max - min;
-        set_f32(&mut self.b, 0, min);
-        set_f32(&mut self.b, 4, max);
-        for j in 1..keep {
-            let (fl, fh) = if span > 0.0 {
-                ((lo[j] - min) / span, (max - hi[j]) / span)
-            } else {
-                (0.0, 0.0)
-            };
-            set_frac(&mut self.b, H_LOW + 2 * (j - 1), fl);
-            set_frac(&mut self.b, H_HIGH + 2 * (j - 1), fh);
-        }
+        held::insert::<T>(&mut self.b, held, x, H_LOW, H_HIGH);
     }
 
     /// Height at rank `r` (1-based, from the bottom) while held: held ranks exactly, others
@@ -575,8 +517,8 @@ impl Tails {
         for i in 0..SIDE - 1 {
             set_f32(&mut self.b, L_KNOT + 12 * at + 4 * i, sign * s.h[i + 1]);
         }
-        for i in 0..SIDE {
-            self.b[L_OFF + SIDE * at + i] = offset(s.n[i + 1], q[i], base);
+        for (i, &q) in q.iter().enumerate() {
+            self.b[L_OFF + SIDE * at + i] = offset(s.n[i + 1], q, base);
         }
         self.set_hot(tail, s.h[SIDE]);
     }
@@ -736,16 +678,7 @@ impl<const K: usize> Side<K> {
         if nn <= n || n <= np {
             return hi;
         }
-        let parabolic = hi
-            + d / (nn - np)
-                * ((n - np + d) * (hn - hi) / (nn - n) + (nn - n - d) * (hi - hp) / (n - np));
-        if hp <= parabolic && parabolic <= hn {
-            parabolic
-        } else if d > 0.0 {
-            hi + d * (hn - hi) / (nn - n)
-        } else {
-            hi + d * (hi - hp) / (n - np)
-        }
+        super::p2::step_height([np, n, nn], [hp, hi, hn], d)
     }
 
     /// Height of the level-p knot's (the second's) curve at its exact desired position.
@@ -753,23 +686,6 @@ impl<const K: usize> Side<K> {
         let d = (want(q, count) as i64 - ((self.n[2] as i64) << 32)) as f32 / 4_294_967_296.0;
         self.interpolate(2, d.clamp(-1.0, 1.0))
     }
-}
-
-fn f32_at(b: &[u8; BYTES], at: usize) -> f32 {
-    f32::from_le_bytes([b[at], b[at + 1], b[at + 2], b[at + 3]])
-}
-
-fn set_f32(b: &mut [u8; BYTES], at: usize, x: f32) {
-    b[at..at + 4].copy_from_slice(&x.to_le_bytes());
-}
-
-fn frac_at(b: &[u8; BYTES], at: usize) -> f32 {
-    u16::from_le_bytes([b[at], b[at + 1]]) as f32 * (1.0 / 65535.0)
-}
-
-fn set_frac(b: &mut [u8; BYTES], at: usize, f: f32) {
-    let q = (f * 65535.0 + 0.5).clamp(0.0, 65535.0) as u16;
-    b[at..at + 2].copy_from_slice(&q.to_le_bytes());
 }
 
 #[cfg(test)]
