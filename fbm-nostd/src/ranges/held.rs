@@ -4,28 +4,28 @@
 //! little-endian byte access of the estimators' plain-bytes state.
 
 /// The `f32` at byte `at`.
-pub(super) fn f32_at(b: &[u8], at: usize) -> f32 {
+pub(super) fn f32_at<const N: usize>(b: &[u8; N], at: usize) -> f32 {
     f32::from_le_bytes([b[at], b[at + 1], b[at + 2], b[at + 3]])
 }
 
 /// Writes `x` at byte `at`.
-pub(super) fn set_f32(b: &mut [u8], at: usize, x: f32) {
+pub(super) fn set_f32<const N: usize>(b: &mut [u8; N], at: usize, x: f32) {
     b[at..at + 4].copy_from_slice(&x.to_le_bytes());
 }
 
 /// The 16-bit fraction at byte `at`, in [0, 1].
-pub(super) fn frac_at(b: &[u8], at: usize) -> f32 {
+pub(super) fn frac_at<const N: usize>(b: &[u8; N], at: usize) -> f32 {
     u16::from_le_bytes([b[at], b[at + 1]]) as f32 / 65535.0
 }
 
 /// Writes fraction `f` (clamped to [0, 1]) at byte `at`.
-pub(super) fn set_frac(b: &mut [u8], at: usize, f: f32) {
+pub(super) fn set_frac<const N: usize>(b: &mut [u8; N], at: usize, f: f32) {
     let q = (f * 65535.0 + 0.5).clamp(0.0, 65535.0) as u16;
     b[at..at + 2].copy_from_slice(&q.to_le_bytes());
 }
 
 /// The j-th smallest held sample (`low_at`: where the fractions of the 2nd, 3rd, … start).
-pub(super) fn low(b: &[u8], low_at: usize, j: usize) -> f32 {
+pub(super) fn low<const N: usize>(b: &[u8; N], low_at: usize, j: usize) -> f32 {
     let (min, max) = (f32_at(b, 0), f32_at(b, 4));
     if j == 0 {
         min
@@ -35,7 +35,7 @@ pub(super) fn low(b: &[u8], low_at: usize, j: usize) -> f32 {
 }
 
 /// The j-th largest held sample.
-pub(super) fn high(b: &[u8], high_at: usize, j: usize) -> f32 {
+pub(super) fn high<const N: usize>(b: &[u8; N], high_at: usize, j: usize) -> f32 {
     let (min, max) = (f32_at(b, 0), f32_at(b, 4));
     if j == 0 {
         max
@@ -44,22 +44,26 @@ pub(super) fn high(b: &[u8], high_at: usize, j: usize) -> f32 {
     }
 }
 
+/// Room for one tail's held samples and the one inserted (`T` < 8 in both estimators).
+const SCRATCH: usize = 8;
+
 /// Inserts `x` into both tails of `T` held samples (`held` of them so far) and re-encodes
 /// them against the new [min, max].
-pub(super) fn insert<const T: usize>(
-    b: &mut [u8],
+pub(super) fn insert<const T: usize, const N: usize>(
+    b: &mut [u8; N],
     held: usize,
     x: f32,
     low_at: usize,
     high_at: usize,
 ) {
-    let mut lo = [0.0f32; 16];
-    let mut hi = [0.0f32; 16];
-    for j in 0..held.min(T) {
+    const { assert!(T < SCRATCH) };
+    let held = held.min(T);
+    let mut lo = [0.0f32; SCRATCH];
+    let mut hi = [0.0f32; SCRATCH];
+    for j in 0..held {
         lo[j] = low(b, low_at, j);
         hi[j] = high(b, high_at, j);
     }
-    let held = held.min(T).min(15);
     let mut j = held;
     while j > 0 && lo[j - 1] > x {
         lo[j] = lo[j - 1];
@@ -90,7 +94,13 @@ pub(super) fn insert<const T: usize>(
 
 /// The i-th smallest (0-based) of `n` samples of which the `T` smallest and largest are held;
 /// the nearest held one where rank i is not held.
-pub(super) fn rank<const T: usize>(b: &[u8], low_at: usize, high_at: usize, n: u32, i: u32) -> f32 {
+pub(super) fn rank<const T: usize, const N: usize>(
+    b: &[u8; N],
+    low_at: usize,
+    high_at: usize,
+    n: u32,
+    i: u32,
+) -> f32 {
     let held = n.min(T as u32);
     if i < held {
         low(b, low_at, i as usize)

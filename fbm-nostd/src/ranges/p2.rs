@@ -278,7 +278,7 @@ impl DualQuantile {
 
     /// The i-th smallest sample (0-based) in the early phase; nearest held value if not held.
     fn exact_rank(&self, i: u32) -> f32 {
-        held::rank::<TAIL>(&self.b, LOW_AT, HIGH_AT, self.count, i)
+        held::rank::<TAIL, BYTES>(&self.b, LOW_AT, HIGH_AT, self.count, i)
     }
 
     /// Early phase: tails change only when the sample falls into one of them; the body
@@ -312,7 +312,7 @@ impl DualQuantile {
     /// Inserts `x` into both held tails. The body fractions are re-encoded by the body
     /// estimator right after.
     fn insert_tails(&mut self, x: f32, held: usize) {
-        held::insert::<TAIL>(&mut self.b, held, x, LOW_AT, HIGH_AT);
+        held::insert::<TAIL, BYTES>(&mut self.b, held, x, LOW_AT, HIGH_AT);
     }
 
     /// Knots at the rounded desired positions of `q` with heights at those ranks: held

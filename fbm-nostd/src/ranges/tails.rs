@@ -270,7 +270,7 @@ impl Tails {
 
     /// The i-th smallest sample (0-based) while held; nearest held value if not held.
     fn exact_rank(&self, i: u32) -> f32 {
-        held::rank::<T>(&self.b, H_LOW, H_HIGH, self.count, i)
+        held::rank::<T, BYTES>(&self.b, H_LOW, H_HIGH, self.count, i)
     }
 
     /// Held value at rank `r` (1-based) from `tail`'s end, mirrored for the upper tail.
@@ -301,7 +301,7 @@ impl Tails {
     /// Inserts `x` into both held tails.
     fn insert(&mut self, x: f32) {
         let held = self.held();
-        held::insert::<T>(&mut self.b, held, x, H_LOW, H_HIGH);
+        held::insert::<T, BYTES>(&mut self.b, held, x, H_LOW, H_HIGH);
     }
 
     /// Height at rank `r` (1-based, from the bottom) while held: held ranks exactly, others
