@@ -122,11 +122,13 @@ fn device_text(s: &Session, icount: bool) -> String {
     );
     if icount {
         // -icount shift=0: one instruction per nanosecond of guest time.
+        let per_frame = secs * 1e9 / st.frames as f64;
         let _ = writeln!(
             out,
-            "  instructions: {:.0} per pair-frame (push_frame), {:.2} M for finish",
-            secs * 1e9 / (st.frames as f64 * st.pairs.max(1) as f64),
-            st.finish_ticks as f64 / st.tick_hz as f64 * 1e3
+            "  instructions: {:.0} per pair-frame (push_frame), {:.2} M for finish\n  on a 168 MHz Cortex-M4F at about one instruction a cycle: ≈ {:.0} frames/s (docs/embedded.md)",
+            per_frame / st.pairs.max(1) as f64,
+            st.finish_ticks as f64 / st.tick_hz as f64 * 1e3,
+            168e6 / per_frame.max(1.0)
         );
     } else {
         out += "  (guest time follows the host's clock; --icount counts instructions)\n";
