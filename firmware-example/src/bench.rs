@@ -88,26 +88,42 @@ fn paths<C: Clock>(clock: &C) {
     show("every sample in a tail (1 in 32 a tick)", tails);
 }
 
-/// Runs the timing and prints instructions per pair-frame.
+/// Runs the timing and prints instructions per pair-frame, with 10 % of the samples missing
+/// and with none (every pair's count then ticks on the same frames: the slowest frame).
 pub fn run<C: Clock>(storage: Storage<'_>, clock: &C) {
     paths(clock);
+    let Storage { pairs, ranges } = storage;
+    for missing in [0.1f32, 0.0] {
+        let storage = Storage {
+            pairs: &mut *pairs,
+            ranges: &mut *ranges,
+        };
+        if !frames(storage, clock, missing) {
+            return;
+        }
+    }
+}
+
+/// One timed recording with the share `missing` of samples missing; false on a failure.
+fn frames<C: Clock>(storage: Storage<'_>, clock: &C, missing: f32) -> bool {
     let m = MARKERS;
     let Ok(mut engine) = Engine::<MARKERS>::new(Params::default(), m, storage) else {
         hprintln!("bench: the engine refused the storage");
-        return;
+        return false;
     };
-    let mut frame = [None; MARKERS];
-    let mut ticks = 0u64;
-    let mut pass_ticks = 0u64;
     let Ok(mut tracker) =
         fbm_nostd::steady::Tracker::<MARKERS>::new(m, Params::default().min_visibility)
     else {
-        return;
+        return false;
     };
+    let mut frame = [None; MARKERS];
+    let (mut ticks, mut pass_ticks) = (0u64, 0u64);
+    // The slowest frame once the estimators are in their late phase.
+    let mut slowest = 0u64;
+    let cut = 2.0 * missing - 1.0;
     for f in 0..FRAMES {
         for (k, slot) in frame.iter_mut().enumerate().take(m) {
-            // 10 % of samples missing.
-            *slot = (noise(f * 977 + k as u32 * 131) > -0.8).then(|| position(k, f));
+            *slot = (noise(f * 977 + k as u32 * 131) >= cut).then(|| position(k, f));
         }
         let t0 = clock.now();
         let _ = core::hint::black_box(tracker.push(&frame[..m]));
@@ -115,24 +131,33 @@ pub fn run<C: Clock>(storage: Storage<'_>, clock: &C) {
         let t0 = clock.now();
         if engine.push_frame(&frame[..m]).is_err() {
             hprintln!("bench: push_frame failed at frame {}", f);
-            return;
+            return false;
         }
-        ticks += clock.since(t0);
+        let t = clock.since(t0);
+        ticks += t;
+        if f >= 2_000 {
+            slowest = slowest.max(t);
+        }
     }
     let pair_frames = FRAMES as u64 * fbm_nostd::pairs(m) as u64;
     // SysTick counts the board's 25 MHz: 40 ns, 40 instructions under -icount shift=0.
     let per = ticks * 40 * 100 / pair_frames;
     let pass = pass_ticks * 40 * 100 / pair_frames;
+    let pct = (missing * 100.0) as u32;
     hprintln!(
-        "bench: of which the marker pass {}.{:02} per pair-frame",
+        "bench: {} markers, {} frames, {} % missing: {}.{:02} instructions per pair-frame (push_frame), of which the marker pass {}.{:02}",
+        m,
+        FRAMES,
+        pct,
+        per / 100,
+        per % 100,
         pass / 100,
         pass % 100
     );
     hprintln!(
-        "bench: {} markers, {} frames: {}.{:02} instructions per pair-frame (push_frame)",
-        m,
-        FRAMES,
-        per / 100,
-        per % 100
+        "bench: the slowest frame after frame 2 000: {} instructions (the mean frame: {})",
+        slowest * 40,
+        ticks * 40 / FRAMES as u64
     );
+    true
 }
