@@ -103,17 +103,13 @@ impl<'a, const M: usize> Engine<'a, M> {
             out[..frame.len()].copy_from_slice(self.tracker.push(frame)?);
         }
         let n = crate::pairs(m);
-        // Parts of a few hundred pairs: each takes the whole block per call.
-        let grain = n.div_ceil(16).max(64);
         let used = frames.len() / m * m;
         ranges::update_block(
             &self.cfg,
             &samples[..used],
             m,
             &mut self.storage.pairs[..n],
-            0,
             first,
-            grain,
             join,
         );
         Ok(())

@@ -129,13 +129,62 @@ impl PairState {
     };
 }
 
-/// Configuration of the range stage, derived once from [`Params`].
+/// A streaming estimate of one measure's two percentile levels: [`Tails`], and the previous
+/// estimator [`p2::DualQuantile`] (the benchmarks' baseline).
+pub trait Quantiles: Copy + Send {
+    /// Its constants for one pair of levels.
+    type Config: Copy + Sync;
+    /// Adds one finite sample.
+    fn push(&mut self, cfg: &Self::Config, x: f32);
+    /// (lower, upper) percentile estimates; `None` before any sample.
+    fn estimate(&self, cfg: &Self::Config) -> Option<(f32, f32)>;
+    /// Samples seen.
+    fn count(&self) -> u32;
+}
+
+impl Quantiles for Tails {
+    type Config = QuantileConfig;
+    #[inline(always)]
+    fn push(&mut self, cfg: &QuantileConfig, x: f32) {
+        Tails::push(self, cfg, x)
+    }
+    fn estimate(&self, cfg: &QuantileConfig) -> Option<(f32, f32)> {
+        Tails::estimate(self, cfg)
+    }
+    fn count(&self) -> u32 {
+        Tails::count(self)
+    }
+}
+
+/// What the range stage's loops need of a pair's state: [`PairState`], and
+/// [`p2::BaselinePair`] (the same loops with the previous estimator).
+pub trait Pair: Copy + Send {
+    /// The per-measure estimator.
+    type Q: Quantiles;
+    /// Its distance and coherence estimators.
+    fn measures(&mut self) -> (&mut Self::Q, &mut Self::Q);
+    /// The same, to read.
+    fn read(&self) -> (&Self::Q, &Self::Q);
+}
+
+impl Pair for PairState {
+    type Q = Tails;
+    #[inline(always)]
+    fn measures(&mut self) -> (&mut Tails, &mut Tails) {
+        (&mut self.e, &mut self.c)
+    }
+    fn read(&self) -> (&Tails, &Tails) {
+        (&self.e, &self.c)
+    }
+}
+
+/// Configuration of the range stage, derived once from [`Params`], for estimator `Q`.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct RangeConfig {
+pub struct RangeConfig<Q: Quantiles = Tails> {
     /// Estimator constants of R^E.
-    pub e: QuantileConfig,
+    pub e: Q::Config,
     /// Estimator constants of R^C.
-    pub c: QuantileConfig,
+    pub c: Q::Config,
     /// Fewest samples for a finite range.
     pub min_common: u32,
     /// Each pair takes every `stride`-th frame ([`Params::stride`]).
@@ -145,9 +194,16 @@ pub struct RangeConfig {
 impl RangeConfig {
     /// Derives the estimator constants.
     pub fn new(p: &Params) -> Self {
+        Self::with(p, QuantileConfig::new)
+    }
+}
+
+impl<Q: Quantiles> RangeConfig<Q> {
+    /// Derives the constants of estimator `Q` (`config`: its constants for a pair of levels).
+    pub fn with(p: &Params, config: impl Fn(crate::params::Levels) -> Q::Config) -> Self {
         Self {
-            e: QuantileConfig::new(p.levels_e),
-            c: QuantileConfig::new(p.levels_c),
+            e: config(p.levels_e),
+            c: config(p.levels_c),
             min_common: p.min_common,
             stride: p.stride.max(1) as u32,
         }
@@ -173,10 +229,10 @@ impl PairRanges {
 
 /// Feeds frame number `frame` (from 0) to the chunk `pairs` of the pair table, whose first
 /// entry is pair number `first` of `samples.len()` markers.
-pub fn update_pairs(
-    cfg: &RangeConfig,
+pub fn update_pairs<P: Pair>(
+    cfg: &RangeConfig<P::Q>,
     samples: &[MarkerSample],
-    pairs: &mut [PairState],
+    pairs: &mut [P],
     first: usize,
     frame: u32,
 ) {
@@ -207,25 +263,38 @@ pub fn update_pairs(
     }
 }
 
-/// Feeds `frames` consecutive frames of samples (`m` markers each, the first numbered
-/// `frame`) to the chunk `pairs` (from pair number `first`), split in halves through `join`
-/// down to about `grain` pairs: each part takes the frames in order, so the result is
-/// bit-identical to one [`update_pairs`] per frame on the whole table.
-#[allow(clippy::too_many_arguments)]
-pub fn update_block<J: crate::gmm::Join + Sync>(
-    cfg: &RangeConfig,
+/// Feeds consecutive frames of samples (`m` markers each, the first numbered `frame`) to
+/// the whole pair table, split in halves through `join` down to parts of a few hundred
+/// pairs: each part takes the frames in order, so the result is bit-identical to one
+/// [`update_pairs`] per frame on the whole table.
+pub fn update_block<P: Pair, J: crate::gmm::Join + Sync>(
+    cfg: &RangeConfig<P::Q>,
     samples: &[MarkerSample],
     m: usize,
-    pairs: &mut [PairState],
-    first: usize,
+    pairs: &mut [P],
     frame: u32,
-    grain: usize,
     join: &J,
 ) {
     if m == 0 {
         return;
     }
-    if pairs.len() <= grain.max(1) {
+    let grain = pairs.len().div_ceil(16).max(64);
+    split(cfg, samples, m, pairs, 0, frame, grain, join);
+}
+
+/// [`update_block`] on the chunk `pairs` from pair number `first`.
+#[allow(clippy::too_many_arguments)]
+fn split<P: Pair, J: crate::gmm::Join + Sync>(
+    cfg: &RangeConfig<P::Q>,
+    samples: &[MarkerSample],
+    m: usize,
+    pairs: &mut [P],
+    first: usize,
+    frame: u32,
+    grain: usize,
+    join: &J,
+) {
+    if pairs.len() <= grain {
         for (f, samples) in samples.chunks_exact(m).enumerate() {
             update_pairs(cfg, samples, pairs, first, frame.wrapping_add(f as u32));
         }
@@ -234,19 +303,25 @@ pub fn update_block<J: crate::gmm::Join + Sync>(
     let mid = pairs.len() / 2;
     let (a, b) = pairs.split_at_mut(mid);
     join.join(
-        || update_block(cfg, samples, m, a, first, frame, grain, join),
-        || update_block(cfg, samples, m, b, first + mid, frame, grain, join),
+        || split(cfg, samples, m, a, first, frame, grain, join),
+        || split(cfg, samples, m, b, first + mid, frame, grain, join),
     );
 }
 
 /// One pair's update from its two markers' samples.
 #[inline(always)]
-fn pair_step(cfg: &RangeConfig, state: &mut PairState, sa: &MarkerSample, sb: &MarkerSample) {
+fn pair_step<P: Pair>(
+    cfg: &RangeConfig<P::Q>,
+    state: &mut P,
+    sa: &MarkerSample,
+    sb: &MarkerSample,
+) {
+    let (e, c) = state.measures();
     if sa.present && sb.present {
-        state.e.push(&cfg.e, distance_of(sa, sb));
+        e.push(&cfg.e, distance_of(sa, sb));
     }
     if sa.moving && sb.moving {
-        state.c.push(&cfg.c, cosine_of(sa, sb));
+        c.push(&cfg.c, cosine_of(sa, sb));
     }
 }
 
@@ -298,10 +373,11 @@ pub fn range_of(lo_hi: Option<(f32, f32)>, count: u32, min_common: u32) -> f32 {
 }
 
 /// Final ranges of one pair's streaming state.
-pub fn finish_pair(cfg: &RangeConfig, s: &PairState) -> PairRanges {
+pub fn finish_pair<P: Pair>(cfg: &RangeConfig<P::Q>, s: &P) -> PairRanges {
+    let (e, c) = s.read();
     PairRanges {
-        e: range_of(s.e.estimate(&cfg.e), s.e.count(), cfg.min_common),
-        c: range_of(s.c.estimate(&cfg.c), s.c.count(), cfg.min_common),
+        e: range_of(e.estimate(&cfg.e), e.count(), cfg.min_common),
+        c: range_of(c.estimate(&cfg.c), c.count(), cfg.min_common),
     }
 }
 

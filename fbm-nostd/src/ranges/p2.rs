@@ -153,7 +153,7 @@ pub(super) fn step_height(n: [f32; 3], h: [f32; 3], d: f32) -> f32 {
 
 /// One in the 32.32 fixed point of knot positions. Positions are integer arithmetic: exact,
 /// and free of float-to-integer conversions, which cost more than the rest of a step.
-const ONE: u64 = 1 << 32;
+pub(super) const ONE: u64 = 1 << 32;
 
 /// A quantile level as a 0.32 fixed-point fraction.
 fn fixed(q: f32) -> u64 {
@@ -166,7 +166,7 @@ fn want(q: u64, count: u32) -> u64 {
 }
 
 /// A 32.32 position rounded to the nearest rank.
-fn nearest(position: u64) -> u32 {
+pub(super) fn nearest(position: u64) -> u32 {
     ((position + ONE / 2) >> 32) as u32
 }
 
@@ -551,7 +551,8 @@ impl<const N: usize> Knots<N> {
 }
 
 /// The previous range estimator's pair state (two [`DualQuantile`]s, 112 bytes): the
-/// baseline that `fbm bench-ranges` and the accuracy study measure [`super::Tails`] against.
+/// baseline that `fbm bench` and the accuracy study measure [`super::Tails`] against, through
+/// the same loops ([`super::update_pairs`], [`super::finish_pair`]).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct BaselinePair {
     /// Percentiles of D^E.
@@ -560,53 +561,30 @@ pub struct BaselinePair {
     pub c: DualQuantile,
 }
 
-/// Constants of the baseline estimator for both measures.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct BaselineConfig {
-    /// R^E.
-    pub e: QuantileConfig,
-    /// R^C.
-    pub c: QuantileConfig,
-    /// Fewest samples for a finite range.
-    pub min_common: u32,
-    /// Each pair takes every `stride`-th frame.
-    pub stride: u32,
-}
-
-impl BaselineConfig {
-    /// Derives the constants from the parameters.
-    pub fn new(p: &crate::params::Params) -> Self {
-        Self {
-            e: QuantileConfig::new(p.levels_e),
-            c: QuantileConfig::new(p.levels_c),
-            min_common: p.min_common,
-            stride: p.stride.max(1) as u32,
-        }
+impl super::Quantiles for DualQuantile {
+    type Config = QuantileConfig;
+    fn push(&mut self, cfg: &QuantileConfig, x: f32) {
+        DualQuantile::push(self, cfg, x)
+    }
+    fn estimate(&self, cfg: &QuantileConfig) -> Option<(f32, f32)> {
+        DualQuantile::estimate(self, cfg)
+    }
+    fn count(&self) -> u32 {
+        DualQuantile::count(self)
     }
 }
 
-/// [`super::update_pairs`] with the baseline estimator.
-pub fn update_pairs(
-    cfg: &BaselineConfig,
-    samples: &[super::MarkerSample],
-    pairs: &mut [BaselinePair],
-    first: usize,
-    frame: u32,
-) {
-    super::walk(samples, pairs, first, frame, cfg.stride, |state, sa, sb| {
-        if let Some(d) = super::distance(sa, sb) {
-            state.e.push(&cfg.e, d);
-        }
-        if let Some(d) = super::cosine(sa, sb) {
-            state.c.push(&cfg.c, d);
-        }
-    });
+impl super::Pair for BaselinePair {
+    type Q = DualQuantile;
+    fn measures(&mut self) -> (&mut DualQuantile, &mut DualQuantile) {
+        (&mut self.e, &mut self.c)
+    }
+    fn read(&self) -> (&DualQuantile, &DualQuantile) {
+        (&self.e, &self.c)
+    }
 }
 
-/// [`super::finish_pair`] with the baseline estimator.
-pub fn finish_pair(cfg: &BaselineConfig, s: &BaselinePair) -> super::PairRanges {
-    super::PairRanges {
-        e: super::range_of(s.e.estimate(&cfg.e), s.e.count(), cfg.min_common),
-        c: super::range_of(s.c.estimate(&cfg.c), s.c.count(), cfg.min_common),
-    }
+/// The range stage's constants for the baseline estimator.
+pub fn baseline_config(p: &crate::params::Params) -> super::RangeConfig<DualQuantile> {
+    super::RangeConfig::with(p, QuantileConfig::new)
 }

@@ -41,7 +41,7 @@
 //! stepped on every sample) is kept as the benchmark baseline.
 
 use super::held::{self, f32_at, set_f32};
-use super::p2::percentile_type7;
+use super::p2::{nearest, percentile_type7, ONE};
 use crate::params::Levels;
 
 /// Samples held in each tail during the first two phases.
@@ -71,9 +71,6 @@ const _: () = assert!(L_OFF + 2 * SIDE <= BYTES);
 /// Knot levels of each tail as multiples of its level p (see the module documentation).
 const KNOTS_AT: [f32; SIDE] = [0.5, 1.0, 1.5, 3.0];
 
-/// One in the 32.32 fixed point of knot positions (exact integer arithmetic).
-const ONE: u64 = 1 << 32;
-
 /// A level (below 1) as a 0.32 fixed-point fraction.
 fn fixed(q: f32) -> u32 {
     (q.clamp(0.0, 0.5) * 4_294_967_296.0) as u32
@@ -101,11 +98,6 @@ fn greater(a: f32, b: f32) -> f32 {
     } else {
         a
     }
-}
-
-/// A 32.32 position rounded to the nearest rank.
-fn nearest(position: u64) -> u32 {
-    ((position + ONE / 2) >> 32) as u32
 }
 
 /// Per-measure constants derived once from the percentile levels.
@@ -376,8 +368,7 @@ impl Tails {
         let (q, at) = (tail.levels(cfg), tail.at());
         let mut n = [0u32; 3];
         for i in 0..2 {
-            let d = self.b[H_OFF + 2 * at + i] as i8 as i32;
-            let r = (nearest(want(q[2 + i], base)) as i32 + d).max(i as i32 + 2);
+            let r = rank(q[2 + i], base, self.b[H_OFF + 2 * at + i]).max(i as i32 + 2);
             n[i + 1] = (r as u32).max(n[i] + 1);
         }
         n[0] = (n[1] - 1).min(T as u32);
@@ -488,8 +479,7 @@ impl Tails {
         let k = |i: usize| sign * f32_at(&self.b, L_KNOT + 12 * at + 4 * i);
         let mut n = [1u32; SIDE + 1];
         for i in 0..SIDE {
-            let d = self.b[L_OFF + SIDE * at + i] as i8 as i32;
-            let r = (nearest(want(q[i], base)) as i32 + d).max(n[i] as i32 + 1);
+            let r = rank(q[i], base, self.b[L_OFF + SIDE * at + i]).max(n[i] as i32 + 1);
             n[i + 1] = r as u32;
         }
         Side {
@@ -529,7 +519,7 @@ impl Tails {
     fn far(&self, cfg: &QuantileConfig, tail: Tail, off: usize, count: u32) -> (f32, f32) {
         let o = tail.other();
         let q = o.levels(cfg)[SIDE - 1];
-        let r = nearest(want(q, o.base(count))).wrapping_add(self.b[off] as i8 as u32);
+        let r = rank(q, o.base(count), self.b[off]) as u32;
         ((self.count + 1).wrapping_sub(r) as f32, -self.hot(o))
     }
 
@@ -547,6 +537,11 @@ impl Tails {
             Tail::Upper => self.hi = -v,
         }
     }
+}
+
+/// The rank stored as offset byte `d` from the desired rank of level `q` at `base`.
+fn rank(q: u32, base: u32, d: u8) -> i32 {
+    nearest(want(q, base)) as i32 + d as i8 as i32
 }
 
 /// The byte offset of rank `n` from the desired rank of level `q` at `base`.

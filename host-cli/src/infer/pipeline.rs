@@ -87,57 +87,36 @@ pub fn streaming_ranges_with(
     bar: &ProgressBar,
 ) -> Vec<PairRanges> {
     let cfg = RangeConfig::new(p);
-    let table = stream_table(
-        samples,
-        m,
-        PairState::EMPTY,
-        bar,
-        |frame, part, first, f| ranges::update_pairs(&cfg, frame, part, first, f),
-    );
+    let table = stream_table(samples, m, PairState::EMPTY, &cfg, bar);
     table.iter().map(|s| ranges::finish_pair(&cfg, s)).collect()
 }
 
-/// [`streaming_ranges`] with the previous estimator ([`ranges::p2`]): the baseline of the
-/// benchmarks and the accuracy study.
+/// [`streaming_ranges`] with the previous estimator ([`ranges::p2`]) through the same loops:
+/// the baseline of the benchmarks and the accuracy study.
 pub fn baseline_ranges(samples: &[MarkerSample], m: usize, p: &Params) -> Vec<PairRanges> {
-    let cfg = ranges::p2::BaselineConfig::new(p);
+    let cfg = ranges::p2::baseline_config(p);
     let empty = ranges::p2::BaselinePair::default();
-    let table = stream_table(
-        samples,
-        m,
-        empty,
-        &ProgressBar::hidden(),
-        |frame, part, first, f| ranges::p2::update_pairs(&cfg, frame, part, first, f),
-    );
-    table
-        .iter()
-        .map(|s| ranges::p2::finish_pair(&cfg, s))
-        .collect()
+    let table = stream_table(samples, m, empty, &cfg, &ProgressBar::hidden());
+    table.iter().map(|s| ranges::finish_pair(&cfg, s)).collect()
 }
 
-/// A pair table of `empty` states fed every frame of `samples`, split in chunks over the
-/// threads (each chunk takes the frames in order: bit-identical to one table fed whole).
-fn stream_table<S: Copy + Send>(
+/// A pair table of `empty` states fed every frame of `samples`, [`TABLE_BLOCK`] frames at a
+/// time, the table split over the threads as `fbm replay` does (bit-identical to one
+/// table fed frame by frame).
+fn stream_table<P: ranges::Pair>(
     samples: &[MarkerSample],
     m: usize,
-    empty: S,
+    empty: P,
+    cfg: &RangeConfig<P::Q>,
     bar: &ProgressBar,
-    update: impl Fn(&[MarkerSample], &mut [S], usize, u32) + Sync,
-) -> Vec<S> {
+) -> Vec<P> {
     let mut table = vec![empty; pairs(m)];
-    let chunk = pairs(m).div_ceil(rayon::current_num_threads() * 4).max(1);
     bar.set_length((pairs(m) * samples.len() / m.max(1)) as u64);
-    table
-        .par_chunks_mut(chunk)
-        .enumerate()
-        .for_each(|(c, part)| {
-            for (f, frame) in samples.chunks_exact(m).enumerate() {
-                update(frame, part, c * chunk, f as u32);
-                if f % 256 == 255 {
-                    bar.inc(256 * part.len() as u64);
-                }
-            }
-        });
+    for (b, block) in samples.chunks(TABLE_BLOCK * m.max(1)).enumerate() {
+        let frame = (b * TABLE_BLOCK) as u32;
+        ranges::update_block(cfg, block, m, &mut table, frame, &Threads);
+        bar.inc((block.len() / m.max(1) * pairs(m)) as u64);
+    }
     table
 }
 
@@ -285,6 +264,10 @@ pub fn infer_with(
     )?);
     Ok(Outcome { model, ranges })
 }
+
+/// Frames of samples already in memory each split of the table takes at a time (fewer
+/// splits than a replay's blocks; the progress bar moves once a block).
+const TABLE_BLOCK: usize = 4096;
 
 /// Frames the host replay hands the engine at a time (256 frames of 64 markers are 2 MB of
 /// samples).
