@@ -13,6 +13,7 @@ use fbm::formats::stream::Streamed;
 use fbm::infer::document::{document, document_fitted};
 use fbm::infer::joints::{self, Nearest};
 use fbm::infer::pipeline;
+use fbm::infer::run::shown;
 use fbm::infer::settings::{Mode, Settings};
 use fbm::report::tree::tree_text;
 use std::path::{Path, PathBuf};
@@ -182,15 +183,6 @@ fn read_json(path: &Path) -> Result<serde_json::Value> {
     serde_json::from_str(&text).with_context(|| format!("{}: not JSON", path.display()))
 }
 
-/// The files as a message names them.
-fn shown<P: AsRef<Path>>(files: &[P]) -> String {
-    let names: Vec<String> = files
-        .iter()
-        .map(|f| f.as_ref().display().to_string())
-        .collect();
-    names.join(" + ")
-}
-
 /// Runs inference in the settings' mode and returns the model document.
 pub(crate) fn infer<P: AsRef<Path>>(
     files: &[P],
@@ -198,14 +190,7 @@ pub(crate) fn infer<P: AsRef<Path>>(
     settings: &Settings,
     quiet: bool,
 ) -> Result<Inferred> {
-    let p = settings.params(rec)?;
-    let bar = progress(quiet, "ranges");
-    let out = pipeline::infer_with(rec, &p, settings.mode, &bar)
-        .with_context(|| format!("{}: inference failed", shown(files)))?;
-    Ok(Inferred {
-        model: document(files, &out.model, rec, &p, settings.mode),
-        ranges: out.ranges,
-    })
+    fbm::infer::run::infer(files, rec, settings, &progress(quiet, "ranges"))
 }
 
 /// Replays the recording through the engine, as a device: the model a device must equal.

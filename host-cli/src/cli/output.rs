@@ -4,9 +4,7 @@
 use anyhow::{bail, Result};
 use fbm::formats::recording::Recording;
 use fbm::formats::write_atomic;
-use fbm::infer::document::ModelJson;
 use fbm::report::picture;
-use fbm_nostd::ranges::PairRanges;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
 
@@ -40,12 +38,7 @@ pub(crate) fn emit(text: &str) {
     let _ = std::io::stdout().lock().write_all(text.as_bytes());
 }
 
-/// Pretty JSON with a final newline, as every model file is written.
-pub(crate) fn json_bytes<T: serde::Serialize>(v: &T) -> Result<Vec<u8>> {
-    let mut b = serde_json::to_vec_pretty(v)?;
-    b.push(b'\n');
-    Ok(b)
-}
+pub(crate) use fbm::infer::run::{json_bytes, Inferred};
 
 /// What a picture path asks for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -77,12 +70,6 @@ pub(crate) fn parse_picture(s: &str) -> Result<PicturePath, String> {
         }
     };
     Ok(PicturePath { path, kind })
-}
-
-/// A model document and the ranges it was built on.
-pub(crate) struct Inferred {
-    pub(crate) model: ModelJson,
-    pub(crate) ranges: Vec<PairRanges>,
 }
 
 /// Writes the picture `p` of a model.

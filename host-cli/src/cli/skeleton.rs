@@ -7,7 +7,6 @@ use anyhow::{bail, Result};
 use clap::{Args, ValueEnum};
 use fbm::formats::{trc, write_atomic};
 use fbm::infer::export;
-use fbm::infer::joints::{self, method_name};
 use fbm::infer::settings::parse_axis;
 use fbm_nostd::skeleton::Method;
 use std::path::PathBuf;
@@ -59,15 +58,13 @@ impl SkeletonArgs {
             JointMethod::Sphere => Method::Sphere,
             JointMethod::Score => Method::Score,
         };
-        let mut sk = joints::fit(&model, &rec, method)?;
         let file_name = self
             .input
             .file
             .file_name()
             .and_then(|n| n.to_str())
             .unwrap_or("recording");
-        let mut out = export::document(&model, &rec, &sk, file_name);
-        out.method = method_name(method).into();
+        let (out, mut sk) = export::skeleton(&model, &rec, method, file_name)?;
         if let Some(o) = &self.output {
             write_output(o, &json_bytes(&out)?)?;
         }

@@ -116,6 +116,20 @@ pub fn document(
     }
 }
 
+/// Joint centres of `model` on `rec` by `method`: the document `fbm skeleton -o` writes
+/// (named by `source`) and the fitted skeleton, to play the recording through.
+pub fn skeleton(
+    model: &HostModel,
+    rec: &Recording,
+    method: fbm_nostd::skeleton::Method,
+    source: &str,
+) -> anyhow::Result<(SkeletonJson, Box<HostSkeleton>)> {
+    let sk = joints::fit(model, rec, method)?;
+    let mut out = document(model, rec, &sk, source);
+    out.method = joints::method_name(method).into();
+    Ok((out, sk))
+}
+
 /// Per frame, every segment's joint position (`None` for the root, where the parent has no
 /// frame, or for a joint without a centre) and its rotation from the steady pose.
 pub struct Motion {

@@ -8,5 +8,6 @@ pub mod export;
 pub mod joints;
 pub mod method;
 pub mod pipeline;
+pub mod run;
 pub mod settings;
 pub mod smooth;

@@ -25,3 +25,30 @@ pub fn tmp(name: &str) -> PathBuf {
     std::fs::create_dir_all(&d).unwrap();
     d.join(name)
 }
+
+/// Whether a tool the test needs is there; without it the test is skipped with a notice,
+/// except under CI (`CI` set), where `.ci/run` installs it and a skip would hide a failure.
+pub fn tool_or_skip(found: bool, notice: &str) -> bool {
+    if found {
+        return true;
+    }
+    assert!(
+        std::env::var_os("CI").is_none(),
+        "under CI this test must run: {notice}"
+    );
+    eprintln!("NOTICE: {notice}; test skipped");
+    false
+}
+
+/// Whether `program args…` runs and exits 0.
+pub fn runs(program: &str, args: &[&str]) -> bool {
+    Command::new(program)
+        .args(args)
+        .output()
+        .is_ok_and(|o| o.status.success())
+}
+
+/// The repository's root folder.
+pub fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}

@@ -1,0 +1,477 @@
+//! `fbm._core`: the Python face of the `fbm` library. Recordings cross as NumPy arrays
+//! (`float32`, frames × markers × 3, NaN where missing); models cross as the same
+//! `fbm-model/1` document the command writes, byte for byte. The work runs with the GIL
+//! released. `python/fbm/__init__.py` re-exports it; `_core.pyi` types it.
+
+mod convert;
+mod params;
+
+use convert::{points_array, recording_from_array, signed_axis};
+use fbm::formats::recording::Recording as HostRecording;
+use fbm::formats::Input;
+use fbm::infer::run::{self, json_bytes};
+use fbm::infer::{document::ModelJson, export, joints, smooth as host_smooth};
+use fbm::report::tree::tree_text;
+use indicatif::ProgressBar;
+use numpy::{PyArray3, PyUntypedArrayMethods};
+use pyo3::exceptions::{PyException, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+use std::path::PathBuf;
+
+pyo3::create_exception!(
+    _core,
+    FbmError,
+    PyException,
+    "An error fbm reports: the file, what is wrong and what to do (the command's message)."
+);
+
+/// The command's message of an error: its whole chain, as `fbm` prints it after `error: `.
+fn fbm_error(e: anyhow::Error) -> PyErr {
+    FbmError::new_err(format!("{e:#}"))
+}
+
+/// A recording: labels, rate and the points, with what the reader noticed.
+#[pyclass(module = "fbm", frozen)]
+struct Recording {
+    /// What the reader found besides the samples (the samples themselves are `points`).
+    meta: HostRecording,
+    /// Name used as the model's source.
+    #[pyo3(get)]
+    name: String,
+    /// frames × markers × 3, float32, mm, NaN where missing.
+    #[pyo3(get)]
+    points: Py<PyArray3<f32>>,
+}
+
+#[pymethods]
+impl Recording {
+    /// A recording of `points` (frames × markers × 3, mm, NaN where missing).
+    #[new]
+    #[pyo3(signature = (points, labels, rate, *, convention_up = "+z", name = "recording"))]
+    fn new(
+        py: Python<'_>,
+        points: &Bound<'_, PyAny>,
+        labels: Vec<String>,
+        rate: f32,
+        convention_up: &str,
+        name: &str,
+    ) -> PyResult<Self> {
+        let up = signed_axis(convention_up)?;
+        let rec = recording_from_array(points, labels, rate, up)?;
+        Ok(Self::from_host(py, rec, name.to_string()))
+    }
+
+    /// Marker labels, one per column of `points`.
+    #[getter]
+    fn labels(&self) -> Vec<String> {
+        self.meta.labels.clone()
+    }
+
+    /// Frame rate in Hz.
+    #[getter]
+    fn rate(&self) -> f32 {
+        self.meta.rate
+    }
+
+    /// Units the file declared (points are always in mm).
+    #[getter]
+    fn units(&self) -> String {
+        self.meta.units.clone()
+    }
+
+    /// The file's number of its first frame.
+    #[getter]
+    fn first_frame(&self) -> u32 {
+        self.meta.first_frame
+    }
+
+    /// What the reader found damaged but read past, one sentence each.
+    #[getter]
+    fn warnings(&self) -> Vec<String> {
+        self.meta.warnings.clone()
+    }
+
+    /// Channels that are not markers and were left out, as (label, reason).
+    #[getter]
+    fn dropped(&self) -> Vec<(String, String)> {
+        self.meta.dropped.clone()
+    }
+
+    /// The up axis of the file format's convention (`+y` for TRC, `+z` for C3D).
+    #[getter]
+    fn convention_up(&self) -> String {
+        fbm::infer::settings::axis_name(self.meta.convention_up)
+    }
+
+    fn __len__(&self) -> usize {
+        self.frames()
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "<fbm.Recording {}: {} frames × {} markers at {} Hz>",
+            self.name,
+            self.frames(),
+            self.meta.labels.len(),
+            self.meta.rate
+        )
+    }
+}
+
+impl Recording {
+    /// Hands `rec`'s samples to NumPy (moved, not copied) and keeps the rest.
+    fn from_host(py: Python<'_>, mut rec: HostRecording, name: String) -> Self {
+        let samples = std::mem::take(&mut rec.samples);
+        let points = points_array(py, &samples, rec.labels.len());
+        Recording {
+            meta: rec,
+            name,
+            points,
+        }
+    }
+
+    fn frames(&self) -> usize {
+        Python::attach(|py| self.points.bind(py).shape()[0])
+    }
+
+    /// The host recording: the metadata with the samples read back from `points`.
+    fn to_host(&self, py: Python<'_>) -> PyResult<HostRecording> {
+        let data = recording_from_array(
+            self.points.bind(py).as_any(),
+            self.meta.labels.clone(),
+            self.meta.rate,
+            self.meta.convention_up,
+        )?;
+        Ok(HostRecording {
+            samples: data.samples,
+            ..self.meta.clone()
+        })
+    }
+}
+
+/// An inferred model: the `fbm-model/1` document.
+#[pyclass(module = "fbm", frozen)]
+struct Model {
+    doc: ModelJson,
+    json: String,
+}
+
+#[pymethods]
+impl Model {
+    /// A model from its `fbm-model/1` JSON text (as `fbm infer -o` writes it).
+    #[staticmethod]
+    fn from_json(text: &str) -> PyResult<Self> {
+        let doc: ModelJson = serde_json::from_str(text).map_err(|e| {
+            PyValueError::new_err(format!(
+                "not an fbm-model/1 JSON document ({e}); write one with fbm infer -o"
+            ))
+        })?;
+        Model::new(doc)
+    }
+
+    /// Each segment's marker labels, in segment order (0 = the top of the body).
+    #[getter]
+    fn segments(&self) -> Vec<Vec<String>> {
+        self.doc
+            .segments
+            .iter()
+            .map(|s| s.markers.clone())
+            .collect()
+    }
+
+    /// Each segment's parent segment id (`None` for the root).
+    #[getter]
+    fn parents(&self) -> Vec<Option<u16>> {
+        self.doc.segments.iter().map(|s| s.parent).collect()
+    }
+
+    /// The root segment's id.
+    #[getter]
+    fn root(&self) -> Option<u16> {
+        self.doc
+            .segments
+            .iter()
+            .position(|s| s.parent.is_none())
+            .map(|i| i as u16)
+    }
+
+    /// Labels of every marker of the recording, in file order.
+    #[getter]
+    fn markers(&self) -> Vec<String> {
+        self.doc.markers.clone()
+    }
+
+    /// The warnings the model carries, one sentence each.
+    #[getter]
+    fn warnings(&self) -> Vec<String> {
+        self.doc.warnings.clone()
+    }
+
+    /// The thresholds T_R and T_C in mm.
+    #[getter]
+    fn thresholds(&self) -> (f32, f32) {
+        (self.doc.thresholds.range_e, self.doc.thresholds.range_c)
+    }
+
+    /// The `fbm-model/1` JSON, byte for byte what `fbm infer -o` writes.
+    fn to_json(&self) -> String {
+        self.json.clone()
+    }
+
+    /// The document as Python dicts and lists (`json.loads(model.to_json())`).
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        py.import("json")?.call_method1("loads", (&self.json,))
+    }
+
+    /// The tree as text, segments indented under their parents (what `fbm infer` prints).
+    fn tree(&self) -> String {
+        tree_text(&self.doc)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "<fbm.Model of {}: {} segments, {} markers>",
+            self.doc.source.file,
+            self.doc.segments.len(),
+            self.doc.markers.len()
+        )
+    }
+}
+
+impl Model {
+    fn new(doc: ModelJson) -> PyResult<Self> {
+        let bytes = json_bytes(&doc).map_err(fbm_error)?;
+        let json = String::from_utf8(bytes).map_err(|e| FbmError::new_err(e.to_string()))?;
+        Ok(Model { doc, json })
+    }
+}
+
+/// Reads a recording (.c3d, .trc, .csv/.tsv) as `fbm infer` does.
+#[pyfunction]
+#[pyo3(signature = (path, *, markers = None, exclude = None, frames = None, strict = false, keep_spikes = false))]
+fn read(
+    py: Python<'_>,
+    path: PathBuf,
+    markers: Option<Vec<String>>,
+    exclude: Option<Vec<String>>,
+    frames: Option<(usize, usize)>,
+    strict: bool,
+    keep_spikes: bool,
+) -> PyResult<Recording> {
+    let input = Input {
+        selection: fbm::formats::recording::Selection {
+            markers: markers.unwrap_or_default(),
+            exclude: exclude.unwrap_or_default(),
+            frames,
+        },
+        strict,
+        keep_spikes,
+    };
+    let rec = py
+        .detach(|| input.load_with(&path, &ProgressBar::hidden()))
+        .map_err(fbm_error)?;
+    Ok(Recording::from_host(py, rec, file_name(&path)))
+}
+
+/// The file name a model names its source by.
+fn file_name(path: &std::path::Path) -> String {
+    path.file_name()
+        .and_then(|n| n.to_str())
+        .unwrap_or("recording")
+        .to_string()
+}
+
+/// Infers the model of `points` (or of a `Recording`).
+#[pyfunction]
+#[pyo3(signature = (points, labels = None, rate = None, *, convention_up = "+z", name = "recording", **params))]
+fn infer(
+    py: Python<'_>,
+    points: &Bound<'_, PyAny>,
+    labels: Option<Vec<String>>,
+    rate: Option<f32>,
+    convention_up: &str,
+    name: &str,
+    params: Option<&Bound<'_, PyDict>>,
+) -> PyResult<Model> {
+    let (rec, name) = host_recording(py, points, labels, rate, convention_up, name)?;
+    let settings = params::settings(params)?;
+    let got = py
+        .detach(|| run::infer(&[&name], &rec, &settings, &ProgressBar::hidden()))
+        .map_err(fbm_error)?;
+    Model::new(got.model)
+}
+
+/// The host recording of `infer`'s or `skeleton`'s first arguments, and its name.
+fn host_recording(
+    py: Python<'_>,
+    points: &Bound<'_, PyAny>,
+    labels: Option<Vec<String>>,
+    rate: Option<f32>,
+    convention_up: &str,
+    name: &str,
+) -> PyResult<(HostRecording, String)> {
+    if let Ok(r) = points.cast::<Recording>() {
+        if labels.is_some() || rate.is_some() {
+            return Err(PyValueError::new_err(
+                "a Recording carries its own labels and rate: pass it alone",
+            ));
+        }
+        let r = r.get();
+        return Ok((r.to_host(py)?, r.name.clone()));
+    }
+    let (Some(labels), Some(rate)) = (labels, rate) else {
+        return Err(PyValueError::new_err(
+            "give labels and rate with a points array: infer(points, labels, rate)",
+        ));
+    };
+    let rec = recording_from_array(points, labels, rate, signed_axis(convention_up)?)?;
+    Ok((rec, name.to_string()))
+}
+
+/// Infers the model of one recording file, or of several of one subject pooled.
+#[pyfunction]
+#[pyo3(signature = (path, *more, **params))]
+fn infer_file(
+    py: Python<'_>,
+    path: PathBuf,
+    more: Vec<PathBuf>,
+    params: Option<&Bound<'_, PyDict>>,
+) -> PyResult<Model> {
+    let settings = params::settings(params)?;
+    let files: Vec<PathBuf> = std::iter::once(path).chain(more).collect();
+    let got = py
+        .detach(|| {
+            let bar = ProgressBar::hidden();
+            let recs = files
+                .iter()
+                .map(|f| {
+                    Ok((
+                        f.display().to_string(),
+                        Input::default().load_with(f, &bar)?,
+                    ))
+                })
+                .collect::<anyhow::Result<Vec<_>>>()?;
+            let rec = fbm::formats::pool::pool(recs)?;
+            run::infer(&files, &rec, &settings, &bar)
+        })
+        .map_err(fbm_error)?;
+    Model::new(got.model)
+}
+
+/// The model given, or the default one inferred now.
+fn model_or_default(
+    py: Python<'_>,
+    rec: &HostRecording,
+    name: &str,
+    model: Option<&Model>,
+) -> PyResult<ModelJson> {
+    match model {
+        Some(m) => Ok(m.doc.clone()),
+        None => py
+            .detach(|| run::infer(&[name], rec, &Default::default(), &ProgressBar::hidden()))
+            .map(|got| got.model)
+            .map_err(fbm_error),
+    }
+}
+
+/// Joint centres of a model's tree on a recording: the document `fbm skeleton -o` writes,
+/// and every joint's trajectory.
+#[pyfunction]
+#[pyo3(signature = (recording, model = None, *, method = "score"))]
+fn skeleton<'py>(
+    py: Python<'py>,
+    recording: &Bound<'py, Recording>,
+    model: Option<&Bound<'py, Model>>,
+    method: &str,
+) -> PyResult<Bound<'py, PyDict>> {
+    let method = match method {
+        "score" => fbm_nostd::skeleton::Method::Score,
+        "sphere" => fbm_nostd::skeleton::Method::Sphere,
+        m => {
+            return Err(PyValueError::new_err(format!(
+                "unknown joint method `{m}`; use \"score\" or \"sphere\""
+            )))
+        }
+    };
+    let r = recording.get();
+    let rec = r.to_host(py)?;
+    let doc = model_or_default(py, &rec, &r.name, model.map(|m| m.get()))?;
+    let name = r.name.clone();
+    let (json, joints_rec) = py
+        .detach(|| -> anyhow::Result<_> {
+            let core = joints::model_from_json(&doc, &rec, &name)?;
+            let (out, mut sk) = export::skeleton(&core, &rec, method, &name)?;
+            let motion = export::play(&core, &rec, &mut sk)?;
+            let joints_rec = export::joint_recording(&core, &rec, &motion, false);
+            Ok((String::from_utf8(json_bytes(&out)?)?, joints_rec))
+        })
+        .map_err(fbm_error)?;
+    let out = PyDict::new(py);
+    out.set_item(
+        "document",
+        py.import("json")?.call_method1("loads", (&json,))?,
+    )?;
+    out.set_item("json", json)?;
+    out.set_item("labels", PyList::new(py, &joints_rec.labels)?)?;
+    let points = points_array(py, &joints_rec.samples, joints_rec.labels.len());
+    out.set_item("trajectories", points)?;
+    Ok(out)
+}
+
+/// Low-passes every marker at a cut-off set by how rigidly it rides its segment (as
+/// `fbm smooth`); returns the smoothed recording and the per-marker report.
+#[pyfunction]
+#[pyo3(signature = (recording, model = None, *, cutoff_min = None, cutoff_max = None, causal = false))]
+fn smooth<'py>(
+    py: Python<'py>,
+    recording: &Bound<'py, Recording>,
+    model: Option<&Bound<'py, Model>>,
+    cutoff_min: Option<f32>,
+    cutoff_max: Option<f32>,
+    causal: bool,
+) -> PyResult<(Recording, Bound<'py, PyAny>)> {
+    let d = fbm_nostd::filter::Cutoffs::DEFAULT;
+    let c = fbm_nostd::filter::Cutoffs {
+        min: cutoff_min.unwrap_or(d.min),
+        max: cutoff_max.unwrap_or(d.max),
+    };
+    let r = recording.get();
+    let mut rec = r.to_host(py)?;
+    let doc = model_or_default(py, &rec, &r.name, model.map(|m| m.get()))?;
+    let name = r.name.clone();
+    let report = py
+        .detach(|| -> anyhow::Result<_> {
+            let core = joints::model_from_json(&doc, &rec, &name)?;
+            let report = host_smooth::smooth(&core, &mut rec, c, causal)?;
+            Ok(String::from_utf8(json_bytes(&report)?)?)
+        })
+        .map_err(fbm_error)?;
+    let report = py.import("json")?.call_method1("loads", (&report,))?;
+    Ok((Recording::from_host(py, rec, r.name.clone()), report))
+}
+
+/// The names of the parameters `infer` takes, with their default values (the model's
+/// `params` block).
+#[pyfunction]
+fn default_params<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+    let json = serde_json::to_string(&fbm::infer::settings::Settings::default())
+        .map_err(|e| FbmError::new_err(e.to_string()))?;
+    py.import("json")?.call_method1("loads", (json,))
+}
+
+/// The module.
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("FbmError", m.py().get_type::<FbmError>())?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add_class::<Recording>()?;
+    m.add_class::<Model>()?;
+    m.add_function(wrap_pyfunction!(read, m)?)?;
+    m.add_function(wrap_pyfunction!(infer, m)?)?;
+    m.add_function(wrap_pyfunction!(infer_file, m)?)?;
+    m.add_function(wrap_pyfunction!(skeleton, m)?)?;
+    m.add_function(wrap_pyfunction!(smooth, m)?)?;
+    m.add_function(wrap_pyfunction!(default_params, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,232 @@
+"""fbm from Python against the `fbm` command: the same models byte for byte on every fixture,
+NaN as missing, clear errors for arrays of the wrong shape or dtype, the GIL released.
+
+The command is $FBM_BIN (cargo test sets it; default: target/release/fbm), the fixtures are
+the repository's (fixtures/)."""
+
+import json
+import os
+import subprocess
+import sys
+import threading
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import fbm
+
+ROOT = Path(__file__).resolve().parents[2]
+FIXTURES = ROOT / "fixtures"
+FILES = ["human.trc", "quadruped.trc", "arm.trc", "quadruped.c3d", "quadruped.csv"]
+
+
+def cli(*args: str) -> str:
+    """stdout of the fbm command; fails the test with its stderr when it fails."""
+    exe = os.environ.get("FBM_BIN", str(ROOT / "target" / "release" / "fbm"))
+    out = subprocess.run([exe, "-q", *args], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    return out.stdout
+
+
+@pytest.mark.parametrize("name", FILES)
+def test_exact_model_equals_the_cli_and_the_golden_file(name):
+    path = FIXTURES / name
+    model = fbm.infer_file(path)
+    assert model.to_json() == cli("infer", str(path), "-o", "-")
+    assert model.to_json() == (FIXTURES / f"{name}.exact.json").read_text()
+
+
+@pytest.mark.parametrize("name", FILES)
+def test_streaming_model_equals_the_cli_and_the_replay(name):
+    path = FIXTURES / name
+    model = fbm.infer_file(path, mode="streaming")
+    assert model.to_json() == cli("infer", str(path), "--streaming", "-o", "-")
+    assert model.to_json() == (FIXTURES / f"{name}.streaming.json").read_text()
+
+
+@pytest.mark.parametrize("name", FILES)
+def test_arrays_of_a_read_recording_give_the_files_model(name):
+    rec = fbm.read(FIXTURES / name)
+    assert rec.points.dtype == np.float32
+    assert rec.points.shape == (len(rec), len(rec.labels), 3)
+    assert fbm.infer(rec).to_json() == fbm.infer_file(FIXTURES / name).to_json()
+
+
+def test_parameters_reach_the_model_as_the_flags_do():
+    path = FIXTURES / "human.trc"
+    got = fbm.infer_file(path, split_ratio=0, up="+y", method="fbm-threshold", s_r=1.5)
+    want = cli("infer", str(path), "--method", "fbm-threshold", "--up", "+y", "--s-r", "1.5", "-o", "-")
+    # --split-ratio conflicts with --method on the command line; in Python it overrides it.
+    doc = json.loads(want)
+    assert got.to_dict()["params"]["split_ratio"] == 0
+    assert got.to_dict()["params"]["s_r"] == doc["params"]["s_r"] == 1.5
+    assert got.segments == [s["markers"] for s in doc["segments"]]
+    assert fbm.default_params() == json.loads(fbm.infer_file(path).to_json())["params"]
+
+
+def test_paper_method_equals_the_cli():
+    path = FIXTURES / "quadruped.trc"
+    assert fbm.infer_file(path, method="paper").to_json() == cli("infer", str(path), "--paper", "-o", "-")
+
+
+def test_nan_is_missing_as_blank_cells_are_in_a_trc(tmp_path):
+    """A TRC with blank cells read by the command, and the same samples as NaN in an array,
+    give the same model."""
+    rec = fbm.read(FIXTURES / "arm.trc")
+    points = rec.points.copy()
+    rng = np.random.default_rng(5)
+    gaps = rng.random(points.shape[:2]) < 0.15
+    points[gaps] = np.nan
+    points[:, 3, :] = np.nan  # a marker never seen
+    lines = (FIXTURES / "arm.trc").read_text().splitlines()
+    header, rows = lines[:6], lines[6:]  # five header lines and a blank one
+    out = []
+    for f, row in enumerate(rows):
+        cells = row.split("\t")
+        for m in range(points.shape[1]):
+            if np.isnan(points[f, m, 0]):
+                cells[2 + 3 * m : 5 + 3 * m] = ["", "", ""]
+        out.append("\t".join(cells))
+    trc = tmp_path / "arm.trc"
+    trc.write_text("\n".join(header + out) + "\n")
+    from_file = json.loads(cli("infer", str(trc), "-o", "-"))
+    from_array = fbm.infer(points, rec.labels, rec.rate, convention_up="+y", name="arm.trc").to_dict()
+    assert from_array == from_file
+    assert {"marker": rec.labels[3], "reason": "never present"} in from_array["excluded"]
+    # A single NaN or inf coordinate makes the whole sample missing; float64 reads as float32.
+    one = points.copy()
+    one[gaps, 0:2] = 0.0
+    one[gaps, 2] = np.inf
+    assert fbm.infer(one.astype(np.float64), rec.labels, rec.rate, convention_up="+y", name="arm.trc").to_dict() == from_file
+
+
+@pytest.mark.parametrize(
+    "points, kind, words",
+    [
+        (np.zeros((10, 4, 3), dtype=np.int64), TypeError, "float32 or float64"),
+        (np.zeros((10, 4, 3), dtype=np.float16), TypeError, "astype(numpy.float32)"),
+        (np.zeros((10, 4), dtype=np.float32), ValueError, "(frames, markers, 3), not (10, 4)"),
+        (np.zeros((10, 12), dtype=np.float32), ValueError, "reshape(-1, 4, 3)"),
+        (np.zeros((4, 4, 10), dtype=np.float32), ValueError, "points[:3].transpose(2, 1, 0)"),
+        (np.zeros((10, 4, 2), dtype=np.float32), ValueError, "not (10, 4, 2)"),
+        ([[1.0, 2.0, 3.0]], TypeError, "must be a NumPy array"),
+    ],
+)
+def test_wrong_arrays_say_what_to_pass(points, kind, words):
+    with pytest.raises(kind) as e:
+        fbm.infer(points, ["A", "B", "C", "D"], 100.0)
+    assert words in str(e.value)
+
+
+def test_wrong_arguments_say_what_is_wrong():
+    rec = fbm.read(FIXTURES / "arm.trc")
+    with pytest.raises(ValueError, match="3 labels for 13 markers"):
+        fbm.infer(rec.points, rec.labels[:3], rec.rate)
+    with pytest.raises(ValueError, match="positive number"):
+        fbm.infer(rec.points, rec.labels, 0.0)
+    with pytest.raises(ValueError, match="give labels and rate"):
+        fbm.infer(rec.points)
+    with pytest.raises(TypeError, match="unknown parameter `t_x`"):
+        fbm.infer(rec, t_x=3)
+    with pytest.raises(ValueError, match="parameter `gmm_domain`: unknown variant `cubic`"):
+        fbm.infer(rec, gmm_domain="cubic")
+    with pytest.raises(ValueError, match="unknown method `best`"):
+        fbm.infer(rec, method="best")
+    with pytest.raises(ValueError):
+        fbm.infer(rec.points, rec.labels, rec.rate, convention_up="+w")
+
+
+def test_tool_errors_are_fbm_errors_with_the_commands_message(tmp_path):
+    missing = tmp_path / "walk.c3d"
+    with pytest.raises(fbm.FbmError) as e:
+        fbm.read(missing)
+    assert str(missing) in str(e.value)
+    bad = tmp_path / "bad.trc"
+    bad.write_text("not a trc\n")
+    out = subprocess.run(
+        [os.environ.get("FBM_BIN", str(ROOT / "target" / "release" / "fbm")), "-q", "infer", str(bad)],
+        capture_output=True,
+        text=True,
+    )
+    with pytest.raises(fbm.FbmError) as e:
+        fbm.infer_file(bad)
+    assert out.stderr.strip() == f"error: {e.value}"
+    # Inference errors too: a recording without motion is refused with the command's advice.
+    still = np.zeros((300, 5, 3), dtype=np.float32) + np.arange(5, dtype=np.float32)[None, :, None] * 100
+    with pytest.raises(fbm.FbmError, match="motion"):
+        fbm.infer(still, list("ABCDE"), 100.0)
+
+
+def test_the_gil_is_released_during_inference():
+    rec = fbm.read(FIXTURES / "human.trc")
+    done = threading.Event()
+    result = {}
+
+    def work():
+        result["model"] = fbm.infer(rec, mode="streaming")
+        done.set()
+
+    t = threading.Thread(target=work)
+    counted = 0
+    t.start()
+    while not done.is_set():
+        counted += 1
+    t.join()
+    assert result["model"].segments
+    # Python ran in this thread all along: held by the inference, the GIL would have let
+    # through at most a few switch intervals' worth of iterations.
+    assert counted > 10_000, counted
+
+
+def test_model_round_trips_through_json_and_reads_as_dicts():
+    model = fbm.infer_file(FIXTURES / "quadruped.trc")
+    again = fbm.Model.from_json(model.to_json())
+    assert again.to_json() == model.to_json()
+    d = model.to_dict()
+    assert d["format"] == "fbm-model/1"
+    assert model.segments == [s["markers"] for s in d["segments"]]
+    assert model.parents == [s["parent"] for s in d["segments"]]
+    assert model.parents[model.root] is None
+    assert model.tree() in cli("infer", str(FIXTURES / "quadruped.trc"))
+    with pytest.raises(ValueError, match="fbm-model/1"):
+        fbm.Model.from_json("{}")
+
+
+def test_skeleton_equals_the_cli(tmp_path):
+    path = FIXTURES / "human.trc"
+    rec = fbm.read(path)
+    sk = fbm.skeleton(rec, fbm.infer(rec))
+    assert sk["json"] == cli("skeleton", str(path), "-o", "-")
+    trc = tmp_path / "j.trc"
+    cli("skeleton", str(path), "--trc", str(trc))
+    joints = fbm.read(trc)
+    assert sk["labels"] == joints.labels
+    assert sk["trajectories"].shape == joints.points.shape
+    # The TRC is written with 3 decimals.
+    np.testing.assert_allclose(sk["trajectories"], joints.points, atol=6e-4, rtol=0, equal_nan=True)
+    with pytest.raises(ValueError, match="score"):
+        fbm.skeleton(rec, method="best")
+
+
+def test_smooth_equals_the_cli(tmp_path):
+    path = FIXTURES / "quadruped.trc"
+    rec = fbm.read(path)
+    smoothed, report = fbm.smooth(rec, cutoff_max=8.0)
+    out, rep = tmp_path / "s.trc", tmp_path / "s.json"
+    cli("smooth", str(path), "-o", str(out), "--report", str(rep), "--cutoff-max", "8")
+    assert report == json.loads(rep.read_text())
+    np.testing.assert_allclose(smoothed.points, fbm.read(out).points, atol=6e-4, rtol=0, equal_nan=True)
+    assert not np.allclose(smoothed.points, rec.points, equal_nan=True)
+
+
+def test_the_ezc3d_example_prints_the_files_tree():
+    pytest.importorskip("ezc3d")
+    path = FIXTURES / "quadruped.c3d"
+    example = ROOT / "fbm-py" / "examples" / "ezc3d_tree.py"
+    out = subprocess.run([sys.executable, str(example), str(path)], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    model = fbm.infer_file(path)
+    # ezc3d's arrays give the same segments and tree as fbm's own reader.
+    tree = model.tree().split("\n", 1)[1]
+    assert tree in out.stdout
