@@ -15,6 +15,7 @@ mod smooth;
 mod stream;
 mod sweep;
 mod synth;
+mod view;
 
 use anyhow::Result;
 use clap::{Parser, Subcommand};
@@ -65,6 +66,12 @@ enum Command {
     ///
     /// Example: fbm smooth walk.c3d -o walk.smooth.c3d --report walk.smooth.json
     Smooth(smooth::SmoothArgs),
+    /// Play a recording and its model in 3-D in a browser: one self-contained HTML file
+    /// (orbit, zoom, play, scrub; markers coloured by segment, hulls, the tree, labels on
+    /// hover).
+    ///
+    /// Example: fbm view walk.c3d -o walk.view.html
+    View(view::ViewArgs),
     /// Infer and compare with an expected model; exits non-zero and lists the differences.
     ///
     /// Example: fbm check fixtures/human.trc --expected fixtures/human.trc.exact.json
@@ -143,6 +150,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Skeleton(a) => a.run(quiet),
         Command::Smooth(a) => a.run(quiet),
         Command::Check(a) => a.run(quiet),
+        Command::View(a) => a.run(quiet),
         Command::Batch(a) => a.run(),
         Command::Bench(a) => a.run(),
         Command::Budget(a) => a.run(),

@@ -1,0 +1,84 @@
+//! `fbm view`: a recording and its model in a self-contained 3-D page (report/view.rs).
+
+use super::args::ModelInput;
+use super::output::{check_output, emit, progress};
+use anyhow::{Context, Result};
+use clap::Args;
+use fbm::formats::write_atomic;
+use fbm::infer::export::{self, SkeletonJson};
+use fbm::infer::joints::{self, MODEL_METHOD};
+use fbm::report::view;
+use fbm_nostd::skeleton::Method;
+use std::path::{Path, PathBuf};
+
+/// The arguments of `view`.
+#[derive(Args, Debug)]
+pub(crate) struct ViewArgs {
+    #[command(flatten)]
+    pub(crate) input: ModelInput,
+    /// Joint centres written earlier by fbm skeleton -o: the tree is drawn through them
+    /// (fitted again by the method they name); without it, by SCoRE as the model's are.
+    #[arg(long, help_heading = "Input selection")]
+    pub(crate) skeleton: Option<PathBuf>,
+    /// The HTML page to write (one file: scripts and data inline, no network access).
+    #[arg(short, long, help_heading = "Output")]
+    pub(crate) output: PathBuf,
+    /// Keep every N-th frame only, for a smaller page (1: every frame).
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..), help_heading = "Output")]
+    pub(crate) every: u32,
+}
+
+impl ViewArgs {
+    /// `fbm view`.
+    pub(crate) fn run(&self, quiet: bool) -> Result<()> {
+        check_output(&self.output)?;
+        let method = match &self.skeleton {
+            Some(p) => skeleton_method(p)?,
+            None => MODEL_METHOD,
+        };
+        let (rec, doc, model) = self.input.load(quiet)?;
+        let bar = progress(quiet, "joint centres");
+        // A model of one segment has no joints: the page shows the markers alone.
+        let motion = joints::fit(&model, &rec, method)
+            .and_then(|mut sk| export::play(&model, &rec, &mut sk))
+            .ok();
+        bar.finish_and_clear();
+        let page = view::html(&view::View {
+            rec: &rec,
+            model: &doc,
+            joints: motion.as_ref().map(|m| m.joints.as_slice()),
+            every: self.every as usize,
+        });
+        write_atomic(&self.output, page.as_bytes())?;
+        let shown = rec.frames().div_ceil(self.every as usize);
+        emit(&format!(
+            "{}: {} frames × {} markers, {} segments ({:.1} MB); open it in a browser\n",
+            self.output.display(),
+            shown,
+            rec.markers(),
+            doc.segments.len(),
+            page.len() as f64 / 1e6
+        ));
+        Ok(())
+    }
+}
+
+/// The joint method a skeleton file was fitted by.
+fn skeleton_method(path: &Path) -> Result<Method> {
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("{}: cannot read the skeleton", path.display()))?;
+    let s: SkeletonJson = serde_json::from_str(&text).with_context(|| {
+        format!(
+            "{}: not an fbm-skeleton/1 JSON (write one with fbm skeleton -o)",
+            path.display()
+        )
+    })?;
+    match s.method.as_str() {
+        "sphere" => Ok(Method::Sphere),
+        "score" => Ok(Method::Score),
+        m => anyhow::bail!(
+            "{}: unknown joint method `{m}` (fbm skeleton writes sphere or score)",
+            path.display()
+        ),
+    }
+}

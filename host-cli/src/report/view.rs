@@ -1,0 +1,234 @@
+//! `fbm view`: one self-contained HTML file that plays a recording in 3-D with its model
+//! (markers coloured by segment, translucent hulls, the tree through the joint centres).
+//!
+//! The page is `view.html` (hand-written WebGL 1, no library: points, lines and triangles
+//! are all it draws, so a 3-D engine would be most of the file for nothing it uses) with the
+//! data in it as JSON. Positions are packed as 16-bit integers about the recording's centre
+//! (one step = the largest extent ÷ 64 000, 0.16 mm for a 10 m volume; −32 768 = missing),
+//! little-endian, base64url: 8 bytes a marker-frame in the file, 60 markers × 10 000 frames
+//! in 4.8 MB. Frames are decimated only when asked (`--every N`).
+
+use crate::formats::recording::Recording;
+use crate::infer::document::ModelJson;
+use crate::infer::joints::pose_at;
+use crate::report::{hull, palette, tree::short_label};
+use base64::Engine as _;
+use serde_json::json;
+
+/// The page, with `__FBM_DATA__` where the data goes.
+const TEMPLATE: &str = include_str!("view.html");
+
+/// The packed value of a missing sample.
+const MISSING: i16 = i16::MIN;
+
+/// Steps on each side of the centre the packing uses (of the 32 767 an `i16` has).
+const HALF_STEPS: f32 = 32_000.0;
+
+/// What the page shows.
+pub struct View<'a> {
+    /// The recording (selection applied).
+    pub rec: &'a Recording,
+    /// Its model.
+    pub model: &'a ModelJson,
+    /// `[frame][segment]` joint centre with the parent, where known.
+    pub joints: Option<&'a [Vec<Option<[f32; 3]>>]>,
+    /// Keep every `every`-th frame (1: all).
+    pub every: usize,
+}
+
+/// The self-contained HTML page of `v`.
+pub fn html(v: &View) -> String {
+    let data = data(v).to_string();
+    // Inside <script>: no `</` can close it, and no `//` appears anywhere in the page.
+    let data = data.replace('/', "\\/").replace('<', "\\u003c");
+    TEMPLATE.replace("__FBM_DATA__", &data)
+}
+
+/// The page's data (the schema `view.html` reads).
+fn data(v: &View) -> serde_json::Value {
+    let (rec, model) = (v.rec, v.model);
+    let every = v.every.max(1);
+    let frames: Vec<usize> = (0..rec.frames()).step_by(every).collect();
+    let m = rec.markers();
+    let index = |l: &String| rec.labels.iter().position(|x| x == l);
+    let joint_rows: Vec<&[Option<[f32; 3]>]> = match v.joints {
+        Some(j) => frames
+            .iter()
+            .filter_map(|&f| j.get(f))
+            .map(Vec::as_slice)
+            .collect(),
+        None => Vec::new(),
+    };
+    let all = frames
+        .iter()
+        .flat_map(|&f| rec.frame(f).iter())
+        .chain(joint_rows.iter().flat_map(|r| r.iter()))
+        .flatten();
+    let pack = Packing::of(all);
+    let mut positions = Vec::with_capacity(frames.len() * m * 6);
+    for &f in &frames {
+        pack.push(rec.frame(f), &mut positions);
+    }
+    let joints = (!joint_rows.is_empty()).then(|| {
+        let mut out = Vec::with_capacity(joint_rows.len() * model.segments.len() * 6);
+        for row in &joint_rows {
+            pack.push(row, &mut out);
+        }
+        b64(&out)
+    });
+    let pose = pose_at(rec, model.steady_frame as usize);
+    let segments: Vec<serde_json::Value> = model
+        .segments
+        .iter()
+        .enumerate()
+        .map(|(g, s)| {
+            let members: Vec<usize> = s.markers.iter().filter_map(index).collect();
+            json!({
+                "id": g,
+                "name": segment_name(&s.markers),
+                "color": palette::colour(g),
+                "markers": members,
+                "parent": s.parent,
+                "hull": segment_hull(&members, &pose),
+            })
+        })
+        .collect();
+    json!({
+        "title": model.source.file,
+        "rate": rec.rate,
+        "frames": frames.len(),
+        "markers": m,
+        "first_frame": rec.first_frame,
+        "labels": rec.labels.iter().map(|l| short_label(l)).collect::<Vec<_>>(),
+        "origin": pack.origin,
+        "step": pack.step,
+        "positions": b64(&positions),
+        "up": up_vector(&model.axis.up),
+        "segments": segments,
+        "root": model.segments.iter().position(|s| s.parent.is_none()),
+        "joints": joints,
+        "decimated": every,
+    })
+}
+
+/// A segment's name in the legend: its first markers' short labels.
+pub fn segment_name(markers: &[String]) -> String {
+    let shown: Vec<&str> = markers.iter().take(3).map(|l| short_label(l)).collect();
+    match markers.len() {
+        0..=3 => shown.join(" "),
+        n => format!("{} +{}", shown.join(" "), n - 3),
+    }
+}
+
+/// The hull of a segment's markers at the steady pose, as triangles of marker indices.
+fn segment_hull(members: &[usize], pose: &[Option<[f32; 3]>]) -> Vec<[usize; 3]> {
+    let placed: Vec<(usize, [f32; 3])> = members
+        .iter()
+        .filter_map(|&k| pose.get(k).copied().flatten().map(|p| (k, p)))
+        .collect();
+    let points: Vec<[f32; 3]> = placed.iter().map(|&(_, p)| p).collect();
+    hull::triangles(&points)
+        .into_iter()
+        .map(|t| t.map(|i| placed[i].0))
+        .collect()
+}
+
+/// The unit vector of a `+z`-style axis name.
+fn up_vector(name: &str) -> [f32; 3] {
+    let sign = if name.starts_with('-') { -1.0 } else { 1.0 };
+    let mut v = [0.0; 3];
+    v[match name.trim_start_matches(['+', '-']) {
+        "x" => 0,
+        "y" => 1,
+        _ => 2,
+    }] = sign;
+    v
+}
+
+/// Positions as 16-bit steps about a centre.
+struct Packing {
+    origin: [f32; 3],
+    step: f32,
+}
+
+impl Packing {
+    /// The packing that holds every one of `points`.
+    fn of<'p>(points: impl Iterator<Item = &'p [f32; 3]>) -> Self {
+        let (mut lo, mut hi) = ([f32::MAX; 3], [f32::MIN; 3]);
+        for p in points {
+            for k in 0..3 {
+                lo[k] = lo[k].min(p[k]);
+                hi[k] = hi[k].max(p[k]);
+            }
+        }
+        if lo[0] > hi[0] {
+            return Packing {
+                origin: [0.0; 3],
+                step: 1.0,
+            };
+        }
+        let extent = (0..3).map(|k| hi[k] - lo[k]).fold(0.0f32, f32::max);
+        Packing {
+            origin: [0, 1, 2].map(|k| 0.5 * (lo[k] + hi[k])),
+            step: (0.5 * extent / HALF_STEPS).max(1e-4),
+        }
+    }
+
+    /// Appends the packed `samples` (little-endian `i16` triples) to `out`.
+    fn push(&self, samples: &[Option<[f32; 3]>], out: &mut Vec<u8>) {
+        for s in samples {
+            for k in 0..3 {
+                let q = match s {
+                    Some(p) => ((p[k] - self.origin[k]) / self.step).round() as i16,
+                    None => MISSING,
+                };
+                out.extend_from_slice(&q.to_le_bytes());
+            }
+        }
+    }
+}
+
+/// base64url without padding: no `/` or `+` in the page.
+fn b64(bytes: &[u8]) -> String {
+    base64::engine::general_purpose::URL_SAFE_NO_PAD.encode(bytes)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn packing_round_trips_within_half_a_step() {
+        let pts = [
+            [-5000.0, 0.0, 10.0],
+            [5000.0, 1800.0, 2.5],
+            [12.3, 456.7, 891.0],
+        ];
+        let p = Packing::of(pts.iter());
+        let mut out = Vec::new();
+        p.push(&[Some(pts[2]), None], &mut out);
+        let q: Vec<i16> = out
+            .chunks(2)
+            .map(|c| i16::from_le_bytes([c[0], c[1]]))
+            .collect();
+        for k in 0..3 {
+            let back = p.origin[k] + p.step * q[k] as f32;
+            assert!(
+                (back - pts[2][k]).abs() <= 0.5 * p.step + 1e-3,
+                "{back} vs {}",
+                pts[2][k]
+            );
+        }
+        assert_eq!(&q[3..], &[MISSING; 3]);
+        assert!(p.step < 0.16, "{}", p.step);
+    }
+
+    #[test]
+    fn names_and_axes() {
+        let l = |s: &[&str]| s.iter().map(|x| x.to_string()).collect::<Vec<_>>();
+        assert_eq!(segment_name(&l(&["S:A", "S:B"])), "A B");
+        assert_eq!(segment_name(&l(&["A", "B", "C", "D", "E"])), "A B C +2");
+        assert_eq!(up_vector("-y"), [0.0, -1.0, 0.0]);
+        assert_eq!(b64(&[0xfb, 0xff]), "-_8");
+    }
+}

@@ -1,0 +1,156 @@
+//! `fbm view`: the page is self-contained (no `http://`, `https://` or `//` anywhere), holds
+//! what the model says (every segment, a hull for each of three or more markers, missing
+//! samples packed as missing), and plays in headless Chromium (tests/browser/view_test.mjs:
+//! no console errors, no request leaves the file, frames advance, two frames' screenshots
+//! differ, the legend lists every segment). The browser part skips with a notice when node,
+//! Chromium or the test's npm packages are missing; under CI it must run.
+
+mod common;
+
+use common::{fbm, fixture, repo, runs, tmp, tool_or_skip};
+use std::process::Command;
+
+/// The data JSON inside a page.
+fn page_data(html: &str) -> serde_json::Value {
+    let start = html.find("id=\"fbm-data\">").expect("data element") + "id=\"fbm-data\">".len();
+    let end = start + html[start..].find("</script>").expect("end of data");
+    serde_json::from_str(&html[start..end]).expect("data is JSON")
+}
+
+/// Decodes base64url without padding.
+fn unb64(s: &str) -> Vec<u8> {
+    use base64::Engine as _;
+    base64::engine::general_purpose::URL_SAFE_NO_PAD
+        .decode(s)
+        .expect("base64url")
+}
+
+fn view(file: &str, extra: &[&str]) -> (std::path::PathBuf, String) {
+    let out = tmp(&format!("{file}.view.html"));
+    let f = fixture(file);
+    let mut args = vec![
+        "view",
+        f.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "-q",
+    ];
+    args.extend_from_slice(extra);
+    let o = fbm(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let html = std::fs::read_to_string(&out).unwrap();
+    (out, html)
+}
+
+#[test]
+fn page_is_self_contained_and_holds_the_model() {
+    for file in ["human.trc", "quadruped.c3d", "arm.trc"] {
+        let (_, html) = view(file, &[]);
+        for bad in ["http://", "https://", "//"] {
+            assert!(!html.contains(bad), "{file}: the page contains {bad}");
+        }
+        let d = page_data(&html);
+        let model: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(fixture(&format!("{file}.exact.json"))).unwrap(),
+        )
+        .unwrap();
+        let segments = d["segments"].as_array().unwrap();
+        assert_eq!(segments.len(), model["segments"].as_array().unwrap().len());
+        for (s, want) in segments.iter().zip(model["segments"].as_array().unwrap()) {
+            let n = s["markers"].as_array().unwrap().len();
+            assert_eq!(n, want["markers"].as_array().unwrap().len());
+            assert_eq!(s["parent"], want["parent"]);
+            let hull = s["hull"].as_array().unwrap();
+            assert_eq!(
+                hull.is_empty(),
+                n < 3,
+                "{file}: segment {} of {n} markers",
+                s["id"]
+            );
+            // Triangles use the segment's own markers only.
+            for t in hull.iter().flat_map(|t| t.as_array().unwrap()) {
+                assert!(s["markers"].as_array().unwrap().contains(t));
+            }
+        }
+        // Positions: frames × markers × 3 int16; the recording's missing samples are missing.
+        let (f, m) = (
+            d["frames"].as_u64().unwrap() as usize,
+            d["markers"].as_u64().unwrap() as usize,
+        );
+        let bytes = unb64(d["positions"].as_str().unwrap());
+        assert_eq!(bytes.len(), f * m * 6);
+        let rec = fbm::formats::read_recording(&fixture(file)).unwrap();
+        let (origin, step) = (&d["origin"], d["step"].as_f64().unwrap());
+        for (i, s) in rec.samples.iter().enumerate() {
+            let q = |k: usize| i16::from_le_bytes([bytes[6 * i + 2 * k], bytes[6 * i + 2 * k + 1]]);
+            match s {
+                None => assert_eq!(q(0), i16::MIN, "{file}: sample {i}"),
+                Some(p) => {
+                    for k in 0..3 {
+                        let back = origin[k].as_f64().unwrap() + step * q(k) as f64;
+                        assert!(
+                            (back - p[k] as f64).abs() <= 0.5 * step + 1e-3,
+                            "{file}: sample {i}"
+                        );
+                    }
+                }
+            }
+        }
+        assert!(d["joints"].is_string(), "{file}: joint trajectories");
+    }
+}
+
+#[test]
+fn every_nth_frame_when_asked() {
+    let (_, html) = view("human.trc", &["--every", "4"]);
+    let d = page_data(&html);
+    assert_eq!(d["frames"], 200);
+    assert_eq!(d["decimated"], 4);
+    let o = fbm(&[
+        "view",
+        fixture("human.trc").to_str().unwrap(),
+        "-o",
+        "x.html",
+        "--every",
+        "0",
+    ]);
+    assert!(!o.status.success());
+}
+
+#[test]
+fn page_plays_in_headless_chromium() {
+    let browser = repo().join("tests/browser");
+    let ready = runs("node", &["--version"])
+        && std::path::Path::new(&std::env::var("CHROMIUM").unwrap_or("/usr/bin/chromium".into()))
+            .exists()
+        && browser.join("node_modules/playwright-core").exists();
+    if !tool_or_skip(
+        ready,
+        "node, Chromium (apt-get install chromium) or the browser test's packages (npm ci --prefix tests/browser) not available",
+    ) {
+        return;
+    }
+    for file in ["human.trc", "quadruped.c3d"] {
+        let (page, _) = view(file, &[]);
+        let shots = tmp(&format!("{file}-shots"));
+        std::fs::create_dir_all(&shots).unwrap();
+        let o = Command::new("node")
+            .arg(browser.join("view_test.mjs"))
+            .arg(&page)
+            .arg(&shots)
+            .output()
+            .expect("node runs");
+        let out = String::from_utf8_lossy(&o.stdout);
+        assert!(
+            o.status.success(),
+            "{file}: the page failed in Chromium:\n{out}\n{}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let last = out.lines().last().unwrap_or("");
+        let v: serde_json::Value = serde_json::from_str(last).expect("the test's JSON line");
+        assert_eq!(v["ok"], true);
+        assert!(v["differing_pixels"].as_u64().unwrap() > 0);
+        assert_eq!(v["console_errors"], 0);
+        assert_eq!(v["legend_rows"], v["segments"]);
+    }
+}
