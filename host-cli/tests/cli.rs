@@ -435,51 +435,159 @@ fn batch_summarises_every_recording_of_a_folder() {
     );
 }
 
+/// Elements of `doc` named `tag` with `class`.
+fn with_class<'a>(
+    doc: &'a roxmltree::Document,
+    tag: &str,
+    class: &str,
+) -> Vec<roxmltree::Node<'a, 'a>> {
+    doc.descendants()
+        .filter(|n| n.has_tag_name(tag) && n.attribute("class") == Some(class))
+        .collect()
+}
+
 #[test]
-fn pictures_show_every_marker_link_and_threshold() {
-    let (svg, html, json) = (tmp("h.svg"), tmp("h.html"), tmp("h.json"));
-    let file = fixture("human.trc");
-    for (pic, extra) in [(&svg, true), (&html, false)] {
-        let mut args = vec![
+fn skeleton_picture_shows_every_segment_marker_joint_and_the_root() {
+    for file in ["human.trc", "quadruped.c3d"] {
+        let (svg, json) = (tmp(&format!("{file}.svg")), tmp(&format!("{file}.json")));
+        let f = fixture(file);
+        let r = fbm(&[
             "infer",
-            file.to_str().unwrap(),
+            f.to_str().unwrap(),
             "--picture",
-            pic.to_str().unwrap(),
-        ];
-        if extra {
-            args.extend(["-o", json.to_str().unwrap()]);
-        }
-        let r = fbm(&args);
+            svg.to_str().unwrap(),
+            "-o",
+            json.to_str().unwrap(),
+        ]);
         assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+        let m: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
+        let text = std::fs::read_to_string(&svg).unwrap();
+        let doc = roxmltree::Document::parse(&text).expect("the picture is well-formed XML");
+        let segs = m["segments"].as_array().unwrap();
+        let markers = m["markers"].as_array().unwrap();
+        let views = with_class(&doc, "g", "view");
+        let names: Vec<&str> = views
+            .iter()
+            .filter_map(|v| v.attribute("data-view"))
+            .collect();
+        // A standing human's widest spread is left–right; a quadruped's is its length.
+        let want = if file.starts_with("human") {
+            ["frontal", "sagittal"]
+        } else {
+            ["sagittal", "frontal"]
+        };
+        assert_eq!(names, want, "{file}");
+        for v in &views {
+            let count = |tag: &str, class: &str| {
+                v.descendants()
+                    .filter(|n| n.has_tag_name(tag) && n.attribute("class") == Some(class))
+                    .count()
+            };
+            assert_eq!(
+                count("circle", "marker"),
+                markers.len(),
+                "{file}: one dot per marker"
+            );
+            let hulls: Vec<usize> = v
+                .descendants()
+                .filter(|n| n.attribute("class") == Some("hull"))
+                .map(|n| n.attribute("data-segment").unwrap().parse().unwrap())
+                .collect();
+            let want: Vec<usize> = (0..segs.len())
+                .filter(|&g| segs[g]["markers"].as_array().unwrap().len() >= 3)
+                .collect();
+            assert_eq!(
+                hulls, want,
+                "{file}: one hull per segment of three or more markers"
+            );
+            let linked = segs.iter().filter(|g| !g["parent"].is_null()).count();
+            let joints = segs.iter().filter(|g| !g["joint"].is_null()).count();
+            assert!(joints > 0);
+            assert_eq!(
+                count("polyline", "bone"),
+                linked,
+                "{file}: one bone per parent link"
+            );
+            assert_eq!(
+                count("path", "joint"),
+                joints,
+                "{file}: one diamond per joint centre"
+            );
+            assert_eq!(count("circle", "root"), 1);
+            assert_eq!(count("g", "scale"), 1);
+            // Labels never overlap one another (the estimate the placement uses).
+            let boxes: Vec<(f64, f64, f64)> = v
+                .descendants()
+                .filter(|n| n.attribute("class") == Some("label"))
+                .map(|n| {
+                    let x: f64 = n.attribute("x").unwrap().parse().unwrap();
+                    let y: f64 = n.attribute("y").unwrap().parse().unwrap();
+                    (x, y, x + 5.2 * n.text().unwrap().chars().count() as f64)
+                })
+                .collect();
+            assert!(
+                boxes.len() * 10 >= markers.len() * 7,
+                "{file}: most markers are labelled ({} of {})",
+                boxes.len(),
+                markers.len()
+            );
+            for (i, a) in boxes.iter().enumerate() {
+                for b in &boxes[..i] {
+                    let apart = a.2 <= b.0 + 0.01 || b.2 <= a.0 + 0.01 || (a.1 - b.1).abs() >= 9.99;
+                    assert!(apart, "{file}: labels at {a:?} and {b:?} overlap");
+                }
+            }
+        }
+        let rows = with_class(&doc, "g", "legend-row");
+        assert_eq!(
+            rows.len(),
+            segs.len(),
+            "{file}: the legend lists every segment"
+        );
+        for (g, row) in rows.iter().enumerate() {
+            assert!(
+                row.descendants()
+                    .any(|n| n.is_text() && n.text() == Some(&format!("S{g}"))),
+                "{file}: legend row {g}"
+            );
+        }
     }
+}
+
+#[test]
+fn report_holds_the_picture_and_the_papers_figures() {
+    let (html, json) = (tmp("r.html"), tmp("r.json"));
+    let file = fixture("human.trc");
+    let r = fbm(&[
+        "infer",
+        file.to_str().unwrap(),
+        "--picture",
+        html.to_str().unwrap(),
+        "-o",
+        json.to_str().unwrap(),
+    ]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
     let m: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
-    let s = std::fs::read_to_string(&svg).unwrap();
-    let markers = m["markers"].as_array().unwrap();
-    // Two views, each with one dot per marker and one link per non-root segment.
-    assert_eq!(s.matches("<circle").count(), 2 * markers.len());
-    for l in markers {
+    let h = std::fs::read_to_string(&html).unwrap();
+    assert_eq!(h.matches("<svg").count(), 3);
+    for part in h.split("<svg").skip(1) {
+        let svg = format!("<svg{}</svg>", &part[..part.find("</svg>").unwrap()]);
+        roxmltree::Document::parse(&svg).expect("each picture is well-formed XML");
+    }
+    for measure in ["range_e", "range_c"] {
+        let t = m["thresholds"][measure].as_f64().unwrap();
+        let shown = if t < 10.0 {
+            format!("{t:.2}")
+        } else if t < 100.0 {
+            format!("{t:.1}")
+        } else {
+            format!("{t:.0}")
+        };
         assert!(
-            s.contains(&format!(">{}</text>", l.as_str().unwrap())),
-            "{l}"
+            h.contains(&format!("threshold = {shown} mm")),
+            "{measure} threshold {t} not drawn"
         );
     }
-    // A link through a joint centre is two bones (parent centre to joint, joint to child
-    // centre) and a diamond `J<id>`; one without is one line between the centres.
-    let segs = m["segments"].as_array().unwrap();
-    let linked = segs.iter().filter(|g| !g["parent"].is_null());
-    let joints = linked.clone().filter(|g| !g["joint"].is_null()).count();
-    let bones = linked.count() + joints;
-    assert_eq!(s.matches("stroke=\"#444\"").count(), 2 * bones);
-    assert_eq!(s.matches("<path d=").count(), 2 * joints);
-    assert!(joints > 0);
-    assert!(s.starts_with("<svg") && s.trim_end().ends_with("</svg>"));
-    let h = std::fs::read_to_string(&html).unwrap();
-    assert_eq!(h.matches("<svg").count(), 2);
-    let t_r = m["thresholds"]["range_e"].as_f64().unwrap();
-    assert!(
-        h.contains(&format!("threshold {t_r:.2} mm")),
-        "T_R {t_r} not drawn"
-    );
     // An unknown picture format is refused and nothing is written.
     let bad = tmp("h.png");
     let r = fbm(&[
@@ -491,6 +599,69 @@ fn pictures_show_every_marker_link_and_threshold() {
     assert!(!r.status.success());
     assert!(String::from_utf8_lossy(&r.stderr).contains("unknown picture format"));
     assert!(!bad.exists());
+}
+
+#[test]
+fn plot_writes_the_papers_figures() {
+    let dir = tmp("figures");
+    let file = fixture("quadruped.trc");
+    let r = fbm(&[
+        "plot",
+        file.to_str().unwrap(),
+        "-o",
+        dir.to_str().unwrap(),
+        "-q",
+    ]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let model: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(fixture("quadruped.trc.exact.json")).unwrap(),
+    )
+    .unwrap();
+    let segs = model["segments"].as_array().unwrap();
+    let used: usize = segs
+        .iter()
+        .map(|s| s["markers"].as_array().unwrap().len())
+        .sum();
+    let text = std::fs::read_to_string(dir.join("quadruped.trc.matrices.svg")).unwrap();
+    let doc = roxmltree::Document::parse(&text).expect("matrices: well-formed XML");
+    // Two n × n heat maps of cells, and every segment's id under each.
+    let rects = doc.descendants().filter(|n| n.has_tag_name("rect")).count();
+    assert!(rects >= 2 * used * used, "{rects} cells for {used} markers");
+    for g in 0..segs.len() {
+        let id = format!("S{g}");
+        assert_eq!(
+            doc.descendants()
+                .filter(|n| n.is_text() && n.text().map(str::trim) == Some(id.as_str()))
+                .count(),
+            2,
+            "{id}"
+        );
+    }
+    let text = std::fs::read_to_string(dir.join("quadruped.trc.classes.svg")).unwrap();
+    let doc = roxmltree::Document::parse(&text).expect("classes: well-formed XML");
+    let labels: Vec<String> = doc
+        .descendants()
+        .filter(|n| n.is_text())
+        .filter_map(|n| n.text())
+        .map(|t| t.trim().to_string())
+        .collect();
+    for name in ["g1", "g2", "g3", "g4"] {
+        assert_eq!(
+            labels
+                .iter()
+                .filter(|l| l.starts_with(&format!("{name} (weight")))
+                .count(),
+            2,
+            "{name}"
+        );
+    }
+    for name in ["sum", "μ1 = ", "o(g1,g2) = ", "threshold = "] {
+        assert_eq!(
+            labels.iter().filter(|l| l.starts_with(name)).count(),
+            2,
+            "{name}"
+        );
+    }
 }
 
 #[test]

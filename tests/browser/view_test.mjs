@@ -23,6 +23,9 @@ import fs from 'node:fs';
 import path from 'node:path';
 import { pathToFileURL } from 'node:url';
 
+/* WebGL through ANGLE on SwiftShader (software Vulkan), checked with Debian's chromium 156.
+   No --disable-gpu: with it the compositor is software too, every WebGL frame is read back,
+   and ANGLE logs "GPU stall due to ReadPixels" console warnings on each draw. */
 const CHROMIUM_ARGS = [
   '--no-sandbox',
   '--disable-quic',
@@ -48,12 +51,18 @@ function decodePng(buf) {
 }
 
 /* pixels whose RGB differ (any channel by more than `tol`) between two same-size images */
-function diffPixels(a, b, tol = 0) {
+function diffPixels(a, b, box = null, tol = 0) {
   if (a.width !== b.width || a.height !== b.height) return Math.max(a.width * a.height, b.width * b.height);
+  const x0 = box ? Math.max(0, Math.floor(box.x)) : 0, y0 = box ? Math.max(0, Math.floor(box.y)) : 0;
+  const x1 = box ? Math.min(a.width, Math.ceil(box.x + box.width)) : a.width;
+  const y1 = box ? Math.min(a.height, Math.ceil(box.y + box.height)) : a.height;
   let n = 0;
-  for (let i = 0; i < a.data.length; i += 4) {
-    if (Math.abs(a.data[i] - b.data[i]) > tol || Math.abs(a.data[i + 1] - b.data[i + 1]) > tol ||
-        Math.abs(a.data[i + 2] - b.data[i + 2]) > tol) n++;
+  for (let y = y0; y < y1; y++) {
+    for (let x = x0; x < x1; x++) {
+      const i = (y * a.width + x) * 4;
+      if (Math.abs(a.data[i] - b.data[i]) > tol || Math.abs(a.data[i + 1] - b.data[i + 1]) > tol ||
+          Math.abs(a.data[i + 2] - b.data[i + 2]) > tol) n++;
+    }
   }
   return n;
 }
@@ -193,8 +202,12 @@ async function main() {
     const atMid = await page.evaluate(() => window.fbmView.frame());
     if (atMid !== mid) die(`setFrame(${mid}) left the frame at ${atMid}`, figures);
     const shot1 = await page.screenshot({ path: path.join(outDir, 'view-1.png') });
-    figures.differing_pixels = diffPixels(decodePng(shot0), decodePng(shot1));
+    const img0 = decodePng(shot0), img1 = decodePng(shot1);
+    figures.differing_pixels = diffPixels(img0, img1);
+    const box = await page.locator('#gl').boundingBox().catch(() => null);
+    figures.view_differing_pixels = box ? diffPixels(img0, img1, box) : figures.differing_pixels;
     if (frames > 1 && figures.differing_pixels === 0) die('frame 0 and the middle frame look the same', figures);
+    if (frames > 1 && figures.view_differing_pixels === 0) die('the 3-D view of frame 0 and of the middle frame are the same', figures);
 
     /* 5. the legend lists every segment */
     const segs = Array.isArray(data.segments) ? data.segments.length : 0;

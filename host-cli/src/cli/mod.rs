@@ -10,6 +10,8 @@ mod eval;
 mod infer;
 mod info;
 mod output;
+mod plot;
+mod render;
 mod skeleton;
 mod smooth;
 mod stream;
@@ -72,6 +74,18 @@ enum Command {
     ///
     /// Example: fbm view walk.c3d -o walk.view.html
     View(view::ViewArgs),
+    /// The paper's figures of a model: R^E and R^C as heat maps with the segments (Fig. 3),
+    /// each measure's histogram with the fitted mixture, μ1, o(g1, g2) and the threshold
+    /// (Fig. 4), as SVG.
+    ///
+    /// Example: fbm plot walk.c3d -o figures/
+    Plot(plot::PlotArgs),
+    /// The skeleton picture of a model over the steady pose (SVG): frontal and sagittal
+    /// views, segments in distinct colours with hulls and a legend, joint centres, the root,
+    /// labels placed without overlap, a scale bar.
+    ///
+    /// Example: fbm render walk.c3d --model walk.model.json -o walk.svg
+    Render(render::RenderArgs),
     /// Infer and compare with an expected model; exits non-zero and lists the differences.
     ///
     /// Example: fbm check fixtures/human.trc --expected fixtures/human.trc.exact.json
@@ -151,6 +165,8 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Smooth(a) => a.run(quiet),
         Command::Check(a) => a.run(quiet),
         Command::View(a) => a.run(quiet),
+        Command::Plot(a) => a.run(quiet),
+        Command::Render(a) => a.run(quiet),
         Command::Batch(a) => a.run(),
         Command::Bench(a) => a.run(),
         Command::Budget(a) => a.run(),

@@ -75,7 +75,7 @@ pub(crate) fn parse_picture(s: &str) -> Result<PicturePath, String> {
 /// Writes the picture `p` of a model.
 pub(crate) fn write_picture(p: &PicturePath, got: &Inferred, rec: &Recording) -> Result<()> {
     let text = match p.kind {
-        PictureKind::Skeleton => picture::skeleton_svg(&got.model, rec),
+        PictureKind::Skeleton => fbm::report::render::skeleton_svg(&got.model, rec),
         PictureKind::Report => picture::report_html(&got.model, rec, &got.ranges),
     };
     write_atomic(&p.path, text.as_bytes())

@@ -5,5 +5,7 @@ pub mod hull;
 pub mod info;
 pub mod palette;
 pub mod picture;
+pub mod plot;
+pub mod render;
 pub mod tree;
 pub mod view;

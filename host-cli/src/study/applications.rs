@@ -8,7 +8,7 @@ use crate::infer::joints;
 use crate::infer::pipeline::{self, Mode};
 use crate::infer::settings::Settings;
 use crate::infer::smooth::smooth;
-use crate::report::picture::skeleton_svg;
+use crate::report::render::skeleton_svg;
 use crate::study::joints::score;
 use crate::study::synth::{generate, SynthOptions};
 use crate::study::truth::labelled_recordings;
