@@ -6,7 +6,9 @@ use super::output::{emit, json_bytes, parse_picture, write_picture};
 use super::synth::write_synth;
 use anyhow::Result;
 use fbm::formats::write_atomic;
+use fbm::infer::joints::MODEL_METHOD;
 use fbm::infer::settings::Settings;
+use fbm::report::plot;
 use fbm::report::tree::tree_text;
 use fbm::study::eval;
 use fbm::study::synth::{RigKind, SynthOptions};
@@ -40,15 +42,40 @@ pub(crate) fn run(out: &Path) -> Result<()> {
             let picture = parse_picture(&p.to_string_lossy()).map_err(anyhow::Error::msg)?;
             write_picture(&picture, &got, &rec)?;
         }
+        // The 3-D viewer and the paper's figures.
+        let core = fbm::infer::joints::model_from_json(&got.model, &rec, name)?;
+        let view = out.join(format!("{name}.view.html"));
+        let page = fbm::report::view::page(&rec, &got.model, &core, MODEL_METHOD, 1);
+        write_atomic(&view, page.as_bytes())?;
+        let matrices = out.join(format!("{name}.matrices.svg"));
+        write_atomic(
+            &matrices,
+            plot::matrices_svg(&got.model, &got.ranges).as_bytes(),
+        )?;
+        let classes = out.join(format!("{name}.classes.svg"));
+        write_atomic(
+            &classes,
+            plot::classes_svg(&got.model, &got.ranges).as_bytes(),
+        )?;
         emit(&tree_text(&got.model));
         emit(&score_text(&eval::score(&got.model, &truth)));
+        let written: Vec<String> = [
+            &trc_path,
+            &truth_path,
+            &model_path,
+            &svg,
+            &html,
+            &view,
+            &matrices,
+            &classes,
+        ]
+        .iter()
+        .map(|p| p.display().to_string())
+        .collect();
         emit(&format!(
-            "  wrote {}, {}, {}, {} and {}\n\n",
-            trc_path.display(),
-            truth_path.display(),
-            model_path.display(),
-            svg.display(),
-            html.display()
+            "  wrote {}\n  open {} in a browser to see it move\n\n",
+            written.join(", "),
+            view.display()
         ));
     }
     Ok(())

@@ -5,8 +5,8 @@ use super::output::{check_output, emit, progress};
 use anyhow::{Context, Result};
 use clap::Args;
 use fbm::formats::write_atomic;
-use fbm::infer::export::{self, SkeletonJson};
-use fbm::infer::joints::{self, MODEL_METHOD};
+use fbm::infer::export::SkeletonJson;
+use fbm::infer::joints::MODEL_METHOD;
 use fbm::report::view;
 use fbm_nostd::skeleton::Method;
 use std::path::{Path, PathBuf};
@@ -38,17 +38,8 @@ impl ViewArgs {
         };
         let (rec, doc, model) = self.input.load(quiet)?;
         let bar = progress(quiet, "joint centres");
-        // A model of one segment has no joints: the page shows the markers alone.
-        let motion = joints::fit(&model, &rec, method)
-            .and_then(|mut sk| export::play(&model, &rec, &mut sk))
-            .ok();
+        let page = view::page(&rec, &doc, &model, method, self.every as usize);
         bar.finish_and_clear();
-        let page = view::html(&view::View {
-            rec: &rec,
-            model: &doc,
-            joints: motion.as_ref().map(|m| m.joints.as_slice()),
-            every: self.every as usize,
-        });
         write_atomic(&self.output, page.as_bytes())?;
         let shown = rec.frames().div_ceil(self.every as usize);
         emit(&format!(

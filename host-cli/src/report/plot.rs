@@ -75,7 +75,7 @@ const BAR: u32 = 70;
 /// Both relationship matrices side by side (paper Fig. 3).
 pub fn matrices_svg(model: &ModelJson, ranges: &[PairRanges]) -> String {
     let w = 2 * (CELL_AREA + LABELS + BAR) + 20;
-    let h = CELL_AREA + LABELS + 60;
+    let h = CELL_AREA + 80;
     let mut s = String::new();
     {
         let root = SVGBackend::with_string(&mut s, (w, h)).into_drawing_area();

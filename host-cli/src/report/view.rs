@@ -10,7 +10,9 @@
 
 use crate::formats::recording::Recording;
 use crate::infer::document::ModelJson;
-use crate::infer::joints::pose_at;
+use crate::infer::export;
+use crate::infer::joints::{self, pose_at};
+use crate::infer::pipeline::HostModel;
 use crate::report::{hull, palette, tree::short_label};
 use base64::Engine as _;
 use serde_json::json;
@@ -34,6 +36,27 @@ pub struct View<'a> {
     pub joints: Option<&'a [Vec<Option<[f32; 3]>>]>,
     /// Keep every `every`-th frame (1: all).
     pub every: usize,
+}
+
+/// The page of `doc` (with `model`, the core model it describes) over `rec`, the tree drawn
+/// through joint centres fitted by `method` (none for a model of one segment), keeping every
+/// `every`-th frame.
+pub fn page(
+    rec: &Recording,
+    doc: &ModelJson,
+    model: &HostModel,
+    method: fbm_nostd::skeleton::Method,
+    every: usize,
+) -> String {
+    let motion = joints::fit(model, rec, method)
+        .and_then(|mut sk| export::play(model, rec, &mut sk))
+        .ok();
+    html(&View {
+        rec,
+        model: doc,
+        joints: motion.as_ref().map(|m| m.joints.as_slice()),
+        every,
+    })
 }
 
 /// The self-contained HTML page of `v`.
