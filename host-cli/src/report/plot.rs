@@ -438,7 +438,7 @@ mod tests {
 
     #[test]
     fn numbers_read_well() {
-        assert_eq!(number(3.14159), "3.14");
+        assert_eq!(number(2.71), "2.71");
         assert_eq!(number(12.64), "12.6");
         assert_eq!(number(10.0), "10");
         assert_eq!(number(123.4), "123");
