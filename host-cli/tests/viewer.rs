@@ -118,6 +118,53 @@ fn every_nth_frame_when_asked() {
 }
 
 #[test]
+fn joints_from_a_skeleton_file_and_its_errors() {
+    let f = fixture("human.trc");
+    let (sk, out) = (tmp("h.skeleton.json"), tmp("h.sphere.view.html"));
+    let o = fbm(&[
+        "skeleton",
+        f.to_str().unwrap(),
+        "--method",
+        "sphere",
+        "-o",
+        sk.to_str().unwrap(),
+        "-q",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = fbm(&[
+        "view",
+        f.to_str().unwrap(),
+        "--skeleton",
+        sk.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "-q",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // Sphere-fitted joints differ from the SCoRE ones of the default page.
+    let (_, score) = view("human.trc", &[]);
+    let sphere = page_data(&std::fs::read_to_string(&out).unwrap());
+    assert_ne!(sphere["joints"], page_data(&score)["joints"]);
+    // A file that is not a skeleton is named, with what to do.
+    let bad = tmp("not-a-skeleton.json");
+    std::fs::write(&bad, "{}").unwrap();
+    let o = fbm(&[
+        "view",
+        f.to_str().unwrap(),
+        "--skeleton",
+        bad.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success());
+    assert!(
+        err.contains("not-a-skeleton.json") && err.contains("fbm skeleton -o"),
+        "{err}"
+    );
+}
+
+#[test]
 fn page_plays_in_headless_chromium() {
     let browser = repo().join("tests/browser");
     let ready = runs("node", &["--version"])
