@@ -302,7 +302,8 @@ fn infer(
     Model::new(got.model)
 }
 
-/// The host recording of `infer`'s or `skeleton`'s first arguments, and its name.
+/// The host recording of `infer`'s first arguments (a Recording, or points, labels and
+/// rate), and its name.
 fn host_recording(
     py: Python<'_>,
     points: &Bound<'_, PyAny>,

@@ -82,14 +82,15 @@ fn planar(points: &[[f32; 3]]) -> Vec<[usize; 3]> {
             (d.dot(&u), d.dot(&w))
         })
         .collect();
-    let ring = convex_ring(&flat);
+    let ring = outline(&flat);
     (1..ring.len().saturating_sub(1))
         .map(|k| [ring[0], ring[k], ring[k + 1]])
         .collect()
 }
 
-/// Indices of the 2-D convex hull of `p` in order around it (Andrew's monotone chain).
-fn convex_ring(p: &[(f64, f64)]) -> Vec<usize> {
+/// Indices of the 2-D convex hull of `p` in order around it (Andrew's monotone chain); the
+/// two ends when all of `p` lie on one line.
+pub fn outline(p: &[(f64, f64)]) -> Vec<usize> {
     let mut idx: Vec<usize> = (0..p.len()).collect();
     idx.sort_by(|&a, &b| p[a].0.total_cmp(&p[b].0).then(p[a].1.total_cmp(&p[b].1)));
     let cross = |o: usize, a: usize, b: usize| {
@@ -98,12 +99,11 @@ fn convex_ring(p: &[(f64, f64)]) -> Vec<usize> {
     let mut hull: Vec<usize> = Vec::with_capacity(2 * p.len());
     for pass in 0..2 {
         let start = hull.len();
-        let seq: Vec<usize> = if pass == 0 {
-            idx.clone()
-        } else {
-            idx.iter().rev().copied().collect()
+        let seq: Vec<usize> = match pass {
+            0 => idx.clone(),
+            _ => idx.iter().rev().copied().collect(),
         };
-        for &i in &seq {
+        for i in seq {
             while hull.len() >= start + 2
                 && cross(hull[hull.len() - 2], hull[hull.len() - 1], i) <= 0.0
             {
@@ -113,7 +113,10 @@ fn convex_ring(p: &[(f64, f64)]) -> Vec<usize> {
         }
         hull.pop();
     }
-    hull
+    match (hull.len() < 3, idx.first(), idx.last()) {
+        (true, Some(&a), Some(&b)) if a != b => vec![a, b],
+        _ => hull,
+    }
 }
 
 #[cfg(test)]

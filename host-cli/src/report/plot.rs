@@ -327,109 +327,119 @@ fn histogram(
         .margin(12)
         .x_label_area_size(34)
         .y_label_area_size(52);
+    let mix = Mixture {
+        count: &count,
+        bins: (lo, width, n),
+        g,
+        xs: &xs,
+        sum: &sum,
+        lines: &lines,
+        peak,
+        log,
+    };
     if log {
-        let chart = builder.build_cartesian_2d((mm(lo)..mm(hi)).log_scale(), 0f32..peak)?;
-        mixture_chart(
-            chart,
-            &count,
-            (lo, width, n),
-            g,
-            &xs,
-            &sum,
-            &lines,
-            peak,
-            &mm,
-            "range (mm, log scale)",
-        )
+        mix.draw(builder.build_cartesian_2d((mm(lo)..mm(hi)).log_scale(), 0f32..peak)?)
     } else {
-        let chart = builder.build_cartesian_2d(lo..hi, 0f32..peak)?;
-        mixture_chart(
-            chart,
-            &count,
-            (lo, width, n),
-            g,
-            &xs,
-            &sum,
-            &lines,
-            peak,
-            &mm,
-            "range (mm)",
-        )
+        mix.draw(builder.build_cartesian_2d(lo..hi, 0f32..peak)?)
     }
 }
 
-/// Draws the histogram, the components, their sum and the lines on `chart` (x in mm).
-#[allow(clippy::too_many_arguments)]
-fn mixture_chart<'a, 'b: 'a, X>(
-    mut chart: ChartContext<
-        'a,
-        SVGBackend<'b>,
-        Cartesian2d<X, plotters::coord::types::RangedCoordf32>,
-    >,
-    count: &[usize],
-    (lo, width, n): (f32, f32, f32),
-    g: &GmmJson,
-    xs: &[f32],
-    sum: &[f32],
-    lines: &[(&str, f32, RGBAColor)],
+/// What one measure's chart shows, in the fit's domain.
+struct Mixture<'m> {
+    /// Histogram counts.
+    count: &'m [usize],
+    /// The first bin's start, the bin width and the number of values.
+    bins: (f32, f32, f32),
+    g: &'m GmmJson,
+    /// Where the curves are evaluated, and the mixture's sum there.
+    xs: &'m [f32],
+    sum: &'m [f32],
+    /// μ1, o(g1, g2) and the threshold.
+    lines: &'m [(&'m str, f32, RGBAColor)],
     peak: f32,
-    mm: &dyn Fn(f32) -> f32,
-    x_desc: &str,
-) -> Result<(), Box<dyn std::error::Error>>
-where
-    X: Ranged<ValueType = f32> + plotters::coord::ranged1d::ValueFormatter<f32>,
-{
-    chart
-        .configure_mesh()
-        .disable_mesh()
-        .x_labels(10)
-        .x_label_formatter(&|x| number(*x))
-        .y_desc("density")
-        .x_desc(x_desc)
-        .draw()?;
-    chart.draw_series(count.iter().enumerate().map(|(b, &c)| {
-        let x = lo + b as f32 * width;
-        Rectangle::new(
-            [(mm(x), 0.0), (mm(x + width * 0.95), c as f32 / (n * width))],
-            RGBColor(190, 210, 230).filled(),
-        )
-    }))?;
-    for k in 0..g.means.len() {
-        let c = hex(&palette::colour(k));
+    log: bool,
+}
+
+impl Mixture<'_> {
+    /// Draws the histogram, the components, their sum and the lines on `chart` (x in mm).
+    fn draw<'a, 'b: 'a, X>(
+        &self,
+        mut chart: ChartContext<
+            'a,
+            SVGBackend<'b>,
+            Cartesian2d<X, plotters::coord::types::RangedCoordf32>,
+        >,
+    ) -> Result<(), Box<dyn std::error::Error>>
+    where
+        X: Ranged<ValueType = f32> + plotters::coord::ranged1d::ValueFormatter<f32>,
+    {
+        let log = self.log;
+        let mm = |x: f32| if log { x.exp() } else { x };
+        let (lo, width, n) = self.bins;
+        let (g, xs, sum, peak) = (self.g, self.xs, self.sum, self.peak);
+        let x_desc = if log {
+            "range (mm, log scale)"
+        } else {
+            "range (mm)"
+        };
+        let count = self.count;
+        let lines = self.lines;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_labels(10)
+            .x_label_formatter(&|x| number(*x))
+            .y_desc("density")
+            .x_desc(x_desc)
+            .draw()?;
+        chart.draw_series(count.iter().enumerate().map(|(b, &c)| {
+            let x = lo + b as f32 * width;
+            Rectangle::new(
+                [(mm(x), 0.0), (mm(x + width * 0.95), c as f32 / (n * width))],
+                RGBColor(190, 210, 230).filled(),
+            )
+        }))?;
+        for k in 0..g.means.len() {
+            let c = hex(&palette::colour(k));
+            chart
+                .draw_series(LineSeries::new(
+                    xs.iter().map(|&x| (mm(x), density(g, k, x))),
+                    c.stroke_width(2),
+                ))?
+                .label(format!("g{} (weight {:.2})", k + 1, g.weights[k]))
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2))
+                });
+        }
         chart
             .draw_series(LineSeries::new(
-                xs.iter().map(|&x| (mm(x), density(g, k, x))),
-                c.stroke_width(2),
+                xs.iter().map(|&x| mm(x)).zip(sum.iter().copied()),
+                BLACK.stroke_width(2),
             ))?
-            .label(format!("g{} (weight {:.2})", k + 1, g.weights[k]))
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2)));
-    }
-    chart
-        .draw_series(LineSeries::new(
-            xs.iter().map(|&x| mm(x)).zip(sum.iter().copied()),
-            BLACK.stroke_width(2),
-        ))?
-        .label("sum")
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], BLACK.stroke_width(2)));
-    for &(name, x, c) in lines {
+            .label("sum")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], BLACK.stroke_width(2)));
+        for &(name, x, c) in lines {
+            chart
+                .draw_series(DashedLineSeries::new(
+                    vec![(mm(x), 0.0), (mm(x), peak)],
+                    6,
+                    4,
+                    c.stroke_width(2),
+                ))?
+                .label(format!("{name} = {} mm", number(mm(x))))
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2))
+                });
+        }
         chart
-            .draw_series(DashedLineSeries::new(
-                vec![(mm(x), 0.0), (mm(x), peak)],
-                6,
-                4,
-                c.stroke_width(2),
-            ))?
-            .label(format!("{name} = {} mm", number(mm(x))))
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2)));
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK.mix(0.3))
+            .label_font(("sans-serif", 12))
+            .draw()?;
+        Ok(())
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK.mix(0.3))
-        .label_font(("sans-serif", 12))
-        .draw()?;
-    Ok(())
 }
 
 #[cfg(test)]

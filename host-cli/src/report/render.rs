@@ -17,9 +17,9 @@
 use crate::formats::recording::Recording;
 use crate::infer::document::ModelJson;
 use crate::infer::joints::pose_at;
-use crate::report::palette;
 use crate::report::tree::short_label;
 use crate::report::view::segment_name;
+use crate::report::{hull, palette};
 use std::fmt::Write as _;
 
 const VIEW_W: f32 = 440.0;
@@ -271,36 +271,10 @@ fn draw_hulls(s: &mut String, model: &ModelJson, px: &[Option<(f32, f32)>]) {
     }
 }
 
-/// Indices of the convex outline of `p` in order (Andrew's monotone chain); all of `p` when
-/// they lie on a line.
+/// Indices of the convex outline of `p` in order; the two ends when they lie on a line.
 fn outline(p: &[(f32, f32)]) -> Vec<usize> {
-    let mut idx: Vec<usize> = (0..p.len()).collect();
-    idx.sort_by(|&a, &b| p[a].0.total_cmp(&p[b].0).then(p[a].1.total_cmp(&p[b].1)));
-    let cross = |o: usize, a: usize, b: usize| {
-        (p[a].0 - p[o].0) * (p[b].1 - p[o].1) - (p[a].1 - p[o].1) * (p[b].0 - p[o].0)
-    };
-    let mut hull: Vec<usize> = Vec::with_capacity(2 * p.len());
-    for pass in 0..2 {
-        let start = hull.len();
-        let seq: Vec<usize> = match pass {
-            0 => idx.clone(),
-            _ => idx.iter().rev().copied().collect(),
-        };
-        for i in seq {
-            while hull.len() >= start + 2
-                && cross(hull[hull.len() - 2], hull[hull.len() - 1], i) <= 0.0
-            {
-                hull.pop();
-            }
-            hull.push(i);
-        }
-        hull.pop();
-    }
-    if hull.len() < 3 {
-        // Collinear: the segment is a line from one end to the other.
-        return vec![idx[0], idx[idx.len() - 1]];
-    }
-    hull
+    let wide: Vec<(f64, f64)> = p.iter().map(|&(x, y)| (x as f64, y as f64)).collect();
+    hull::outline(&wide)
 }
 
 /// Bones: parent centre → joint centre → child centre, or centre to centre without a joint.
