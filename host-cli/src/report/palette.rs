@@ -3,7 +3,7 @@
 //!
 //! The first ten are Tableau 10 (the qualitative palette readers know). Each further colour
 //! is the one of a grid of candidates (every 8-bit channel in steps of 32, none too light to
-//! read on white) farthest in CIELAB from every colour chosen before it: the greedy
+//! read on white, none so dark it reads as black) farthest in CIELAB from every colour chosen before it: the greedy
 //! construction of Glasbey et al. (2007), deterministic, so 40 and more segments stay apart.
 
 use std::sync::OnceLock;
@@ -28,6 +28,9 @@ const COUNT: usize = 64;
 /// Lightest CIELAB L* a segment colour may have (white is 100).
 const MAX_LIGHTNESS: f64 = 85.0;
 
+/// Darkest L* a segment colour may have: darker ones read as the black of bones and joints.
+const MIN_LIGHTNESS: f64 = 30.0;
+
 /// Colour of segment `g`, as `#rrggbb` (past the palette's end, its colours again).
 pub fn colour(g: usize) -> String {
     let p = palette();
@@ -46,7 +49,7 @@ fn palette() -> &'static [[u8; 3]] {
         let candidates: Vec<([u8; 3], [f64; 3])> = (0..9 * 9 * 9)
             .map(|i| [step(i / 81), step(i / 9 % 9), step(i % 9)])
             .map(|c| (c, lab(c)))
-            .filter(|(_, l)| l[0] <= MAX_LIGHTNESS)
+            .filter(|(_, l)| (MIN_LIGHTNESS..=MAX_LIGHTNESS).contains(&l[0]))
             .collect();
         let mut chosen: Vec<[u8; 3]> = FIRST.to_vec();
         let mut nearest: Vec<f64> = candidates
