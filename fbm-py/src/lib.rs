@@ -248,6 +248,12 @@ impl Model {
 }
 
 /// Reads a recording (.c3d, .trc, .csv/.tsv) as `fbm infer` does.
+///
+/// `markers` / `exclude`: glob patterns of labels to keep / leave out; `frames`: (first,
+/// last), 1-based and inclusive; `strict`: refuse a file the reader found damaged instead of
+/// reading the damaged samples as missing; `keep_spikes`: keep single-frame spikes (≥ 25 mm
+/// off the path and back), which are otherwise read as missing. Raises `FbmError` with the
+/// command's message for a file fbm cannot read.
 #[pyfunction]
 #[pyo3(signature = (path, *, markers = None, exclude = None, frames = None, strict = false, keep_spikes = false))]
 fn read(
@@ -283,6 +289,14 @@ fn file_name(path: &std::path::Path) -> String {
 }
 
 /// Infers the model of `points` (or of a `Recording`).
+///
+/// `points`: frames × markers × 3 (float32 or float64, mm, NaN where a marker is missing),
+/// with one label per marker and the frame rate in Hz; or a `Recording` alone.
+/// `convention_up`: the up axis of the data's convention (`+z` for C3D data, `+y` for TRC),
+/// which `up="auto"` starts from; `name`: the model's source name. Any other keyword is a
+/// parameter by its name in the model's `params` block (`fbm.default_params()`), e.g.
+/// `mode="streaming"`, `up="+z"`, `split_ratio=0`, `root_marker="C7"`, and `method=` a whole
+/// method (`fbm`, `fbm-threshold`, `paper`, `kirk`, `variance`). Runs with the GIL released.
 #[pyfunction]
 #[pyo3(signature = (points, labels = None, rate = None, *, convention_up = "+z", name = "recording", **params))]
 fn infer(
@@ -331,6 +345,10 @@ fn host_recording(
 }
 
 /// Infers the model of one recording file, or of several of one subject pooled.
+///
+/// The model is byte for byte the one `fbm infer PATH... -o` writes; several files are
+/// pooled (markers matched by label), so a range-of-motion trial separates what a walk
+/// merges. Keywords as for `infer`.
 #[pyfunction]
 #[pyo3(signature = (path, *more, **params))]
 fn infer_file(
