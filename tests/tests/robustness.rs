@@ -74,3 +74,13 @@ fn a_label_swap_is_named_and_joints_that_hardly_move_merge() {
     assert!(exact(&case(Damage::Rom(10.0))));
     assert!(case(Damage::Rom(5.0)).score.ari < 0.9);
 }
+
+#[test]
+fn skin_that_follows_the_joints_keeps_segments_where_independent_wobble_breaks_them() {
+    use fbm::study::synth::Skin;
+    // 15 mm of wobble each marker on its own looks like joints inside segments …
+    assert!(case(Damage::Soft(Skin::Independent, 15.0)).score.ari < 0.8);
+    // … the same size moving with the joints, as soft-tissue artefact does, does not.
+    assert!(exact(&case(Damage::Soft(Skin::Locked, 15.0))));
+    assert!(case(Damage::Soft(Skin::Locked, 25.0)).score.ari > 0.999);
+}

@@ -5,7 +5,7 @@ use clap::Args;
 use fbm::formats::recording::Recording;
 use fbm::formats::{output_format, render_recording, write_atomic};
 use fbm::infer::settings::parse_axis;
-use fbm::study::synth::{self, Motion, RigKind, SynthOptions, Truth};
+use fbm::study::synth::{self, Motion, RigKind, Skin, SynthOptions, Truth};
 use fbm_nostd::params::SignedAxis;
 use std::path::{Path, PathBuf};
 
@@ -45,6 +45,10 @@ pub(crate) struct SynthArgs {
     /// rig's own ranges: a joint-centre study at a known range of motion.
     #[arg(long, value_name = "DEG")]
     amplitude: Option<f64>,
+    /// How soft tissue moves: independent (each marker on its own) or locked (a segment's
+    /// skin moves together with its joints' angles, as real soft-tissue artefact does).
+    #[arg(long, value_enum, default_value = "independent")]
+    skin: Skin,
     /// Output recording (.trc, .c3d or .csv, by extension).
     #[arg(short, long)]
     output: PathBuf,
@@ -70,6 +74,7 @@ impl SynthArgs {
             }),
             motion: self.motion,
             amplitude: self.amplitude,
+            skin: self.skin,
         };
         o.validate()?;
         let (rec, _) = write_synth(&o, &self.output, self.truth.as_deref())?;

@@ -8,7 +8,7 @@ use crate::infer::document::segments_json;
 use crate::infer::pipeline::{infer, Mode};
 use crate::infer::settings::Settings;
 use crate::study::eval::{score, Score};
-use crate::study::synth::{generate, RigKind, SynthOptions, Truth};
+use crate::study::synth::{generate, RigKind, Skin, SynthOptions, Truth};
 use anyhow::Result;
 use std::fmt::Write;
 
@@ -39,6 +39,9 @@ pub enum Damage {
     Short(usize),
     /// Every joint turns only ± this many degrees.
     Rom(f64),
+    /// Soft tissue of this size (mm) moving as the skin model says (the clean case: 2 mm,
+    /// independent).
+    Soft(Skin, f64),
 }
 
 impl Damage {
@@ -54,6 +57,9 @@ impl Damage {
         v.extend([0.001, 0.01].map(Damage::SpikesKept));
         v.extend([200, 500, 1000].map(Damage::Short));
         v.extend([5.0, 10.0, 20.0].map(Damage::Rom));
+        for skin in [Skin::Independent, Skin::Locked] {
+            v.extend([8.0, 15.0, 25.0].map(|mm| Damage::Soft(skin, mm)));
+        }
         v
     }
 
@@ -72,6 +78,10 @@ impl Damage {
             Damage::SpikesKept(s) => format!("spikes {} %, --keep-spikes", s * 100.0),
             Damage::Short(n) => format!("{n} frames"),
             Damage::Rom(a) => format!("joints ± {a}°"),
+            Damage::Soft(Skin::Independent, mm) => {
+                format!("soft tissue {mm} mm, each marker on its own")
+            }
+            Damage::Soft(Skin::Locked, mm) => format!("soft tissue {mm} mm, locked to the joints"),
         }
     }
 }
@@ -102,6 +112,7 @@ pub fn damaged(d: Damage, seed: u64) -> (Recording, Truth) {
         Damage::Noise(n) => o.noise = n,
         Damage::Short(n) => o.frames = n,
         Damage::Rom(a) => o.amplitude = Some(a),
+        Damage::Soft(skin, mm) => (o.skin, o.soft) = (skin, mm),
         _ => {}
     }
     let (mut rec, truth) = generate(&o);

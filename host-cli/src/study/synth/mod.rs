@@ -38,6 +38,19 @@ pub enum Motion {
     Walk,
 }
 
+/// How soft tissue moves a marker on its segment.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum, Serialize, Deserialize)]
+pub enum Skin {
+    /// Each marker wobbles on its own (two sines of 0.8–2 Hz per axis): the original model.
+    #[default]
+    Independent,
+    /// Skin follows the joints, as real soft-tissue artefact does: a segment's markers move
+    /// together along shared directions, in proportion to the angles of the segment's own
+    /// joint and of its children's (a thigh's skin slides with the knee), each marker adding
+    /// a third of its own; the same mean size as the independent wobble.
+    Locked,
+}
+
 /// Share of its range of motion a still joint moves through in a [`Motion::Walk`].
 const STILL: f64 = 0.03;
 
@@ -87,6 +100,8 @@ pub struct SynthOptions {
     /// Every joint turns ±this many degrees about each of its axes instead of its own range
     /// (`None`: the rig's ranges).
     pub amplitude: Option<f64>,
+    /// How soft tissue moves (its size is `soft`).
+    pub skin: Skin,
 }
 
 impl Default for SynthOptions {
@@ -102,6 +117,7 @@ impl Default for SynthOptions {
             up: SignedAxis::Z,
             motion: Motion::Full,
             amplitude: None,
+            skin: Skin::Independent,
         }
     }
 }
@@ -210,6 +226,76 @@ fn envelope(t: f64, rest: f64) -> f64 {
     x * x * (3.0 - 2.0 * x)
 }
 
+/// The directions locked skin moves along: per segment, one shared direction for each angle
+/// of each joint that drives it (its own and its children's), and per marker its own.
+struct LockedSkin {
+    /// `[segment]`: the driving segments (itself first, then its children).
+    drivers: Vec<Vec<usize>>,
+    /// `[segment][driver][angle]` shared direction.
+    shared: Vec<Vec<[[f64; 3]; 3]>>,
+    /// `[marker][driver][angle]` the marker's own direction (a third of the shared one's size).
+    own: Vec<Vec<[[f64; 3]; 3]>>,
+}
+
+impl LockedSkin {
+    /// Directions drawn from their own stream (`seed`), so the independent model's recording
+    /// is the same with or without them.
+    fn new(rig: &Rig, markers: usize, seed: u64) -> Self {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5eed_5c1e);
+        let unit = |rng: &mut ChaCha8Rng| {
+            let v: [f64; 3] = [0; 3].map(|_| rng.sample::<f64, _>(StandardNormal));
+            let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt().max(1e-9);
+            v.map(|c| c / n)
+        };
+        let drivers: Vec<Vec<usize>> = (0..rig.segments.len())
+            .map(|s| {
+                let children =
+                    (0..rig.segments.len()).filter(|&c| rig.segments[c].parent == Some(s));
+                std::iter::once(s).chain(children).collect()
+            })
+            .collect();
+        let shared = drivers
+            .iter()
+            .map(|d| d.iter().map(|_| [0; 3].map(|_| unit(&mut rng))).collect())
+            .collect();
+        let mut segment_of = Vec::with_capacity(markers);
+        for (s, seg) in rig.segments.iter().enumerate() {
+            segment_of.extend(seg.markers.iter().map(|_| s));
+        }
+        let own = segment_of
+            .iter()
+            .map(|&s| {
+                drivers[s]
+                    .iter()
+                    .map(|_| [0; 3].map(|_| unit(&mut rng).map(|c| c / 3.0)))
+                    .collect()
+            })
+            .collect();
+        LockedSkin {
+            drivers,
+            shared,
+            own,
+        }
+    }
+
+    /// Marker `k`'s displacement on segment `s` (its frame, mm) at the joints' `shares`.
+    fn at(&self, k: usize, s: usize, shares: &[[f64; 3]], soft: f64) -> [f64; 3] {
+        let mut v = [0.0; 3];
+        for (j, &d) in self.drivers[s].iter().enumerate() {
+            let Some(share) = shares.get(d) else { continue };
+            for (a, &g) in share.iter().enumerate() {
+                for (c, vc) in v.iter_mut().enumerate() {
+                    *vc += g * (self.shared[s][j][a][c] + self.own[k][j][a][c]);
+                }
+            }
+        }
+        // Each axis sums 3 terms a driver of variance ≈ 0.27 × 0.37 (a share's square times
+        // a direction's component), 0.3 a driver: scaled to the independent wobble's 0.27.
+        let drivers = self.drivers[s].len().max(1) as f64;
+        v.map(|c| soft * c * (0.9 / drivers).sqrt())
+    }
+}
+
 /// Generates the recording and its truth.
 pub fn generate(o: &SynthOptions) -> (Recording, Truth) {
     let rig = o.rig.rig();
@@ -230,6 +316,7 @@ pub fn generate(o: &SynthOptions) -> (Recording, Truth) {
         .iter()
         .map(|_| [0; 3].map(|_| Wave::new(&mut rng, 0.8, 2.0)))
         .collect();
+    let locked = LockedSkin::new(&rig, markers.len(), o.seed);
     // N(0, noise) as rand_distr's Normal computes it (mean + sd·z), without its constructor's
     // failure: a noise that SynthOptions::validate would refuse counts as none.
     let sd = if o.noise.is_finite() && o.noise > 0.0 {
@@ -248,6 +335,8 @@ pub fn generate(o: &SynthOptions) -> (Recording, Truth) {
         let t = f as f64 / o.rate;
         let env = envelope(t, rest);
         let mut frames_r: Vec<Mat> = Vec::with_capacity(rig.segments.len());
+        // Each joint's angles as shares of their ranges (what locked skin follows).
+        let mut shares: Vec<[f64; 3]> = Vec::with_capacity(rig.segments.len());
         let mut frames_p: Vec<[f64; 3]> = Vec::with_capacity(rig.segments.len());
         for (s, seg) in rig.segments.iter().enumerate() {
             let w = &joint_waves[s];
@@ -257,6 +346,7 @@ pub fn generate(o: &SynthOptions) -> (Recording, Truth) {
                     .map_or(seg.rom[d], |a| a * (seg.rom[d] != 0.0) as u8 as f64)
             };
             let angles = [0, 1, 2].map(|d| seg.rest[d] + rom * range(d) * env * w[d].at(t));
+            shares.push([0, 1, 2].map(|d| rom * env * w[d].at(t) * (range(d) != 0.0) as u8 as f64));
             let local = rot(angles);
             let (r, p) = match seg.parent {
                 None => {
@@ -277,7 +367,10 @@ pub fn generate(o: &SynthOptions) -> (Recording, Truth) {
             .iter()
             .enumerate()
             .map(|(k, (s, mk))| {
-                let wob = [0, 1, 2].map(|d| o.soft * env * soft_waves[k][d].at(t));
+                let wob = match o.skin {
+                    Skin::Independent => [0, 1, 2].map(|d| o.soft * env * soft_waves[k][d].at(t)),
+                    Skin::Locked => locked.at(k, *s, &shares, o.soft),
+                };
                 add(frames_p[*s], apply(&frames_r[*s], add(mk.offset, wob)))
             })
             .collect();
