@@ -66,11 +66,18 @@ pub fn recording_from_array(
     } else {
         return Err(PyTypeError::new_err(format!(
             "points must be float32 or float64 (mm, NaN where missing), not {}; \
-             points.astype(numpy.float32) converts it",
+             points.astype(numpy.float32) converts it (in the machine's byte order)",
             array.dtype()
         )));
     };
-    Ok(Recording::new(labels, rate, samples, convention_up))
+    // Empty and repeated labels renamed as the file readers do (`X#2`), and reported in the
+    // model's warnings.
+    let mut labels = labels;
+    let renamed = fbm::formats::recording::unique_labels(&mut labels);
+    Ok(Recording {
+        renamed,
+        ..Recording::new(labels, rate, samples, convention_up)
+    })
 }
 
 /// What to pass instead of an array of `shape`.

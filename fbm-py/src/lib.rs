@@ -167,6 +167,11 @@ impl Model {
                 "not an fbm-model/1 JSON document ({e}); write one with fbm infer -o"
             ))
         })?;
+        doc.check().map_err(|e| {
+            PyValueError::new_err(format!(
+                "not a model fbm can use: {e}; write one with fbm infer -o"
+            ))
+        })?;
         Model::new(doc)
     }
 
@@ -259,16 +264,16 @@ impl Model {
 fn read(
     py: Python<'_>,
     path: PathBuf,
-    markers: Option<Vec<String>>,
-    exclude: Option<Vec<String>>,
+    markers: Option<Patterns>,
+    exclude: Option<Patterns>,
     frames: Option<(usize, usize)>,
     strict: bool,
     keep_spikes: bool,
 ) -> PyResult<Recording> {
     let input = Input {
         selection: fbm::formats::recording::Selection {
-            markers: markers.unwrap_or_default(),
-            exclude: exclude.unwrap_or_default(),
+            markers: markers.map(Patterns::into_vec).unwrap_or_default(),
+            exclude: exclude.map(Patterns::into_vec).unwrap_or_default(),
             frames,
         },
         strict,
@@ -278,6 +283,22 @@ fn read(
         .detach(|| input.load_with(&path, &ProgressBar::hidden()))
         .map_err(fbm_error)?;
     Ok(Recording::from_host(py, rec, file_name(&path)))
+}
+
+/// Glob patterns of labels: one string, or a sequence of them.
+#[derive(FromPyObject)]
+enum Patterns {
+    One(String),
+    Many(Vec<String>),
+}
+
+impl Patterns {
+    fn into_vec(self) -> Vec<String> {
+        match self {
+            Patterns::One(p) => vec![p],
+            Patterns::Many(v) => v,
+        }
+    }
 }
 
 /// The file name a model names its source by.
@@ -348,7 +369,8 @@ fn host_recording(
 ///
 /// The model is byte for byte the one `fbm infer PATH... -o` writes; several files are
 /// pooled (markers matched by label), so a range-of-motion trial separates what a walk
-/// merges. Keywords as for `infer`.
+/// merges. Keywords are the parameters `infer` takes (the file says its own up convention
+/// and name).
 #[pyfunction]
 #[pyo3(signature = (path, *more, **params))]
 fn infer_file(

@@ -34,8 +34,10 @@ pub fn settings(kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Settings> {
                 known.join(", ")
             )));
         };
-        *slot =
-            json_of(&value).map_err(|e| PyTypeError::new_err(format!("parameter `{key}`: {e}")))?;
+        *slot = json_of(&value).map_err(|(finite, e)| match finite {
+            true => PyTypeError::new_err(format!("parameter `{key}`: {e}")),
+            false => PyValueError::new_err(format!("parameter `{key}`: {e}")),
+        })?;
         // Checked one at a time, so the message names the parameter at fault.
         let single = serde_json::to_value(&base)
             .map(|mut v| {
@@ -63,8 +65,10 @@ fn method(name: &str) -> PyResult<Method> {
         })
 }
 
-/// A Python value as JSON: None, bools, numbers, strings and sequences of them.
-fn json_of(v: &Bound<'_, PyAny>) -> Result<Value, String> {
+/// A Python value as JSON: None, bools, numbers, strings and sequences of them. The error
+/// says whether the value was of a kind no parameter takes (`true`: a type error) or a
+/// number that is not finite (`false`: a value error).
+fn json_of(v: &Bound<'_, PyAny>) -> Result<Value, (bool, String)> {
     if v.is_none() {
         return Ok(Value::Null);
     }
@@ -77,7 +81,7 @@ fn json_of(v: &Bound<'_, PyAny>) -> Result<Value, String> {
     if let Ok(f) = v.extract::<f64>() {
         return serde_json::Number::from_f64(f)
             .map(Value::Number)
-            .ok_or_else(|| format!("{f} is not a finite number"));
+            .ok_or_else(|| (false, format!("{f} is not a finite number")));
     }
     if let Ok(s) = v.extract::<String>() {
         return Ok(Value::String(s));
@@ -85,20 +89,23 @@ fn json_of(v: &Bound<'_, PyAny>) -> Result<Value, String> {
     if v.cast::<PyList>().is_ok() || v.cast::<PyTuple>().is_ok() {
         let items: Vec<Bound<'_, PyAny>> = v
             .try_iter()
-            .map_err(|e| e.to_string())?
+            .map_err(|e| (true, e.to_string()))?
             .collect::<PyResult<_>>()
-            .map_err(|e| e.to_string())?;
+            .map_err(|e| (true, e.to_string()))?;
         return items
             .iter()
             .map(json_of)
             .collect::<Result<Vec<_>, _>>()
             .map(Value::Array);
     }
-    Err(format!(
-        "a {} is not a parameter value (numbers, strings, booleans, None or lists of them)",
-        v.get_type()
-            .name()
-            .map(|n| n.to_string())
-            .unwrap_or_default()
+    Err((
+        true,
+        format!(
+            "a {} is not a parameter value (numbers, strings, booleans, None or lists of them)",
+            v.get_type()
+                .name()
+                .map(|n| n.to_string())
+                .unwrap_or_default()
+        ),
     ))
 }

@@ -230,3 +230,40 @@ def test_the_ezc3d_example_prints_the_files_tree():
     # ezc3d's arrays give the same segments and tree as fbm's own reader.
     tree = model.tree().split("\n", 1)[1]
     assert tree in out.stdout
+
+
+def test_reading_options_are_checked_and_one_pattern_is_a_string():
+    path = FIXTURES / "arm.trc"
+    for frames in [(20, 10), (0, 20)]:
+        with pytest.raises(fbm.FbmError, match="numbered from 1"):
+            fbm.read(path, frames=frames)
+    assert fbm.read(path, frames=(11, 20)).first_frame == 11
+    assert len(fbm.read(path, frames=(11, 20))) == 10
+    assert fbm.read(path, markers="BAS*").labels == ["BAS1", "BAS2", "BAS3", "BAS4"]
+    with pytest.raises(ValueError, match="not a finite number"):
+        fbm.infer_file(path, s_r=float("nan"))
+
+
+def test_repeated_labels_are_renamed_as_the_readers_do():
+    rec = fbm.read(FIXTURES / "arm.trc")
+    labels = list(rec.labels)
+    labels[12] = labels[0]
+    model = fbm.infer(rec.points, labels, rec.rate, convention_up="+y")
+    assert labels[0] + "#2" in model.markers
+    assert any("appears more than once" in w for w in model.warnings)
+    # Every marker sits in one segment at most.
+    seen = [m for s in model.segments for m in s]
+    assert len(seen) == len(set(seen))
+
+
+def test_a_model_that_is_no_tree_is_refused():
+    doc = fbm.infer_file(FIXTURES / "arm.trc").to_dict()
+    bad_id = json.loads(json.dumps(doc))
+    bad_id["segments"][1]["id"] = 7
+    cycle = json.loads(json.dumps(doc))
+    cycle["segments"][0]["parent"] = 1
+    twice = json.loads(json.dumps(doc))
+    twice["segments"][1]["markers"].append(twice["segments"][0]["markers"][0])
+    for bad, words in [(bad_id, "has id 7"), (cycle, "no parent|cycle"), (twice, "is in segments")]:
+        with pytest.raises(ValueError, match=words):
+            fbm.Model.from_json(json.dumps(bad))

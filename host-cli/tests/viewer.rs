@@ -201,3 +201,23 @@ fn page_plays_in_headless_chromium() {
         assert_eq!(v["legend_rows"], v["segments"]);
     }
 }
+
+#[test]
+fn outputs_never_overwrite_the_inputs_and_dash_is_stdout() {
+    let copy = tmp("copy.trc");
+    std::fs::copy(fixture("arm.trc"), &copy).unwrap();
+    let before = std::fs::read(&copy).unwrap();
+    for cmd in ["view", "render", "infer"] {
+        let o = fbm(&[cmd, copy.to_str().unwrap(), "-o", copy.to_str().unwrap(), "-q"]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success(), "{cmd} wrote over its input");
+        assert!(err.contains("is the input"), "{cmd}: {err}");
+    }
+    assert_eq!(std::fs::read(&copy).unwrap(), before);
+    // `-o -`: the page on stdout, the summary on stderr, no file named `-`.
+    let o = fbm(&["view", copy.to_str().unwrap(), "-o", "-", "-q"]);
+    assert!(o.status.success());
+    assert!(String::from_utf8_lossy(&o.stdout).starts_with("<!DOCTYPE html>"));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("open it in a browser"));
+    assert!(!std::path::Path::new("-").exists());
+}

@@ -90,8 +90,8 @@ class Model:
 def read(
     path: _Path,
     *,
-    markers: Optional[Sequence[str]] = None,
-    exclude: Optional[Sequence[str]] = None,
+    markers: Union[str, Sequence[str], None] = None,
+    exclude: Union[str, Sequence[str], None] = None,
     frames: Optional[tuple[int, int]] = None,
     strict: bool = False,
     keep_spikes: bool = False,

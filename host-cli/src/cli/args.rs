@@ -368,6 +368,13 @@ pub(crate) struct ModelInput {
 }
 
 impl ModelInput {
+    /// The files read: the recording and the model, if given.
+    pub(crate) fn inputs(&self) -> Vec<&Path> {
+        std::iter::once(self.file.as_path())
+            .chain(self.model.as_deref())
+            .collect()
+    }
+
     /// The recording (selection applied), the model document at `--model` (checked against
     /// the recording's labels) or one inferred now, and the core model it describes.
     pub(crate) fn load(
@@ -383,12 +390,20 @@ impl ModelInput {
             Some(path) => {
                 let text = std::fs::read_to_string(path)
                     .with_context(|| format!("{}: cannot read the model", path.display()))?;
-                serde_json::from_str(&text).with_context(|| {
-                    format!(
-                        "{}: not an fbm-model/1 JSON (write one with fbm infer -o)",
+                let doc: fbm::infer::document::ModelJson = serde_json::from_str(&text)
+                    .with_context(|| {
+                        format!(
+                            "{}: not an fbm-model/1 JSON (write one with fbm infer -o)",
+                            path.display()
+                        )
+                    })?;
+                doc.check().map_err(|e| {
+                    anyhow::anyhow!(
+                        "{}: not a model fbm can use: {e} (write one with fbm infer -o)",
                         path.display()
                     )
-                })?
+                })?;
+                doc
             }
             None => super::infer::infer(&[&self.file], &rec, &Settings::default(), quiet)?.model,
         };

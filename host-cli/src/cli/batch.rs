@@ -37,7 +37,7 @@ impl BatchArgs {
                 self.dir.display()
             );
         }
-        check_output(&self.output)?;
+        check_output(&self.output, &[&self.dir])?;
         let reading = batch::Reading {
             input: self.select.input(),
             models: self.models.clone(),

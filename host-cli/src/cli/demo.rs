@@ -46,7 +46,7 @@ pub(crate) fn run(out: &Path) -> Result<()> {
         let core = fbm::infer::joints::model_from_json(&got.model, &rec, name)?;
         let view = out.join(format!("{name}.view.html"));
         let page = fbm::report::view::page(&rec, &got.model, &core, MODEL_METHOD, 1);
-        write_atomic(&view, page.as_bytes())?;
+        write_atomic(&view, page.html.as_bytes())?;
         let matrices = out.join(format!("{name}.matrices.svg"));
         write_atomic(
             &matrices,

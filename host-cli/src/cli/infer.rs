@@ -102,7 +102,7 @@ impl InferArgs {
             .iter()
             .chain(self.picture.iter().map(|p| &p.path))
         {
-            check_output(p)?;
+            check_output(p, &self.files)?;
         }
         Ok(())
     }

@@ -107,9 +107,22 @@ pub(crate) fn emit_beside(text: &str, document_on_stdout: bool) {
 }
 
 /// Refuses an output path that is a folder or lies under a file, before any work.
-pub(crate) fn check_output(path: &Path) -> Result<()> {
+pub(crate) fn check_output<P: AsRef<Path>>(path: &Path, inputs: &[P]) -> Result<()> {
     if is_stdout(path) {
         return Ok(());
+    }
+    // Writing over a file this command reads (the recording, a model) would destroy it.
+    if let Ok(out) = path.canonicalize() {
+        if let Some(i) = inputs
+            .iter()
+            .find(|i| i.as_ref().canonicalize().is_ok_and(|i| i == out))
+        {
+            bail!(
+                "{}: is the input {}; give another name for the output",
+                path.display(),
+                i.as_ref().display()
+            );
+        }
     }
     if path.is_dir() {
         bail!(

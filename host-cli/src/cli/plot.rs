@@ -37,7 +37,7 @@ impl PlotArgs {
         let matrices = self.output.join(format!("{name}.matrices.svg"));
         let classes = self.output.join(format!("{name}.classes.svg"));
         for p in [&matrices, &classes] {
-            check_output(p)?;
+            check_output(p, &self.files)?;
         }
         let settings = self.params.settings()?;
         let rec = self.select.load_all(&self.files, quiet)?;

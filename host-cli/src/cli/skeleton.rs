@@ -50,7 +50,7 @@ impl SkeletonArgs {
     /// `fbm skeleton`.
     pub(crate) fn run(&self, quiet: bool) -> Result<()> {
         for p in [&self.output, &self.trc, &self.bvh].into_iter().flatten() {
-            check_output(p)?;
+            check_output(p, &self.input.inputs())?;
         }
         let (rec, doc, model) = self.input.load(quiet)?;
         let name = self.input.file.display().to_string();

@@ -37,7 +37,7 @@ impl SmoothArgs {
     pub(crate) fn run(&self, quiet: bool) -> Result<()> {
         output_format(&self.output)?;
         for p in std::iter::once(&self.output).chain(self.report.as_ref()) {
-            check_output(p)?;
+            check_output(p, &self.input.inputs())?;
         }
         let (mut rec, _, model) = self.input.load(quiet)?;
         let c = Cutoffs {

@@ -57,7 +57,7 @@ impl StreamArgs {
     /// `fbm stream`.
     pub(crate) fn run(&self, quiet: bool) -> Result<()> {
         if let Some(o) = &self.output {
-            check_output(o)?;
+            check_output(o, &[&self.file])?;
         }
         if self.params.flags.streaming {
             anyhow::bail!("--streaming is what a device always does; it is a choice of fbm infer");

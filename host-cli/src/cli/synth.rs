@@ -46,7 +46,8 @@ pub(crate) struct SynthArgs {
     #[arg(long, value_name = "DEG")]
     amplitude: Option<f64>,
     /// How soft tissue moves: independent (each marker on its own) or locked (a segment's
-    /// skin moves together with its joints' angles, as real soft-tissue artefact does).
+    /// skin moves together with its joints' angles, as real soft-tissue artefact does; the
+    /// same displacement size deforms the segment's distances about a quarter as much).
     #[arg(long, value_enum, default_value = "independent")]
     skin: Skin,
     /// Output recording (.trc, .c3d or .csv, by extension).

@@ -1,10 +1,9 @@
 //! `fbm view`: a recording and its model in a self-contained 3-D page (report/view.rs).
 
 use super::args::ModelInput;
-use super::output::{check_output, emit, progress};
+use super::output::{check_output, emit_beside, is_stdout, progress, write_output};
 use anyhow::{Context, Result};
 use clap::Args;
-use fbm::formats::write_atomic;
 use fbm::infer::export::SkeletonJson;
 use fbm::infer::joints::MODEL_METHOD;
 use fbm::report::view;
@@ -16,8 +15,9 @@ use std::path::{Path, PathBuf};
 pub(crate) struct ViewArgs {
     #[command(flatten)]
     pub(crate) input: ModelInput,
-    /// Joint centres written earlier by fbm skeleton -o: the tree is drawn through them
-    /// (fitted again by the method they name); without it, by SCoRE as the model's are.
+    /// A skeleton written earlier by fbm skeleton -o: its joint method (sphere or score) fits
+    /// the joint centres the tree is drawn through, on this recording; without it, SCoRE, as
+    /// the model's own.
     #[arg(long, help_heading = "Input selection")]
     pub(crate) skeleton: Option<PathBuf>,
     /// The HTML page to write (one file: scripts and data inline, no network access).
@@ -31,7 +31,7 @@ pub(crate) struct ViewArgs {
 impl ViewArgs {
     /// `fbm view`.
     pub(crate) fn run(&self, quiet: bool) -> Result<()> {
-        check_output(&self.output)?;
+        check_output(&self.output, &self.input.inputs())?;
         let method = match &self.skeleton {
             Some(p) => skeleton_method(p)?,
             None => MODEL_METHOD,
@@ -40,16 +40,28 @@ impl ViewArgs {
         let bar = progress(quiet, "joint centres");
         let page = view::page(&rec, &doc, &model, method, self.every as usize);
         bar.finish_and_clear();
-        write_atomic(&self.output, page.as_bytes())?;
+        write_output(&self.output, page.html.as_bytes())?;
+        if let Some(why) = &page.no_joints {
+            eprintln!("note: the tree is drawn between segment centres: no joint centres ({why})");
+        }
+        if page.outside > 0 {
+            eprintln!(
+                "note: {} samples lie far beyond the rest of the recording (a ghost or a swap?) and are not drawn",
+                page.outside
+            );
+        }
         let shown = rec.frames().div_ceil(self.every as usize);
-        emit(&format!(
-            "{}: {} frames × {} markers, {} segments ({:.1} MB); open it in a browser\n",
-            self.output.display(),
-            shown,
-            rec.markers(),
-            doc.segments.len(),
-            page.len() as f64 / 1e6
-        ));
+        emit_beside(
+            &format!(
+                "{}: {} frames × {} markers, {} segments ({:.1} MB); open it in a browser\n",
+                self.output.display(),
+                shown,
+                rec.markers(),
+                doc.segments.len(),
+                page.html.len() as f64 / 1e6
+            ),
+            is_stdout(&self.output),
+        );
         Ok(())
     }
 }

@@ -94,14 +94,17 @@ fn samples(
 /// these exports come from).
 fn recording(
     data: &[Vec<String>],
-    labels: Vec<String>,
+    mut labels: Vec<String>,
     rate: f32,
     scale: f32,
     units: &str,
     name: &str,
 ) -> Recording {
     let (samples, bad) = samples(data, 2, labels.len(), scale);
+    // Empty and repeated labels renamed as every reader does (`X#2`), and reported.
+    let renamed = crate::formats::recording::unique_labels(&mut labels);
     Recording {
+        renamed,
         units: units.trim().to_string(),
         // The frame column's first number, as the file counts (1 if it is not a whole number).
         first_frame: data

@@ -225,6 +225,11 @@ impl Recording {
                 if self.labels.len() > 8 { ", …" } else { "" }
             );
         }
+        if a == 0 || b < a {
+            anyhow::bail!(
+                "--frames {a}..{b}: frames are numbered from 1 and the range must not end before it starts"
+            );
+        }
         if a > n {
             anyhow::bail!("--frames starts at {a} but the recording has {n} frames");
         }

@@ -105,6 +105,62 @@ pub struct SegmentJson {
     pub merge_ratio: Option<f32>,
 }
 
+impl ModelJson {
+    /// Whether the document describes a model at all: segment ids in order, one root, parents
+    /// among the segments and no cycle, each segment's markers among `markers` and in one
+    /// segment only. Says what is wrong (a model file edited by hand, or not fbm's).
+    pub fn check(&self) -> Result<(), String> {
+        if self.format != FORMAT {
+            return Err(format!("format is `{}`, not {FORMAT}", self.format));
+        }
+        let n = self.segments.len();
+        let mut owner: std::collections::HashMap<&str, usize> = Default::default();
+        for (i, s) in self.segments.iter().enumerate() {
+            if s.id as usize != i {
+                return Err(format!(
+                    "segment {i} has id {}; ids run 0, 1, … in order",
+                    s.id
+                ));
+            }
+            if let Some(p) = s.parent.filter(|&p| p as usize >= n || p as usize == i) {
+                return Err(format!(
+                    "segment {i} has parent {p}, which is not another segment"
+                ));
+            }
+            for m in &s.markers {
+                if !self.markers.contains(m) {
+                    return Err(format!(
+                        "segment {i} holds {m}, which is not among the markers"
+                    ));
+                }
+                if let Some(j) = owner.insert(m, i) {
+                    return Err(format!("marker {m} is in segments {j} and {i}"));
+                }
+            }
+        }
+        let roots = self.segments.iter().filter(|s| s.parent.is_none()).count();
+        if n > 0 && roots != 1 {
+            return Err(format!(
+                "{roots} segments have no parent; a tree has one root"
+            ));
+        }
+        for start in 0..n {
+            // Following parents from any segment reaches the root in fewer than n steps.
+            let mut at = start;
+            for _ in 0..n {
+                match self.segments[at].parent {
+                    Some(p) => at = p as usize,
+                    None => break,
+                }
+            }
+            if self.segments[at].parent.is_some() {
+                return Err(format!("the parents of segment {start} run in a cycle"));
+            }
+        }
+        Ok(())
+    }
+}
+
 /// An excluded marker.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Excluded {

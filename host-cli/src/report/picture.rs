@@ -4,7 +4,7 @@
 use crate::formats::recording::Recording;
 use crate::infer::document::ModelJson;
 use crate::report::plot::{classes_svg, matrices_svg};
-use crate::report::render::{esc, skeleton_svg};
+use crate::report::render::{esc, skeleton_svg, steady_number};
 use crate::report::tree::tree_text;
 use fbm_nostd::ranges::PairRanges;
 use std::fmt::Write as _;
@@ -19,7 +19,7 @@ pub fn report_html(model: &ModelJson, rec: &Recording, ranges: &[PairRanges]) ->
     let _ = writeln!(
         s,
         "<h2>Skeleton over the steady pose (frame {})</h2>\n{}",
-        model.steady_frame + 1,
+        steady_number(model, rec),
         skeleton_svg(model, rec)
     );
     let _ = writeln!(

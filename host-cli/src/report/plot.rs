@@ -5,6 +5,7 @@
 
 use crate::infer::document::{GmmJson, ModelJson};
 use crate::report::palette;
+use crate::report::render::printable;
 use crate::report::tree::short_label;
 use fbm_nostd::params::Domain;
 use fbm_nostd::ranges::PairRanges;
@@ -165,7 +166,7 @@ fn matrix(
     // Marker labels down the left side.
     for (i, &k) in order.iter().enumerate() {
         area.draw(&Text::new(
-            short_label(&model.markers[k]).to_string(),
+            printable(short_label(&model.markers[k])),
             (LABELS as i32 - 4, (top(i) + top(i + 1)) / 2),
             TextStyle::from(font.clone()).pos(Pos::new(HPos::Right, VPos::Center)),
         ))?;
@@ -221,8 +222,10 @@ fn hex(c: &str) -> RGBColor {
     RGBColor((v >> 16) as u8, (v >> 8) as u8, v as u8)
 }
 
-/// The values a relationship's mixture was fitted to: the ranges of pairs of markers the
-/// model used, in the fit's domain.
+/// The values a relationship's mixture was fitted to, in the fit's domain, as the core takes
+/// them: the finite ranges of pairs of used markers (R^E from
+/// [`fbm_nostd::infer::MIN_MEASURED_RANGE`] up; every R^C), logarithms floored at 10⁻⁶ of
+/// their median as `threshold::relationship` floors them.
 pub fn fitted_values(model: &ModelJson, ranges: &[PairRanges], m: Measure) -> Vec<f32> {
     let n = model.markers.len();
     let used: Vec<bool> = model
@@ -230,15 +233,28 @@ pub fn fitted_values(model: &ModelJson, ranges: &[PairRanges], m: Measure) -> Ve
         .iter()
         .map(|l| !model.excluded.iter().any(|e| &e.marker == l))
         .collect();
-    let log = model.params.gmm_domain == Domain::Log;
-    (0..pairs(n).min(ranges.len()))
+    let least = match m {
+        Measure::Distance => fbm_nostd::infer::MIN_MEASURED_RANGE,
+        Measure::Coherence => f32::MIN,
+    };
+    let mut v: Vec<f32> = (0..pairs(n).min(ranges.len()))
         .filter_map(|k| {
             let (a, b) = pair_at(n, k);
             let r = m.of(&ranges[k]);
-            (used[a] && used[b] && r.is_finite() && r >= 0.05).then_some(r)
+            (used[a] && used[b] && r.is_finite() && r >= least).then_some(r)
         })
-        .map(|r| if log { r.ln() } else { r })
-        .collect()
+        .collect();
+    if model.params.gmm_domain == Domain::Log && !v.is_empty() {
+        let mut sorted = v.clone();
+        sorted.sort_unstable_by(f32::total_cmp);
+        let median =
+            fbm_nostd::ranges::percentile_type7(sorted.len() as u32, 0.5, |i| sorted[i as usize]);
+        let floor = (1e-6 * median).max(1e-12);
+        for x in &mut v {
+            *x = x.max(floor).ln();
+        }
+    }
+    v
 }
 
 const HIST_W: u32 = 760;

@@ -33,10 +33,31 @@ const CHAR_W: f32 = 5.2;
 
 /// The escape of `s` for SVG/HTML text.
 pub fn esc(s: &str) -> String {
-    s.replace('&', "&amp;")
+    printable(s)
+        .replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
         .replace('"', "&quot;")
+}
+
+/// The steady frame as the file numbers its frames (its first frame number on), within the
+/// recording.
+pub fn steady_number(model: &ModelJson, rec: &Recording) -> u64 {
+    let last = rec.frames().saturating_sub(1) as u64;
+    rec.first_frame as u64 + (model.steady_frame as u64).min(last)
+}
+
+/// `s` with each control character (not allowed in XML at all) as U+FFFD.
+pub fn printable(s: &str) -> String {
+    s.chars()
+        .map(|c| {
+            if c.is_control() && !matches!(c, '\t' | '\n') {
+                '\u{fffd}'
+            } else {
+                c
+            }
+        })
+        .collect()
 }
 
 /// Position of every model marker at the steady frame; a marker missing there takes its
@@ -50,16 +71,11 @@ fn steady_pose(model: &ModelJson, rec: &Recording) -> Vec<Option<[f32; 3]>> {
         .collect()
 }
 
-/// Index of the up axis and its sign from the model's `+y`-style name.
+/// Index of the up axis and its sign from the model's `+y`-style name (`+z` if unreadable).
 fn up_axis(model: &ModelJson) -> (usize, f32) {
-    let name = model.axis.up.as_str();
-    let sign = if name.starts_with('-') { -1.0 } else { 1.0 };
-    let axis = match name.trim_start_matches(['+', '-']) {
-        "x" => 0,
-        "y" => 1,
-        _ => 2,
-    };
-    (axis, sign)
+    let a = crate::infer::settings::parse_axis(&model.axis.up)
+        .unwrap_or(fbm_nostd::params::SignedAxis::Z);
+    (a.axis as usize, if a.negative { -1.0 } else { 1.0 })
 }
 
 /// Two horizontal unit directions: the widest spread of the pose first, then across it.
@@ -153,7 +169,7 @@ pub fn skeleton_svg(model: &ModelJson, rec: &Recording) -> String {
         "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{width}\" height=\"{height}\" viewBox=\"0 0 {width} {height}\" font-family=\"sans-serif\" font-size=\"{FONT}\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n<text x=\"{MARGIN}\" y=\"18\" font-size=\"13\" font-weight=\"bold\">{} — {} segments, steady frame {}</text>\n",
         esc(&model.source.file),
         g,
-        model.steady_frame + 1
+        steady_number(model, rec)
     );
     let seg_of = segment_of(model);
     for (v, (name, right, along)) in views.iter().enumerate() {
@@ -161,6 +177,9 @@ pub fn skeleton_svg(model: &ModelJson, rec: &Recording) -> String {
             .iter()
             .map(|p| p.map(|p| (dot(p, *right), sign * p[up])))
             .collect();
+        let near = near_markers(&flat);
+        // A joint centre far outside the markers (a failed fit, a hand-edited model) is left
+        // out rather than shrinking the body to a dot.
         let joints: Vec<Option<(f32, f32)>> = model
             .segments
             .iter()
@@ -168,6 +187,7 @@ pub fn skeleton_svg(model: &ModelJson, rec: &Recording) -> String {
                 s.joint
                     .as_ref()
                     .map(|j| (dot(j.centre, *right), sign * j.centre[up]))
+                    .filter(|&p| near(p))
             })
             .collect();
         let all: Vec<(f32, f32)> = flat.iter().chain(&joints).flatten().copied().collect();
@@ -196,8 +216,19 @@ pub fn skeleton_svg(model: &ModelJson, rec: &Recording) -> String {
     s
 }
 
+/// Whether a point lies within the markers' box widened by half its size on each side.
+fn near_markers(flat: &[Option<(f32, f32)>]) -> impl Fn((f32, f32)) -> bool {
+    let (mut lo, mut hi) = ((f32::MAX, f32::MAX), (f32::MIN, f32::MIN));
+    for &(x, y) in flat.iter().flatten() {
+        lo = (lo.0.min(x), lo.1.min(y));
+        hi = (hi.0.max(x), hi.1.max(y));
+    }
+    let pad = 0.5 * (hi.0 - lo.0).max(hi.1 - lo.1).max(0.0);
+    move |(x, y)| x >= lo.0 - pad && x <= hi.0 + pad && y >= lo.1 - pad && y <= hi.1 + pad
+}
+
 /// Whether the body's main axis `pc1` lies more horizontal than vertical (more than 45° from
-/// `up`) and closer to `widest` than across it.
+/// `up`) and within 60° of `widest`.
 fn lies_along(pc1: [f32; 3], up: usize, widest: [f32; 3]) -> bool {
     let vertical = pc1[up].abs();
     let horizontal = dot(pc1, widest).abs();
@@ -513,6 +544,7 @@ mod tests {
     #[test]
     fn text_is_escaped() {
         assert_eq!(esc("a<b & \"c\">"), "a&lt;b &amp; &quot;c&quot;&gt;");
+        assert_eq!(esc("L\u{1}KNE"), "L\u{fffd}KNE");
     }
 
     #[test]

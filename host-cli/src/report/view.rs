@@ -47,24 +47,40 @@ pub fn page(
     model: &HostModel,
     method: fbm_nostd::skeleton::Method,
     every: usize,
-) -> String {
-    let motion = joints::fit(model, rec, method)
-        .and_then(|mut sk| export::play(model, rec, &mut sk))
-        .ok();
-    html(&View {
+) -> Page {
+    let motion =
+        joints::fit(model, rec, method).and_then(|mut sk| export::play(model, rec, &mut sk));
+    let mut page = html(&View {
         rec,
         model: doc,
-        joints: motion.as_ref().map(|m| m.joints.as_slice()),
+        joints: motion.as_ref().ok().map(|m| m.joints.as_slice()),
         every,
-    })
+    });
+    page.no_joints = motion.err().map(|e| format!("{e:#}"));
+    page
+}
+
+/// A page and what it could not show.
+pub struct Page {
+    /// The self-contained HTML.
+    pub html: String,
+    /// Present samples left out because they lie far beyond the rest (see [`Packing::of`]).
+    pub outside: usize,
+    /// Why the tree is drawn between segment centres only (no joint centres), if it is.
+    pub no_joints: Option<String>,
 }
 
 /// The self-contained HTML page of `v`.
-pub fn html(v: &View) -> String {
-    let data = data(v).to_string();
+pub fn html(v: &View) -> Page {
+    let data = data(v);
+    let outside = data["outside"].as_u64().unwrap_or(0) as usize;
     // Inside <script>: no `</` can close it, and no `//` appears anywhere in the page.
-    let data = data.replace('/', "\\/").replace('<', "\\u003c");
-    TEMPLATE.replace("__FBM_DATA__", &data)
+    let data = data.to_string().replace('/', "\\/").replace('<', "\\u003c");
+    Page {
+        html: TEMPLATE.replace("__FBM_DATA__", &data),
+        outside,
+        no_joints: None,
+    }
 }
 
 /// The page's data (the schema `view.html` reads).
@@ -89,8 +105,9 @@ fn data(v: &View) -> serde_json::Value {
         .flatten();
     let pack = Packing::of(all);
     let mut positions = Vec::with_capacity(frames.len() * m * 6);
+    let mut outside = 0;
     for &f in &frames {
-        pack.push(rec.frame(f), &mut positions);
+        outside += pack.push(rec.frame(f), &mut positions);
     }
     let joints = (!joint_rows.is_empty()).then(|| {
         let mut out = Vec::with_capacity(joint_rows.len() * model.segments.len() * 6);
@@ -131,6 +148,8 @@ fn data(v: &View) -> serde_json::Value {
         "root": model.segments.iter().position(|s| s.parent.is_none()),
         "joints": joints,
         "decimated": every,
+        "recording_frames": rec.frames(),
+        "outside": outside,
     })
 }
 
@@ -156,16 +175,11 @@ fn segment_hull(members: &[usize], pose: &[Option<[f32; 3]>]) -> Vec<[usize; 3]>
         .collect()
 }
 
-/// The unit vector of a `+z`-style axis name.
+/// The unit vector of a `+z`-style axis name (`+z` if unreadable).
 fn up_vector(name: &str) -> [f32; 3] {
-    let sign = if name.starts_with('-') { -1.0 } else { 1.0 };
-    let mut v = [0.0; 3];
-    v[match name.trim_start_matches(['+', '-']) {
-        "x" => 0,
-        "y" => 1,
-        _ => 2,
-    }] = sign;
-    v
+    crate::infer::settings::parse_axis(name)
+        .unwrap_or(fbm_nostd::params::SignedAxis::Z)
+        .vector()
 }
 
 /// Positions as 16-bit steps about a centre.
@@ -174,40 +188,64 @@ struct Packing {
     step: f32,
 }
 
+/// Share of samples at each end of an axis the packing's extent may leave out: a marker
+/// thrown metres off for a few frames (a swap, a ghost) must not coarsen everyone's steps.
+const TAIL: f64 = 0.001;
+
 impl Packing {
-    /// The packing that holds every one of `points`.
+    /// The packing that holds the bulk of `points`: per axis, the span between the 0.1 % and
+    /// 99.9 % values widened by itself on each side, within the points' own extent. Samples
+    /// beyond it are packed as missing ([`Packing::push`] counts them).
     fn of<'p>(points: impl Iterator<Item = &'p [f32; 3]>) -> Self {
-        let (mut lo, mut hi) = ([f32::MAX; 3], [f32::MIN; 3]);
+        let mut axes: [Vec<f32>; 3] = Default::default();
         for p in points {
             for k in 0..3 {
-                lo[k] = lo[k].min(p[k]);
-                hi[k] = hi[k].max(p[k]);
+                axes[k].push(p[k]);
             }
         }
-        if lo[0] > hi[0] {
+        if axes[0].is_empty() {
             return Packing {
                 origin: [0.0; 3],
                 step: 1.0,
             };
         }
-        let extent = (0..3).map(|k| hi[k] - lo[k]).fold(0.0f32, f32::max);
+        let bounds = axes.map(|mut v| {
+            let n = v.len();
+            let at = |v: &mut Vec<f32>, q: f64| {
+                let i = ((n - 1) as f64 * q).round() as usize;
+                *v.select_nth_unstable_by(i, f32::total_cmp).1
+            };
+            let (lo, hi) = (at(&mut v, TAIL), at(&mut v, 1.0 - TAIL));
+            let (min, max) = (at(&mut v, 0.0), at(&mut v, 1.0));
+            let span = hi - lo;
+            ((lo - span).max(min), (hi + span).min(max))
+        });
+        let extent = bounds.iter().map(|(lo, hi)| hi - lo).fold(0.0f32, f32::max);
         Packing {
-            origin: [0, 1, 2].map(|k| 0.5 * (lo[k] + hi[k])),
+            origin: bounds.map(|(lo, hi)| 0.5 * (lo + hi)),
             step: (0.5 * extent / HALF_STEPS).max(1e-4),
         }
     }
 
-    /// Appends the packed `samples` (little-endian `i16` triples) to `out`.
-    fn push(&self, samples: &[Option<[f32; 3]>], out: &mut Vec<u8>) {
+    /// Appends the packed `samples` (little-endian `i16` triples) to `out`; returns how many
+    /// present samples lay beyond the packing and were packed as missing.
+    fn push(&self, samples: &[Option<[f32; 3]>], out: &mut Vec<u8>) -> usize {
+        let mut outside = 0;
         for s in samples {
-            for k in 0..3 {
-                let q = match s {
-                    Some(p) => ((p[k] - self.origin[k]) / self.step).round() as i16,
-                    None => MISSING,
-                };
-                out.extend_from_slice(&q.to_le_bytes());
+            let q = s.map(|p| [0, 1, 2].map(|k| ((p[k] - self.origin[k]) / self.step).round()));
+            let q = match q {
+                Some(q) if q.iter().all(|v| v.abs() <= HALF_STEPS + 1.0) => q.map(|v| v as i16),
+                Some(_) => {
+                    outside += 1;
+                    [MISSING; 3]
+                }
+                None => [MISSING; 3],
+            };
+            for v in q {
+                out.extend_from_slice(&v.to_le_bytes());
             }
         }
+        outside
     }
 }
 
@@ -229,7 +267,7 @@ mod tests {
         ];
         let p = Packing::of(pts.iter());
         let mut out = Vec::new();
-        p.push(&[Some(pts[2]), None], &mut out);
+        assert_eq!(p.push(&[Some(pts[2]), None], &mut out), 0);
         let q: Vec<i16> = out
             .chunks(2)
             .map(|c| i16::from_le_bytes([c[0], c[1]]))
@@ -244,6 +282,22 @@ mod tests {
         }
         assert_eq!(&q[3..], &[MISSING; 3]);
         assert!(p.step < 0.16, "{}", p.step);
+    }
+
+    #[test]
+    fn a_few_far_samples_neither_coarsen_the_packing_nor_are_drawn() {
+        // 10 000 samples in a 2 m box, 5 of them thrown 200 m off.
+        let mut pts: Vec<[f32; 3]> = (0..10_000)
+            .map(|i| [(i % 100) as f32 * 20.0, (i / 100) as f32 * 20.0, 900.0])
+            .collect();
+        for p in pts.iter_mut().take(5) {
+            p[0] = 2.0e5;
+        }
+        let p = Packing::of(pts.iter());
+        // The bulk spans 2 m: steps of 2 × 2 m ÷ 64 000, not 200 m ÷ 64 000.
+        assert!(p.step < 0.07, "step {} mm", p.step);
+        let samples: Vec<Option<[f32; 3]>> = pts.iter().copied().map(Some).collect();
+        assert_eq!(p.push(&samples, &mut Vec::new()), 5);
     }
 
     #[test]

@@ -47,7 +47,9 @@ pub enum Skin {
     /// Skin follows the joints, as real soft-tissue artefact does: a segment's markers move
     /// together along shared directions, in proportion to the angles of the segment's own
     /// joint and of its children's (a thigh's skin slides with the knee), each marker adding
-    /// a third of its own; the same mean size as the independent wobble.
+    /// a third of its own. Its displacements have the independent wobble's mean size, but
+    /// the shared part moves markers together, so distances within a segment change about a
+    /// quarter as much (median within-segment R^E 14 mm against 53 mm at `soft` 15 mm).
     Locked,
 }
 
