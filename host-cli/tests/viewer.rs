@@ -208,7 +208,13 @@ fn outputs_never_overwrite_the_inputs_and_dash_is_stdout() {
     std::fs::copy(fixture("arm.trc"), &copy).unwrap();
     let before = std::fs::read(&copy).unwrap();
     for cmd in ["view", "render", "infer"] {
-        let o = fbm(&[cmd, copy.to_str().unwrap(), "-o", copy.to_str().unwrap(), "-q"]);
+        let o = fbm(&[
+            cmd,
+            copy.to_str().unwrap(),
+            "-o",
+            copy.to_str().unwrap(),
+            "-q",
+        ]);
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(!o.status.success(), "{cmd} wrote over its input");
         assert!(err.contains("is the input"), "{cmd}: {err}");

@@ -64,7 +64,7 @@ pub fn page(
 pub struct Page {
     /// The self-contained HTML.
     pub html: String,
-    /// Present samples left out because they lie far beyond the rest (see [`Packing::of`]).
+    /// Present samples left out because they lie far beyond the bulk of the samples.
     pub outside: usize,
     /// Why the tree is drawn between segment centres only (no joint centres), if it is.
     pub no_joints: Option<String>,
