@@ -61,12 +61,10 @@ fn page_is_self_contained_and_holds_the_model() {
             assert_eq!(n, want["markers"].as_array().unwrap().len());
             assert_eq!(s["parent"], want["parent"]);
             let hull = s["hull"].as_array().unwrap();
-            assert_eq!(
-                hull.is_empty(),
-                n < 3,
-                "{file}: segment {} of {n} markers",
-                s["id"]
-            );
+            // Three or more markers: a hull, or the ends of the line they lie on.
+            let shape = !hull.is_empty() || s["line"].is_array();
+            assert_eq!(shape, n >= 3, "{file}: segment {} of {n} markers", s["id"]);
+            assert!(n < 3 || hull.is_empty() || s["line"].is_null());
             // Triangles use the segment's own markers only.
             for t in hull.iter().flat_map(|t| t.as_array().unwrap()) {
                 assert!(s["markers"].as_array().unwrap().contains(t));

@@ -123,13 +123,19 @@ fn data(v: &View) -> serde_json::Value {
         .enumerate()
         .map(|(g, s)| {
             let members: Vec<usize> = s.markers.iter().filter_map(index).collect();
+            let hull = segment_hull(&members, &pose);
+            // Three or more markers on one line have no hull: the line's two ends.
+            let line = (hull.is_empty() && members.len() >= 3)
+                .then(|| segment_ends(&members, &pose))
+                .flatten();
             json!({
                 "id": g,
                 "name": segment_name(&s.markers),
                 "color": palette::colour(g),
                 "markers": members,
                 "parent": s.parent,
-                "hull": segment_hull(&members, &pose),
+                "hull": hull,
+                "line": line,
             })
         })
         .collect();
@@ -173,6 +179,24 @@ fn segment_hull(members: &[usize], pose: &[Option<[f32; 3]>]) -> Vec<[usize; 3]>
         .into_iter()
         .map(|t| t.map(|i| placed[i].0))
         .collect()
+}
+
+/// The two markers farthest apart of a segment's placed markers at the steady pose.
+fn segment_ends(members: &[usize], pose: &[Option<[f32; 3]>]) -> Option<[usize; 2]> {
+    let placed: Vec<(usize, [f32; 3])> = members
+        .iter()
+        .filter_map(|&k| pose.get(k).copied().flatten().map(|p| (k, p)))
+        .collect();
+    let d = |a: [f32; 3], b: [f32; 3]| (0..3).map(|k| (a[k] - b[k]).powi(2)).sum::<f32>();
+    let mut best: Option<(f32, [usize; 2])> = None;
+    for (i, &(a, pa)) in placed.iter().enumerate() {
+        for &(b, pb) in &placed[i + 1..] {
+            if best.is_none_or(|(bd, _)| d(pa, pb) > bd) {
+                best = Some((d(pa, pb), [a, b]));
+            }
+        }
+    }
+    best.map(|(_, e)| e)
 }
 
 /// The unit vector of a `+z`-style axis name (`+z` if unreadable).
@@ -298,6 +322,19 @@ mod tests {
         assert!(p.step < 0.07, "step {} mm", p.step);
         let samples: Vec<Option<[f32; 3]>> = pts.iter().copied().map(Some).collect();
         assert_eq!(p.push(&samples, &mut Vec::new()), 5);
+    }
+
+    #[test]
+    fn markers_on_a_line_are_drawn_end_to_end() {
+        let pose = [
+            Some([0.0, 0.0, 0.0]),
+            Some([20.0, 0.0, 0.0]),
+            Some([10.0, 0.0, 0.0]),
+            None,
+        ];
+        assert!(segment_hull(&[0, 1, 2], &pose).is_empty());
+        assert_eq!(segment_ends(&[0, 1, 2, 3], &pose), Some([0, 1]));
+        assert_eq!(segment_ends(&[3], &pose), None);
     }
 
     #[test]
