@@ -226,7 +226,7 @@ impl Model {
 
     /// The document as Python dicts and lists (`json.loads(model.to_json())`).
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        py.import("json")?.call_method1("loads", (&self.json,))
+        from_json(py, &self.json)
     }
 
     /// The tree as text, segments indented under their parents (what `fbm infer` prints).
@@ -383,18 +383,8 @@ fn infer_file(
     let files: Vec<PathBuf> = std::iter::once(path).chain(more).collect();
     let got = py
         .detach(|| {
-            let bar = ProgressBar::hidden();
-            let recs = files
-                .iter()
-                .map(|f| {
-                    Ok((
-                        f.display().to_string(),
-                        Input::default().load_with(f, &bar)?,
-                    ))
-                })
-                .collect::<anyhow::Result<Vec<_>>>()?;
-            let rec = fbm::formats::pool::pool(recs)?;
-            run::infer(&files, &rec, &settings, &bar)
+            let rec = Input::default().load_all(&files, ProgressBar::hidden)?;
+            run::infer(&files, &rec, &settings, &ProgressBar::hidden())
         })
         .map_err(fbm_error)?;
     Model::new(got.model)
@@ -426,15 +416,11 @@ fn skeleton<'py>(
     model: Option<&Bound<'py, Model>>,
     method: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let method = match method {
-        "score" => fbm_nostd::skeleton::Method::Score,
-        "sphere" => fbm_nostd::skeleton::Method::Sphere,
-        m => {
-            return Err(PyValueError::new_err(format!(
-                "unknown joint method `{m}`; use \"score\" or \"sphere\""
-            )))
-        }
-    };
+    let method = joints::method_by_name(method).ok_or_else(|| {
+        PyValueError::new_err(format!(
+            "unknown joint method `{method}`; use \"score\" or \"sphere\""
+        ))
+    })?;
     let r = recording.get();
     let rec = r.to_host(py)?;
     let doc = model_or_default(py, &rec, &r.name, model.map(|m| m.get()))?;
@@ -449,10 +435,7 @@ fn skeleton<'py>(
         })
         .map_err(fbm_error)?;
     let out = PyDict::new(py);
-    out.set_item(
-        "document",
-        py.import("json")?.call_method1("loads", (&json,))?,
-    )?;
+    out.set_item("document", from_json(py, &json)?)?;
     out.set_item("json", json)?;
     out.set_item("labels", PyList::new(py, &joints_rec.labels)?)?;
     let points = points_array(py, &joints_rec.samples, joints_rec.labels.len());
@@ -488,7 +471,7 @@ fn smooth<'py>(
             Ok(String::from_utf8(json_bytes(&report)?)?)
         })
         .map_err(fbm_error)?;
-    let report = py.import("json")?.call_method1("loads", (&report,))?;
+    let report = from_json(py, &report)?;
     Ok((Recording::from_host(py, rec, r.name.clone()), report))
 }
 
@@ -498,7 +481,12 @@ fn smooth<'py>(
 fn default_params<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
     let json = serde_json::to_string(&fbm::infer::settings::Settings::default())
         .map_err(|e| FbmError::new_err(e.to_string()))?;
-    py.import("json")?.call_method1("loads", (json,))
+    from_json(py, &json)
+}
+
+/// JSON text as Python dicts and lists (`json.loads`).
+fn from_json<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyAny>> {
+    py.import("json")?.call_method1("loads", (text,))
 }
 
 /// The module.

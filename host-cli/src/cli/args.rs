@@ -328,11 +328,7 @@ impl SelectArgs {
     /// Reads every file of `files`, applies the selection to each, and pools them in order
     /// (one recording is itself).
     pub(crate) fn load_all(&self, files: &[PathBuf], quiet: bool) -> Result<Recording> {
-        let recs = files
-            .iter()
-            .map(|f| Ok((f.display().to_string(), self.load(f, quiet)?)))
-            .collect::<Result<Vec<_>>>()?;
-        fbm::formats::pool::pool(recs)
+        self.input().load_all(files, || progress(quiet, "reading"))
     }
 
     /// How these flags ask for a recording to be read.

@@ -76,12 +76,11 @@ fn skeleton_method(path: &Path) -> Result<Method> {
             path.display()
         )
     })?;
-    match s.method.as_str() {
-        "sphere" => Ok(Method::Sphere),
-        "score" => Ok(Method::Score),
-        m => anyhow::bail!(
-            "{}: unknown joint method `{m}` (fbm skeleton writes sphere or score)",
-            path.display()
-        ),
-    }
+    fbm::infer::joints::method_by_name(&s.method).with_context(|| {
+        format!(
+            "{}: unknown joint method `{}` (fbm skeleton writes sphere or score)",
+            path.display(),
+            s.method
+        )
+    })
 }

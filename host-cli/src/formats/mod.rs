@@ -77,6 +77,23 @@ impl Input {
         Ok(rec)
     }
 
+    /// Reads every file of `files` as [`Input::load_with`] does (each with a fresh progress
+    /// bar from `bar`) and pools them in order (one recording is itself).
+    pub fn load_all<P: AsRef<Path>>(
+        &self,
+        files: &[P],
+        bar: impl Fn() -> ProgressBar,
+    ) -> Result<Recording> {
+        let recs = files
+            .iter()
+            .map(|f| {
+                let f = f.as_ref();
+                Ok((f.display().to_string(), self.load_with(f, &bar())?))
+            })
+            .collect::<Result<Vec<_>>>()?;
+        pool::pool(recs)
+    }
+
     /// Under `--strict`, refuses a recording whose reader found damage (its `warnings`).
     pub fn refuse_damage(&self, warnings: &[String]) -> Result<()> {
         if self.strict && !warnings.is_empty() {

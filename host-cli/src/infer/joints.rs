@@ -25,6 +25,13 @@ pub fn method_name(m: Method) -> &'static str {
     }
 }
 
+/// The method named `name` (`sphere` or `score`, as [`method_name`] writes them).
+pub fn method_by_name(name: &str) -> Option<Method> {
+    [Method::Sphere, Method::Score]
+        .into_iter()
+        .find(|&m| method_name(m) == name)
+}
+
 /// Every marker's position at `frame`; a marker missing there takes its nearest frame in time
 /// (as the core fills the steady pose), `None` if it is never present.
 pub fn pose_at(rec: &Recording, frame: usize) -> Vec<Option<[f32; 3]>> {

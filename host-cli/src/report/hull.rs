@@ -6,35 +6,31 @@
 //! plane (always for three; often for markers on a flat strap) have no volume, so they get
 //! the 2-D hull in their best-fit plane, as a fan.
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 
 /// Triangles (indices into `points`) of the hull of `points`; empty below three points.
 pub fn triangles(points: &[[f32; 3]]) -> Vec<[usize; 3]> {
     if points.len() < 3 {
         return Vec::new();
     }
-    let flat = flatness(points);
-    if flat > 0.05 && points.len() >= 4 {
+    let (centre, s) = scatter(points);
+    let e = s.symmetric_eigen();
+    if flatness(&e.eigenvalues) > 0.05 && points.len() >= 4 {
         if let Some(t) = solid(points) {
             return t;
         }
     }
-    planar(points)
+    planar(points, centre, &e)
 }
 
-/// Thickness of `points` across their best-fit plane relative to their spread (0 = flat).
-fn flatness(points: &[[f32; 3]]) -> f64 {
-    let (_, eig) = spread(points);
+/// Thickness across the best-fit plane relative to the spread (0 = flat), from the
+/// eigenvalues of the points' scatter.
+fn flatness(eig: &Vector3<f64>) -> f64 {
     let largest = eig.max().max(1e-12);
     (eig.min().max(0.0) / largest).sqrt()
 }
 
-/// Centroid and the eigen-decomposition of the scatter of `points`.
-fn spread(points: &[[f32; 3]]) -> (Vector3<f64>, Vector3<f64>) {
-    let (c, s) = scatter(points);
-    (c, s.symmetric_eigenvalues())
-}
-
+/// Centroid and scatter matrix of `points`.
 fn scatter(points: &[[f32; 3]]) -> (Vector3<f64>, Matrix3<f64>) {
     let v = |p: &[f32; 3]| Vector3::new(p[0] as f64, p[1] as f64, p[2] as f64);
     let c = points.iter().map(v).sum::<Vector3<f64>>() / points.len() as f64;
@@ -65,9 +61,11 @@ fn solid(points: &[[f32; 3]]) -> Option<Vec<[usize; 3]>> {
 }
 
 /// The 2-D convex hull of `points` in their best-fit plane, as a fan of triangles.
-fn planar(points: &[[f32; 3]]) -> Vec<[usize; 3]> {
-    let (c, s) = scatter(points);
-    let e = s.symmetric_eigen();
+fn planar(
+    points: &[[f32; 3]],
+    c: Vector3<f64>,
+    e: &SymmetricEigen<f64, nalgebra::U3>,
+) -> Vec<[usize; 3]> {
     // The two largest axes span the plane.
     let mut order = [0usize, 1, 2];
     order.sort_by(|&a, &b| e.eigenvalues[b].total_cmp(&e.eigenvalues[a]));

@@ -168,12 +168,17 @@ pub fn segment_name(markers: &[String]) -> String {
     }
 }
 
-/// The hull of a segment's markers at the steady pose, as triangles of marker indices.
-fn segment_hull(members: &[usize], pose: &[Option<[f32; 3]>]) -> Vec<[usize; 3]> {
-    let placed: Vec<(usize, [f32; 3])> = members
+/// The segment's markers that have a place in the steady pose, with it.
+fn placed(members: &[usize], pose: &[Option<[f32; 3]>]) -> Vec<(usize, [f32; 3])> {
+    members
         .iter()
         .filter_map(|&k| pose.get(k).copied().flatten().map(|p| (k, p)))
-        .collect();
+        .collect()
+}
+
+/// The hull of a segment's markers at the steady pose, as triangles of marker indices.
+fn segment_hull(members: &[usize], pose: &[Option<[f32; 3]>]) -> Vec<[usize; 3]> {
+    let placed = placed(members, pose);
     let points: Vec<[f32; 3]> = placed.iter().map(|&(_, p)| p).collect();
     hull::triangles(&points)
         .into_iter()
@@ -183,10 +188,7 @@ fn segment_hull(members: &[usize], pose: &[Option<[f32; 3]>]) -> Vec<[usize; 3]>
 
 /// The two markers farthest apart of a segment's placed markers at the steady pose.
 fn segment_ends(members: &[usize], pose: &[Option<[f32; 3]>]) -> Option<[usize; 2]> {
-    let placed: Vec<(usize, [f32; 3])> = members
-        .iter()
-        .filter_map(|&k| pose.get(k).copied().flatten().map(|p| (k, p)))
-        .collect();
+    let placed = placed(members, pose);
     let d = |a: [f32; 3], b: [f32; 3]| (0..3).map(|k| (a[k] - b[k]).powi(2)).sum::<f32>();
     let mut best: Option<(f32, [usize; 2])> = None;
     for (i, &(a, pa)) in placed.iter().enumerate() {

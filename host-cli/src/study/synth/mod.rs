@@ -242,7 +242,7 @@ struct LockedSkin {
 impl LockedSkin {
     /// Directions drawn from their own stream (`seed`), so the independent model's recording
     /// is the same with or without them.
-    fn new(rig: &Rig, markers: usize, seed: u64) -> Self {
+    fn new(rig: &Rig, segment_of: impl Iterator<Item = usize>, seed: u64) -> Self {
         let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5eed_5c1e);
         let unit = |rng: &mut ChaCha8Rng| {
             let v: [f64; 3] = [0; 3].map(|_| rng.sample::<f64, _>(StandardNormal));
@@ -260,13 +260,8 @@ impl LockedSkin {
             .iter()
             .map(|d| d.iter().map(|_| [0; 3].map(|_| unit(&mut rng))).collect())
             .collect();
-        let mut segment_of = Vec::with_capacity(markers);
-        for (s, seg) in rig.segments.iter().enumerate() {
-            segment_of.extend(seg.markers.iter().map(|_| s));
-        }
         let own = segment_of
-            .iter()
-            .map(|&s| {
+            .map(|s| {
                 drivers[s]
                     .iter()
                     .map(|_| [0; 3].map(|_| unit(&mut rng).map(|c| c / 3.0)))
@@ -318,7 +313,7 @@ pub fn generate(o: &SynthOptions) -> (Recording, Truth) {
         .iter()
         .map(|_| [0; 3].map(|_| Wave::new(&mut rng, 0.8, 2.0)))
         .collect();
-    let locked = LockedSkin::new(&rig, markers.len(), o.seed);
+    let locked = LockedSkin::new(&rig, markers.iter().map(|&(s, _)| s), o.seed);
     // N(0, noise) as rand_distr's Normal computes it (mean + sd·z), without its constructor's
     // failure: a noise that SynthOptions::validate would refuse counts as none.
     let sd = if o.noise.is_finite() && o.noise > 0.0 {
