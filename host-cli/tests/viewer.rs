@@ -225,3 +225,10 @@ fn outputs_never_overwrite_the_inputs_and_dash_is_stdout() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("open it in a browser"));
     assert!(!std::path::Path::new("-").exists());
 }
+
+#[test]
+fn the_same_recording_gives_the_same_page() {
+    let (_, first) = view("quadruped.c3d", &[]);
+    let (_, again) = view("quadruped.c3d", &[]);
+    assert!(first == again, "two runs of fbm view wrote different pages");
+}

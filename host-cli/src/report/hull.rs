@@ -53,11 +53,21 @@ fn solid(points: &[[f32; 3]]) -> Option<Vec<[usize; 3]>> {
         .iter()
         .map(|v| pts.iter().position(|p| p == v))
         .collect::<Option<_>>()?;
-    let t: Vec<[usize; 3]> = indices
+    // chull walks its faces in a hash map's order, which changes from run to run: each
+    // triangle starts at its smallest index (its winding kept) and the list is sorted, so the
+    // same points give the same page.
+    let mut t: Vec<[usize; 3]> = indices
         .chunks_exact(3)
-        .map(|c| [original[c[0]], original[c[1]], original[c[2]]])
+        .map(|c| canonical([original[c[0]], original[c[1]], original[c[2]]]))
         .collect();
+    t.sort_unstable();
     (!t.is_empty()).then_some(t)
+}
+
+/// `t` rotated to start at its smallest index, keeping its winding.
+fn canonical(t: [usize; 3]) -> [usize; 3] {
+    let k = (0..3).min_by_key(|&k| t[k]).unwrap_or(0);
+    [t[k], t[(k + 1) % 3], t[(k + 2) % 3]]
 }
 
 /// The 2-D convex hull of `points` in their best-fit plane, as a fan of triangles.
@@ -120,6 +130,26 @@ pub fn outline(p: &[(f64, f64)]) -> Vec<usize> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_same_points_give_the_same_triangles_every_time() {
+        let pts: Vec<[f32; 3]> = (0..12)
+            .map(|i| {
+                let a = i as f32 * 0.9;
+                [
+                    40.0 * a.cos(),
+                    30.0 * a.sin(),
+                    5.0 * (i as f32) * (i % 3) as f32,
+                ]
+            })
+            .collect();
+        let first = triangles(&pts);
+        for _ in 0..20 {
+            assert_eq!(triangles(&pts), first);
+        }
+        assert_eq!(canonical([7, 2, 5]), [2, 5, 7]);
+        assert_eq!(canonical([5, 7, 2]), [2, 5, 7]);
+    }
 
     #[test]
     fn a_cube_has_twelve_triangles_over_its_corners() {
