@@ -168,18 +168,46 @@ const NON_MARKER_GROUPS: [&str; 6] = [
 /// Plug-in Gait writes each bone as four points `XXXO`, `XXXA`, `XXXL`, `XXXP` (origin and
 /// three axis points) and the centre of mass as `CentreOfMass…`: computed, not measured.
 fn is_model_output(label: &str, all: &[String]) -> bool {
-    if label.starts_with("CentreOfMass") {
+    // Vicon Nexus prefixes every label with the subject (`A22:PELO`): the bone-point
+    // pattern is read on the part after it, among labels of the same subject.
+    let (subject, bare) = split_subject(label);
+    if bare.starts_with("CentreOfMass") || is_axis_point(subject, bare, all) {
         return true;
     }
-    let (stem, last) = match label.char_indices().last() {
-        Some((i, c)) if label.len() == 4 => (&label[..i], c),
+    let (stem, last) = match bare.char_indices().last() {
+        Some((i, c)) if bare.len() == 4 => (&bare[..i], c),
         _ => return false,
     };
     "OALP".contains(last)
         && "OALP".chars().all(|c| {
-            all.iter()
-                .any(|l| l.len() == 4 && l.starts_with(stem) && l.ends_with(c))
+            all.iter().any(|l| {
+                let (s, b) = split_subject(l);
+                s == subject && b.len() == 4 && b.starts_with(stem) && b.ends_with(c)
+            })
         })
+}
+
+/// One of the four points a capture program writes to draw a segment's frame: `o_Trunk`,
+/// `x_Trunk`, `y_Trunk` and `z_Trunk` (origin and axis tips), all four present.
+fn is_axis_point(subject: &str, bare: &str, all: &[String]) -> bool {
+    let Some(name) = ["o_", "x_", "y_", "z_"]
+        .iter()
+        .find_map(|p| bare.strip_prefix(p))
+        .filter(|n| !n.is_empty())
+    else {
+        return false;
+    };
+    ["o_", "x_", "y_", "z_"]
+        .iter()
+        .all(|p| all.iter().any(|l| *l == format!("{subject}{p}{name}")))
+}
+
+/// A label's subject prefix (up to and with its last `:`, empty when there is none) and the rest.
+fn split_subject(label: &str) -> (&str, &str) {
+    match label.rfind(':') {
+        Some(i) => label.split_at(i + 1),
+        None => ("", label),
+    }
 }
 
 /// Parses C3D bytes; `name` is used in messages.
@@ -417,7 +445,7 @@ pub fn layout(b: &[u8], len: usize, name: &str) -> Result<Layout> {
         } else if !unlabelled_only && (l.is_empty() || l.starts_with('*')) {
             Some("an unlabelled channel")
         } else if is_model_output(l, &labels) {
-            Some("a model output (Plug-in Gait bone point or centre of mass)")
+            Some("a model output (a Plug-in Gait bone point, a segment frame point or the centre of mass)")
         } else {
             None
         };
@@ -579,4 +607,39 @@ pub fn read(path: &Path, bar: &ProgressBar) -> Result<Recording> {
     let b =
         std::fs::read(path).with_context(|| format!("{}: cannot read the file", path.display()))?;
     parse_with(&b, &path.display().to_string(), bar)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::is_model_output;
+
+    fn labels(v: &[&str]) -> Vec<String> {
+        v.iter().map(|s| s.to_string()).collect()
+    }
+
+    #[test]
+    fn bone_points_are_model_outputs_with_or_without_a_subject_prefix() {
+        let bare = labels(&["LASI", "PELO", "PELA", "PELL", "PELP", "LWRA"]);
+        assert!(is_model_output("PELO", &bare));
+        assert!(!is_model_output("LWRA", &bare), "a marker ending in A");
+        let prefixed = labels(&["A22:LASI", "A22:PELO", "A22:PELA", "A22:PELL", "A22:PELP"]);
+        assert!(is_model_output("A22:PELP", &prefixed));
+        assert!(!is_model_output("A22:LASI", &prefixed));
+        assert!(is_model_output("A22:CentreOfMass", &prefixed));
+        // The four points must belong to one subject.
+        let mixed = labels(&["A:PELO", "A:PELA", "B:PELL", "B:PELP"]);
+        assert!(!is_model_output("A:PELO", &mixed));
+    }
+
+    #[test]
+    fn segment_frame_points_are_model_outputs() {
+        let all = labels(&["C7", "o_Trunk", "x_Trunk", "y_Trunk", "z_Trunk", "x_Global"]);
+        assert!(is_model_output("o_Trunk", &all));
+        assert!(is_model_output("z_Trunk", &all));
+        assert!(
+            !is_model_output("x_Global", &all),
+            "three axis points are missing"
+        );
+        assert!(!is_model_output("C7", &all));
+    }
 }

@@ -13,6 +13,15 @@ pub const EXTENSIONS: [&str; 4] = ["c3d", "trc", "csv", "tsv"];
 
 /// Recordings under `dir` (recursively), sorted.
 pub fn recordings(dir: &Path) -> Vec<PathBuf> {
+    files_under(dir, |p| {
+        p.extension()
+            .and_then(|e| e.to_str())
+            .is_some_and(|e| EXTENSIONS.contains(&e.to_ascii_lowercase().as_str()))
+    })
+}
+
+/// Files under `dir` (recursively) that `keep` accepts, sorted.
+pub fn files_under(dir: &Path, keep: impl Fn(&Path) -> bool) -> Vec<PathBuf> {
     let mut out = Vec::new();
     let mut stack = vec![dir.to_path_buf()];
     while let Some(d) = stack.pop() {
@@ -20,13 +29,9 @@ pub fn recordings(dir: &Path) -> Vec<PathBuf> {
             continue;
         };
         for p in entries.flatten().map(|e| e.path()) {
-            let ext = p
-                .extension()
-                .and_then(|e| e.to_str())
-                .map(str::to_ascii_lowercase);
             if p.is_dir() {
                 stack.push(p);
-            } else if ext.is_some_and(|e| EXTENSIONS.contains(&e.as_str())) {
+            } else if keep(&p) {
                 out.push(p);
             }
         }

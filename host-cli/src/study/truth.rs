@@ -43,6 +43,47 @@ pub fn labelled_recordings(dir: &Path) -> Vec<(PathBuf, PathBuf)> {
         .collect()
 }
 
+/// Label maps kept in the repository (`truths`, e.g. `docs/truth`) for recordings of the
+/// shared data folder: `<truths>/<path under data>.truth.json` with its recording under
+/// `data`, sorted; a map whose recording is absent is left out.
+pub fn kept_label_maps(truths: &Path, data: &Path) -> Vec<(PathBuf, PathBuf)> {
+    crate::study::batch::files_under(truths, |p| p.to_string_lossy().ends_with(".truth.json"))
+        .into_iter()
+        .filter_map(|t| {
+            let rel = t.strip_prefix(truths).ok()?.to_string_lossy().into_owned();
+            let rec = data.join(rel.strip_suffix(".truth.json")?);
+            rec.exists().then_some((rec, t))
+        })
+        .collect()
+}
+
+/// Recordings of one subject to be pooled, as `<truths>/pooled.json` lists them.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+pub struct PooledGroup {
+    /// What the group is.
+    pub name: String,
+    /// Its label map: under the truths folder, else under the data folder.
+    pub truth: String,
+    /// Its recordings, under the data folder, in pooling order.
+    pub files: Vec<String>,
+}
+
+/// The pooled groups of `<truths>/pooled.json` (none without the file).
+pub fn pooled_groups(truths: &Path) -> Result<Vec<PooledGroup>> {
+    let path = truths.join("pooled.json");
+    if !path.exists() {
+        return Ok(Vec::new());
+    }
+    let text = std::fs::read_to_string(&path)
+        .with_context(|| format!("{}: cannot read the pooled groups", path.display()))?;
+    serde_json::from_str(&text).with_context(|| {
+        format!(
+            "{}: not a list of pooled groups (name, truth, files)",
+            path.display()
+        )
+    })
+}
+
 /// Reads a truth file.
 pub fn read_truth(path: &Path) -> Result<Truth> {
     let text = std::fs::read_to_string(path)
