@@ -231,7 +231,7 @@ impl Params {
         segmentation: Segmentation::Spectral,
         tree: Tree::Spanning,
         scale_neighbour: 2,
-        split_ratio: 4.0,
+        split_ratio: 3.0,
         split_floor: 1.0,
     };
 

@@ -1,5 +1,6 @@
-//! Accuracy with default parameters over many generated rigs (issue: ARI ≥ 0.95 and ≥ 95 %
-//! of tree edges on every case, no per-file tuning).
+//! Accuracy with default parameters over many generated rigs: every one of the 54 cases
+//! (human and quadruped × noise 0.5–2 mm × gaps 0–20 % × 3 subjects) recovered exactly, ARI 1
+//! and every tree edge, with no per-file tuning.
 
 use fbm::study::accuracy::{grid, rig_name, run_case};
 use fbm::study::synth::RigKind;
@@ -31,7 +32,7 @@ fn default_parameters_recover_every_rig() {
         );
         worst_ari = worst_ari.min(score.ari);
         worst_edges = worst_edges.min(score.edge_share());
-        if score.ari < 0.95 || score.edge_share() < 0.95 {
+        if score.ari < 1.0 || score.edge_share() < 1.0 {
             failures.push(format!(
                 "{s:?}: ARI {:.3}, edges {:.3}",
                 score.ari,
@@ -43,6 +44,7 @@ fn default_parameters_recover_every_rig() {
         "{} cases: worst ARI {worst_ari:.4}, worst edge share {worst_edges:.4}",
         cases.len()
     );
+    assert_eq!(cases.len(), 54);
     assert!(
         failures.is_empty(),
         "cases below the goal:\n{}",

@@ -56,3 +56,60 @@ fn a_range_of_motion_trial_separates_what_a_walk_merges() {
     let two_walks = pool(vec![("walk".into(), walk_rec), ("walk2".into(), walk2)]).unwrap();
     assert!(run(&two_walks, Mode::Exact).ari < 0.8);
 }
+
+/// Real markers: five walks of one subject (Qualisys clusters, C3D.ORG sample 26). Walks 1
+/// and 5 each lose a shank marker occluded in over half their frames; pooled, every marker is
+/// kept and every segment and edge is right, in both modes (skipped with a notice without the
+/// shared data).
+#[test]
+fn pooled_walks_of_one_subject_keep_every_marker() {
+    use fbm::study::suite::pooled_runs;
+    let repo = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let data = repo.join("../shared/data");
+    if !data.is_dir() {
+        println!(
+            "NOTICE: {} not found; pooled real walks skipped",
+            data.display()
+        );
+        return;
+    }
+    let groups = pooled_runs(&repo.join("docs/truth"), &data).unwrap();
+    let walks = groups
+        .iter()
+        .find(|g| g.name.contains("sample_26"))
+        .expect("the sample_26 group");
+    for (f, r) in &walks.alone {
+        println!("{f}: ARI {:.3}, edges {}/{}", r.ari, r.edges.0, r.edges.1);
+    }
+    let p = &walks.pooled;
+    println!(
+        "pooled: ARI {:.3}, edges {}/{}",
+        p.ari, p.edges.0, p.edges.1
+    );
+    assert!(
+        walks.alone.iter().any(|(_, r)| r.ari < 1.0),
+        "a walk alone loses a marker"
+    );
+    assert_eq!((p.ari, p.edges.0, p.edges.1, p.segments), (1.0, 6, 6, 7));
+    let files: Vec<_> = (1..=5)
+        .map(|i| {
+            data.join(format!(
+                "c3d.org-samples/sample_26/Walking_Hybrid_1_{i}.c3d"
+            ))
+        })
+        .collect();
+    let recs = files
+        .iter()
+        .map(|f| Ok((f.display().to_string(), fbm::formats::read_recording(f)?)))
+        .collect::<anyhow::Result<Vec<_>>>()
+        .unwrap();
+    let pooled = pool(recs).unwrap();
+    let p = Settings::default().params(&pooled).unwrap();
+    let exact = infer(&pooled, &p, Mode::Exact).unwrap().model;
+    let streaming = infer(&pooled, &p, Mode::Streaming).unwrap().model;
+    assert_eq!(exact.markers, 25, "every marker kept");
+    assert_eq!(
+        exact.segment_of[..exact.markers],
+        streaming.segment_of[..streaming.markers]
+    );
+}

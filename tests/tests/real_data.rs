@@ -7,12 +7,29 @@
 /// without a floor is reported, not judged.
 const FLOORS: [(&str, f64); 7] = [
     ("PiG_Motion-FlatFoot-Full.c3d", 0.623),
-    ("SprintMotion.trc", 0.784),
-    ("ballet_reduced.trc", 0.731),
+    ("SprintMotion.trc", 0.778),
+    ("ballet_reduced.trc", 0.759),
     ("Movement_trial.c3d", 0.685),
     ("kinematics_racing_propulsion.c3d", 0.892),
-    ("kinematics_tennis_serve.c3d", 0.714),
+    ("kinematics_tennis_serve.c3d", 0.728),
     ("markers_analogs.c3d", 0.544),
+];
+
+/// ARI floors of the default method on the further recordings of other labs scored with the
+/// label maps in `docs/truth` (the second table of docs/EVALUATION.md), set as [`FLOORS`] are.
+const FURTHER_FLOORS: [(&str, f64); 12] = [
+    ("codamotion_gaitwands_20150204.c3d", 0.582),
+    ("Gait_with_EMG.c3d", 0.650),
+    ("Sample_Jump2.c3d", 0.643),
+    ("Walk1.c3d", 0.609),
+    ("gait-pig.c3d", 0.750),
+    ("2198928.c3d", 0.723),
+    ("evart.c3d", 0.595),
+    ("sample14.c3d", 0.519),
+    ("Vicon_analysis.c3d", 1.000),
+    ("analogfpscale03.c3d", 0.470),
+    ("Walking_Hybrid_1_1.c3d", 0.947),
+    ("vicon_zerowire.c3d", 0.636),
 ];
 
 /// How far below its measured ARI a recording may fall before the test fails.
@@ -80,6 +97,52 @@ fn labelled_recordings_load_and_infer() {
         }
     }
     assert!(judged > 0, "no labelled motion trial was scored");
+}
+
+/// The further recordings of other labs (label maps in `docs/truth`) hold their floors, and
+/// every one of them has a floor.
+#[test]
+fn further_recordings_of_other_labs_hold_their_floors() {
+    use fbm::study::truth::kept_label_maps;
+    let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let data = repo.join("../shared/data");
+    if !data.is_dir() {
+        println!(
+            "NOTICE: {} not found; further recordings skipped",
+            data.display()
+        );
+        return;
+    }
+    let maps = kept_label_maps(&repo.join("docs/truth"), &data);
+    assert_eq!(
+        maps.len(),
+        FURTHER_FLOORS.len(),
+        "a label map without a floor"
+    );
+    for (rec_path, truth_path) in maps {
+        let name = rec_path.file_name().unwrap().to_string_lossy().to_string();
+        let floor = FURTHER_FLOORS
+            .iter()
+            .find(|(f, _)| *f == name)
+            .unwrap_or_else(|| panic!("{name} has no floor"))
+            .1
+            - MARGIN;
+        let rec = read_recording(&rec_path).unwrap_or_else(|e| panic!("{e:#}"));
+        let truth = read_truth(&truth_path).unwrap();
+        let (s, n) = Prepared::new(rec, Mode::Exact)
+            .unwrap()
+            .score(&Settings::default(), &truth)
+            .unwrap_or_else(|e| panic!("{name}: {e:#}"));
+        println!(
+            "{name}: ARI {:.3} (floor {floor:.3}), edges {}/{}, {n} segments",
+            s.ari, s.edges_found, s.edges_total
+        );
+        assert!(
+            s.ari >= floor,
+            "{name}: ARI {:.3} fell below {floor:.3}",
+            s.ari
+        );
+    }
 }
 
 /// Labels, frame count and missing-sample mask of every real C3D recording of the data folder
@@ -186,7 +249,8 @@ fn the_default_beats_the_paper_and_the_peers_on_the_mean() {
     }
 }
 
-/// Streaming segments equal exact ones on every labelled motion trial (the default method).
+/// Streaming segments equal exact ones on every labelled motion trial, the further recordings
+/// of `docs/truth` among them (the default method).
 #[test]
 fn streaming_segments_equal_exact_ones_on_real_trials() {
     let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data");
@@ -197,7 +261,11 @@ fn streaming_segments_equal_exact_ones_on_real_trials() {
         );
         return;
     }
-    for (path, _) in labelled_recordings(&data) {
+    let further = fbm::study::truth::kept_label_maps(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/truth"),
+        &data,
+    );
+    for (path, _) in labelled_recordings(&data).into_iter().chain(further) {
         if path
             .to_string_lossy()
             .to_ascii_lowercase()
