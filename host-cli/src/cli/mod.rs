@@ -115,8 +115,9 @@ enum Command {
     ///
     /// Example: fbm sweep --docs docs --data ../shared/data
     Sweep(sweep::SweepArgs),
-    /// Every method (fbm, fbm-threshold, paper, kirk, variance) on generated rigs and on every
-    /// labelled recording: docs/EVALUATION.md and docs/evaluation.svg.
+    /// Every method (fbm, fbm-threshold, paper, kirk, variance) on generated rigs, on every
+    /// labelled recording and on those with label maps in docs/truth, and the default on pooled
+    /// groups of one subject's recordings: docs/EVALUATION.md and docs/evaluation.svg.
     ///
     /// Example: fbm eval-suite --docs docs --data ../shared/data
     EvalSuite(sweep::SuiteArgs),

@@ -24,7 +24,9 @@ pub(crate) struct SweepArgs {
 /// The arguments of `eval-suite`.
 #[derive(Args, Debug)]
 pub(crate) struct SuiteArgs {
-    /// Folder of the documents.
+    /// Folder of the documents; its `truth/` holds label maps for further recordings of the
+    /// data folder (`<path under data>.truth.json`) and `truth/pooled.json` the groups of one
+    /// subject's recordings to pool.
     #[arg(long, default_value = "docs")]
     docs: PathBuf,
     /// Folder of real recordings with `<file>.truth.json` label maps.
