@@ -16,6 +16,16 @@ use crate::{pairs, spanning, spectral, tdcb};
 /// Below this 90th percentile of R^E (mm) a recording counts as motionless.
 pub const MIN_MOTION_RANGE: f32 = 20.0;
 
+/// The 90th percentile of the finite ranges `vals` (sorted in place; NaN when none), the
+/// figure [`MIN_MOTION_RANGE`] judges.
+pub fn motion_p90(vals: &mut [f32]) -> f32 {
+    vals.sort_unstable_by(f32::total_cmp);
+    if vals.is_empty() {
+        return f32::NAN;
+    }
+    percentile_type7(vals.len() as u32, 0.9, |i| vals[i as usize])
+}
+
 /// R^E below this (mm) comes from computed points (model outputs rigid to float precision):
 /// no measured marker pair keeps its distance that steady. Such pairs are clustered but left
 /// out of the R^E mixture fit, where a class at zero would pin T_R to it. (R^C of real rigid
@@ -188,8 +198,7 @@ fn relationships<const M: usize>(
         model.warn(Warning::UnknownPairs { pairs: unknown });
     }
     let vals = &mut scratch[..n];
-    vals.sort_unstable_by(f32::total_cmp);
-    let p90 = percentile_type7(n as u32, 0.9, |i| vals[i as usize]);
+    let p90 = motion_p90(vals);
     if p90 < MIN_MOTION_RANGE {
         return Err(Error::NoMotion {
             median_speed: median_speed(s, used, scratch),

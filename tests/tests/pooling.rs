@@ -113,3 +113,53 @@ fn pooled_walks_of_one_subject_keep_every_marker() {
         streaming.segment_of[..streaming.markers]
     );
 }
+
+/// Real markers: a walk pooled with its subject's standing trial (C3D.ORG sample 26), which
+/// adds 12 anatomical markers the walk never has. Seen only without motion, they would tie
+/// every segment together (ARI 0.15); they are left out by name and the walk's segments stay
+/// whole, now with the shank marker the walk alone loses (skipped without the shared data).
+#[test]
+fn a_standing_trial_adds_its_pose_but_not_its_still_only_markers() {
+    let data = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data");
+    if !data.is_dir() {
+        println!(
+            "NOTICE: {} not found; walk + standing skipped",
+            data.display()
+        );
+        return;
+    }
+    let dir = data.join("c3d.org-samples/sample_26");
+    let read = |f: &str| {
+        let p = dir.join(f);
+        (f.to_string(), fbm::formats::read_recording(&p).unwrap())
+    };
+    let pooled = pool(vec![
+        read("Walking_Hybrid_1_1.c3d"),
+        read("Standing_Hybrid_1.c3d"),
+    ])
+    .unwrap();
+    assert_eq!(pooled.markers(), 25, "the walk's markers only");
+    let w = pooled.warnings.join("\n");
+    assert!(
+        w.contains("Standing_Hybrid_1.c3d: no motion")
+            && w.contains("12 marker(s)")
+            && w.contains("R_KNEE_LAT"),
+        "{w}"
+    );
+    let truth = fbm::study::truth::read_truth(
+        &std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../docs/truth/c3d.org-samples/sample_26/Walking_Hybrid_1_1.c3d.truth.json"),
+    )
+    .unwrap();
+    let p = Settings::default().params(&pooled).unwrap();
+    let out = infer(&pooled, &p, Mode::Exact).unwrap();
+    let s = score(
+        &segments_json(&out.model, &pooled, "x", &p, Mode::Exact),
+        &truth,
+    );
+    println!(
+        "walk + standing: ARI {:.3}, edges {}/{}",
+        s.ari, s.edges_found, s.edges_total
+    );
+    assert_eq!((s.ari, s.edge_share()), (1.0, 1.0));
+}

@@ -8,10 +8,20 @@
 //! over the union of the frames. Markers are matched by label; a marker missing from one
 //! recording is missing in its frames. Rates and axes must agree: R^C is measured per frame,
 //! and coordinates in other axes would be another shape.
+//!
+//! A recording without motion (a static trial, judged by the core's own rule,
+//! [`MIN_MOTION_RANGE`]) adds its pose but no motion. A marker seen only in such recordings
+//! keeps every distance there, so its ranges would tie it to every segment: measured on
+//! C3D.ORG sample 26, a walk pooled with its standing trial's 12 extra anatomical markers
+//! scored ARI 0.15, without them 1.000. Such markers are left out, each named with its file.
 
 use super::recording::Recording;
+use crate::infer::exact::exact_ranges;
+use crate::infer::pipeline::marker_pass;
 use anyhow::{bail, Result};
-use std::collections::BTreeMap;
+use fbm_nostd::infer::{motion_p90, MIN_MOTION_RANGE};
+use fbm_nostd::params::Params;
+use std::collections::{BTreeMap, BTreeSet};
 
 /// Rates within this share of the first recording's count as the same.
 const RATE_TOLERANCE: f32 = 0.01;
@@ -27,7 +37,7 @@ pub fn pool(mut recs: Vec<(String, Recording)>) -> Result<Recording> {
         bail!("no recording to pool");
     };
     let mut labels: Vec<String> = Vec::new();
-    let mut column: BTreeMap<String, usize> = BTreeMap::new();
+    let mut known: BTreeSet<String> = BTreeSet::new();
     for (name, r) in &recs {
         if !(r.rate.is_finite() && r.rate > 0.0) {
             bail!(
@@ -53,27 +63,27 @@ pub fn pool(mut recs: Vec<(String, Recording)>) -> Result<Recording> {
             );
         }
         for l in &r.labels {
-            if !column.contains_key(l) {
-                column.insert(l.clone(), labels.len());
+            if known.insert(l.clone()) {
                 labels.push(l.clone());
             }
         }
     }
+    let (labels, column, mut dropped, mut warnings) = leave_out_still_only(&recs, labels);
     let m = labels.len();
     let frames: usize = recs.iter().map(|(_, r)| r.frames() + 1).sum();
     let mut samples = Vec::with_capacity(frames * m);
-    let mut dropped = Vec::new();
-    let mut warnings = Vec::new();
     for (i, (_, r)) in recs.iter().enumerate() {
         if i > 0 {
             samples.extend(std::iter::repeat_n(None, m));
         }
-        let cols: Vec<usize> = r.labels.iter().map(|l| column[l]).collect();
+        let cols: Vec<Option<usize>> = r.labels.iter().map(|l| column.get(l).copied()).collect();
         for frame in r.iter_frames() {
             let start = samples.len();
             samples.extend(std::iter::repeat_n(None, m));
             for (&c, &s) in cols.iter().zip(frame) {
-                samples[start + c] = s;
+                if let Some(c) = c {
+                    samples[start + c] = s;
+                }
             }
         }
         for d in &r.dropped {
@@ -95,6 +105,93 @@ pub fn pool(mut recs: Vec<(String, Recording)>) -> Result<Recording> {
         warnings,
         declared_up: first.declared_up,
     })
+}
+
+/// The 90th percentile of `rec`'s exact pair ranges (R^E, default levels), the core's motion
+/// figure; NaN when it has no known pair.
+fn motion(rec: &Recording) -> f32 {
+    let p = Params::default();
+    let Ok((_, samples)) = marker_pass(rec, &p) else {
+        return f32::NAN;
+    };
+    let mut e: Vec<f32> = exact_ranges(&samples, rec.markers(), &p)
+        .iter()
+        .map(|r| r.e)
+        .filter(|e| e.is_finite())
+        .collect();
+    motion_p90(&mut e)
+}
+
+/// Labels mapped to their pooled columns, after leaving out the markers seen only in
+/// recordings without motion (when another recording moves), with the reasons and warnings.
+#[allow(clippy::type_complexity)]
+fn leave_out_still_only(
+    recs: &[(String, Recording)],
+    labels: Vec<String>,
+) -> (
+    Vec<String>,
+    BTreeMap<String, usize>,
+    Vec<(String, String)>,
+    Vec<String>,
+) {
+    let p90: Vec<f32> = recs.iter().map(|(_, r)| motion(r)).collect();
+    let still = |i: usize| p90[i] < MIN_MOTION_RANGE;
+    let mut dropped = Vec::new();
+    let mut warnings = Vec::new();
+    let mut seen_moving: BTreeSet<&str> = BTreeSet::new();
+    for (_, (_, r)) in recs.iter().enumerate().filter(|(i, _)| !still(*i)) {
+        for (c, l) in r.labels.iter().enumerate() {
+            if r.iter_frames().any(|f| f[c].is_some()) {
+                seen_moving.insert(l);
+            }
+        }
+    }
+    let keep_all = seen_moving.is_empty();
+    let mut kept = Vec::new();
+    for l in labels {
+        if keep_all || seen_moving.contains(l.as_str()) {
+            kept.push(l);
+            continue;
+        }
+        let only: Vec<&str> = recs
+            .iter()
+            .filter(|(_, r)| r.labels.contains(&l))
+            .map(|(n, _)| n.as_str())
+            .collect();
+        let reason = format!(
+            "seen only in {}, without motion: its distances never change there, so they cannot tell its segment",
+            only.join(", ")
+        );
+        dropped.push((l, reason));
+    }
+    for (i, (name, _)) in recs.iter().enumerate() {
+        if still(i) && !keep_all {
+            let only: Vec<&str> = dropped
+                .iter()
+                .filter(|(l, _)| recs[i].1.labels.contains(l))
+                .map(|(l, _)| l.as_str())
+                .collect();
+            let left = if only.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    "; {} marker(s) seen only in still recordings are left out: {}",
+                    only.len(),
+                    only.join(" ")
+                )
+            };
+            warnings.push(format!(
+                "{name}: no motion (90 % of its marker pairs change distance by less than {:.1} mm: a static trial); pooled, it adds its pose but no motion{left}",
+                p90[i]
+            ));
+        }
+    }
+    let column = kept
+        .iter()
+        .enumerate()
+        .map(|(i, l)| (l.clone(), i))
+        .collect();
+    (kept, column, dropped, warnings)
 }
 
 #[cfg(test)]
@@ -126,6 +223,52 @@ mod tests {
         assert_eq!(p.frame(1), [x(2.0), x(3.0), None]);
         assert_eq!(p.frame(2), [None, None, None], "the cut");
         assert_eq!(p.frame(3), [None, x(0.0), x(1.0)], "B and C of the second");
+    }
+
+    /// `labels` over `frames` frames at 100 Hz, marker `i` at x = `at(i, frame)`.
+    fn moving(labels: &[&str], frames: usize, at: impl Fn(usize, usize) -> f32) -> Recording {
+        let m = labels.len();
+        Recording::new(
+            labels.iter().map(|s| s.to_string()).collect(),
+            100.0,
+            (0..frames * m)
+                .map(|k| Some([at(k % m, k / m), 0.0, 0.0]))
+                .collect(),
+            SignedAxis::Z,
+        )
+    }
+
+    #[test]
+    fn markers_seen_only_in_a_still_recording_are_left_out_by_name() {
+        let walk = moving(&["A", "B", "C"], 100, |i, f| {
+            100.0 * i as f32
+                + if i == 2 {
+                    100.0 * (f as f32 / 5.0).sin()
+                } else {
+                    0.0
+                }
+        });
+        let stand = moving(&["A", "B", "C", "D"], 100, |i, _| 100.0 * i as f32);
+        let p = pool(vec![
+            ("walk.c3d".into(), walk),
+            ("stand.c3d".into(), stand.clone()),
+        ])
+        .unwrap();
+        assert_eq!(p.labels, ["A", "B", "C"]);
+        assert_eq!(p.frame(101).len(), 3);
+        assert!(p
+            .dropped
+            .iter()
+            .any(|(l, why)| l == "D" && why.contains("stand.c3d")));
+        let w = p.warnings.join("\n");
+        assert!(
+            w.contains("stand.c3d: no motion") && w.ends_with(": D"),
+            "{w}"
+        );
+        // With nothing that moves, every marker stays (the core refuses the whole).
+        let both = pool(vec![("a".into(), stand.clone()), ("b".into(), stand)]).unwrap();
+        assert_eq!(both.labels, ["A", "B", "C", "D"]);
+        assert!(both.warnings.is_empty());
     }
 
     #[test]
