@@ -209,7 +209,7 @@ pub fn eval_suite(docs: &Path, data: &Path) -> Result<()> {
     };
     let text = document(&methods, &results, data);
     write_atomic(&docs.join("EVALUATION.md"), text.as_bytes())?;
-    let chart = chart(&methods, &generated, &results.real);
+    let chart = chart(&methods, &generated, &results);
     write_atomic(&docs.join("evaluation.svg"), chart.as_bytes())
 }
 
@@ -332,24 +332,36 @@ fn pooled_table(out: &mut String, groups: &[PooledRun]) {
 }
 
 /// Bars of the mean ARI per method, generated rigs and real recordings side by side.
-fn chart(methods: &[Method], generated: &[Vec<Run>], real: &[(String, Vec<Run>)]) -> String {
+fn chart(methods: &[Method], generated: &[Vec<Run>], r: &Results) -> String {
     let (w, h, left, bottom, top) = (560.0, 270.0, 48.0, 40.0, 42.0);
     let plot_h = h - bottom - top;
     let group = (w - left - 16.0) / methods.len() as f64;
     let mut s = format!(
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\" font-family=\"sans-serif\" font-size=\"11\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n<text x=\"{left}\" y=\"18\">mean ARI per method: generated rigs (blue), labelled recordings (orange)</text>\n"
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\" font-family=\"sans-serif\" font-size=\"11\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n<text x=\"{left}\" y=\"18\">mean ARI: generated rigs (blue), the {} labelled trials (orange), {} further (green)</text>\n",
+        r.real.len(),
+        r.other.len()
     );
     for k in 0..=5 {
         let v = k as f64 / 5.0;
         let y = top + plot_h * (1.0 - v);
         let _ = writeln!(s, "<line x1=\"{left}\" y1=\"{y:.1}\" x2=\"{:.1}\" y2=\"{y:.1}\" stroke=\"#ddd\"/><text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"end\">{v:.1}</text>", w - 16.0, left - 6.0, y + 4.0);
     }
+    let mean = |rows: &[(String, Vec<Run>)], i: usize| {
+        (!rows.is_empty()).then(|| summary(&rows.iter().map(|(_, r)| &r[i]).collect::<Vec<_>>())[0])
+    };
     for (i, m) in methods.iter().enumerate() {
         let g = summary(&generated[i].iter().collect::<Vec<_>>())[0];
-        let r = summary(&real.iter().map(|(_, r)| &r[i]).collect::<Vec<_>>())[0];
-        let x0 = left + group * i as f64 + group * 0.15;
-        let bw = group * 0.35;
-        for (j, (v, colour)) in [(g, "#4477aa"), (r, "#ee7733")].iter().enumerate() {
+        let bars: Vec<(f64, &str)> = [
+            (Some(g), "#4477aa"),
+            (mean(&r.real, i), "#ee7733"),
+            (mean(&r.other, i), "#228833"),
+        ]
+        .into_iter()
+        .filter_map(|(v, c)| v.map(|v| (v, c)))
+        .collect();
+        let x0 = left + group * i as f64 + group * 0.1;
+        let bw = group * 0.8 / bars.len() as f64;
+        for (j, (v, colour)) in bars.iter().enumerate() {
             let v = v.clamp(0.0, 1.0);
             let x = x0 + bw * j as f64;
             let y = top + plot_h * (1.0 - v);
@@ -358,7 +370,7 @@ fn chart(methods: &[Method], generated: &[Vec<Run>], real: &[(String, Vec<Run>)]
         let _ = writeln!(
             s,
             "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\">{}</text>",
-            x0 + bw,
+            x0 + group * 0.4,
             h - bottom + 16.0,
             m.name()
         );
