@@ -17,7 +17,7 @@ const FLOORS: [(&str, f64); 7] = [
 
 /// ARI floors of the default method on the further recordings of other labs scored with the
 /// label maps in `docs/truth` (the second table of docs/EVALUATION.md), set as [`FLOORS`] are.
-const FURTHER_FLOORS: [(&str, f64); 12] = [
+const FURTHER_FLOORS: [(&str, f64); 13] = [
     ("codamotion_gaitwands_20150204.c3d", 0.582),
     ("Gait_with_EMG.c3d", 0.650),
     ("Sample_Jump2.c3d", 0.643),
@@ -30,6 +30,7 @@ const FURTHER_FLOORS: [(&str, f64); 12] = [
     ("analogfpscale03.c3d", 0.470),
     ("Walking_Hybrid_1_1.c3d", 0.947),
     ("vicon_zerowire.c3d", 0.636),
+    ("ART-Human_real.c3d", 0.883),
 ];
 
 /// How far below its measured ARI a recording may fall before the test fails.
@@ -337,6 +338,12 @@ fn auto_up_is_right_on_every_shared_recording() {
             "convention",
         ),
         ("pyomeca-pyomeca/markers_analogs.c3d", "+z", "Y_SCREEN"),
+        // Declares +Y (POINT:Y_SCREEN) for a subject standing along +Z.
+        (
+            "c3d.org-samples/sample_37/ART-Human_real.c3d",
+            "+z",
+            "Y_SCREEN (+y) was set aside",
+        ),
     ];
     for (file, up, why) in cases {
         let rec = read_recording(&data.join(file)).unwrap();

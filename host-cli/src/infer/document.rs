@@ -250,9 +250,26 @@ fn up_source(model: &HostModel, rec: &Recording, p: &Params) -> String {
         Up::Fixed(a) if rec.declared_up == Some(a) => "the file's POINT:Y_SCREEN".into(),
         Up::Fixed(_) => "given (--up)".into(),
         Up::Auto if model.axis.up_from_data => {
-            "the floor: the lowest marker is clearly steadiest along it, and changes (feet, not a fixed object)".into()
+            format!("the floor: the lowest marker is clearly steadiest along it, and changes (feet, not a fixed object){}", set_aside(rec))
         }
-        Up::Auto => format!("the format's convention ({} up)", axis_name(rec.convention_up)),
+        Up::Auto => format!(
+            "the format's convention ({} up){}",
+            axis_name(rec.convention_up),
+            set_aside(rec)
+        ),
+    }
+}
+
+/// The note on a file's POINT:Y_SCREEN that the data contradicted, if it has one.
+fn set_aside(rec: &Recording) -> String {
+    match rec.declared_up {
+        Some(a) if crate::infer::settings::declared_up_contradicted(rec, a) => format!(
+            "; the file's POINT:Y_SCREEN ({}) was set aside: the body stands along {} (largest extent in each frame, over twice that along {})",
+            axis_name(a),
+            axis_name(rec.convention_up),
+            axis_name(a)
+        ),
+        _ => String::new(),
     }
 }
 
