@@ -321,6 +321,51 @@ mod up_text {
     }
 }
 
+/// Frames sampled for [`extents`] at most.
+const EXTENT_FRAMES: usize = 1000;
+
+/// The median over (at most [`EXTENT_FRAMES`] evenly spaced) frames of the markers' extent
+/// along x, y and z in each frame (max − min of the present markers), mm.
+pub fn extents(rec: &Recording) -> [f32; 3] {
+    let frames = rec.frames();
+    let step = frames.div_ceil(EXTENT_FRAMES).max(1);
+    let mut per_axis: [Vec<f32>; 3] = Default::default();
+    for f in (0..frames).step_by(step) {
+        let present: Vec<[f32; 3]> = rec.frame(f).iter().flatten().copied().collect();
+        if present.len() < 2 {
+            continue;
+        }
+        for (d, v) in per_axis.iter_mut().enumerate() {
+            let lo = present.iter().map(|p| p[d]).fold(f32::INFINITY, f32::min);
+            let hi = present
+                .iter()
+                .map(|p| p[d])
+                .fold(f32::NEG_INFINITY, f32::max);
+            v.push(hi - lo);
+        }
+    }
+    per_axis.map(|mut v| {
+        v.sort_unstable_by(f32::total_cmp);
+        v.get(v.len() / 2).copied().unwrap_or(0.0)
+    })
+}
+
+/// Whether the file's declared up axis `a` (C3D POINT:Y_SCREEN, a display setting some
+/// writers fill in by default) is contradicted by the data: the body's per-frame extent along
+/// the format's own up axis is its largest and over twice that along `a`, so `a` would lay
+/// an upright body flat. Measured: the A.R.T. sample of C3D.ORG declares +Y for a subject
+/// standing along +Z (extents 1.4 m along z, 0.4 m along y), and was inferred as lying down,
+/// rooted at a foot; the shared recordings that declare an axis declare their convention's.
+pub fn declared_up_contradicted(rec: &Recording, a: SignedAxis) -> bool {
+    let conv = rec.convention_up;
+    if a.axis == conv.axis {
+        return false;
+    }
+    let e = extents(rec);
+    let along = |x: SignedAxis| e[(x.axis % 3) as usize];
+    along(conv) >= e.iter().copied().fold(0.0, f32::max) && along(conv) > 2.0 * along(a)
+}
+
 #[cfg(test)]
 mod tests {
 
@@ -419,49 +464,4 @@ mod tests {
         assert_eq!(parse_up("AUTO"), Ok(Up::Auto));
         assert!(parse_up("w").unwrap_err().contains("expected auto"));
     }
-}
-
-/// Frames sampled for [`extents`] at most.
-const EXTENT_FRAMES: usize = 1000;
-
-/// The median over (at most [`EXTENT_FRAMES`] evenly spaced) frames of the markers' extent
-/// along x, y and z in each frame (max − min of the present markers), mm.
-pub fn extents(rec: &Recording) -> [f32; 3] {
-    let frames = rec.frames();
-    let step = frames.div_ceil(EXTENT_FRAMES).max(1);
-    let mut per_axis: [Vec<f32>; 3] = Default::default();
-    for f in (0..frames).step_by(step) {
-        let present: Vec<[f32; 3]> = rec.frame(f).iter().flatten().copied().collect();
-        if present.len() < 2 {
-            continue;
-        }
-        for (d, v) in per_axis.iter_mut().enumerate() {
-            let lo = present.iter().map(|p| p[d]).fold(f32::INFINITY, f32::min);
-            let hi = present
-                .iter()
-                .map(|p| p[d])
-                .fold(f32::NEG_INFINITY, f32::max);
-            v.push(hi - lo);
-        }
-    }
-    per_axis.map(|mut v| {
-        v.sort_unstable_by(f32::total_cmp);
-        v.get(v.len() / 2).copied().unwrap_or(0.0)
-    })
-}
-
-/// Whether the file's declared up axis `a` (C3D POINT:Y_SCREEN, a display setting some
-/// writers fill in by default) is contradicted by the data: the body's per-frame extent along
-/// the format's own up axis is its largest and over twice that along `a`, so `a` would lay
-/// an upright body flat. Measured: the A.R.T. sample of C3D.ORG declares +Y for a subject
-/// standing along +Z (extents 1.4 m along z, 0.4 m along y), and was inferred as lying down,
-/// rooted at a foot; the shared recordings that declare an axis declare their convention's.
-pub fn declared_up_contradicted(rec: &Recording, a: SignedAxis) -> bool {
-    let conv = rec.convention_up;
-    if a.axis == conv.axis {
-        return false;
-    }
-    let e = extents(rec);
-    let along = |x: SignedAxis| e[(x.axis % 3) as usize];
-    along(conv) >= e.iter().copied().fold(0.0, f32::max) && along(conv) > 2.0 * along(a)
 }
