@@ -326,7 +326,7 @@ const EXTENT_FRAMES: usize = 1000;
 
 /// The median over (at most [`EXTENT_FRAMES`] evenly spaced) frames of the markers' extent
 /// along x, y and z in each frame (max − min of the present markers), mm.
-pub fn extents(rec: &Recording) -> [f32; 3] {
+fn extents(rec: &Recording) -> [f32; 3] {
     let frames = rec.frames();
     let step = frames.div_ceil(EXTENT_FRAMES).max(1);
     let mut per_axis: [Vec<f32>; 3] = Default::default();
