@@ -11,6 +11,7 @@
 //! unlabelled `*NN` channels) are dropped and reported.
 
 use crate::formats::recording::Recording;
+use crate::formats::upaxis;
 use anyhow::{bail, Context, Result};
 use fbm_nostd::params::SignedAxis;
 use indicatif::ProgressBar;
@@ -236,10 +237,17 @@ pub fn parse_with(b: &[u8], name: &str, bar: &ProgressBar) -> Result<Recording> 
         }
         layout.decode(frame(f), honour, &mut samples);
     }
-    Ok(Recording {
+    let mut rec = Recording {
         samples,
         ..layout.header
-    })
+    };
+    if let Some(a) = rec.declared_up {
+        let m = rec.markers().max(1);
+        if upaxis::declared_is_flat(rec.convention_up, a, rec.samples.chunks(m)) {
+            rec.set_declared_up_aside();
+        }
+    }
+    Ok(rec)
 }
 
 /// Samples with real coordinates, valid and marked invalid by their fourth word.
@@ -478,6 +486,7 @@ pub fn layout(b: &[u8], len: usize, name: &str) -> Result<Layout> {
             declared_up: get("POINT", "Y_SCREEN")
                 .and_then(|p| strings(p).into_iter().next())
                 .and_then(|s| crate::infer::settings::parse_axis(s.trim()).ok()),
+            declared_up_set_aside: None,
         },
         data_at,
         frame_bytes,

@@ -11,6 +11,7 @@ pub mod recording;
 pub mod stream;
 pub mod swaps;
 pub mod trc;
+pub mod upaxis;
 
 use crate::formats::recording::Recording;
 use anyhow::{bail, Context, Result};

@@ -9,8 +9,8 @@
 //! recording is missing in its frames. Rates and axes must agree: R^C is measured per frame,
 //! and coordinates in other axes would be another shape.
 //!
-//! A recording without motion (a static trial, judged by the core's own rule,
-//! [`MIN_MOTION_RANGE`]) adds its pose but no motion. A marker seen only in such recordings
+//! A recording without motion (a static trial, judged as the core judges a recording, by
+//! [`MIN_MOTION_RANGE`] with default levels) adds its pose but no motion. A marker seen only in such recordings
 //! keeps every distance there, so its ranges would tie it to every segment: measured on
 //! C3D.ORG sample 26, a walk pooled with its standing trial's 12 extra anatomical markers
 //! scored ARI 0.15, without them 1.000. Such markers are left out, each named with its file.
@@ -104,25 +104,63 @@ pub fn pool(mut recs: Vec<(String, Recording)>) -> Result<Recording> {
         first_frame: first.first_frame,
         warnings,
         declared_up: first.declared_up,
+        declared_up_set_aside: first.declared_up_set_aside,
     })
 }
 
-/// The 90th percentile of `rec`'s exact pair ranges (R^E, default levels), the core's motion
-/// figure; NaN when it has no known pair.
+/// Frames of each recording the motion check takes at most (evenly spaced): a 90th
+/// percentile judged against 20 mm needs no more, and a long recording costs no more.
+const MOTION_FRAMES: usize = 2000;
+
+/// Frames a marker must be present in a moving recording to count as seen moving (the
+/// core's fewest common samples for a known range).
+const SEEN_FRAMES: usize = Params::DEFAULT.min_common as usize;
+
+/// The 90th percentile of `rec`'s exact R^E (default levels) over the pairs of its markers
+/// present in at least the default visibility share of [`MOTION_FRAMES`] evenly spaced frames:
+/// the figure the core judges a recording's motion by. NaN when no pair is known (too few
+/// frames or markers), which counts as no motion.
 fn motion(rec: &Recording) -> f32 {
     let p = Params::default();
-    let Ok((_, samples)) = marker_pass(rec, &p) else {
+    let m = rec.markers();
+    let step = rec.frames().div_ceil(MOTION_FRAMES).max(1);
+    let frames: Vec<&[Option<[f32; 3]>]> = rec.iter_frames().step_by(step).collect();
+    let shown = |c: usize| frames.iter().filter(|f| f[c].is_some()).count();
+    let used: Vec<bool> = (0..m)
+        .map(|c| shown(c) as f32 >= p.min_visibility * frames.len() as f32)
+        .collect();
+    let thin = Recording {
+        samples: frames.iter().flat_map(|f| f.iter().copied()).collect(),
+        ..Recording::new(rec.labels.clone(), rec.rate, Vec::new(), rec.convention_up)
+    };
+    let Ok((_, samples)) = marker_pass(&thin, &p) else {
         return f32::NAN;
     };
-    let mut e: Vec<f32> = exact_ranges(&samples, rec.markers(), &p)
-        .iter()
-        .map(|r| r.e)
-        .filter(|e| e.is_finite())
-        .collect();
+    let ranges = exact_ranges(&samples, m, &p);
+    let mut e = Vec::new();
+    let mut k = 0;
+    for a in 0..m {
+        for b in a + 1..m {
+            let r = ranges[k].e;
+            k += 1;
+            if used[a] && used[b] && r.is_finite() {
+                e.push(r);
+            }
+        }
+    }
     motion_p90(&mut e)
 }
 
-/// Labels mapped to their pooled columns, after leaving out the markers seen only in
+/// Whether column `c` of `rec` is present in at least [`SEEN_FRAMES`] frames.
+fn seen(rec: &Recording, c: usize) -> bool {
+    rec.iter_frames()
+        .filter(|f| f[c].is_some())
+        .take(SEEN_FRAMES)
+        .count()
+        >= SEEN_FRAMES
+}
+
+/// Labels mapped to their pooled columns, after leaving out the markers present only in
 /// recordings without motion (when another recording moves), with the reasons and warnings.
 #[allow(clippy::type_complexity)]
 fn leave_out_still_only(
@@ -135,63 +173,78 @@ fn leave_out_still_only(
     Vec<String>,
 ) {
     let p90: Vec<f32> = recs.iter().map(|(_, r)| motion(r)).collect();
-    let still = |i: usize| p90[i] < MIN_MOTION_RANGE;
-    let mut dropped = Vec::new();
-    let mut warnings = Vec::new();
+    let moves = |i: usize| p90[i] >= MIN_MOTION_RANGE;
+    // Labels seen in a moving recording, and the still recordings each other label has data in.
     let mut seen_moving: BTreeSet<&str> = BTreeSet::new();
-    for (_, (_, r)) in recs.iter().enumerate().filter(|(i, _)| !still(*i)) {
+    let mut still_in: BTreeMap<&str, Vec<&str>> = BTreeMap::new();
+    for (i, (name, r)) in recs.iter().enumerate() {
         for (c, l) in r.labels.iter().enumerate() {
-            if r.iter_frames().any(|f| f[c].is_some()) {
+            if moves(i) && seen(r, c) {
                 seen_moving.insert(l);
+            } else if !moves(i) && r.iter_frames().any(|f| f[c].is_some()) {
+                still_in.entry(l).or_default().push(name);
             }
         }
     }
-    let keep_all = seen_moving.is_empty();
-    let mut kept = Vec::new();
-    for l in labels {
-        if keep_all || seen_moving.contains(l.as_str()) {
-            kept.push(l);
-            continue;
-        }
-        let only: Vec<&str> = recs
+    if seen_moving.is_empty() {
+        // Nothing moves: every marker stays, and the core refuses the whole as motionless.
+        let column = labels
             .iter()
-            .filter(|(_, r)| r.labels.contains(&l))
-            .map(|(n, _)| n.as_str())
+            .enumerate()
+            .map(|(i, l)| (l.clone(), i))
             .collect();
-        let reason = format!(
-            "seen only in {}, without motion: its distances never change there, so they cannot tell its segment",
-            only.join(", ")
-        );
-        dropped.push((l, reason));
+        return (labels, column, Vec::new(), Vec::new());
     }
-    for (i, (name, _)) in recs.iter().enumerate() {
-        if still(i) && !keep_all {
-            let only: Vec<&str> = dropped
-                .iter()
-                .filter(|(l, _)| recs[i].1.labels.contains(l))
-                .map(|(l, _)| l.as_str())
-                .collect();
-            let left = if only.is_empty() {
-                String::new()
-            } else {
-                format!(
-                    "; {} marker(s) seen only in still recordings are left out: {}",
-                    only.len(),
-                    only.join(" ")
-                )
-            };
-            warnings.push(format!(
-                "{name}: no motion (90 % of its marker pairs change distance by less than {:.1} mm: a static trial); pooled, it adds its pose but no motion{left}",
-                p90[i]
-            ));
+    let mut kept = Vec::new();
+    let mut dropped = Vec::new();
+    for l in labels {
+        match still_in.get(l.as_str()) {
+            Some(files) if !seen_moving.contains(l.as_str()) => {
+                let reason = format!(
+                    "present only in {} (no motion; in no moving recording in {SEEN_FRAMES} frames or more): its distances never change there, so they cannot tell its segment",
+                    files.join(", ")
+                );
+                dropped.push((l, reason));
+            }
+            _ => kept.push(l),
         }
     }
+    let warnings = recs
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| !moves(*i))
+        .map(|(i, (name, r))| still_warning(name, p90[i], r, &dropped))
+        .collect();
     let column = kept
         .iter()
         .enumerate()
         .map(|(i, l)| (l.clone(), i))
         .collect();
     (kept, column, dropped, warnings)
+}
+
+/// The warning for a pooled recording without motion, naming the markers left out with it.
+fn still_warning(name: &str, p90: f32, r: &Recording, dropped: &[(String, String)]) -> String {
+    let why = if p90.is_finite() {
+        format!("90 % of its marker pairs change distance by less than {p90:.1} mm, where fbm needs {MIN_MOTION_RANGE:.0} mm: a static trial")
+    } else {
+        "too few frames or markers to measure any distance change".to_string()
+    };
+    let only: Vec<&str> = dropped
+        .iter()
+        .filter(|(l, _)| r.labels.contains(l))
+        .map(|(l, _)| l.as_str())
+        .collect();
+    let left = if only.is_empty() {
+        String::new()
+    } else {
+        format!(
+            "; {} marker(s) present only in still recordings are left out (record them in a motion trial to model them): {}",
+            only.len(),
+            only.join(" ")
+        )
+    };
+    format!("{name}: no motion ({why}); pooled, it adds its pose but no motion{left}")
 }
 
 #[cfg(test)]
@@ -265,6 +318,30 @@ mod tests {
             w.contains("stand.c3d: no motion") && w.ends_with(": D"),
             "{w}"
         );
+        // A static export of a few frames (no range measurable) is no motion either, and a
+        // marker in a handful of the walk's frames is not seen moving.
+        let short = moving(&["A", "B", "C", "D"], 5, |i, _| 100.0 * i as f32);
+        let mut walk_d = moving(&["A", "B", "C", "D"], 100, |i, f| {
+            100.0 * i as f32
+                + if i == 2 {
+                    100.0 * (f as f32 / 5.0).sin()
+                } else {
+                    0.0
+                }
+        });
+        for f in 3..100 {
+            walk_d.samples[f * 4 + 3] = None;
+        }
+        let p = pool(vec![
+            ("walk.c3d".into(), walk_d),
+            ("short.c3d".into(), short),
+        ])
+        .unwrap();
+        assert_eq!(p.labels, ["A", "B", "C"]);
+        assert!(p
+            .warnings
+            .join("\n")
+            .contains("short.c3d: no motion (too few frames"));
         // With nothing that moves, every marker stays (the core refuses the whole).
         let both = pool(vec![("a".into(), stand.clone()), ("b".into(), stand)]).unwrap();
         assert_eq!(both.labels, ["A", "B", "C", "D"]);

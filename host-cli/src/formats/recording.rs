@@ -29,6 +29,9 @@ pub struct Recording {
     /// The up axis the file itself states (C3D `POINT:Y_SCREEN`, the axis drawn upward on
     /// screen), which `--up auto` takes as given.
     pub declared_up: Option<SignedAxis>,
+    /// An up axis the file stated but its frames contradict ([`super::upaxis`]): not taken,
+    /// named in the model's `up_source`.
+    pub declared_up_set_aside: Option<SignedAxis>,
 }
 
 impl Recording {
@@ -52,7 +55,13 @@ impl Recording {
             first_frame: 1,
             warnings: Vec::new(),
             declared_up: None,
+            declared_up_set_aside: None,
         }
+    }
+
+    /// Sets the file's declared up axis aside (its frames contradict it).
+    pub fn set_declared_up_aside(&mut self) {
+        self.declared_up_set_aside = self.declared_up.take();
     }
 
     /// Number of markers.
@@ -254,6 +263,7 @@ impl Recording {
             first_frame: self.first_frame.saturating_add(plan.first as u32),
             warnings: self.warnings.clone(),
             declared_up: self.declared_up,
+            declared_up_set_aside: self.declared_up_set_aside,
         }
     }
 }

@@ -7,6 +7,7 @@ use crate::formats::c3d::{self, Layout, MarkTally};
 use crate::formats::despike::{spike_warning, Despiker};
 use crate::formats::recording::{Plan, Recording};
 use crate::formats::swaps::SwapFinder;
+use crate::formats::upaxis;
 use crate::formats::Input;
 use anyhow::{Context, Result};
 use std::fs::File;
@@ -58,6 +59,22 @@ impl Streamed {
         let honour = tally.informative();
         if !honour {
             layout.note_residuals_ignored();
+        }
+        if let Some(a) = layout.header.declared_up {
+            // The same raw frames the whole reader judges (`c3d::parse_with`).
+            let mut e = upaxis::UpEvidence::new(layout.header.convention_up, a, layout.frames);
+            let mut all = Vec::new();
+            each_frame(path, &layout, 0, layout.frames, |b| {
+                all.clear();
+                if e.wants_next() {
+                    layout.decode(b, honour, &mut all);
+                }
+                e.push(&all);
+                Ok(())
+            })?;
+            if e.declared_is_flat() {
+                layout.header.set_declared_up_aside();
+            }
         }
         input.refuse_damage(&layout.header.warnings)?;
         let plan = layout

@@ -260,16 +260,17 @@ fn up_source(model: &HostModel, rec: &Recording, p: &Params) -> String {
     }
 }
 
-/// The note on a file's POINT:Y_SCREEN that the data contradicted, if it has one.
+/// The note on a file's POINT:Y_SCREEN that its frames contradicted, if it has one.
 fn set_aside(rec: &Recording) -> String {
-    match rec.declared_up {
-        Some(a) if crate::infer::settings::declared_up_contradicted(rec, a) => format!(
-            "; the file's POINT:Y_SCREEN ({}) was set aside: the body stands along {} (largest extent in each frame, over twice that along {})",
+    match rec.declared_up_set_aside {
+        Some(a) => format!(
+            "; the file's POINT:Y_SCREEN ({}) was set aside: it would lay the body flat (the body's extent in each frame is over twice as large along the format's {} as along {}, and its lowest marker is steadier along {})",
             axis_name(a),
             axis_name(rec.convention_up),
-            axis_name(a)
+            axis_name(a),
+            axis_name(rec.convention_up)
         ),
-        _ => String::new(),
+        None => String::new(),
     }
 }
 

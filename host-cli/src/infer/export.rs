@@ -206,6 +206,7 @@ pub fn joint_recording(
         first_frame: rec.first_frame,
         warnings: Vec::new(),
         declared_up: rec.declared_up,
+        declared_up_set_aside: rec.declared_up_set_aside,
     }
 }
 

@@ -178,10 +178,10 @@ impl Settings {
             natural_break: self.natural_break,
             t_r: self.t_r,
             t_c: self.t_c,
-            // A file's own statement of up (C3D POINT:Y_SCREEN) stands for `auto`, unless it
-            // would lay flat a body that the format's convention stands upright.
+            // A file's own statement of up (C3D POINT:Y_SCREEN) stands for `auto`; the reader
+            // has set aside one that would lay an upright body flat (`formats::upaxis`).
             up: match (self.up, rec.declared_up) {
-                (Up::Auto, Some(a)) if !declared_up_contradicted(rec, a) => Up::Fixed(a),
+                (Up::Auto, Some(a)) => Up::Fixed(a),
                 (up, _) => up,
             },
             convention_up: rec.convention_up,
@@ -321,95 +321,9 @@ mod up_text {
     }
 }
 
-/// Frames sampled for [`extents`] at most.
-const EXTENT_FRAMES: usize = 1000;
-
-/// The median over (at most [`EXTENT_FRAMES`] evenly spaced) frames of the markers' extent
-/// along x, y and z in each frame (max − min of the present markers), mm.
-fn extents(rec: &Recording) -> [f32; 3] {
-    let frames = rec.frames();
-    let step = frames.div_ceil(EXTENT_FRAMES).max(1);
-    let mut per_axis: [Vec<f32>; 3] = Default::default();
-    for f in (0..frames).step_by(step) {
-        let present: Vec<[f32; 3]> = rec.frame(f).iter().flatten().copied().collect();
-        if present.len() < 2 {
-            continue;
-        }
-        for (d, v) in per_axis.iter_mut().enumerate() {
-            let lo = present.iter().map(|p| p[d]).fold(f32::INFINITY, f32::min);
-            let hi = present
-                .iter()
-                .map(|p| p[d])
-                .fold(f32::NEG_INFINITY, f32::max);
-            v.push(hi - lo);
-        }
-    }
-    per_axis.map(|mut v| {
-        v.sort_unstable_by(f32::total_cmp);
-        v.get(v.len() / 2).copied().unwrap_or(0.0)
-    })
-}
-
-/// Whether the file's declared up axis `a` (C3D POINT:Y_SCREEN, a display setting some
-/// writers fill in by default) is contradicted by the data: the body's per-frame extent along
-/// the format's own up axis is its largest and over twice that along `a`, so `a` would lay
-/// an upright body flat. Measured: the A.R.T. sample of C3D.ORG declares +Y for a subject
-/// standing along +Z (extents 1.4 m along z, 0.4 m along y), and was inferred as lying down,
-/// rooted at a foot; the shared recordings that declare an axis declare their convention's.
-pub fn declared_up_contradicted(rec: &Recording, a: SignedAxis) -> bool {
-    let conv = rec.convention_up;
-    if a.axis == conv.axis {
-        return false;
-    }
-    let e = extents(rec);
-    let along = |x: SignedAxis| e[(x.axis % 3) as usize];
-    along(conv) >= e.iter().copied().fold(0.0, f32::max) && along(conv) > 2.0 * along(a)
-}
-
 #[cfg(test)]
 mod tests {
 
-    /// A pole of 5 markers 1.6 m tall along `tall` (0 = x, 1 = y, 2 = z), 0.3 m wide along x or
-    /// y, in a C3D (convention +Z) that declares `declared`.
-    fn pole(tall: usize, declared: SignedAxis) -> Recording {
-        let mut samples = Vec::new();
-        for f in 0..50 {
-            for m in 0..5 {
-                let mut p = [f as f32, 0.0, 0.0];
-                p[tall] += 400.0 * m as f32;
-                p[(tall + 1) % 3] += 60.0 * (m % 2) as f32 * 5.0;
-                samples.push(Some(p));
-            }
-        }
-        let mut r = Recording::new(
-            (0..5).map(|i| format!("M{i}")).collect(),
-            100.0,
-            samples,
-            SignedAxis::Z,
-        );
-        r.declared_up = Some(declared);
-        r
-    }
-
-    #[test]
-    fn a_declared_up_that_lays_an_upright_body_flat_is_set_aside() {
-        let y = SignedAxis {
-            axis: 1,
-            negative: false,
-        };
-        let standing_z = pole(2, y);
-        assert!(declared_up_contradicted(&standing_z, y));
-        let p = Settings::default().params(&standing_z).unwrap();
-        assert_eq!(p.up, Up::Auto, "the convention and the floor decide");
-        // Standing along the declared axis, or declaring the convention: the file is believed.
-        let standing_y = pole(1, y);
-        assert!(!declared_up_contradicted(&standing_y, y));
-        assert_eq!(
-            Settings::default().params(&standing_y).unwrap().up,
-            Up::Fixed(y)
-        );
-        assert!(!declared_up_contradicted(&standing_z, SignedAxis::Z));
-    }
     use super::*;
 
     fn rec(labels: &[&str]) -> Recording {

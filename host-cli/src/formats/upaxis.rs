@@ -1,0 +1,169 @@
+//! Whether a file's own statement of up (C3D `POINT:Y_SCREEN`, a display setting that some
+//! writers fill in by default) is contradicted by its frames: it would lay flat a body that
+//! the format's convention stands upright. Measured: the A.R.T. sample of C3D.ORG declares +Y
+//! for a subject standing along +Z (extents 1.4 m along z, 0.4 m along y), and was inferred
+//! lying down and rooted at a foot; no other shared or C3D.ORG file is affected.
+//!
+//! Both readers of C3D (whole, and streamed for `fbm replay`) judge the same raw frames, every
+//! file's channels before any selection or despiking, so they always agree.
+
+use fbm_nostd::params::SignedAxis;
+
+/// Frames judged at most (evenly spaced).
+const FRAMES: usize = 1000;
+
+/// The evidence of the frames pushed: per-frame extents and lowest markers along the
+/// convention's axis and the declared one.
+#[derive(Clone, Debug)]
+pub struct UpEvidence {
+    axes: [SignedAxis; 2],
+    extent: [Vec<f32>; 2],
+    lowest: [Vec<f32>; 2],
+    step: usize,
+    seen: usize,
+}
+
+impl UpEvidence {
+    /// Evidence on `declared` against `convention` over a file of `frames` frames.
+    pub fn new(convention: SignedAxis, declared: SignedAxis, frames: usize) -> Self {
+        Self {
+            axes: [convention, declared],
+            extent: Default::default(),
+            lowest: Default::default(),
+            step: frames.div_ceil(FRAMES).max(1),
+            seen: 0,
+        }
+    }
+
+    /// Whether the next frame pushed is judged (every `step`-th).
+    pub fn wants_next(&self) -> bool {
+        self.seen % self.step == 0
+    }
+
+    /// The next frame of the file (judged or not: frames are counted).
+    pub fn push(&mut self, frame: &[Option<[f32; 3]>]) {
+        let judged = self.wants_next();
+        self.seen += 1;
+        let present: Vec<[f32; 3]> = frame.iter().flatten().copied().collect();
+        if !judged || present.len() < 2 {
+            return;
+        }
+        for (k, a) in self.axes.iter().enumerate() {
+            let d = (a.axis % 3) as usize;
+            let sign = if a.negative { -1.0 } else { 1.0 };
+            let lo = present
+                .iter()
+                .map(|p| sign * p[d])
+                .fold(f32::INFINITY, f32::min);
+            let hi = present
+                .iter()
+                .map(|p| sign * p[d])
+                .fold(f32::NEG_INFINITY, f32::max);
+            self.extent[k].push(hi - lo);
+            self.lowest[k].push(lo);
+        }
+    }
+
+    /// True when the body's median per-frame extent along the convention's axis is over twice
+    /// that along the declared axis, and its lowest marker is steadier along the convention's
+    /// axis (a floor there, not along the declared one): an upright body the declared axis
+    /// would lay flat. A small animal recorded in a lab whose up is the declared axis is long
+    /// along a horizontal axis, but its floor is along the declared one, so it stays.
+    pub fn declared_is_flat(&self) -> bool {
+        if self.axes[0].axis == self.axes[1].axis || self.extent[0].len() < 2 {
+            return false;
+        }
+        let [conv, decl] = [0, 1].map(|k| median(&self.extent[k]));
+        let [conv_floor, decl_floor] = [0, 1].map(|k| sd(&self.lowest[k]));
+        conv > 2.0 * decl && conv_floor < decl_floor
+    }
+}
+
+/// Whether `declared` would lay flat the body of `frames` (a recording's frames in order).
+pub fn declared_is_flat<'a>(
+    convention: SignedAxis,
+    declared: SignedAxis,
+    frames: impl ExactSizeIterator<Item = &'a [Option<[f32; 3]>]>,
+) -> bool {
+    let mut e = UpEvidence::new(convention, declared, frames.len());
+    for f in frames {
+        e.push(f);
+    }
+    e.declared_is_flat()
+}
+
+fn median(v: &[f32]) -> f32 {
+    let mut v = v.to_vec();
+    v.sort_unstable_by(f32::total_cmp);
+    v[v.len() / 2]
+}
+
+fn sd(v: &[f32]) -> f32 {
+    let n = v.len() as f64;
+    let mean = v.iter().map(|&x| x as f64).sum::<f64>() / n;
+    (v.iter().map(|&x| (x as f64 - mean).powi(2)).sum::<f64>() / n).sqrt() as f32
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const Y: SignedAxis = SignedAxis {
+        axis: 1,
+        negative: false,
+    };
+
+    /// Five markers over 200 frames: a pole 1.6 m along `tall` whose lowest marker stays at 0
+    /// there, 0.3 m wide along `wide`, walking 2 m along the third axis and bobbing 50 mm
+    /// along `wide`.
+    fn frames(tall: usize, wide: usize) -> Vec<Vec<Option<[f32; 3]>>> {
+        let walk = 3 - tall - wide;
+        (0..200)
+            .map(|f| {
+                (0..5)
+                    .map(|m| {
+                        let mut p = [0.0f32; 3];
+                        p[tall] = 400.0 * m as f32;
+                        p[wide] = 300.0 * (m % 2) as f32 + 50.0 * (f as f32 / 7.0).sin();
+                        p[walk] = 10.0 * f as f32;
+                        Some(p)
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    fn flat(fr: &[Vec<Option<[f32; 3]>>], declared: SignedAxis) -> bool {
+        declared_is_flat(SignedAxis::Z, declared, fr.iter().map(|f| f.as_slice()))
+    }
+
+    #[test]
+    fn a_declared_axis_that_lays_an_upright_body_flat_is_found() {
+        assert!(flat(&frames(2, 1), Y), "standing along z, y declared");
+        assert!(!flat(&frames(1, 2), Y), "standing along y as declared");
+        assert!(
+            !flat(&frames(2, 1), SignedAxis::Z),
+            "the convention declared"
+        );
+    }
+
+    #[test]
+    fn a_long_animal_on_the_declared_floor_keeps_the_declared_axis() {
+        // Long along z (the format's up), low along y (the lab's up), its paws on y = 0 while
+        // it walks along x and sways along z.
+        let fr: Vec<Vec<Option<[f32; 3]>>> = (0..200)
+            .map(|f| {
+                (0..5)
+                    .map(|m| {
+                        Some([
+                            10.0 * f as f32,
+                            30.0 * (m % 2) as f32,
+                            60.0 * m as f32 + 20.0 * (f as f32 / 5.0).sin(),
+                        ])
+                    })
+                    .collect()
+            })
+            .collect();
+        assert!(!flat(&fr, Y));
+    }
+}
