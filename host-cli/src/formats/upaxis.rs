@@ -37,7 +37,7 @@ impl UpEvidence {
 
     /// Whether the next frame pushed is judged (every `step`-th).
     pub fn wants_next(&self) -> bool {
-        self.seen % self.step == 0
+        self.seen.is_multiple_of(self.step)
     }
 
     /// The next frame of the file (judged or not: frames are counted).
