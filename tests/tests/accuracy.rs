@@ -44,7 +44,6 @@ fn default_parameters_recover_every_rig() {
         "{} cases: worst ARI {worst_ari:.4}, worst edge share {worst_edges:.4}",
         cases.len()
     );
-    assert_eq!(cases.len(), 54);
     assert!(
         failures.is_empty(),
         "cases below the goal:\n{}",

@@ -63,7 +63,7 @@ fn a_range_of_motion_trial_separates_what_a_walk_merges() {
 /// shared data).
 #[test]
 fn pooled_walks_of_one_subject_keep_every_marker() {
-    use fbm::study::suite::pooled_runs;
+    use fbm::study::suite::pooled_run;
     let repo = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     let data = repo.join("../shared/data");
     if !data.is_dir() {
@@ -73,11 +73,15 @@ fn pooled_walks_of_one_subject_keep_every_marker() {
         );
         return;
     }
-    let groups = pooled_runs(&repo.join("docs/truth"), &data).unwrap();
-    let walks = groups
-        .iter()
-        .find(|g| g.name.contains("sample_26"))
-        .expect("the sample_26 group");
+    let truths = repo.join("docs/truth");
+    let group = fbm::study::truth::pooled_groups(&truths)
+        .unwrap()
+        .into_iter()
+        .find(|g| g.files.len() == 5 && g.files[0].contains("sample_26/Walking_Hybrid_1_1"))
+        .expect("the five sample_26 walks in docs/truth/pooled.json");
+    let walks = pooled_run(&group, &truths, &data)
+        .unwrap()
+        .expect("the five walks are in the data folder");
     for (f, r) in &walks.alone {
         println!("{f}: ARI {:.3}, edges {}/{}", r.ari, r.edges.0, r.edges.1);
     }

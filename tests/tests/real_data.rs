@@ -114,12 +114,23 @@ fn further_recordings_of_other_labs_hold_their_floors() {
         );
         return;
     }
-    let maps = kept_label_maps(&repo.join("docs/truth"), &data);
+    let truths = repo.join("docs/truth");
+    let files =
+        fbm::study::batch::files_under(&truths, |p| p.to_string_lossy().ends_with(".truth.json"));
     assert_eq!(
-        maps.len(),
+        files.len(),
         FURTHER_FLOORS.len(),
         "a label map without a floor"
     );
+    let maps = kept_label_maps(&truths, &data);
+    if maps.len() < files.len() {
+        println!(
+            "NOTICE: {} of {} further recordings are absent from {}; they are skipped",
+            files.len() - maps.len(),
+            files.len(),
+            data.display()
+        );
+    }
     for (rec_path, truth_path) in maps {
         let name = rec_path.file_name().unwrap().to_string_lossy().to_string();
         let floor = FURTHER_FLOORS
@@ -351,10 +362,12 @@ fn auto_up_is_right_on_every_shared_recording() {
         let out = fbm::infer::pipeline::infer(&rec, &p, Mode::Exact).unwrap();
         let doc = fbm::infer::document::segments_json(&out.model, &rec, file, &p, Mode::Exact);
         assert_eq!(doc.axis.up, up, "{file}: {}", doc.axis.up_source);
-        assert!(
-            doc.axis.up_source.contains(why),
-            "{file}: {}",
-            doc.axis.up_source
-        );
+        // "Y_SCREEN" alone means taken as given (not a note that set it aside).
+        let ok = if why == "Y_SCREEN" {
+            doc.axis.up_source == "the file's POINT:Y_SCREEN"
+        } else {
+            doc.axis.up_source.contains(why)
+        };
+        assert!(ok, "{file}: {}", doc.axis.up_source);
     }
 }

@@ -200,7 +200,7 @@ fn is_axis_point(subject: &str, bare: &str, all: &[String]) -> bool {
     };
     ["o_", "x_", "y_", "z_"]
         .iter()
-        .all(|p| all.iter().any(|l| *l == format!("{subject}{p}{name}")))
+        .all(|p| all.contains(&format!("{subject}{p}{name}")))
 }
 
 /// A label's subject prefix (up to and with its last `:`, empty when there is none) and the rest.
