@@ -60,9 +60,12 @@ impl Streamed {
         if !honour {
             layout.note_residuals_ignored();
         }
-        if let Some(a) = layout.header.declared_up {
-            // The same raw frames the whole reader judges (`c3d::parse_with`).
-            let mut e = upaxis::UpEvidence::new(layout.header.convention_up, a, layout.frames);
+        let declared = layout.header.declared_up;
+        let conv = layout.header.convention_up;
+        if let Some(a) = declared.filter(|&a| upaxis::worth_judging(conv, a)) {
+            // The same raw frames the whole reader judges (`c3d::parse_with`); one more pass
+            // over the file, only for a declaration that could be contradicted.
+            let mut e = upaxis::UpEvidence::new(conv, a, layout.frames);
             let mut all = Vec::new();
             each_frame(path, &layout, 0, layout.frames, |b| {
                 all.clear();

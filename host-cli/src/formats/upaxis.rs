@@ -23,6 +23,12 @@ pub struct UpEvidence {
     seen: usize,
 }
 
+/// Whether `declared` could be contradicted at all: a declaration of the convention's own
+/// axis (the common case) never is, so its frames need not be read for it.
+pub fn worth_judging(convention: SignedAxis, declared: SignedAxis) -> bool {
+    convention.axis != declared.axis
+}
+
 impl UpEvidence {
     /// Evidence on `declared` against `convention` over a file of `frames` frames.
     pub fn new(convention: SignedAxis, declared: SignedAxis, frames: usize) -> Self {
@@ -44,8 +50,11 @@ impl UpEvidence {
     pub fn push(&mut self, frame: &[Option<[f32; 3]>]) {
         let judged = self.wants_next();
         self.seen += 1;
+        if !judged {
+            return;
+        }
         let present: Vec<[f32; 3]> = frame.iter().flatten().copied().collect();
-        if !judged || present.len() < 2 {
+        if present.len() < 2 {
             return;
         }
         for (k, a) in self.axes.iter().enumerate() {
@@ -70,7 +79,7 @@ impl UpEvidence {
     /// would lay flat. A small animal recorded in a lab whose up is the declared axis is long
     /// along a horizontal axis, but its floor is along the declared one, so it stays.
     pub fn declared_is_flat(&self) -> bool {
-        if self.axes[0].axis == self.axes[1].axis || self.extent[0].len() < 2 {
+        if !worth_judging(self.axes[0], self.axes[1]) || self.extent[0].len() < 2 {
             return false;
         }
         let [conv, decl] = [0, 1].map(|k| median(&self.extent[k]));
@@ -85,6 +94,9 @@ pub fn declared_is_flat<'a>(
     declared: SignedAxis,
     frames: impl ExactSizeIterator<Item = &'a [Option<[f32; 3]>]>,
 ) -> bool {
+    if !worth_judging(convention, declared) {
+        return false;
+    }
     let mut e = UpEvidence::new(convention, declared, frames.len());
     for f in frames {
         e.push(f);
