@@ -68,7 +68,12 @@ pub fn pool(mut recs: Vec<(String, Recording)>) -> Result<Recording> {
             }
         }
     }
-    let (labels, column, mut dropped, mut warnings) = leave_out_still_only(&recs, labels);
+    let (labels, mut dropped, mut warnings) = leave_out_still_only(&recs, labels);
+    let column: BTreeMap<&str, usize> = labels
+        .iter()
+        .enumerate()
+        .map(|(i, l)| (l.as_str(), i))
+        .collect();
     let m = labels.len();
     let frames: usize = recs.iter().map(|(_, r)| r.frames() + 1).sum();
     let mut samples = Vec::with_capacity(frames * m);
@@ -76,7 +81,11 @@ pub fn pool(mut recs: Vec<(String, Recording)>) -> Result<Recording> {
         if i > 0 {
             samples.extend(std::iter::repeat_n(None, m));
         }
-        let cols: Vec<Option<usize>> = r.labels.iter().map(|l| column.get(l).copied()).collect();
+        let cols: Vec<Option<usize>> = r
+            .labels
+            .iter()
+            .map(|l| column.get(l.as_str()).copied())
+            .collect();
         for frame in r.iter_frames() {
             let start = samples.len();
             samples.extend(std::iter::repeat_n(None, m));
@@ -160,18 +169,12 @@ fn seen(rec: &Recording, c: usize) -> bool {
         >= SEEN_FRAMES
 }
 
-/// Labels mapped to their pooled columns, after leaving out the markers present only in
-/// recordings without motion (when another recording moves), with the reasons and warnings.
-#[allow(clippy::type_complexity)]
+/// The labels left after leaving out the markers present only in recordings without motion
+/// (when another recording moves), with the reasons and warnings.
 fn leave_out_still_only(
     recs: &[(String, Recording)],
     labels: Vec<String>,
-) -> (
-    Vec<String>,
-    BTreeMap<String, usize>,
-    Vec<(String, String)>,
-    Vec<String>,
-) {
+) -> (Vec<String>, Vec<(String, String)>, Vec<String>) {
     let p90: Vec<f32> = recs.iter().map(|(_, r)| motion(r)).collect();
     let moves = |i: usize| p90[i] >= MIN_MOTION_RANGE;
     // Labels seen in a moving recording, and the still recordings each other label has data in.
@@ -186,20 +189,13 @@ fn leave_out_still_only(
             }
         }
     }
-    if seen_moving.is_empty() {
-        // Nothing moves: every marker stays, and the core refuses the whole as motionless.
-        let column = labels
-            .iter()
-            .enumerate()
-            .map(|(i, l)| (l.clone(), i))
-            .collect();
-        return (labels, column, Vec::new(), Vec::new());
-    }
+    // Nothing moves: every marker stays, and the core refuses the whole as motionless.
+    let judge = !seen_moving.is_empty();
     let mut kept = Vec::new();
     let mut dropped = Vec::new();
     for l in labels {
         match still_in.get(l.as_str()) {
-            Some(files) if !seen_moving.contains(l.as_str()) => {
+            Some(files) if judge && !seen_moving.contains(l.as_str()) => {
                 let reason = format!(
                     "present only in {} (no motion; in no moving recording in {SEEN_FRAMES} frames or more): its distances never change there, so they cannot tell its segment",
                     files.join(", ")
@@ -212,15 +208,10 @@ fn leave_out_still_only(
     let warnings = recs
         .iter()
         .enumerate()
-        .filter(|(i, _)| !moves(*i))
+        .filter(|(i, _)| judge && !moves(*i))
         .map(|(i, (name, r))| still_warning(name, p90[i], r, &dropped))
         .collect();
-    let column = kept
-        .iter()
-        .enumerate()
-        .map(|(i, l)| (l.clone(), i))
-        .collect();
-    (kept, column, dropped, warnings)
+    (kept, dropped, warnings)
 }
 
 /// The warning for a pooled recording without motion, naming the markers left out with it.
@@ -291,16 +282,21 @@ mod tests {
         )
     }
 
-    #[test]
-    fn markers_seen_only_in_a_still_recording_are_left_out_by_name() {
-        let walk = moving(&["A", "B", "C"], 100, |i, f| {
+    /// `labels` 100 mm apart over 100 frames, the third swinging ±100 mm: a recording that moves.
+    fn walking(labels: &[&str]) -> Recording {
+        moving(labels, 100, |i, f| {
             100.0 * i as f32
                 + if i == 2 {
                     100.0 * (f as f32 / 5.0).sin()
                 } else {
                     0.0
                 }
-        });
+        })
+    }
+
+    #[test]
+    fn markers_seen_only_in_a_still_recording_are_left_out_by_name() {
+        let walk = walking(&["A", "B", "C"]);
         let stand = moving(&["A", "B", "C", "D"], 100, |i, _| 100.0 * i as f32);
         let p = pool(vec![
             ("walk.c3d".into(), walk),
@@ -321,14 +317,7 @@ mod tests {
         // A static export of a few frames (no range measurable) is no motion either, and a
         // marker in a handful of the walk's frames is not seen moving.
         let short = moving(&["A", "B", "C", "D"], 5, |i, _| 100.0 * i as f32);
-        let mut walk_d = moving(&["A", "B", "C", "D"], 100, |i, f| {
-            100.0 * i as f32
-                + if i == 2 {
-                    100.0 * (f as f32 / 5.0).sin()
-                } else {
-                    0.0
-                }
-        });
+        let mut walk_d = walking(&["A", "B", "C", "D"]);
         for f in 3..100 {
             walk_d.samples[f * 4 + 3] = None;
         }
