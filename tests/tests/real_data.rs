@@ -115,8 +115,7 @@ fn further_recordings_of_other_labs_hold_their_floors() {
         return;
     }
     let truths = repo.join("docs/truth");
-    let files =
-        fbm::study::batch::files_under(&truths, |p| p.to_string_lossy().ends_with(".truth.json"));
+    let files = fbm::study::truth::label_maps_under(&truths);
     assert_eq!(
         files.len(),
         FURTHER_FLOORS.len(),

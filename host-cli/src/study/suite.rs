@@ -213,11 +213,12 @@ pub fn eval_suite(docs: &Path, data: &Path) -> Result<()> {
         }
     }
     let truths = docs.join("truth");
+    let labelled = labelled_recordings(data);
     let results = Results {
         cases: &cases,
         generated: &generated,
-        real: real_runs(&methods, &labelled_recordings(data), data)?,
-        other: real_runs(&methods, &further(&truths, data), data)?,
+        real: real_runs(&methods, &labelled, data)?,
+        other: real_runs(&methods, &further(&truths, data, &labelled), data)?,
         pooled: pooled_runs(&truths, data)?,
     };
     let text = document(&methods, &results, data);
@@ -226,16 +227,12 @@ pub fn eval_suite(docs: &Path, data: &Path) -> Result<()> {
     write_atomic(&docs.join("evaluation.svg"), chart.as_bytes())
 }
 
-/// The recordings with label maps in `truths` that have none beside them (those are in the
-/// first table already).
-fn further(truths: &Path, data: &Path) -> Vec<(PathBuf, PathBuf)> {
-    let beside: Vec<PathBuf> = labelled_recordings(data)
-        .into_iter()
-        .map(|(r, _)| r)
-        .collect();
+/// The recordings with label maps in `truths` that are not among `labelled` (the recordings
+/// with a map beside them, in the first table already).
+fn further(truths: &Path, data: &Path, labelled: &[(PathBuf, PathBuf)]) -> Vec<(PathBuf, PathBuf)> {
     kept_label_maps(truths, data)
         .into_iter()
-        .filter(|(r, _)| !beside.contains(r))
+        .filter(|(r, _)| !labelled.iter().any(|(l, _)| l == r))
         .collect()
 }
 

@@ -47,7 +47,7 @@ pub fn labelled_recordings(dir: &Path) -> Vec<(PathBuf, PathBuf)> {
 /// shared data folder: `<truths>/<path under data>.truth.json` with its recording under
 /// `data`, sorted; a map whose recording is absent is left out.
 pub fn kept_label_maps(truths: &Path, data: &Path) -> Vec<(PathBuf, PathBuf)> {
-    crate::study::batch::files_under(truths, |p| p.to_string_lossy().ends_with(".truth.json"))
+    label_maps_under(truths)
         .into_iter()
         .filter_map(|t| {
             let rel = t.strip_prefix(truths).ok()?.to_string_lossy().into_owned();
@@ -55,6 +55,11 @@ pub fn kept_label_maps(truths: &Path, data: &Path) -> Vec<(PathBuf, PathBuf)> {
             rec.exists().then_some((rec, t))
         })
         .collect()
+}
+
+/// Every `*.truth.json` under `dir` (recursively), sorted.
+pub fn label_maps_under(dir: &Path) -> Vec<PathBuf> {
+    crate::study::batch::files_under(dir, |p| p.to_string_lossy().ends_with(".truth.json"))
 }
 
 /// Recordings of one subject to be pooled, as `<truths>/pooled.json` lists them.
@@ -74,24 +79,25 @@ pub fn pooled_groups(truths: &Path) -> Result<Vec<PooledGroup>> {
     if !path.exists() {
         return Ok(Vec::new());
     }
-    let text = std::fs::read_to_string(&path)
-        .with_context(|| format!("{}: cannot read the pooled groups", path.display()))?;
-    serde_json::from_str(&text).with_context(|| {
-        format!(
-            "{}: not a list of pooled groups (name, truth, files)",
-            path.display()
-        )
-    })
+    read_json(
+        &path,
+        "the pooled groups",
+        "a list of pooled groups (name, truth, files)",
+    )
 }
 
 /// Reads a truth file.
 pub fn read_truth(path: &Path) -> Result<Truth> {
+    read_json(
+        path,
+        "the truth file",
+        "a truth JSON (segments, parents, ignore)",
+    )
+}
+
+/// `path` as JSON of `T`; the errors name the file, what it is and the shape expected.
+fn read_json<T: serde::de::DeserializeOwned>(path: &Path, what: &str, shape: &str) -> Result<T> {
     let text = std::fs::read_to_string(path)
-        .with_context(|| format!("{}: cannot read the truth file", path.display()))?;
-    serde_json::from_str(&text).with_context(|| {
-        format!(
-            "{}: not a truth JSON (segments, parents, ignore)",
-            path.display()
-        )
-    })
+        .with_context(|| format!("{}: cannot read {what}", path.display()))?;
+    serde_json::from_str(&text).with_context(|| format!("{}: not {shape}", path.display()))
 }
