@@ -108,6 +108,48 @@ impl SignedAxis {
     }
 }
 
+/// `+x`, `-z`, …: how files, flags and models write an axis.
+impl core::fmt::Display for SignedAxis {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        let sign = if self.negative { '-' } else { '+' };
+        write!(f, "{sign}{}", ['x', 'y', 'z'][(self.axis % 3) as usize])
+    }
+}
+
+/// Text that is not an axis (`x`, `+y`, `-z`, any case) or an up rule (also `auto`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct NotAnAxis {
+    /// An up rule was expected (`auto` was also allowed).
+    pub up: bool,
+}
+
+impl core::fmt::Display for NotAnAxis {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        let auto = if self.up { "auto, " } else { "" };
+        write!(f, "expected {auto}x, y, z, -x, -y or -z")
+    }
+}
+
+impl core::error::Error for NotAnAxis {}
+
+/// Parses `x`, `+y`, `-z` (any case).
+impl core::str::FromStr for SignedAxis {
+    type Err = NotAnAxis;
+    fn from_str(s: &str) -> Result<Self, NotAnAxis> {
+        let (negative, a) = match s.strip_prefix('-') {
+            Some(r) => (true, r),
+            None => (false, s.strip_prefix('+').unwrap_or(s)),
+        };
+        let axis = match a.as_bytes() {
+            [b'x' | b'X'] => 0,
+            [b'y' | b'Y'] => 1,
+            [b'z' | b'Z'] => 2,
+            _ => return Err(NotAnAxis { up: false }),
+        };
+        Ok(Self { axis, negative })
+    }
+}
+
 /// How the recording's up direction is chosen.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -116,6 +158,27 @@ pub enum Up {
     Auto,
     /// This axis, whatever the data say.
     Fixed(SignedAxis),
+}
+
+/// `auto` or the axis.
+impl core::fmt::Display for Up {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            Up::Auto => f.write_str("auto"),
+            Up::Fixed(a) => a.fmt(f),
+        }
+    }
+}
+
+/// Parses `auto` (any case) or an axis.
+impl core::str::FromStr for Up {
+    type Err = NotAnAxis;
+    fn from_str(s: &str) -> Result<Self, NotAnAxis> {
+        if s.eq_ignore_ascii_case("auto") {
+            return Ok(Up::Auto);
+        }
+        s.parse().map(Up::Fixed).map_err(|_| NotAnAxis { up: true })
+    }
 }
 
 /// Lower and upper percentile levels of one range measure, as fractions in [0, 1].

@@ -130,5 +130,7 @@ fn samples_of<T: Copy>(a: ArrayView3<'_, T>, f32_of: impl Fn(T) -> f32) -> Vec<O
 
 /// `+z`, `-y`, … as a signed axis.
 pub fn signed_axis(text: &str) -> PyResult<SignedAxis> {
-    fbm::infer::settings::parse_axis(text).map_err(PyValueError::new_err)
+    text
+        .parse()
+        .map_err(|e| PyValueError::new_err(format!("`{text}` is no axis: {e}")))
 }

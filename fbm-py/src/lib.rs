@@ -12,7 +12,6 @@ use fbm::formats::Input;
 use fbm::infer::run::{self, json_bytes};
 use fbm::infer::{document::ModelJson, export, joints, smooth as host_smooth};
 use fbm::report::tree::tree_text;
-use indicatif::ProgressBar;
 use numpy::{PyArray3, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyException, PyValueError};
 use pyo3::prelude::*;
@@ -27,7 +26,7 @@ pyo3::create_exception!(
 );
 
 /// The command's message of an error: its whole chain, as `fbm` prints it after `error: `.
-fn fbm_error(e: anyhow::Error) -> PyErr {
+fn fbm_error(e: fbm::error::Error) -> PyErr {
     FbmError::new_err(format!("{e:#}"))
 }
 
@@ -101,7 +100,7 @@ impl Recording {
     /// The up axis of the file format's convention (`+y` for TRC, `+z` for C3D).
     #[getter]
     fn convention_up(&self) -> String {
-        fbm::infer::settings::axis_name(self.meta.convention_up)
+        self.meta.convention_up.to_string()
     }
 
     fn __len__(&self) -> usize {
@@ -280,7 +279,7 @@ fn read(
         keep_spikes,
     };
     let rec = py
-        .detach(|| input.load_with(&path, &ProgressBar::hidden()))
+        .detach(|| input.load_with(&path, fbm::progress::QUIET))
         .map_err(fbm_error)?;
     Ok(Recording::from_host(py, rec, file_name(&path)))
 }
@@ -332,7 +331,7 @@ fn infer(
     let (rec, name) = host_recording(py, points, labels, rate, convention_up, name)?;
     let settings = params::settings(params)?;
     let got = py
-        .detach(|| run::infer(&[&name], &rec, &settings, &ProgressBar::hidden()))
+        .detach(|| run::infer(&[&name], &rec, &settings, fbm::progress::QUIET))
         .map_err(fbm_error)?;
     Model::new(got.model)
 }
@@ -383,8 +382,8 @@ fn infer_file(
     let files: Vec<PathBuf> = std::iter::once(path).chain(more).collect();
     let got = py
         .detach(|| {
-            let rec = Input::default().load_all(&files, ProgressBar::hidden)?;
-            run::infer(&files, &rec, &settings, &ProgressBar::hidden())
+            let rec = Input::default().load_all(&files, || fbm::progress::Quiet)?;
+            run::infer(&files, &rec, &settings, fbm::progress::QUIET)
         })
         .map_err(fbm_error)?;
     Model::new(got.model)
@@ -400,7 +399,7 @@ fn model_or_default(
     match model {
         Some(m) => Ok(m.doc.clone()),
         None => py
-            .detach(|| run::infer(&[name], rec, &Default::default(), &ProgressBar::hidden()))
+            .detach(|| run::infer(&[name], rec, &Default::default(), fbm::progress::QUIET))
             .map(|got| got.model)
             .map_err(fbm_error),
     }
@@ -426,7 +425,7 @@ fn skeleton<'py>(
     let doc = model_or_default(py, &rec, &r.name, model.map(|m| m.get()))?;
     let name = r.name.clone();
     let (json, joints_rec) = py
-        .detach(|| -> anyhow::Result<_> {
+        .detach(|| -> fbm::error::Result<_> {
             let core = joints::model_from_json(&doc, &rec, &name)?;
             let (out, mut sk) = export::skeleton(&core, &rec, method, &name)?;
             let motion = export::play(&core, &rec, &mut sk)?;
@@ -465,7 +464,7 @@ fn smooth<'py>(
     let doc = model_or_default(py, &rec, &r.name, model.map(|m| m.get()))?;
     let name = r.name.clone();
     let report = py
-        .detach(|| -> anyhow::Result<_> {
+        .detach(|| -> fbm::error::Result<_> {
             let core = joints::model_from_json(&doc, &rec, &name)?;
             let report = host_smooth::smooth(&core, &mut rec, c, causal)?;
             Ok(String::from_utf8(json_bytes(&report)?)?)

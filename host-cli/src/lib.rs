@@ -4,8 +4,10 @@
 //! inference on a device over the wire); [`study`] measures the method against ground truth.
 
 pub mod device;
+pub mod error;
 pub mod formats;
 pub mod infer;
+pub mod progress;
 pub mod report;
 pub mod robust;
 pub mod study;

@@ -76,7 +76,7 @@ fn session(
     name: &str,
     to_device: Vec<(usize, Harm)>,
     from_device: Vec<(usize, Harm)>,
-) -> anyhow::Result<session::Session> {
+) -> fbm::error::Result<session::Session> {
     let rec = fixture(name);
     let mut link = Faulty {
         inner: Loopback::new(),
@@ -90,7 +90,7 @@ fn session(
         &rec,
         &params(&rec),
         Duration::from_millis(30),
-        &indicatif::ProgressBar::hidden(),
+        fbm::progress::QUIET,
     )
 }
 
@@ -125,7 +125,7 @@ fn the_stride_travels_in_the_config_and_the_device_follows_it() {
         &rec,
         &p,
         Duration::from_millis(30),
-        &indicatif::ProgressBar::hidden(),
+        fbm::progress::QUIET,
     )
     .unwrap();
     assert_eq!(s.model, want);
@@ -198,7 +198,7 @@ fn a_hopeless_link_fails_with_a_clear_error_and_no_model() {
         &rec,
         &params(&rec),
         Duration::from_millis(10),
-        &indicatif::ProgressBar::hidden(),
+        fbm::progress::QUIET,
     )
     .unwrap_err();
     assert!(e.to_string().contains("timeout"), "{e}");
@@ -221,7 +221,7 @@ fn device_errors_reach_the_user_as_the_core_would_say_them() {
         &rec,
         &params(&rec),
         Duration::from_millis(30),
-        &indicatif::ProgressBar::hidden(),
+        fbm::progress::QUIET,
     )
     .unwrap_err();
     assert!(
@@ -252,7 +252,7 @@ fn a_device_error_reads_as_the_local_error() {
             &rec,
             &p,
             Duration::from_millis(30),
-            &indicatif::ProgressBar::hidden(),
+            fbm::progress::QUIET,
         )
         .unwrap_err()
     );

@@ -91,7 +91,7 @@ fn labelled_recordings_load_and_infer() {
             }
             Err(e) => {
                 let static_trial = name.to_ascii_lowercase().contains("static");
-                let no_motion = matches!(e.downcast_ref::<Error>(), Some(Error::NoMotion { .. }));
+                let no_motion = matches!(e.root(), fbm::error::Error::Core(Error::NoMotion { .. }));
                 assert!(static_trial && no_motion, "{name}: {e:#}");
                 println!("{name}: refused as expected: {e}");
             }

@@ -8,7 +8,7 @@ use clap::{Args, ValueEnum};
 use fbm::formats::recording::{parse_frames, Recording, Selection};
 use fbm::formats::Input;
 use fbm::infer::method::Method;
-use fbm::infer::settings::{parse_up, Mode, Settings};
+use fbm::infer::settings::{Mode, Settings};
 use fbm_nostd::params::{
     CoherenceRule, Crossing, Domain, Params, Segmentation, Statistic, Tree, Up,
 };
@@ -197,7 +197,7 @@ pub(crate) struct ParamArgs {
     pub(crate) em_tolerance: f32,
     /// Up axis: auto (the file's convention unless the data clearly say otherwise), x, y, z,
     /// -x, -y, -z.
-    #[arg(long, default_value = "auto", value_parser = parse_up, allow_hyphen_values = true, help_heading = "Orientation")]
+    #[arg(long, default_value = "auto", allow_hyphen_values = true, help_heading = "Orientation")]
     pub(crate) up: Up,
     /// Label of the marker at the top of the body.
     #[arg(long, help_heading = "Orientation")]
@@ -292,7 +292,7 @@ impl Parameters {
     /// The settings of the flags or of `--params-from`.
     pub(crate) fn settings(&self) -> Result<Settings> {
         match &self.params_from {
-            Some(path) => Settings::from_model_file(path),
+            Some(path) => Ok(Settings::from_model_file(path)?),
             None => Ok(self.flags.settings()),
         }
     }
@@ -328,7 +328,7 @@ impl SelectArgs {
     /// Reads every file of `files`, applies the selection to each, and pools them in order
     /// (one recording is itself).
     pub(crate) fn load_all(&self, files: &[PathBuf], quiet: bool) -> Result<Recording> {
-        self.input().load_all(files, || progress(quiet, "reading"))
+        Ok(self.input().load_all(files, || progress(quiet, "reading"))?)
     }
 
     /// How these flags ask for a recording to be read.
@@ -346,7 +346,7 @@ impl SelectArgs {
 
     /// Reads `file` (a progress bar unless `quiet`) as the flags ask.
     pub(crate) fn load(&self, file: &Path, quiet: bool) -> Result<Recording> {
-        self.input().load_with(file, &progress(quiet, "reading"))
+        Ok(self.input().load_with(file, &progress(quiet, "reading"))?)
     }
 }
 
@@ -456,7 +456,7 @@ mod tests {
         assert_eq!(s.gmm_domain, Domain::Linear);
         assert_eq!(s.coherence_rule, CoherenceRule::Eq9);
         assert_eq!((s.t_r, s.stride, s.mode), (Some(30.0), 4, Mode::Streaming));
-        assert_eq!(up_name(s.up), "-x");
+        assert_eq!(s.up.to_string(), "-x");
     }
 
     #[test]
@@ -478,6 +478,4 @@ mod tests {
             .unwrap();
         assert_eq!(e.kind(), clap::error::ErrorKind::ArgumentConflict);
     }
-
-    use fbm::infer::settings::up_name;
 }

@@ -86,7 +86,7 @@ fn ranges_speed(rec: &Recording, p: &Params, repeat: usize) -> Result<String> {
         std::hint::black_box(pipeline::streaming_ranges(&samples, m, p));
         Ok(())
     })?;
-    let replay = fastest(repeat, || pipeline::replay(rec, p).map(|_| ()))?;
+    let replay = fastest(repeat, || Ok(pipeline::replay(rec, p).map(|_| ())?))?;
     Ok(format!(
         "  streaming ranges, previous estimator (baseline): {:.1} M pair-frames/s\n  streaming ranges, this estimator:                 {:.1} M pair-frames/s ({:.1}x the baseline)\n  fbm replay (marker pass, ranges by blocks over the threads, later stages): {:.3} s, {:.1} M pair-frames/s\n",
         rate(base),
@@ -101,10 +101,10 @@ fn bench(file: &Path, repeat: usize, reference: &Path) -> Result<String> {
     let rec = read_recording(file)?;
     let p = Settings::default().params(&rec)?;
     let exact = fastest(repeat, || {
-        pipeline::infer(&rec, &p, Mode::Exact).map(|_| ())
+        Ok(pipeline::infer(&rec, &p, Mode::Exact).map(|_| ())?)
     })?;
     let streaming = fastest(repeat, || {
-        pipeline::infer(&rec, &p, Mode::Streaming).map(|_| ())
+        Ok(pipeline::infer(&rec, &p, Mode::Streaming).map(|_| ())?)
     })?;
     let pair_frames = (fbm_nostd::pairs(rec.markers()) * rec.frames()) as f64;
     let stages = exact_stages(&rec, &p, repeat)?;

@@ -190,7 +190,7 @@ pub(crate) fn infer<P: AsRef<Path>>(
     settings: &Settings,
     quiet: bool,
 ) -> Result<Inferred> {
-    fbm::infer::run::infer(files, rec, settings, &progress(quiet, "ranges"))
+    Ok(fbm::infer::run::infer(files, rec, settings, &progress(quiet, "ranges"))?)
 }
 
 /// Replays the recording through the engine, as a device: the model a device must equal.

@@ -18,10 +18,35 @@ pub(crate) enum Format {
     Json,
 }
 
+/// A terminal progress bar (indicatif) as the library's [`fbm::progress::Progress`].
+pub(crate) struct Bar(ProgressBar);
+
+impl std::ops::Deref for Bar {
+    type Target = ProgressBar;
+    fn deref(&self) -> &ProgressBar {
+        &self.0
+    }
+}
+
+impl fbm::progress::Progress for Bar {
+    fn start(&self, total: u64) {
+        self.0.set_length(total);
+    }
+    fn reach(&self, done: u64) {
+        self.0.set_position(done);
+    }
+    fn advance(&self, n: u64) {
+        self.0.inc(n);
+    }
+    fn finish(&self) {
+        self.0.finish_and_clear();
+    }
+}
+
 /// A progress bar on stderr: drawn only on a terminal and without `--quiet`.
-pub(crate) fn progress(quiet: bool, what: &str) -> ProgressBar {
+pub(crate) fn progress(quiet: bool, what: &str) -> Bar {
     if quiet {
-        return ProgressBar::hidden();
+        return Bar(ProgressBar::hidden());
     }
     let bar = ProgressBar::new(0);
     let style = ProgressStyle::with_template("{msg} [{bar:40}] {percent:>3} % ({eta} left)")
@@ -29,7 +54,7 @@ pub(crate) fn progress(quiet: bool, what: &str) -> ProgressBar {
         .progress_chars("=> ");
     bar.set_style(style);
     bar.set_message(what.to_string());
-    bar
+    Bar(bar)
 }
 
 /// Writes to stdout; a closed pipe (`fbm … | head`) ends the output quietly.
@@ -78,7 +103,7 @@ pub(crate) fn write_picture(p: &PicturePath, got: &Inferred, rec: &Recording) ->
         PictureKind::Skeleton => fbm::report::render::skeleton_svg(&got.model, rec),
         PictureKind::Report => picture::report_html(&got.model, rec, &got.ranges),
     };
-    write_atomic(&p.path, text.as_bytes())
+    Ok(write_atomic(&p.path, text.as_bytes())?)
 }
 
 /// Whether `path` is `-`: the document goes to stdout (and the readable text to stderr).
@@ -94,7 +119,7 @@ pub(crate) fn write_output(path: &Path, bytes: &[u8]) -> Result<()> {
         let _ = out.write_all(bytes).and_then(|()| out.flush());
         return Ok(());
     }
-    write_atomic(path, bytes)
+    Ok(write_atomic(path, bytes)?)
 }
 
 /// Readable text: to stdout, or to stderr when stdout carries the document (`-o -`).

@@ -7,7 +7,6 @@ use anyhow::{bail, Result};
 use clap::{Args, ValueEnum};
 use fbm::formats::{trc, write_atomic};
 use fbm::infer::export;
-use fbm::infer::settings::parse_axis;
 use fbm_nostd::skeleton::Method;
 use std::path::PathBuf;
 
@@ -42,7 +41,7 @@ pub(crate) struct SkeletonArgs {
     #[arg(long, help_heading = "Output")]
     pub(crate) bvh: Option<PathBuf>,
     /// The BVH's up axis comes from this lab axis (default: the model's up axis).
-    #[arg(long, value_parser = parse_axis, requires = "bvh", help_heading = "Output")]
+    #[arg(long, allow_hyphen_values = true, requires = "bvh", help_heading = "Output")]
     pub(crate) bvh_up: Option<fbm_nostd::params::SignedAxis>,
 }
 
@@ -81,7 +80,9 @@ impl SkeletonArgs {
             if let Some(b) = &self.bvh {
                 let up = match self.bvh_up {
                     Some(a) => a,
-                    None => parse_axis(&doc.axis.up).map_err(anyhow::Error::msg)?,
+                    None => doc.axis.up.parse().map_err(|e| {
+                        anyhow::anyhow!("the model's up axis `{}`: {e}", doc.axis.up)
+                    })?,
                 };
                 let skeleton = export::bvh(&model, &rec, &motion, up)?;
                 write_atomic(b, skeleton.render().as_bytes())?;

@@ -67,8 +67,8 @@ impl StreamArgs {
         let p = settings.params(&rec)?;
         let wait = Duration::from_secs_f32(self.timeout);
         let bar = progress(quiet, "device");
-        let fail = |e: anyhow::Error| {
-            e.context(format!(
+        let fail = |e: fbm::error::Error| {
+            anyhow::Error::from(e).context(format!(
                 "{}: streaming to the device failed",
                 self.file.display()
             ))

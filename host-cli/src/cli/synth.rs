@@ -4,7 +4,6 @@ use anyhow::Result;
 use clap::Args;
 use fbm::formats::recording::Recording;
 use fbm::formats::{output_format, render_recording, write_atomic};
-use fbm::infer::settings::parse_axis;
 use fbm::study::synth::{self, Motion, RigKind, Skin, SynthOptions, Truth};
 use fbm_nostd::params::SignedAxis;
 use std::path::{Path, PathBuf};
@@ -35,7 +34,7 @@ pub(crate) struct SynthArgs {
     seed: u64,
     /// Up axis of the written coordinates: x, y, z, -x, -y or -z (default: the output
     /// format's convention, +y for TRC, +z for C3D and CSV).
-    #[arg(long, value_parser = parse_axis, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true)]
     up: Option<SignedAxis>,
     /// How much the joints move: full (a range-of-motion trial) or walk (elbows and wrists
     /// hardly move).

@@ -5,13 +5,14 @@
 
 use crate::formats::recording::Recording;
 use crate::infer::pipeline::HOST_CAPACITY;
-use anyhow::{bail, Context, Result};
+use crate::error::{Context, Result};
+use crate::{bail, err};
 use fbm_nostd::params::Params;
 use fbm_nostd::wire::link::{encode, Decoder};
 use fbm_nostd::wire::model::Builder;
 use fbm_nostd::wire::{Body, Fault, Frame, Hello, Packet, Stats, MAX_ENCODED, VERSION};
 use fbm_nostd::Model;
-use indicatif::ProgressBar;
+use crate::progress::Progress;
 use std::time::{Duration, Instant};
 
 /// Packets in flight beyond the last acknowledged one.
@@ -99,8 +100,8 @@ fn packet(i: u32, rec: &Recording, params: &Params) -> Result<Packet> {
 }
 
 /// A device's fault as an error: the same message as the same error of a local run.
-pub fn fault_error(f: Fault) -> anyhow::Error {
-    anyhow::anyhow!("{f}")
+pub fn fault_error(f: Fault) -> crate::error::Error {
+    crate::err!(Device, "{f}")
 }
 
 /// The state of one session on the host.
@@ -123,7 +124,7 @@ type Arrival = Option<Packet>;
 impl<L: Link> Host<'_, L> {
     fn send(&mut self, p: &Packet) -> Result<()> {
         let mut out = [0u8; MAX_ENCODED];
-        let n = encode(p, &mut out).map_err(|e| anyhow::anyhow!("cannot encode a packet: {e}"))?;
+        let n = encode(p, &mut out).map_err(|e| crate::err!(Device, "cannot encode a packet: {e}"))?;
         self.link
             .send(&out[..n])
             .context("cannot write to the device")
@@ -175,7 +176,7 @@ pub fn run(
     rec: &Recording,
     params: &Params,
     wait: Duration,
-    bar: &ProgressBar,
+    bar: &dyn Progress,
 ) -> Result<Session> {
     let mut h = Host {
         link,
@@ -189,14 +190,14 @@ pub fn run(
         damaged: 0,
     };
     let total = rec.frames() as u32 + 3;
-    bar.set_length(rec.frames() as u64);
+    bar.start(rec.frames() as u64);
     let (mut acked, mut next, mut silences) = (0u32, 0u32, 0);
     let mut hello = None;
     let mut early = Vec::new();
     let give_up = 4 * total + 256;
     while acked < total {
         if h.resent > give_up {
-            bail!(
+            bail!(Device, 
                 "the link is too damaged: {} packets sent again for {total}; check the cable, the baud rate and the port",
                 h.resent
             );
@@ -208,7 +209,7 @@ pub fn run(
         let Some(arrival) = h.next()? else {
             silences += 1;
             if silences > RETRIES {
-                bail!(
+                bail!(Device, 
                     "timeout: the device sent nothing for {:.0} s",
                     wait.as_secs_f32()
                 );
@@ -235,7 +236,7 @@ pub fn run(
             }
             Body::Progress { next: n, frames } => {
                 acked = acked.max(index(n));
-                bar.set_position(frames as u64);
+                bar.reach(frames as u64);
             }
             Body::Nack { expected, .. } => {
                 let e = index(expected);
@@ -245,11 +246,11 @@ pub fn run(
             }
             Body::Error(f) => return Err(fault_error(f)),
             Body::Model(_) | Body::Stats(_) => early.push(p),
-            _ => bail!("protocol mismatch: the device sent a host message"),
+            _ => bail!(Device, "protocol mismatch: the device sent a host message"),
         }
     }
-    bar.finish_and_clear();
-    let hello = hello.context("protocol mismatch: the device never said Hello")?;
+    bar.finish();
+    let hello = hello.ok_or_else(|| err!(Device, "protocol mismatch: the device never said Hello"))?;
     let (model, stats) = receive_model(&mut h, early, total)?;
     check_model(&model, rec.markers())?;
     Ok(Session {
@@ -264,13 +265,13 @@ pub fn run(
 /// A device's model must fit the recording sent: as many markers, every index inside.
 fn check_model(model: &Model<HOST_CAPACITY>, markers: usize) -> Result<()> {
     if model.markers != markers {
-        bail!(
+        bail!(Device, 
             "the device sent a model of {} markers for a recording of {markers}; check that the firmware matches this fbm",
             model.markers
         );
     }
     if !model.indices_valid() {
-        bail!("the device sent a model with marker or segment indices out of range; check that the firmware matches this fbm");
+        bail!(Device, "the device sent a model with marker or segment indices out of range; check that the firmware matches this fbm");
     }
     Ok(())
 }
@@ -297,7 +298,7 @@ fn receive_model<L: Link>(
                 Some(Body::Model(part)) => fits &= builder.push(part).is_ok(),
                 Some(Body::Stats(stats)) if fits && !h.broken => {
                     let model = builder.finish().map_err(|e| {
-                        anyhow::anyhow!("protocol mismatch: the model did not assemble: {e}")
+                        crate::err!(Device, "protocol mismatch: the model did not assemble: {e}")
                     })?;
                     let close = Packet {
                         seq: seq as u16,
@@ -319,7 +320,7 @@ fn receive_model<L: Link>(
         h.resent += 1;
         seq += 1;
     }
-    bail!("the model arrived damaged {MODEL_TRIES} times; check the link")
+    bail!(Device, "the model arrived damaged {MODEL_TRIES} times; check the link")
 }
 
 #[cfg(test)]

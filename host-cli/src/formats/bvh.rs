@@ -4,7 +4,8 @@
 //! MotionBuilder and most viewers read; parsed back (for tests and round trips) and played
 //! by forward kinematics.
 
-use anyhow::{bail, Context, Result};
+use crate::error::{Context, Result};
+use crate::bail;
 use std::fmt::Write as _;
 
 /// A BVH skeleton and its motion.
@@ -168,7 +169,7 @@ pub fn parse(text: &str, name: &str) -> Result<Bvh> {
                 match (in_end, stack.last().copied().flatten()) {
                     (true, Some(j)) => b.ends[j] = Some(o),
                     (false, Some(j)) => b.offsets[j] = o,
-                    _ => bail!("{name}: OFFSET outside a joint"),
+                    _ => bail!(Format, "{name}: OFFSET outside a joint"),
                 }
             }
             "CHANNELS" => {
@@ -185,7 +186,7 @@ pub fn parse(text: &str, name: &str) -> Result<Bvh> {
                 }
             }
             "MOTION" => break,
-            other => bail!("{name}: unexpected `{other}` in the hierarchy"),
+            other => bail!(Format, "{name}: unexpected `{other}` in the hierarchy"),
         }
     }
     let mut next = |what: &str| tokens.next().with_context(|| format!("{name}: {what}"));

@@ -12,9 +12,10 @@
 
 use crate::formats::recording::Recording;
 use crate::formats::upaxis;
-use anyhow::{bail, Context, Result};
+use crate::error::{Context, Result};
+use crate::bail;
 use fbm_nostd::params::SignedAxis;
-use indicatif::ProgressBar;
+use crate::progress::Progress;
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -115,7 +116,7 @@ fn parse_params(b: &[u8], start: usize, proc: Processor, name: &str) -> Result<P
         }
         let name_end = at + 2 + nlen;
         if name_end + 2 > b.len() {
-            bail!("{name}: parameter section truncated; the file is damaged");
+            bail!(Format, "{name}: parameter section truncated; the file is damaged");
         }
         let pname = String::from_utf8_lossy(&b[at + 2..name_end])
             .trim()
@@ -213,11 +214,11 @@ fn split_subject(label: &str) -> (&str, &str) {
 
 /// Parses C3D bytes; `name` is used in messages.
 pub fn parse(b: &[u8], name: &str) -> Result<Recording> {
-    parse_with(b, name, &ProgressBar::hidden())
+    parse_with(b, name, crate::progress::QUIET)
 }
 
 /// [`parse`], advancing `bar` over the frames.
-pub fn parse_with(b: &[u8], name: &str, bar: &ProgressBar) -> Result<Recording> {
+pub fn parse_with(b: &[u8], name: &str, bar: &dyn Progress) -> Result<Recording> {
     let mut layout = layout(b, b.len(), name)?;
     let (at, fb) = (layout.data_at, layout.frame_bytes);
     let frame = |f: usize| &b[at + f * fb..at + (f + 1) * fb];
@@ -229,11 +230,11 @@ pub fn parse_with(b: &[u8], name: &str, bar: &ProgressBar) -> Result<Recording> 
     if !honour {
         layout.note_residuals_ignored();
     }
-    bar.set_length(layout.frames as u64);
+    bar.start(layout.frames as u64);
     let mut samples = Vec::with_capacity(layout.frames * layout.channels.len());
     for f in 0..layout.frames {
         if f % 4096 == 0 {
-            bar.set_position(f as u64);
+            bar.reach(f as u64);
         }
         layout.decode(frame(f), honour, &mut samples);
     }
@@ -298,19 +299,19 @@ pub fn prefix_len(first_byte: u8, len: usize) -> usize {
 /// of a file of `len` bytes.
 pub fn layout(b: &[u8], len: usize, name: &str) -> Result<Layout> {
     if b.len() < 512 || b[1] != 0x50 {
-        bail!("{name}: not a C3D file (byte 2 of the header must be 0x50)");
+        bail!(Format, "{name}: not a C3D file (byte 2 of the header must be 0x50)");
     }
     let pblock = (b[0] as usize).max(1);
     let ps = (pblock - 1) * 512;
     if ps + 4 > b.len() {
-        bail!("{name}: the parameter section lies past the end of the file; the file is truncated");
+        bail!(Format, "{name}: the parameter section lies past the end of the file; the file is truncated");
     }
     let proc = match b[ps + 3] {
         84 => Processor::Intel,
         85 => Processor::Dec,
         86 => Processor::Mips,
         other => {
-            bail!("{name}: unknown processor type {other} (84 Intel, 85 DEC, 86 MIPS expected)")
+            bail!(Format, "{name}: unknown processor type {other} (84 Intel, 85 DEC, 86 MIPS expected)")
         }
     };
     let params = parse_params(b, ps, proc, name)?;
@@ -336,12 +337,12 @@ pub fn layout(b: &[u8], len: usize, name: &str) -> Result<Layout> {
         .and_then(|p| number(p, proc))
         .unwrap_or_else(|| proc.f32(&b[20..24]));
     if rate.is_nan() || rate <= 0.0 {
-        bail!("{name}: frame rate {rate} is not positive; the header or POINT:RATE is damaged");
+        bail!(Format, "{name}: frame rate {rate} is not positive; the header or POINT:RATE is damaged");
     }
     let float = scale < 0.0;
     let word = if float { 4 } else { 2 };
     let corrupt = || {
-        anyhow::anyhow!(
+        crate::err!(Format, 
             "{name}: corrupt header: the point data's size overflows; the file is damaged"
         )
     };
@@ -355,10 +356,10 @@ pub fn layout(b: &[u8], len: usize, name: &str) -> Result<Layout> {
         .checked_mul(512)
         .ok_or_else(corrupt)?;
     if data_at > len {
-        bail!("{name}: the point data (block {data_block}) lie past the end of the file; the file is truncated");
+        bail!(Format, "{name}: the point data (block {data_block}) lie past the end of the file; the file is truncated");
     }
     if points == 0 {
-        bail!(
+        bail!(Format, 
             "{name}: the file holds no marker data (0 point channels{}); fbm infers structure from marker trajectories",
             if analog_words > 0 { ", analog channels only" } else { "" }
         );
@@ -396,7 +397,7 @@ pub fn layout(b: &[u8], len: usize, name: &str) -> Result<Layout> {
         }
     }
     if frames == 0 {
-        bail!("{name}: the file holds no frames of marker data (header frames {first}–{last}); fbm infers structure from marker trajectories");
+        bail!(Format, "{name}: the file holds no frames of marker data (header frames {first}–{last}); fbm infers structure from marker trajectories");
     }
     let mut warnings: Vec<String> = scale_note.into_iter().chain(used_note).collect();
     if frames > fit {
@@ -421,7 +422,7 @@ pub fn layout(b: &[u8], len: usize, name: &str) -> Result<Layout> {
         "m" => 1000.0,
         "cm" => 10.0,
         "mm" | "" => 1.0,
-        other => bail!("{name}: unknown POINT:UNITS `{other}` (m, cm or mm expected)"),
+        other => bail!(Format, "{name}: unknown POINT:UNITS `{other}` (m, cm or mm expected)"),
     };
     let coord_scale = if float { to_mm } else { scale * to_mm };
     let non_marker: std::collections::BTreeSet<String> = NON_MARKER_GROUPS
@@ -485,7 +486,7 @@ pub fn layout(b: &[u8], len: usize, name: &str) -> Result<Layout> {
             warnings,
             declared_up: get("POINT", "Y_SCREEN")
                 .and_then(|p| strings(p).into_iter().next())
-                .and_then(|s| crate::infer::settings::parse_axis(s.trim()).ok()),
+                .and_then(|s| s.trim().parse().ok()),
             declared_up_set_aside: None,
         },
         data_at,
@@ -612,7 +613,7 @@ fn data_start(header: usize, param: Option<f32>, pblock: usize) -> usize {
 }
 
 /// Reads a C3D file, advancing `bar` over its frames.
-pub fn read(path: &Path, bar: &ProgressBar) -> Result<Recording> {
+pub fn read(path: &Path, bar: &dyn Progress) -> Result<Recording> {
     let b =
         std::fs::read(path).with_context(|| format!("{}: cannot read the file", path.display()))?;
     parse_with(&b, &path.display().to_string(), bar)

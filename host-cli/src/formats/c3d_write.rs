@@ -5,7 +5,6 @@
 
 use crate::formats::c3d::Processor;
 use crate::formats::recording::Recording;
-use crate::infer::settings::axis_name;
 use fbm_nostd::params::SignedAxis;
 
 /// How a file is encoded.
@@ -155,7 +154,7 @@ pub fn render(rec: &Recording, e: Encoding) -> Vec<u8> {
         negative: false,
     };
     for (name, a) in [("X_SCREEN", right), ("Y_SCREEN", up)] {
-        let text = axis_name(a).to_ascii_uppercase();
+        let text = a.to_string().to_ascii_uppercase();
         params.push((1, name.into(), Val::Strings(vec![text])));
     }
     for (k, chunk) in labels.chunks(255).enumerate() {

@@ -11,9 +11,10 @@
 //! (Devices, Model Outputs) are ignored; the `Subject:` prefix is kept.
 
 use crate::formats::recording::{Recording, Unreadable};
-use anyhow::{bail, Context, Result};
+use crate::error::{Context, Result};
+use crate::bail;
 use fbm_nostd::params::SignedAxis;
-use indicatif::ProgressBar;
+use crate::progress::Progress;
 use std::path::Path;
 
 fn scale_of(units: &str, name: &str) -> Result<f32> {
@@ -21,7 +22,7 @@ fn scale_of(units: &str, name: &str) -> Result<f32> {
         "mm" | "" => Ok(1.0),
         "cm" => Ok(10.0),
         "m" => Ok(1000.0),
-        u => bail!("{name}: unknown units `{u}` (mm, cm or m expected)"),
+        u => bail!(Format, "{name}: unknown units `{u}` (mm, cm or m expected)"),
     }
 }
 
@@ -30,19 +31,19 @@ fn field(s: Option<&str>) -> Option<f32> {
         .filter(|v| v.is_finite())
 }
 
-fn rows(text: &str, delim: u8, bar: &ProgressBar) -> Vec<Vec<String>> {
+fn rows(text: &str, delim: u8, bar: &dyn Progress) -> Vec<Vec<String>> {
     let mut r = csv::ReaderBuilder::new()
         .has_headers(false)
         .flexible(true)
         .delimiter(delim)
         .from_reader(text.as_bytes());
-    bar.set_length(text.len() as u64);
+    bar.start(text.len() as u64);
     let mut out = Vec::new();
     let mut record = csv::StringRecord::new();
     while let Ok(true) = r.read_record(&mut record) {
         out.push(record.iter().map(str::to_string).collect());
         if out.len() % 4096 == 0 {
-            bar.set_position(record.position().map_or(0, |p| p.byte()));
+            bar.reach(record.position().map_or(0, |p| p.byte()));
         }
     }
     out
@@ -118,7 +119,7 @@ fn recording(
 }
 
 /// Parses the plain layout.
-fn parse_plain(text: &str, name: &str, bar: &ProgressBar) -> Result<Recording> {
+fn parse_plain(text: &str, name: &str, bar: &dyn Progress) -> Result<Recording> {
     let mut rate = None;
     let mut scale = 1.0;
     let mut units = String::from("mm");
@@ -153,7 +154,7 @@ fn parse_plain(text: &str, name: &str, bar: &ProgressBar) -> Result<Recording> {
     let all = rows(&body, delimiter(header_line), bar);
     let header = &all[0];
     if header.len() < 5 || !header[0].trim().eq_ignore_ascii_case("frame") {
-        bail!("{name}: the header must start with `frame,time,` followed by <label>_x,<label>_y,<label>_z columns");
+        bail!(Format, "{name}: the header must start with `frame,time,` followed by <label>_x,<label>_y,<label>_z columns");
     }
     let mut labels = Vec::new();
     for c in header[2..].chunks(3) {
@@ -164,7 +165,7 @@ fn parse_plain(text: &str, name: &str, bar: &ProgressBar) -> Result<Recording> {
             c.get(2).and_then(|s| base(s, "_z")),
         ) {
             (Some(a), Some(b), Some(z)) if a == b && b == z => labels.push(a),
-            _ => bail!(
+            _ => bail!(Format, 
                 "{name}: header column `{}` is not part of a <label>_x,<label>_y,<label>_z triple",
                 c.join(",")
             ),
@@ -172,7 +173,7 @@ fn parse_plain(text: &str, name: &str, bar: &ProgressBar) -> Result<Recording> {
     }
     let data = &all[1..];
     if data.is_empty() {
-        bail!("{name}: the header is there but no data rows follow");
+        bail!(Format, "{name}: the header is there but no data rows follow");
     }
     let rate = match rate {
         Some(r) => r,
@@ -192,14 +193,14 @@ fn rate_from_times(data: &[Vec<String>], name: &str) -> Result<f32> {
         .filter(|d| *d > 0.0)
         .collect();
     if dt.is_empty() {
-        bail!("{name}: no `# rate:` line and the time column does not increase; add `# rate: HZ`");
+        bail!(Format, "{name}: no `# rate:` line and the time column does not increase; add `# rate: HZ`");
     }
     dt.sort_by(f32::total_cmp);
     Ok(1.0 / dt[dt.len() / 2])
 }
 
 /// Parses the `Trajectories` block of a Nexus export.
-fn parse_nexus(text: &str, name: &str, bar: &ProgressBar) -> Result<Recording> {
+fn parse_nexus(text: &str, name: &str, bar: &dyn Progress) -> Result<Recording> {
     let lines: Vec<&str> = text.lines().collect();
     let start = lines
         .iter()
@@ -225,7 +226,7 @@ fn parse_nexus(text: &str, name: &str, bar: &ProgressBar) -> Result<Recording> {
     let block = lines.get(start + 2..end).unwrap_or(&[]).join("\n");
     let all = rows(&block, b',', bar);
     if all.len() < 3 {
-        bail!("{name}: the Trajectories block has no label, axis and units rows");
+        bail!(Format, "{name}: the Trajectories block has no label, axis and units rows");
     }
     let labels: Vec<String> = all[0]
         .iter()
@@ -238,18 +239,18 @@ fn parse_nexus(text: &str, name: &str, bar: &ProgressBar) -> Result<Recording> {
     let scale = scale_of(units, name)?;
     let data = &all[3..];
     if labels.is_empty() || data.is_empty() {
-        bail!("{name}: the Trajectories block names no markers or has no data rows");
+        bail!(Format, "{name}: the Trajectories block names no markers or has no data rows");
     }
     Ok(recording(data, labels, rate, scale, units, name))
 }
 
 /// Parses CSV text of either layout.
 pub fn parse(text: &str, name: &str) -> Result<Recording> {
-    parse_with(text, name, &ProgressBar::hidden())
+    parse_with(text, name, crate::progress::QUIET)
 }
 
 /// [`parse`], advancing `bar` over the text.
-pub fn parse_with(text: &str, name: &str, bar: &ProgressBar) -> Result<Recording> {
+pub fn parse_with(text: &str, name: &str, bar: &dyn Progress) -> Result<Recording> {
     let first = text.lines().find(|l| !l.trim().is_empty()).unwrap_or("");
     let nexus = first
         .trim()
@@ -266,13 +267,13 @@ pub fn parse_with(text: &str, name: &str, bar: &ProgressBar) -> Result<Recording
         parse_plain(text, name, bar)?
     };
     if rec.rate.is_nan() || rec.rate <= 0.0 {
-        bail!("{name}: frame rate {} is not positive", rec.rate);
+        bail!(Format, "{name}: frame rate {} is not positive", rec.rate);
     }
     Ok(rec)
 }
 
 /// Reads a CSV/TSV file, advancing `bar` over it.
-pub fn read(path: &Path, bar: &ProgressBar) -> Result<Recording> {
+pub fn read(path: &Path, bar: &dyn Progress) -> Result<Recording> {
     let text = std::fs::read_to_string(path)
         .with_context(|| format!("{}: cannot read the file", path.display()))?;
     parse_with(&text, &path.display().to_string(), bar)

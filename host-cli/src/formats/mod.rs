@@ -14,18 +14,19 @@ pub mod trc;
 pub mod upaxis;
 
 use crate::formats::recording::Recording;
-use anyhow::{bail, Context, Result};
-use indicatif::ProgressBar;
+use crate::error::{Context, Result};
+use crate::bail;
+use crate::progress::Progress;
 use std::io::Write;
 use std::path::Path;
 
 /// Reads a recording, choosing the reader by the file's extension.
 pub fn read_recording(path: &Path) -> Result<Recording> {
-    read_recording_with(path, &ProgressBar::hidden())
+    read_recording_with(path, crate::progress::QUIET)
 }
 
 /// [`read_recording`], showing the reading's progress on `bar` (cleared when done).
-pub fn read_recording_with(path: &Path, bar: &ProgressBar) -> Result<Recording> {
+pub fn read_recording_with(path: &Path, bar: &dyn Progress) -> Result<Recording> {
     if !path.exists() {
         bail!("{}: no such file; check the path", path.display());
     }
@@ -43,7 +44,7 @@ pub fn read_recording_with(path: &Path, bar: &ProgressBar) -> Result<Recording> 
             path.display()
         ),
     };
-    bar.finish_and_clear();
+    bar.finish();
     rec
 }
 
@@ -64,7 +65,7 @@ impl Input {
     /// Reads `path` (progress on `bar`), refuses it under `--strict` if the reader found
     /// damage, applies the selection, reads spikes as missing unless asked to keep them, and
     /// warns of label swaps.
-    pub fn load_with(&self, path: &Path, bar: &ProgressBar) -> Result<Recording> {
+    pub fn load_with(&self, path: &Path, bar: &dyn Progress) -> Result<Recording> {
         let rec = read_recording_with(path, bar)?;
         self.refuse_damage(&rec.warnings)?;
         let mut rec = rec
@@ -80,10 +81,10 @@ impl Input {
 
     /// Reads every file of `files` as [`Input::load_with`] does (each with a fresh progress
     /// bar from `bar`) and pools them in order (one recording is itself).
-    pub fn load_all<P: AsRef<Path>>(
+    pub fn load_all<P: AsRef<Path>, B: Progress>(
         &self,
         files: &[P],
-        bar: impl Fn() -> ProgressBar,
+        bar: impl Fn() -> B,
     ) -> Result<Recording> {
         let recs = files
             .iter()

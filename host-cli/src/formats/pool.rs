@@ -18,7 +18,8 @@
 use super::recording::Recording;
 use crate::infer::exact::exact_ranges;
 use crate::infer::pipeline::marker_pass;
-use anyhow::{bail, Result};
+use crate::error::Result;
+use crate::bail;
 use fbm_nostd::infer::{motion_p90, MIN_MOTION_RANGE};
 use fbm_nostd::params::Params;
 use std::collections::{BTreeMap, BTreeSet};

@@ -150,29 +150,29 @@ pub struct Selection {
 }
 
 /// Parses `A..B` (1-based, inclusive; either side may be left out).
-pub fn parse_frames(s: &str) -> anyhow::Result<(usize, usize)> {
+pub fn parse_frames(s: &str) -> crate::error::Result<(usize, usize)> {
     let (a, b) = s
         .split_once("..")
-        .ok_or_else(|| anyhow::anyhow!("--frames `{s}`: expected A..B, e.g. 100..2500"))?;
-    let num = |x: &str, d: usize| -> anyhow::Result<usize> {
+        .ok_or_else(|| crate::err!("--frames `{s}`: expected A..B, e.g. 100..2500"))?;
+    let num = |x: &str, d: usize| -> crate::error::Result<usize> {
         if x.trim().is_empty() {
             Ok(d)
         } else {
             x.trim()
                 .parse()
-                .map_err(|_| anyhow::anyhow!("--frames `{s}`: `{x}` is not a frame number"))
+                .map_err(|_| crate::err!("--frames `{s}`: `{x}` is not a frame number"))
         }
     };
     let (a, b) = (num(a, 1)?, num(b, usize::MAX)?);
     if a == 0 || a > b {
-        anyhow::bail!("--frames `{s}`: frames are numbered from 1 and A must not exceed B");
+        crate::bail!("--frames `{s}`: frames are numbered from 1 and A must not exceed B");
     }
     Ok((a, b))
 }
 
 impl Recording {
     /// The recording restricted to `sel`; markers left out are listed in `dropped`.
-    pub fn select(&self, sel: &Selection) -> anyhow::Result<Recording> {
+    pub fn select(&self, sel: &Selection) -> crate::error::Result<Recording> {
         let plan = self.plan(sel, self.frames())?;
         let mut samples = Vec::with_capacity((plan.end - plan.first) * plan.cols.len());
         for f in plan.first..plan.end {
@@ -183,11 +183,11 @@ impl Recording {
     }
 
     /// The columns and frames `sel` keeps of this recording's labels and `n` frames.
-    pub fn plan(&self, sel: &Selection, n: usize) -> anyhow::Result<Plan> {
-        let compile = |v: &[String]| -> anyhow::Result<Vec<glob::Pattern>> {
+    pub fn plan(&self, sel: &Selection, n: usize) -> crate::error::Result<Plan> {
+        let compile = |v: &[String]| -> crate::error::Result<Vec<glob::Pattern>> {
             v.iter()
                 .map(|p| {
-                    glob::Pattern::new(p).map_err(|e| anyhow::anyhow!("marker pattern `{p}`: {e}"))
+                    glob::Pattern::new(p).map_err(|e| crate::err!("marker pattern `{p}`: {e}"))
                 })
                 .collect()
         };
@@ -205,7 +205,7 @@ impl Recording {
         }
         let (a, b) = sel.frames.unwrap_or((1, n));
         if self.labels.is_empty() {
-            anyhow::bail!(
+            crate::bail!(
                 "the file holds no marker trajectories{}; fbm infers structure from markers",
                 match self.dropped.first() {
                     None => String::new(),
@@ -218,7 +218,7 @@ impl Recording {
         }
         if cols.is_empty() {
             let shown: Vec<&str> = self.labels.iter().take(8).map(String::as_str).collect();
-            anyhow::bail!(
+            crate::bail!(
                 "no marker is left by --markers {} --exclude {}; the recording's labels are {}{}",
                 if sel.markers.is_empty() {
                     "(all)".into()
@@ -235,12 +235,12 @@ impl Recording {
             );
         }
         if a == 0 || b < a {
-            anyhow::bail!(
+            crate::bail!(
                 "--frames {a}..{b}: frames are numbered from 1 and the range must not end before it starts"
             );
         }
         if a > n {
-            anyhow::bail!("--frames starts at {a} but the recording has {n} frames");
+            crate::bail!("--frames starts at {a} but the recording has {n} frames");
         }
         Ok(Plan {
             cols,

@@ -9,7 +9,7 @@ use crate::formats::recording::{Plan, Recording};
 use crate::formats::swaps::SwapFinder;
 use crate::formats::upaxis;
 use crate::formats::Input;
-use anyhow::{Context, Result};
+use crate::error::{Context, Result};
 use std::fs::File;
 use std::io::{BufReader, Read, Seek, SeekFrom};
 use std::path::{Path, PathBuf};

@@ -10,9 +10,10 @@
 //! exactly (0, 0, 0).
 
 use crate::formats::recording::{unique_labels, Recording, Unreadable};
-use anyhow::{bail, Context, Result};
+use crate::error::{Context, Result};
+use crate::bail;
 use fbm_nostd::params::SignedAxis;
-use indicatif::ProgressBar;
+use crate::progress::Progress;
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -72,15 +73,15 @@ fn marker_labels(cells: Cells, label_row: &str, coord_row: &str) -> Vec<String> 
 
 /// Parses TRC text; `name` is used in messages.
 pub fn parse(text: &str, name: &str) -> Result<Recording> {
-    parse_with(text, name, &ProgressBar::hidden())
+    parse_with(text, name, crate::progress::QUIET)
 }
 
 /// [`parse`], advancing `bar` over the data rows.
-pub fn parse_with(text: &str, name: &str, bar: &ProgressBar) -> Result<Recording> {
+pub fn parse_with(text: &str, name: &str, bar: &dyn Progress) -> Result<Recording> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let lines: Vec<&str> = text.lines().collect();
     if lines.len() < 5 || !lines[0].trim_start().starts_with("PathFileType") {
-        bail!("{name}: not a TRC file (the first line must start with `PathFileType`, and 5 header lines are needed)");
+        bail!(Format, "{name}: not a TRC file (the first line must start with `PathFileType`, and 5 header lines are needed)");
     }
     let cells = if lines[1].contains('\t') {
         Cells::Tabs
@@ -107,7 +108,7 @@ pub fn parse_with(text: &str, name: &str, bar: &ProgressBar) -> Result<Recording
         .with_context(|| format!("{name}: unknown Units `{units}` (expected mm, cm or m)"))?;
     let mut labels = marker_labels(cells, lines[3], lines[4]);
     if labels.is_empty() {
-        bail!("{name}: line 4 names no markers and line 5 has no X1 Y1 Z1 columns");
+        bail!(Format, "{name}: line 4 names no markers and line 5 has no X1 Y1 Z1 columns");
     }
     let renamed = unique_labels(&mut labels);
     let Rows {
@@ -116,7 +117,7 @@ pub fn parse_with(text: &str, name: &str, bar: &ProgressBar) -> Result<Recording
         frames,
     } = rows(&lines[5..], cells, labels.len(), scale, name, bar)?;
     if samples.is_empty() {
-        bail!("{name}: the header is there but no data rows follow");
+        bail!(Format, "{name}: the header is there but no data rows follow");
     }
     let mut warnings: Vec<String> = bad.warning(name).into_iter().collect();
     if let Some(declared) = get("NumFrames").and_then(|v| v.trim().parse::<usize>().ok()) {
@@ -159,15 +160,15 @@ fn rows(
     m: usize,
     scale: f32,
     name: &str,
-    bar: &ProgressBar,
+    bar: &dyn Progress,
 ) -> Result<Rows> {
     let mut samples = Vec::with_capacity(lines.len() * m);
     let mut bad = Unreadable::default();
     let mut frames = 0;
-    bar.set_length(lines.len() as u64);
+    bar.start(lines.len() as u64);
     for (ln, line) in lines.iter().enumerate() {
         if ln % 4096 == 0 {
-            bar.set_position(ln as u64);
+            bar.reach(ln as u64);
         }
         if line.trim().is_empty() {
             continue;
@@ -175,7 +176,7 @@ fn rows(
         frames += 1;
         let row = cells.split(line);
         if row[0].parse::<f64>().is_err() {
-            bail!(
+            bail!(Format, 
                 "{name}: line {}: frame number `{}` is not a number",
                 ln + 6,
                 row[0]
@@ -211,7 +212,7 @@ fn rows(
 }
 
 /// Reads a TRC file, advancing `bar` over its rows.
-pub fn read(path: &Path, bar: &ProgressBar) -> Result<Recording> {
+pub fn read(path: &Path, bar: &dyn Progress) -> Result<Recording> {
     let text = std::fs::read_to_string(path)
         .with_context(|| format!("{}: cannot read the file", path.display()))?;
     parse_with(&text, &path.display().to_string(), bar)

@@ -2,7 +2,7 @@
 //!
 //! Field names are a contract: tools read them. They change only with the format string.
 
-use super::settings::{axis_name, Mode, Settings};
+use super::settings::{Mode, Settings};
 use crate::formats::recording::Recording;
 use crate::infer::joints::{self, JointJson};
 use crate::infer::pipeline::HostModel;
@@ -227,8 +227,8 @@ fn warning_text(w: &Warning, model: &HostModel, rec: &Recording, p: &Params) -> 
         // The warning holds only the axis index; the model holds the signed axis used.
         Warning::UpFromData { .. } => format!(
             "up axis taken from the data ({}), not the file's convention ({}): {}",
-            axis_name(model.axis.up),
-            axis_name(rec.convention_up),
+            model.axis.up.to_string(),
+            rec.convention_up.to_string(),
             up_source(model, rec, p)
         ),
         Warning::GmmOverlap { measure } => format!(
@@ -254,7 +254,7 @@ fn up_source(model: &HostModel, rec: &Recording, p: &Params) -> String {
         }
         Up::Auto => format!(
             "the format's convention ({} up){}",
-            axis_name(rec.convention_up),
+            rec.convention_up.to_string(),
             set_aside(rec)
         ),
     }
@@ -265,10 +265,10 @@ fn set_aside(rec: &Recording) -> String {
     match rec.declared_up_set_aside {
         Some(a) => format!(
             "; the file's POINT:Y_SCREEN ({}) was set aside: it would lay the body flat (the body's extent in each frame is over twice as large along the format's {} as along {}, and its lowest marker is steadier along {})",
-            axis_name(a),
-            axis_name(rec.convention_up),
-            axis_name(a),
-            axis_name(rec.convention_up)
+            a.to_string(),
+            rec.convention_up.to_string(),
+            a.to_string(),
+            rec.convention_up.to_string()
         ),
         None => String::new(),
     }
@@ -389,7 +389,7 @@ pub fn document_fitted(
     file: &str,
     p: &Params,
     mode: Mode,
-    fitted: Option<anyhow::Result<Box<joints::HostSkeleton>>>,
+    fitted: Option<crate::error::Result<Box<joints::HostSkeleton>>>,
 ) -> ModelJson {
     let labels = &rec.labels;
     let name = |i: u16| labels[i as usize].clone();
@@ -471,7 +471,7 @@ pub fn document_fitted(
         steady_frame: model.steady_frame,
         axis: AxisJson {
             pc1: model.axis.pc1,
-            up: axis_name(model.axis.up),
+            up: model.axis.up.to_string(),
             up_from_data: model.axis.up_from_data,
             up_source: up_source(model, rec, p),
             horizontal: model.axis.horizontal,

@@ -9,7 +9,7 @@
 use fbm_nostd::params::{Levels, Params};
 use fbm_nostd::ranges::{self, percentile_type7, MarkerSample, PairRanges};
 use fbm_nostd::{pair_at, pairs};
-use indicatif::ProgressBar;
+use crate::progress::Progress;
 use rayon::prelude::*;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -147,7 +147,7 @@ fn columns(block: &[MarkerSample], m: usize, out: &mut Vec<MarkerSample>) {
 
 /// Exact ranges of every pair from every frame's samples (frame-major, `m` per frame).
 pub fn exact_ranges(samples: &[MarkerSample], m: usize, p: &Params) -> Vec<PairRanges> {
-    exact_ranges_with(samples, m, p, &ProgressBar::hidden())
+    exact_ranges_with(samples, m, p, crate::progress::QUIET)
 }
 
 /// [`exact_ranges`], advancing `bar` in frames.
@@ -155,14 +155,14 @@ pub fn exact_ranges_with(
     samples: &[MarkerSample],
     m: usize,
     p: &Params,
-    bar: &ProgressBar,
+    bar: &dyn Progress,
 ) -> Vec<PairRanges> {
     let frames = samples.len() / m.max(1);
-    bar.set_length(frames as u64);
+    bar.start(frames as u64);
     let mut pass = ExactPass::new(m, p, frames);
     for block in samples.chunks(BLOCK * m.max(1)) {
         pass.push_block(block);
-        bar.inc((block.len() / m.max(1)) as u64);
+        bar.advance((block.len() / m.max(1)) as u64);
     }
     pass.finish(p)
 }

@@ -123,7 +123,7 @@ pub fn skeleton(
     rec: &Recording,
     method: fbm_nostd::skeleton::Method,
     source: &str,
-) -> anyhow::Result<(SkeletonJson, Box<HostSkeleton>)> {
+) -> crate::error::Result<(SkeletonJson, Box<HostSkeleton>)> {
     let sk = joints::fit(model, rec, method)?;
     let mut out = document(model, rec, &sk, source);
     out.method = joints::method_name(method).into();
@@ -142,7 +142,7 @@ pub struct Motion {
 }
 
 /// Plays the recording through the fitted skeleton once more.
-pub fn play(model: &HostModel, rec: &Recording, s: &mut HostSkeleton) -> anyhow::Result<Motion> {
+pub fn play(model: &HostModel, rec: &Recording, s: &mut HostSkeleton) -> crate::error::Result<Motion> {
     let g = model.segments.len();
     let mut m = Motion {
         joints: Vec::with_capacity(rec.frames()),
@@ -236,11 +236,11 @@ pub fn bvh(
     rec: &Recording,
     motion: &Motion,
     up: SignedAxis,
-) -> anyhow::Result<Bvh> {
+) -> crate::error::Result<Bvh> {
     let g = model.segments.len();
     let root = (0..g)
         .find(|&s| model.segments[s].parent.is_none())
-        .ok_or_else(|| anyhow::anyhow!("the model has no root segment"))?;
+        .ok_or_else(|| crate::err!("the model has no root segment"))?;
     let order = depth_first(model, root)?;
     let reference = pose_at(rec, model.steady_frame as usize);
     let rest_centroid = |s: usize| centroid(model, &reference, s as u16);
@@ -311,13 +311,13 @@ pub fn bvh(
 }
 
 /// Segments in depth-first order from `root`; an error for a cycle or a segment not reached.
-fn depth_first(model: &HostModel, root: usize) -> anyhow::Result<Vec<usize>> {
+fn depth_first(model: &HostModel, root: usize) -> crate::error::Result<Vec<usize>> {
     let g = model.segments.len();
     let mut order = Vec::with_capacity(g);
     let mut stack = vec![root];
     while let Some(s) = stack.pop() {
         if order.contains(&s) || order.len() > g {
-            anyhow::bail!("the model's parents form a cycle (a damaged model file)");
+            crate::bail!("the model's parents form a cycle (a damaged model file)");
         }
         order.push(s);
         let children = (0..g)
@@ -326,7 +326,7 @@ fn depth_first(model: &HostModel, root: usize) -> anyhow::Result<Vec<usize>> {
         stack.extend(children);
     }
     if order.len() != g {
-        anyhow::bail!("the model's tree does not reach every segment from its root");
+        crate::bail!("the model's tree does not reach every segment from its root");
     }
     Ok(order)
 }

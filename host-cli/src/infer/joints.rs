@@ -4,7 +4,7 @@
 
 use crate::formats::recording::Recording;
 use crate::infer::pipeline::{HostModel, HOST_CAPACITY};
-use anyhow::Result;
+use crate::error::Result;
 use fbm_nostd::skeleton::{Joint, Method, Skeleton, Unavailable, LITTLE_MOTION, PASSES};
 
 /// The host's skeleton type.
@@ -172,7 +172,8 @@ pub fn model_from_json(
     rec: &Recording,
     name: &str,
 ) -> Result<Box<HostModel>> {
-    use anyhow::{bail, Context};
+    use crate::error::Context;
+use crate::bail;
     let m = rec.markers();
     if m > HOST_CAPACITY {
         bail!("{name}: {m} markers, more than the {HOST_CAPACITY} fbm handles");

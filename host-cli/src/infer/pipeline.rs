@@ -5,7 +5,8 @@
 pub use super::settings::Mode;
 use crate::formats::recording::Recording;
 pub use crate::infer::exact::{exact_ranges, exact_ranges_with};
-use anyhow::{bail, Result};
+use crate::error::Result;
+use crate::bail;
 use fbm_nostd::error::Invalid;
 use fbm_nostd::gmm::Join;
 use fbm_nostd::infer::infer_from_ranges_with;
@@ -13,7 +14,7 @@ use fbm_nostd::params::{Params, Statistic};
 use fbm_nostd::ranges::{self, MarkerSample, PairRanges, PairState, RangeConfig};
 use fbm_nostd::steady::{MarkerSummary, Tracker};
 use fbm_nostd::{pairs, Model};
-use indicatif::ProgressBar;
+use crate::progress::Progress;
 use rayon::prelude::*;
 
 /// Most markers the host handles in one recording.
@@ -76,7 +77,7 @@ pub fn marker_pass(
 /// Streaming ranges: the pair table split in chunks, each chunk fed every frame in order
 /// (bit-identical to one engine feeding the whole table).
 pub fn streaming_ranges(samples: &[MarkerSample], m: usize, p: &Params) -> Vec<PairRanges> {
-    streaming_ranges_with(samples, m, p, &ProgressBar::hidden())
+    streaming_ranges_with(samples, m, p, crate::progress::QUIET)
 }
 
 /// [`streaming_ranges`], advancing `bar` in pair-frames.
@@ -84,7 +85,7 @@ pub fn streaming_ranges_with(
     samples: &[MarkerSample],
     m: usize,
     p: &Params,
-    bar: &ProgressBar,
+    bar: &dyn Progress,
 ) -> Vec<PairRanges> {
     let cfg = RangeConfig::new(p);
     let table = stream_table(samples, m, PairState::EMPTY, &cfg, bar);
@@ -96,7 +97,7 @@ pub fn streaming_ranges_with(
 pub fn baseline_ranges(samples: &[MarkerSample], m: usize, p: &Params) -> Vec<PairRanges> {
     let cfg = ranges::p2::baseline_config(p);
     let empty = ranges::p2::BaselinePair::default();
-    let table = stream_table(samples, m, empty, &cfg, &ProgressBar::hidden());
+    let table = stream_table(samples, m, empty, &cfg, crate::progress::QUIET);
     table.iter().map(|s| ranges::finish_pair(&cfg, s)).collect()
 }
 
@@ -108,14 +109,14 @@ fn stream_table<P: ranges::Pair>(
     m: usize,
     empty: P,
     cfg: &RangeConfig<P::Q>,
-    bar: &ProgressBar,
+    bar: &dyn Progress,
 ) -> Vec<P> {
     let mut table = vec![empty; pairs(m)];
-    bar.set_length((pairs(m) * samples.len() / m.max(1)) as u64);
+    bar.start((pairs(m) * samples.len() / m.max(1)) as u64);
     for (b, block) in samples.chunks(TABLE_BLOCK * m.max(1)).enumerate() {
         let frame = (b * TABLE_BLOCK) as u32;
         ranges::update_block(cfg, block, m, &mut table, frame, &Threads);
-        bar.inc((block.len() / m.max(1) * pairs(m)) as u64);
+        bar.advance((block.len() / m.max(1) * pairs(m)) as u64);
     }
     table
 }
@@ -146,26 +147,26 @@ pub fn distance_sd(samples: &[MarkerSample], m: usize, min_common: u32) -> Vec<f
 fn exact_by_blocks(
     rec: &Recording,
     params: &Params,
-    bar: &ProgressBar,
+    bar: &dyn Progress,
 ) -> Result<(Box<MarkerSummary<HOST_CAPACITY>>, Vec<PairRanges>)> {
     let m = rec.markers();
     let mut tracker = Box::new(Tracker::<HOST_CAPACITY>::new(m, params.min_visibility)?);
     let mut pass = crate::infer::exact::ExactPass::new(m, params, rec.frames());
     let block_len = crate::infer::exact::ExactPass::BLOCK * m;
     let mut block = Vec::with_capacity(block_len);
-    bar.set_length(rec.frames() as u64);
+    bar.start(rec.frames() as u64);
     for frame in rec.iter_frames() {
         block.extend_from_slice(tracker.push(frame)?);
         if block.len() == block_len {
             pass.push_block(&block);
-            bar.inc(crate::infer::exact::ExactPass::BLOCK as u64);
+            bar.advance(crate::infer::exact::ExactPass::BLOCK as u64);
             block.clear();
         }
     }
     if !block.is_empty() {
         pass.push_block(&block);
     }
-    bar.finish_and_clear();
+    bar.finish();
     Ok((Box::new(tracker.summary().clone()), pass.finish(params)))
 }
 
@@ -176,7 +177,7 @@ pub fn prepare(
     params: &Params,
     mode: Mode,
 ) -> Result<(Box<MarkerSummary<HOST_CAPACITY>>, Vec<PairRanges>)> {
-    prepare_with(rec, params, mode, &ProgressBar::hidden())
+    prepare_with(rec, params, mode, crate::progress::QUIET)
 }
 
 /// [`prepare`], showing the ranges' progress on `bar`.
@@ -184,7 +185,7 @@ pub fn prepare_with(
     rec: &Recording,
     params: &Params,
     mode: Mode,
-    bar: &ProgressBar,
+    bar: &dyn Progress,
 ) -> Result<(Box<MarkerSummary<HOST_CAPACITY>>, Vec<PairRanges>)> {
     too_short(rec, params)?;
     let m = rec.markers();
@@ -202,7 +203,7 @@ pub fn prepare_with(
     };
     if params.statistic == Statistic::Sd {
         if mode != Mode::Exact {
-            bail!(fbm_nostd::Error::InvalidParameter(Invalid::Statistic));
+            return Err(fbm_nostd::Error::InvalidParameter(Invalid::Statistic).into());
         }
         for (r, sd) in ranges
             .iter_mut()
@@ -211,7 +212,7 @@ pub fn prepare_with(
             r.e = 4.0 * sd;
         }
     }
-    bar.finish_and_clear();
+    bar.finish();
     Ok((summary, ranges))
 }
 
@@ -243,7 +244,7 @@ impl Buffers {
 
 /// Runs inference on a recording.
 pub fn infer(rec: &Recording, params: &Params, mode: Mode) -> Result<Outcome> {
-    infer_with(rec, params, mode, &ProgressBar::hidden())
+    infer_with(rec, params, mode, crate::progress::QUIET)
 }
 
 /// [`infer`], showing the ranges' progress on `bar`.
@@ -251,7 +252,7 @@ pub fn infer_with(
     rec: &Recording,
     params: &Params,
     mode: Mode,
-    bar: &ProgressBar,
+    bar: &dyn Progress,
 ) -> Result<Outcome> {
     let (summary, ranges) = prepare_with(rec, params, mode, bar)?;
     let mut scratch = vec![0.0f32; fbm_nostd::scratch_len(rec.markers())];
@@ -299,10 +300,11 @@ pub fn replay_with(
     let mut samples = vec![MarkerSample::MISSING; block_len];
     walk(&mut |frame| {
         if frame.len() != markers {
-            bail!(fbm_nostd::Error::FrameWidth {
+            return Err(fbm_nostd::Error::FrameWidth {
                 expected: fbm_nostd::error::count(markers),
                 got: fbm_nostd::error::count(frame.len()),
-            });
+            }
+            .into());
         }
         block.extend_from_slice(frame);
         if block.len() >= block_len {

@@ -6,9 +6,9 @@ use super::document::{document, ModelJson};
 use super::pipeline;
 use super::settings::Settings;
 use crate::formats::recording::Recording;
-use anyhow::{Context, Result};
+use crate::error::{Context, Result};
 use fbm_nostd::ranges::PairRanges;
-use indicatif::ProgressBar;
+use crate::progress::Progress;
 use std::path::Path;
 
 /// A model document and the ranges it was built on.
@@ -25,7 +25,7 @@ pub fn infer<P: AsRef<Path>>(
     files: &[P],
     rec: &Recording,
     settings: &Settings,
-    bar: &ProgressBar,
+    bar: &dyn Progress,
 ) -> Result<Inferred> {
     let p = settings.params(rec)?;
     let out = pipeline::infer_with(rec, &p, settings.mode, bar)

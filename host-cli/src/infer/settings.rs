@@ -4,9 +4,10 @@
 //! recording. A model's own JSON therefore reproduces it (`fbm infer --params-from`).
 
 use crate::formats::recording::Recording;
-use anyhow::{bail, Context, Result};
+use crate::error::{Context, Result};
+use crate::bail;
 use fbm_nostd::params::{
-    CoherenceRule, Crossing, Domain, Levels, Params, Segmentation, SignedAxis, Statistic, Tree, Up,
+    CoherenceRule, Crossing, Domain, Levels, Params, Segmentation, Statistic, Tree, Up,
 };
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -264,60 +265,19 @@ fn root_index(label: &str, labels: &[String]) -> Result<u16> {
     u16::try_from(i).context("--root-marker: marker index beyond 65 535")
 }
 
-/// `+x`, `-z`, ….
-pub fn axis_name(a: SignedAxis) -> String {
-    format!(
-        "{}{}",
-        if a.negative { '-' } else { '+' },
-        ['x', 'y', 'z'][(a.axis % 3) as usize]
-    )
-}
-
-/// Parses `x`, `+y`, `-z` (any case) as a signed axis.
-pub fn parse_axis(s: &str) -> Result<SignedAxis, String> {
-    let (negative, a) = match s.strip_prefix('-') {
-        Some(r) => (true, r),
-        None => (false, s.strip_prefix('+').unwrap_or(s)),
-    };
-    let axis = match a.to_ascii_lowercase().as_str() {
-        "x" => 0,
-        "y" => 1,
-        "z" => 2,
-        _ => return Err(format!("`{s}` is no axis: expected x, y, z, -x, -y or -z")),
-    };
-    Ok(SignedAxis { axis, negative })
-}
-
-/// Parses `auto` or a signed axis as the up rule (`--up`, the model's `params.up`).
-pub fn parse_up(s: &str) -> Result<Up, String> {
-    if s.eq_ignore_ascii_case("auto") {
-        return Ok(Up::Auto);
-    }
-    parse_axis(s)
-        .map(Up::Fixed)
-        .map_err(|_| format!("`{s}`: expected auto, x, y, z, -x, -y or -z"))
-}
-
-/// The up rule as text: `auto` or the axis.
-pub fn up_name(up: Up) -> String {
-    match up {
-        Up::Auto => "auto".into(),
-        Up::Fixed(a) => axis_name(a),
-    }
-}
-
 /// Serde of [`Up`] as its text.
 mod up_text {
     use fbm_nostd::params::Up;
     use serde::{Deserialize, Deserializer, Serializer};
 
     pub fn serialize<S: Serializer>(up: &Up, s: S) -> Result<S::Ok, S::Error> {
-        s.serialize_str(&super::up_name(*up))
+        s.collect_str(up)
     }
 
     pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Up, D::Error> {
         let text = String::deserialize(d)?;
-        super::parse_up(&text).map_err(serde::de::Error::custom)
+        text.parse::<Up>()
+            .map_err(|e| serde::de::Error::custom(format!("`{text}`: {e}")))
     }
 }
 
@@ -325,6 +285,7 @@ mod up_text {
 mod tests {
 
     use super::*;
+    use fbm_nostd::params::SignedAxis;
 
     fn rec(labels: &[&str]) -> Recording {
         Recording::new(
@@ -373,9 +334,16 @@ mod tests {
     #[test]
     fn up_parses_every_axis_and_refuses_others() {
         for (t, axis, negative) in [("x", 0, false), ("+Y", 1, false), ("-z", 2, true)] {
-            assert_eq!(parse_up(t), Ok(Up::Fixed(SignedAxis { axis, negative })));
+            assert_eq!(t.parse(), Ok(Up::Fixed(SignedAxis { axis, negative })));
+            assert_eq!(t.parse::<SignedAxis>().map(Up::Fixed), t.parse());
         }
-        assert_eq!(parse_up("AUTO"), Ok(Up::Auto));
-        assert!(parse_up("w").unwrap_err().contains("expected auto"));
+        assert_eq!("AUTO".parse(), Ok(Up::Auto));
+        assert_eq!(Up::Fixed(SignedAxis::Z).to_string(), "+z");
+        assert!("w"
+            .parse::<Up>()
+            .unwrap_err()
+            .to_string()
+            .contains("expected auto"));
+        assert!("auto".parse::<SignedAxis>().is_err());
     }
 }

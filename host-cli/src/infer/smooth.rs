@@ -4,7 +4,7 @@
 
 use crate::formats::recording::Recording;
 use crate::infer::pipeline::HostModel;
-use anyhow::Result;
+use crate::error::Result;
 use biquad::{Biquad, Coefficients, DirectForm2Transposed};
 use fbm_nostd::filter::{cutoffs, lowpass, lowpass_f64, steady_state, Causal, Cutoffs, Rigidity};
 use fbm_nostd::steady::Welford;

@@ -73,7 +73,7 @@ pub fn info(rec: &Recording, file: &str) -> Info {
         first_frame: rec.first_frame,
         rate: rec.rate,
         units: rec.units.clone(),
-        convention_up: crate::infer::settings::axis_name(rec.convention_up),
+        convention_up: rec.convention_up.to_string(),
         markers: rec
             .labels
             .iter()

@@ -73,8 +73,7 @@ fn steady_pose(model: &ModelJson, rec: &Recording) -> Vec<Option<[f32; 3]>> {
 
 /// Index of the up axis and its sign from the model's `+y`-style name (`+z` if unreadable).
 fn up_axis(model: &ModelJson) -> (usize, f32) {
-    let a = crate::infer::settings::parse_axis(&model.axis.up)
-        .unwrap_or(fbm_nostd::params::SignedAxis::Z);
+    let a = (model.axis.up.parse()).unwrap_or(fbm_nostd::params::SignedAxis::Z);
     (a.axis as usize, if a.negative { -1.0 } else { 1.0 })
 }
 

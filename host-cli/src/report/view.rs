@@ -203,7 +203,7 @@ fn segment_ends(members: &[usize], pose: &[Option<[f32; 3]>]) -> Option<[usize; 
 
 /// The unit vector of a `+z`-style axis name (`+z` if unreadable).
 fn up_vector(name: &str) -> [f32; 3] {
-    crate::infer::settings::parse_axis(name)
+    name.parse()
         .unwrap_or(fbm_nostd::params::SignedAxis::Z)
         .vector()
 }

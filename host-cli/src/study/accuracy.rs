@@ -9,7 +9,7 @@ use crate::infer::pipeline::{self, HostModel, Mode};
 use crate::infer::settings::Settings;
 use crate::study::eval::{score, Score};
 use crate::study::synth::{self, RigKind, SynthOptions, Truth};
-use anyhow::Result;
+use crate::error::Result;
 use fbm_nostd::infer::infer_from_ranges;
 use fbm_nostd::params::{CoherenceRule, Crossing, Domain};
 use fbm_nostd::ranges::PairRanges;

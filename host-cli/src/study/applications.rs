@@ -12,7 +12,7 @@ use crate::report::render::skeleton_svg;
 use crate::study::joints::score;
 use crate::study::synth::{generate, SynthOptions};
 use crate::study::truth::labelled_recordings;
-use anyhow::Result;
+use crate::error::Result;
 use fbm_nostd::filter::Cutoffs;
 use fbm_nostd::skeleton::Method;
 use std::fmt::Write as _;

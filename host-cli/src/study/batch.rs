@@ -90,11 +90,11 @@ fn row(dir: &Path, path: &Path, settings: &Settings, reading: &Reading) -> Row {
         file,
         ..Row::default()
     };
-    let result = (|| -> anyhow::Result<()> {
-        let fail = |e: anyhow::Error| anyhow::anyhow!("{}: {e:#}", path.display());
+    let result = (|| -> crate::error::Result<()> {
+        let fail = |e: crate::error::Error| crate::err!("{}: {e:#}", path.display());
         let rec = reading
             .input
-            .load_with(path, &indicatif::ProgressBar::hidden())?;
+            .load_with(path, crate::progress::QUIET)?;
         let p = settings.params(&rec).map_err(fail)?;
         let out = infer(&rec, &p, settings.mode).map_err(fail)?;
         let json = to_json(&out.model, &rec, &r.file, &p, settings.mode);
@@ -138,7 +138,7 @@ pub fn batch(dir: &Path, settings: &Settings, reading: &Reading) -> Vec<Row> {
 }
 
 /// The rows as CSV text.
-pub fn csv_text(rows: &[Row]) -> anyhow::Result<String> {
+pub fn csv_text(rows: &[Row]) -> crate::error::Result<String> {
     let mut w = csv::Writer::from_writer(Vec::new());
     for r in rows {
         w.serialize(r)?;

@@ -8,7 +8,7 @@ use crate::infer::pipeline::{self, HostModel, Mode};
 use crate::infer::settings::Settings;
 use crate::study::synth::{self, SynthOptions};
 use crate::study::truth::Truth;
-use anyhow::Result;
+use crate::error::Result;
 use fbm_nostd::skeleton::rigid::vector;
 use fbm_nostd::skeleton::Method;
 use std::collections::BTreeMap;

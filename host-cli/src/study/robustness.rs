@@ -9,7 +9,7 @@ use crate::infer::pipeline::{infer, Mode};
 use crate::infer::settings::Settings;
 use crate::study::eval::{score, Score};
 use crate::study::synth::{generate, RigKind, Skin, SynthOptions, Truth};
-use anyhow::Result;
+use crate::error::Result;
 use std::fmt::Write;
 
 /// One kind of damage and its strength.

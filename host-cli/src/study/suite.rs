@@ -17,8 +17,7 @@ use crate::study::synth::{generate, RigKind, SynthOptions, Truth};
 use crate::study::truth::{
     kept_label_maps, labelled_recordings, pooled_groups, read_truth, PooledGroup,
 };
-use anyhow::Result;
-use indicatif::ProgressBar;
+use crate::error::Result;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -177,13 +176,13 @@ pub fn pooled_run(g: &PooledGroup, truths: &Path, data: &Path) -> Result<Option<
     let input = Input::default();
     let mut alone = Vec::new();
     for (f, p) in g.files.iter().zip(&paths) {
-        let rec = input.load_with(p, &ProgressBar::hidden())?;
+        let rec = input.load_with(p, crate::progress::QUIET)?;
         let name = f.rsplit('/').next().unwrap_or(f).to_string();
         alone.push((name, run(Method::Fbm, &rec, &truth)));
     }
     let pooled = run(
         Method::Fbm,
-        &input.load_all(&paths, ProgressBar::hidden)?,
+        &input.load_all(&paths, || crate::progress::Quiet)?,
         &truth,
     );
     Ok(Some(PooledRun {

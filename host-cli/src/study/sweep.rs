@@ -5,7 +5,7 @@ use crate::infer::pipeline::Mode;
 use crate::study::accuracy::{grid, rig_name, streaming_errors, variants, Prepared};
 use crate::study::synth::{self, RigKind, SynthOptions};
 use crate::study::truth::{labelled_recordings, read_truth};
-use anyhow::Result;
+use crate::error::Result;
 use std::fmt::Write as _;
 use std::path::Path;
 

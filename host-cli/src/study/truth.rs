@@ -2,7 +2,7 @@
 //! generator writes it for its rigs and as label maps (`<file>.truth.json`) state it for
 //! real recordings.
 
-use anyhow::{Context, Result};
+use crate::error::{Context, Result};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};

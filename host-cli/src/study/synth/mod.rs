@@ -126,31 +126,31 @@ impl Default for SynthOptions {
 
 impl SynthOptions {
     /// Checks every option, naming the flag of the one that is out of range.
-    pub fn validate(&self) -> anyhow::Result<()> {
+    pub fn validate(&self) -> crate::error::Result<()> {
         let ok = |v: f64, lo: f64, hi: f64| v.is_finite() && (lo..=hi).contains(&v);
         if self.frames == 0 {
-            anyhow::bail!("--frames must be > 0");
+            crate::bail!("--frames must be > 0");
         }
         if !(self.rate.is_finite() && self.rate > 0.0) {
-            anyhow::bail!("--rate {}: must be a finite number of Hz > 0", self.rate);
+            crate::bail!("--rate {}: must be a finite number of Hz > 0", self.rate);
         }
         if !ok(self.noise, 0.0, 1e3) {
-            anyhow::bail!(
+            crate::bail!(
                 "--noise {}: must be a finite number of mm in [0, 1000]",
                 self.noise
             );
         }
         if !ok(self.soft, 0.0, 1e3) {
-            anyhow::bail!(
+            crate::bail!(
                 "--soft {}: must be a finite number of mm in [0, 1000]",
                 self.soft
             );
         }
         if let Some(a) = self.amplitude.filter(|&a| !ok(a, 0.0, 90.0)) {
-            anyhow::bail!("--amplitude {a}: must be a finite number of degrees in [0, 90]");
+            crate::bail!("--amplitude {a}: must be a finite number of degrees in [0, 90]");
         }
         if !ok(self.gaps, 0.0, 0.95) {
-            anyhow::bail!("--gaps {}: must be a share in [0, 0.95]", self.gaps);
+            crate::bail!("--gaps {}: must be a share in [0, 0.95]", self.gaps);
         }
         Ok(())
     }
