@@ -1,7 +1,7 @@
 //! Recordings between NumPy and the host: frames × markers × 3 `float32` with NaN where a
 //! marker is missing, checked with messages that say what to pass instead.
 
-use fbm::formats::recording::Recording;
+use fbm::recording::Recording;
 use fbm_nostd::params::SignedAxis;
 use numpy::ndarray::{Array3, ArrayView3};
 use numpy::{
@@ -73,7 +73,7 @@ pub fn recording_from_array(
     // Empty and repeated labels renamed as the file readers do (`X#2`), and reported in the
     // model's warnings.
     let mut labels = labels;
-    let renamed = fbm::formats::recording::unique_labels(&mut labels);
+    let renamed = fbm::recording::unique_labels(&mut labels);
     Ok(Recording {
         renamed,
         ..Recording::new(labels, rate, samples, convention_up)
@@ -130,7 +130,6 @@ fn samples_of<T: Copy>(a: ArrayView3<'_, T>, f32_of: impl Fn(T) -> f32) -> Vec<O
 
 /// `+z`, `-y`, … as a signed axis.
 pub fn signed_axis(text: &str) -> PyResult<SignedAxis> {
-    text
-        .parse()
+    text.parse()
         .map_err(|e| PyValueError::new_err(format!("`{text}` is no axis: {e}")))
 }

@@ -7,10 +7,11 @@ mod convert;
 mod params;
 
 use convert::{points_array, recording_from_array, signed_axis};
-use fbm::formats::recording::Recording as HostRecording;
-use fbm::formats::Input;
+use fbm::apply::{export, joints, smooth as host_smooth};
+use fbm::infer::document::ModelJson;
 use fbm::infer::run::{self, json_bytes};
-use fbm::infer::{document::ModelJson, export, joints, smooth as host_smooth};
+use fbm::prepare::Input;
+use fbm::recording::Recording as HostRecording;
 use fbm::report::tree::tree_text;
 use numpy::{PyArray3, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyException, PyValueError};
@@ -270,7 +271,7 @@ fn read(
     keep_spikes: bool,
 ) -> PyResult<Recording> {
     let input = Input {
-        selection: fbm::formats::recording::Selection {
+        selection: fbm::recording::Selection {
             markers: markers.map(Patterns::into_vec).unwrap_or_default(),
             exclude: exclude.map(Patterns::into_vec).unwrap_or_default(),
             frames,
@@ -382,7 +383,7 @@ fn infer_file(
     let files: Vec<PathBuf> = std::iter::once(path).chain(more).collect();
     let got = py
         .detach(|| {
-            let rec = Input::default().load_all(&files, || fbm::progress::Quiet)?;
+            let rec = Input::default().load_all(&files, &settings, || fbm::progress::Quiet)?;
             run::infer(&files, &rec, &settings, fbm::progress::QUIET)
         })
         .map_err(fbm_error)?;

@@ -1,7 +1,7 @@
 //! Writes a large recording for the scale measurement (`docs/scale.md`): `SUBJECTS` generated
 //! humans (54 markers each, seeds 1…, 2 m apart, labels `S<k>:<label>`) for `FRAMES` frames.
 //! Usage: cargo run --release -p fbm --example scale_recording -- SUBJECTS FRAMES out.c3d
-use fbm::formats::recording::Recording;
+use fbm::recording::Recording;
 use fbm::study::synth::{generate, RigKind, SynthOptions};
 
 fn main() -> anyhow::Result<()> {

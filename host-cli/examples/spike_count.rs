@@ -2,7 +2,7 @@
 fn main() {
     for f in std::env::args().skip(1) {
         let mut rec = fbm::formats::read_recording(std::path::Path::new(&f)).unwrap();
-        let n = fbm::formats::despike::despike(&mut rec);
+        let n = fbm::prepare::despike::despike(&mut rec);
         let total: usize = n.iter().sum();
         let present = rec.samples.iter().filter(|s| s.is_some()).count();
         let mut w: Vec<_> = n.iter().zip(&rec.labels).filter(|(n, _)| **n > 0).collect();

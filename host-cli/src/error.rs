@@ -92,7 +92,7 @@ other_from!(
     csv::IntoInnerError<csv::Writer<Vec<u8>>>
 );
 
-/// `context` and `with_context` on results, as `anyhow::Context` offers them.
+/// `context` and `with_context` on results, as `anyhow`'s `Context` offers them.
 pub trait Context<T> {
     /// Wraps the error with `context`.
     fn context(self, context: impl Display) -> Result<T>;
@@ -164,11 +164,14 @@ mod tests {
     #[test]
     fn the_chain_reads_as_the_command_prints_it() {
         let inner: Result<()> = Err(std::io::Error::other("disk full").into());
-        let err = inner.context("out.json: cannot write the file").unwrap_err();
-        assert_eq!(err.to_string(), "out.json: cannot write the file: disk full");
+        let err = inner
+            .context("out.json: cannot write the file")
+            .unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "out.json: cannot write the file: disk full"
+        );
         assert!(matches!(err.root(), Error::Io(_)));
-        let err = anyhow::Error::from(err);
-        assert_eq!(format!("{err:#}"), "out.json: cannot write the file: disk full");
     }
 
     #[test]

@@ -4,7 +4,7 @@
 
 use fbm::formats::c3d::{self, Processor};
 use fbm::formats::c3d_write::{render, Encoding};
-use fbm::formats::recording::Recording;
+use fbm::recording::Recording;
 use fbm::study::synth::{generate, SynthOptions};
 use fbm_nostd::params::SignedAxis;
 

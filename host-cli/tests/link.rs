@@ -59,7 +59,7 @@ impl Link for Faulty {
     }
 }
 
-fn fixture(name: &str) -> fbm::formats::recording::Recording {
+fn fixture(name: &str) -> fbm::recording::Recording {
     read_recording(
         &Path::new(env!("CARGO_MANIFEST_DIR"))
             .join("../fixtures")
@@ -68,7 +68,7 @@ fn fixture(name: &str) -> fbm::formats::recording::Recording {
     .unwrap()
 }
 
-fn params(rec: &fbm::formats::recording::Recording) -> Params {
+fn params(rec: &fbm::recording::Recording) -> Params {
     Settings::default().params(rec).unwrap()
 }
 
@@ -237,7 +237,7 @@ fn a_device_error_reads_as_the_local_error() {
     let still: Vec<Option<[f32; 3]>> = (0..200)
         .flat_map(|_| (0..6).map(|k| Some([100.0 * k as f32, 50.0 * (k % 2) as f32, 900.0])))
         .collect();
-    let rec = fbm::formats::recording::Recording::new(
+    let rec = fbm::recording::Recording::new(
         (0..6).map(|k| format!("M{k}")).collect(),
         100.0,
         still,

@@ -3,10 +3,10 @@
 
 mod common;
 use common::{fbm, fixture, tmp};
+use fbm::apply::smooth::{filtfilt, smooth};
 use fbm::formats::read_recording;
 use fbm::infer::pipeline::{self, Mode};
 use fbm::infer::settings::Settings;
-use fbm::infer::smooth::{filtfilt, smooth};
 use fbm::study::synth::{generate, SynthOptions};
 use fbm_nostd::filter::{lowpass_f64, Cutoffs};
 

@@ -4,7 +4,7 @@
 
 mod common;
 use common::{fbm, fixture, tmp};
-use fbm::formats::recording::Recording;
+use fbm::recording::Recording;
 use fbm::study::synth::{generate, RigKind, SynthOptions};
 
 fn replay_both(file: &str, extra: &[&str]) -> (Vec<u8>, Vec<u8>) {

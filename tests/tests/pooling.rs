@@ -1,10 +1,10 @@
 //! Several recordings of one subject pooled (`fbm infer walk rom`): a trial with motion at the
 //! joints a walk leaves still separates the segments the walk alone merges.
 
-use fbm::formats::pool::pool;
 use fbm::infer::document::segments_json;
 use fbm::infer::pipeline::{infer, Mode};
 use fbm::infer::settings::Settings;
+use fbm::prepare::pool::pool;
 use fbm::study::eval::score;
 use fbm::study::synth::{generate, Motion, SynthOptions};
 
@@ -23,7 +23,7 @@ fn a_range_of_motion_trial_separates_what_a_walk_merges() {
     };
     let (walk_rec, truth) = generate(&walk);
     let (rom_rec, _) = generate(&rom);
-    let run = |rec: &fbm::formats::recording::Recording, mode: Mode| {
+    let run = |rec: &fbm::recording::Recording, mode: Mode| {
         let p = Settings::default().params(rec).unwrap();
         let out = infer(rec, &p, mode).unwrap();
         score(&segments_json(&out.model, rec, "x", &p, mode), &truth)
@@ -38,10 +38,13 @@ fn a_range_of_motion_trial_separates_what_a_walk_merges() {
         "the walk alone must merge the still arms: {}",
         alone.ari
     );
-    let pooled = pool(vec![
-        ("walk".into(), walk_rec.clone()),
-        ("rom".into(), rom_rec.clone()),
-    ])
+    let pooled = pool(
+        vec![
+            ("walk".into(), walk_rec.clone()),
+            ("rom".into(), rom_rec.clone()),
+        ],
+        &Settings::default(),
+    )
     .unwrap();
     for mode in [Mode::Exact, Mode::Streaming] {
         let s = run(&pooled, mode);
@@ -53,7 +56,11 @@ fn a_range_of_motion_trial_separates_what_a_walk_merges() {
     }
     // A second walk adds no motion at the still joints: the arms stay merged.
     let (walk2, _) = generate(&SynthOptions { seed: 2, ..walk });
-    let two_walks = pool(vec![("walk".into(), walk_rec), ("walk2".into(), walk2)]).unwrap();
+    let two_walks = pool(
+        vec![("walk".into(), walk_rec), ("walk2".into(), walk2)],
+        &Settings::default(),
+    )
+    .unwrap();
     assert!(run(&two_walks, Mode::Exact).ari < 0.8);
 }
 
@@ -107,7 +114,7 @@ fn pooled_walks_of_one_subject_keep_every_marker() {
         .map(|f| Ok((f.display().to_string(), fbm::formats::read_recording(f)?)))
         .collect::<anyhow::Result<Vec<_>>>()
         .unwrap();
-    let pooled = pool(recs).unwrap();
+    let pooled = pool(recs, &Settings::default()).unwrap();
     let p = Settings::default().params(&pooled).unwrap();
     let exact = infer(&pooled, &p, Mode::Exact).unwrap().model;
     let streaming = infer(&pooled, &p, Mode::Streaming).unwrap().model;
@@ -137,10 +144,13 @@ fn a_standing_trial_adds_its_pose_but_not_its_still_only_markers() {
         let p = dir.join(f);
         (f.to_string(), fbm::formats::read_recording(&p).unwrap())
     };
-    let pooled = pool(vec![
-        read("Walking_Hybrid_1_1.c3d"),
-        read("Standing_Hybrid_1.c3d"),
-    ])
+    let pooled = pool(
+        vec![
+            read("Walking_Hybrid_1_1.c3d"),
+            read("Standing_Hybrid_1.c3d"),
+        ],
+        &Settings::default(),
+    )
     .unwrap();
     assert_eq!(pooled.markers(), 25, "the walk's markers only");
     let w = pooled.warnings.join("\n");

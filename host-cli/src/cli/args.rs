@@ -5,10 +5,10 @@
 use super::output::progress;
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
-use fbm::formats::recording::{parse_frames, Recording, Selection};
-use fbm::formats::Input;
 use fbm::infer::method::Method;
 use fbm::infer::settings::{Mode, Settings};
+use fbm::prepare::Input;
+use fbm::recording::{parse_frames, Recording, Selection};
 use fbm_nostd::params::{
     CoherenceRule, Crossing, Domain, Params, Segmentation, Statistic, Tree, Up,
 };
@@ -197,7 +197,12 @@ pub(crate) struct ParamArgs {
     pub(crate) em_tolerance: f32,
     /// Up axis: auto (the file's convention unless the data clearly say otherwise), x, y, z,
     /// -x, -y, -z.
-    #[arg(long, default_value = "auto", allow_hyphen_values = true, help_heading = "Orientation")]
+    #[arg(
+        long,
+        default_value = "auto",
+        allow_hyphen_values = true,
+        help_heading = "Orientation"
+    )]
     pub(crate) up: Up,
     /// Label of the marker at the top of the body.
     #[arg(long, help_heading = "Orientation")]
@@ -327,8 +332,15 @@ fn parse_frames_arg(s: &str) -> Result<(usize, usize), String> {
 impl SelectArgs {
     /// Reads every file of `files`, applies the selection to each, and pools them in order
     /// (one recording is itself).
-    pub(crate) fn load_all(&self, files: &[PathBuf], quiet: bool) -> Result<Recording> {
-        Ok(self.input().load_all(files, || progress(quiet, "reading"))?)
+    pub(crate) fn load_all(
+        &self,
+        files: &[PathBuf],
+        settings: &Settings,
+        quiet: bool,
+    ) -> Result<Recording> {
+        Ok(self
+            .input()
+            .load_all(files, settings, || progress(quiet, "reading"))?)
     }
 
     /// How these flags ask for a recording to be read.
@@ -409,7 +421,7 @@ impl ModelInput {
             .unwrap_or(&self.file)
             .display()
             .to_string();
-        let core = fbm::infer::joints::model_from_json(&doc, &rec, &name)?;
+        let core = fbm::apply::joints::model_from_json(&doc, &rec, &name)?;
         Ok((rec, doc, core))
     }
 }

@@ -4,9 +4,9 @@
 use anyhow::{Context, Result};
 use clap::Args;
 use fbm::formats::read_recording;
-use fbm::formats::recording::Recording;
 use fbm::infer::pipeline::{self, Mode};
 use fbm::infer::settings::Settings;
+use fbm::recording::Recording;
 use fbm_nostd::params::Params;
 use std::path::{Path, PathBuf};
 

@@ -5,8 +5,8 @@ use super::infer::infer;
 use super::output::{emit, json_bytes, parse_picture, write_picture};
 use super::synth::write_synth;
 use anyhow::Result;
+use fbm::apply::joints::MODEL_METHOD;
 use fbm::formats::write_atomic;
-use fbm::infer::joints::MODEL_METHOD;
 use fbm::infer::settings::Settings;
 use fbm::report::plot;
 use fbm::report::tree::tree_text;
@@ -43,7 +43,7 @@ pub(crate) fn run(out: &Path) -> Result<()> {
             write_picture(&picture, &got, &rec)?;
         }
         // The 3-D viewer and the paper's figures.
-        let core = fbm::infer::joints::model_from_json(&got.model, &rec, name)?;
+        let core = fbm::apply::joints::model_from_json(&got.model, &rec, name)?;
         let view = out.join(format!("{name}.view.html"));
         let page = fbm::report::view::page(&rec, &got.model, &core, MODEL_METHOD, 1);
         write_atomic(&view, page.html.as_bytes())?;

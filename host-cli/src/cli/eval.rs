@@ -32,7 +32,7 @@ impl EvalArgs {
     pub(crate) fn run(&self, quiet: bool) -> Result<()> {
         let settings = self.params.settings()?;
         let truth = read_truth(&self.truth)?;
-        let rec = self.select.load_all(&self.files, quiet)?;
+        let rec = self.select.load_all(&self.files, &settings, quiet)?;
         let listed = truth
             .segments
             .values()

@@ -8,13 +8,13 @@ use super::output::{
 };
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use fbm::formats::recording::Recording;
+use fbm::apply::joints::{self, Nearest};
 use fbm::formats::stream::Streamed;
 use fbm::infer::document::{document, document_fitted};
-use fbm::infer::joints::{self, Nearest};
 use fbm::infer::pipeline;
 use fbm::infer::run::shown;
 use fbm::infer::settings::{Mode, Settings};
+use fbm::recording::Recording;
 use fbm::report::tree::tree_text;
 use std::path::{Path, PathBuf};
 
@@ -72,7 +72,7 @@ impl InferArgs {
     pub(crate) fn infer(&self, quiet: bool) -> Result<()> {
         self.check_outputs()?;
         let settings = self.params.settings()?;
-        let rec = self.select.load_all(&self.files, quiet)?;
+        let rec = self.select.load_all(&self.files, &settings, quiet)?;
         let got = infer(&self.files, &rec, &settings, quiet)?;
         self.write(&got, &rec)
     }
@@ -91,7 +91,7 @@ impl InferArgs {
                 return self.write(&got, &s.header);
             }
         }
-        let rec = self.select.load_all(&self.files, quiet)?;
+        let rec = self.select.load_all(&self.files, &settings, quiet)?;
         let got = replay(&self.files, &rec, &settings)?;
         self.write(&got, &rec)
     }
@@ -190,7 +190,12 @@ pub(crate) fn infer<P: AsRef<Path>>(
     settings: &Settings,
     quiet: bool,
 ) -> Result<Inferred> {
-    Ok(fbm::infer::run::infer(files, rec, settings, &progress(quiet, "ranges"))?)
+    Ok(fbm::infer::run::infer(
+        files,
+        rec,
+        settings,
+        &progress(quiet, "ranges"),
+    )?)
 }
 
 /// Replays the recording through the engine, as a device: the model a device must equal.

@@ -2,8 +2,8 @@
 //! files (atomically), each output path checked before any work starts.
 
 use anyhow::{bail, Result};
-use fbm::formats::recording::Recording;
 use fbm::formats::write_atomic;
+use fbm::recording::Recording;
 use fbm::report::picture;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};

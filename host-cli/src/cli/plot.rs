@@ -40,7 +40,7 @@ impl PlotArgs {
             check_output(p, &self.files)?;
         }
         let settings = self.params.settings()?;
-        let rec = self.select.load_all(&self.files, quiet)?;
+        let rec = self.select.load_all(&self.files, &settings, quiet)?;
         let got = infer(&self.files, &rec, &settings, quiet)?;
         write_atomic(
             &matrices,

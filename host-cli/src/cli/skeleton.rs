@@ -5,8 +5,8 @@ use super::args::ModelInput;
 use super::output::{check_output, emit_beside, is_stdout, json_bytes, write_output};
 use anyhow::{bail, Result};
 use clap::{Args, ValueEnum};
+use fbm::apply::export;
 use fbm::formats::{trc, write_atomic};
-use fbm::infer::export;
 use fbm_nostd::skeleton::Method;
 use std::path::PathBuf;
 
@@ -41,7 +41,12 @@ pub(crate) struct SkeletonArgs {
     #[arg(long, help_heading = "Output")]
     pub(crate) bvh: Option<PathBuf>,
     /// The BVH's up axis comes from this lab axis (default: the model's up axis).
-    #[arg(long, allow_hyphen_values = true, requires = "bvh", help_heading = "Output")]
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        requires = "bvh",
+        help_heading = "Output"
+    )]
     pub(crate) bvh_up: Option<fbm_nostd::params::SignedAxis>,
 }
 

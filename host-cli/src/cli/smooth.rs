@@ -4,8 +4,8 @@ use super::args::ModelInput;
 use super::output::{check_output, emit, json_bytes};
 use anyhow::{Context, Result};
 use clap::Args;
+use fbm::apply::smooth::{smooth, SmoothReport, PAD};
 use fbm::formats::{output_format, render_recording, write_atomic};
-use fbm::infer::smooth::{smooth, SmoothReport, PAD};
 use fbm_nostd::filter::Cutoffs;
 use std::path::PathBuf;
 

@@ -2,8 +2,8 @@
 
 use anyhow::Result;
 use clap::Args;
-use fbm::formats::recording::Recording;
 use fbm::formats::{output_format, render_recording, write_atomic};
+use fbm::recording::Recording;
 use fbm::study::synth::{self, Motion, RigKind, Skin, SynthOptions, Truth};
 use fbm_nostd::params::SignedAxis;
 use std::path::{Path, PathBuf};

@@ -4,8 +4,8 @@ use super::args::ModelInput;
 use super::output::{check_output, emit_beside, is_stdout, progress, write_output};
 use anyhow::{Context, Result};
 use clap::Args;
-use fbm::infer::export::SkeletonJson;
-use fbm::infer::joints::MODEL_METHOD;
+use fbm::apply::export::SkeletonJson;
+use fbm::apply::joints::MODEL_METHOD;
 use fbm::report::view;
 use fbm_nostd::skeleton::Method;
 use std::path::{Path, PathBuf};
@@ -76,7 +76,7 @@ fn skeleton_method(path: &Path) -> Result<Method> {
             path.display()
         )
     })?;
-    fbm::infer::joints::method_by_name(&s.method).with_context(|| {
+    fbm::apply::joints::method_by_name(&s.method).with_context(|| {
         format!(
             "{}: unknown joint method `{}` (fbm skeleton writes sphere or score)",
             path.display(),

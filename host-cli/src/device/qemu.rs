@@ -1,8 +1,8 @@
 //! The firmware under QEMU (`fbm stream --qemu`): finds or builds the image, starts
 //! `qemu-system-arm` on the mps2-an386 board with UART0 on a Unix socket, and connects.
 
-use crate::error::{Context, Result};
 use crate::bail;
+use crate::error::{Context, Result};
 use std::os::unix::net::UnixStream;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
@@ -39,7 +39,8 @@ pub fn default_firmware() -> PathBuf {
 pub fn build_firmware() -> Result<PathBuf> {
     let manifest = firmware_crate().join("Cargo.toml");
     if !manifest.exists() {
-        bail!(Device, 
+        bail!(
+            Device,
             "{}: the firmware crate is not there; pass --firmware ELF",
             manifest.display()
         );
@@ -60,7 +61,7 @@ pub fn build_firmware() -> Result<PathBuf> {
         .output()
         .context("cannot run cargo to build the firmware; pass --firmware ELF")?;
     if !out.status.success() {
-        bail!(Device, 
+        bail!(Device,
             "building the firmware failed (is the target installed? `rustup target add thumbv7em-none-eabihf`):\n{}",
             String::from_utf8_lossy(&out.stderr)
         );
@@ -78,7 +79,8 @@ impl Qemu {
     /// Starts QEMU on `elf`; `icount` makes guest time count instructions (1 ns each).
     pub fn start(elf: &Path, icount: bool) -> Result<(Self, UnixStream)> {
         if !elf.exists() {
-            bail!(Device, 
+            bail!(
+                Device,
                 "{}: no firmware image there; build it or leave out --firmware",
                 elf.display()
             );
@@ -102,7 +104,7 @@ impl Qemu {
             cmd.args(["-icount", "shift=0"]);
         }
         let child = cmd.spawn().map_err(|e| match e.kind() {
-            std::io::ErrorKind::NotFound => crate::err!(Device, 
+            std::io::ErrorKind::NotFound => crate::err!(Device,
                 "qemu-system-arm not found; install it (Debian/Ubuntu: apt-get install qemu-system-arm)"
             ),
             _ => crate::err!(Device, "cannot start qemu-system-arm: {e}"),
@@ -120,13 +122,17 @@ impl Qemu {
                 return Ok(s);
             }
             if let Some(status) = self.child.try_wait()? {
-                bail!(Device, 
+                bail!(
+                    Device,
                     "qemu-system-arm exited ({status}) before its UART socket opened: {}",
                     self.stderr()
                 );
             }
             if Instant::now() > deadline {
-                bail!(Device, "timeout: qemu-system-arm did not open its UART socket within 10 s");
+                bail!(
+                    Device,
+                    "timeout: qemu-system-arm did not open its UART socket within 10 s"
+                );
             }
             std::thread::sleep(Duration::from_millis(20));
         }

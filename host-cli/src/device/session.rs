@@ -3,16 +3,16 @@
 //! `fbm replay` computes, or an error that says what went wrong. The byte transport is a
 //! [`Link`]: a QEMU socket, a serial port, or an in-process device for tests.
 
-use crate::formats::recording::Recording;
-use crate::infer::pipeline::HOST_CAPACITY;
 use crate::error::{Context, Result};
+use crate::infer::pipeline::HOST_CAPACITY;
+use crate::progress::Progress;
+use crate::recording::Recording;
 use crate::{bail, err};
 use fbm_nostd::params::Params;
 use fbm_nostd::wire::link::{encode, Decoder};
 use fbm_nostd::wire::model::Builder;
 use fbm_nostd::wire::{Body, Fault, Frame, Hello, Packet, Stats, MAX_ENCODED, VERSION};
 use fbm_nostd::Model;
-use crate::progress::Progress;
 use std::time::{Duration, Instant};
 
 /// Packets in flight beyond the last acknowledged one.
@@ -124,7 +124,8 @@ type Arrival = Option<Packet>;
 impl<L: Link> Host<'_, L> {
     fn send(&mut self, p: &Packet) -> Result<()> {
         let mut out = [0u8; MAX_ENCODED];
-        let n = encode(p, &mut out).map_err(|e| crate::err!(Device, "cannot encode a packet: {e}"))?;
+        let n =
+            encode(p, &mut out).map_err(|e| crate::err!(Device, "cannot encode a packet: {e}"))?;
         self.link
             .send(&out[..n])
             .context("cannot write to the device")
@@ -197,7 +198,7 @@ pub fn run(
     let give_up = 4 * total + 256;
     while acked < total {
         if h.resent > give_up {
-            bail!(Device, 
+            bail!(Device,
                 "the link is too damaged: {} packets sent again for {total}; check the cable, the baud rate and the port",
                 h.resent
             );
@@ -209,7 +210,8 @@ pub fn run(
         let Some(arrival) = h.next()? else {
             silences += 1;
             if silences > RETRIES {
-                bail!(Device, 
+                bail!(
+                    Device,
                     "timeout: the device sent nothing for {:.0} s",
                     wait.as_secs_f32()
                 );
@@ -250,7 +252,8 @@ pub fn run(
         }
     }
     bar.finish();
-    let hello = hello.ok_or_else(|| err!(Device, "protocol mismatch: the device never said Hello"))?;
+    let hello =
+        hello.ok_or_else(|| err!(Device, "protocol mismatch: the device never said Hello"))?;
     let (model, stats) = receive_model(&mut h, early, total)?;
     check_model(&model, rec.markers())?;
     Ok(Session {
@@ -265,7 +268,7 @@ pub fn run(
 /// A device's model must fit the recording sent: as many markers, every index inside.
 fn check_model(model: &Model<HOST_CAPACITY>, markers: usize) -> Result<()> {
     if model.markers != markers {
-        bail!(Device, 
+        bail!(Device,
             "the device sent a model of {} markers for a recording of {markers}; check that the firmware matches this fbm",
             model.markers
         );
@@ -320,7 +323,10 @@ fn receive_model<L: Link>(
         h.resent += 1;
         seq += 1;
     }
-    bail!(Device, "the model arrived damaged {MODEL_TRIES} times; check the link")
+    bail!(
+        Device,
+        "the model arrived damaged {MODEL_TRIES} times; check the link"
+    )
 }
 
 #[cfg(test)]

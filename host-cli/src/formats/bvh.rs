@@ -4,8 +4,8 @@
 //! MotionBuilder and most viewers read; parsed back (for tests and round trips) and played
 //! by forward kinematics.
 
-use crate::error::{Context, Result};
 use crate::bail;
+use crate::error::{Context, Result};
 use std::fmt::Write as _;
 
 /// A BVH skeleton and its motion.

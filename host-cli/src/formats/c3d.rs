@@ -10,12 +10,12 @@
 //! (labels listed in `POINT:ANGLES`, `FORCES`, `MOMENTS`, `POWERS`, `SCALARS`, `REACTIONS`,
 //! unlabelled `*NN` channels) are dropped and reported.
 
-use crate::formats::recording::Recording;
-use crate::formats::upaxis;
-use crate::error::{Context, Result};
 use crate::bail;
-use fbm_nostd::params::SignedAxis;
+use crate::error::{Context, Result};
+use crate::formats::upaxis;
 use crate::progress::Progress;
+use crate::recording::Recording;
+use fbm_nostd::params::SignedAxis;
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -116,7 +116,10 @@ fn parse_params(b: &[u8], start: usize, proc: Processor, name: &str) -> Result<P
         }
         let name_end = at + 2 + nlen;
         if name_end + 2 > b.len() {
-            bail!(Format, "{name}: parameter section truncated; the file is damaged");
+            bail!(
+                Format,
+                "{name}: parameter section truncated; the file is damaged"
+            );
         }
         let pname = String::from_utf8_lossy(&b[at + 2..name_end])
             .trim()
@@ -299,19 +302,28 @@ pub fn prefix_len(first_byte: u8, len: usize) -> usize {
 /// of a file of `len` bytes.
 pub fn layout(b: &[u8], len: usize, name: &str) -> Result<Layout> {
     if b.len() < 512 || b[1] != 0x50 {
-        bail!(Format, "{name}: not a C3D file (byte 2 of the header must be 0x50)");
+        bail!(
+            Format,
+            "{name}: not a C3D file (byte 2 of the header must be 0x50)"
+        );
     }
     let pblock = (b[0] as usize).max(1);
     let ps = (pblock - 1) * 512;
     if ps + 4 > b.len() {
-        bail!(Format, "{name}: the parameter section lies past the end of the file; the file is truncated");
+        bail!(
+            Format,
+            "{name}: the parameter section lies past the end of the file; the file is truncated"
+        );
     }
     let proc = match b[ps + 3] {
         84 => Processor::Intel,
         85 => Processor::Dec,
         86 => Processor::Mips,
         other => {
-            bail!(Format, "{name}: unknown processor type {other} (84 Intel, 85 DEC, 86 MIPS expected)")
+            bail!(
+                Format,
+                "{name}: unknown processor type {other} (84 Intel, 85 DEC, 86 MIPS expected)"
+            )
         }
     };
     let params = parse_params(b, ps, proc, name)?;
@@ -337,12 +349,16 @@ pub fn layout(b: &[u8], len: usize, name: &str) -> Result<Layout> {
         .and_then(|p| number(p, proc))
         .unwrap_or_else(|| proc.f32(&b[20..24]));
     if rate.is_nan() || rate <= 0.0 {
-        bail!(Format, "{name}: frame rate {rate} is not positive; the header or POINT:RATE is damaged");
+        bail!(
+            Format,
+            "{name}: frame rate {rate} is not positive; the header or POINT:RATE is damaged"
+        );
     }
     let float = scale < 0.0;
     let word = if float { 4 } else { 2 };
     let corrupt = || {
-        crate::err!(Format, 
+        crate::err!(
+            Format,
             "{name}: corrupt header: the point data's size overflows; the file is damaged"
         )
     };
@@ -359,7 +375,7 @@ pub fn layout(b: &[u8], len: usize, name: &str) -> Result<Layout> {
         bail!(Format, "{name}: the point data (block {data_block}) lie past the end of the file; the file is truncated");
     }
     if points == 0 {
-        bail!(Format, 
+        bail!(Format,
             "{name}: the file holds no marker data (0 point channels{}); fbm infers structure from marker trajectories",
             if analog_words > 0 { ", analog channels only" } else { "" }
         );
@@ -422,7 +438,10 @@ pub fn layout(b: &[u8], len: usize, name: &str) -> Result<Layout> {
         "m" => 1000.0,
         "cm" => 10.0,
         "mm" | "" => 1.0,
-        other => bail!(Format, "{name}: unknown POINT:UNITS `{other}` (m, cm or mm expected)"),
+        other => bail!(
+            Format,
+            "{name}: unknown POINT:UNITS `{other}` (m, cm or mm expected)"
+        ),
     };
     let coord_scale = if float { to_mm } else { scale * to_mm };
     let non_marker: std::collections::BTreeSet<String> = NON_MARKER_GROUPS
@@ -471,7 +490,7 @@ pub fn layout(b: &[u8], len: usize, name: &str) -> Result<Layout> {
         }
     }
     let mut kept: Vec<String> = keep.iter().map(|(_, l)| l.clone()).collect();
-    let renamed = crate::formats::recording::unique_labels(&mut kept);
+    let renamed = crate::recording::unique_labels(&mut kept);
     let channels: Vec<usize> = keep.iter().map(|(i, _)| *i).collect();
     Ok(Layout {
         header: Recording {

@@ -4,7 +4,7 @@
 //! `c3dio` writes files other readers reject (`../shared/C3D.md`), hence this.
 
 use crate::formats::c3d::Processor;
-use crate::formats::recording::Recording;
+use crate::recording::Recording;
 use fbm_nostd::params::SignedAxis;
 
 /// How a file is encoded.

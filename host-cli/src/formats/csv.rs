@@ -10,11 +10,11 @@
 //! a `Frame,Sub Frame,X,Y,Z,…` row, a units row, then data until an empty line. Other blocks
 //! (Devices, Model Outputs) are ignored; the `Subject:` prefix is kept.
 
-use crate::formats::recording::{Recording, Unreadable};
-use crate::error::{Context, Result};
 use crate::bail;
-use fbm_nostd::params::SignedAxis;
+use crate::error::{Context, Result};
 use crate::progress::Progress;
+use crate::recording::{Recording, Unreadable};
+use fbm_nostd::params::SignedAxis;
 use std::path::Path;
 
 fn scale_of(units: &str, name: &str) -> Result<f32> {
@@ -103,7 +103,7 @@ fn recording(
 ) -> Recording {
     let (samples, bad) = samples(data, 2, labels.len(), scale);
     // Empty and repeated labels renamed as every reader does (`X#2`), and reported.
-    let renamed = crate::formats::recording::unique_labels(&mut labels);
+    let renamed = crate::recording::unique_labels(&mut labels);
     Recording {
         renamed,
         units: units.trim().to_string(),
@@ -165,15 +165,20 @@ fn parse_plain(text: &str, name: &str, bar: &dyn Progress) -> Result<Recording> 
             c.get(2).and_then(|s| base(s, "_z")),
         ) {
             (Some(a), Some(b), Some(z)) if a == b && b == z => labels.push(a),
-            _ => bail!(Format, 
+            _ => {
+                bail!(Format,
                 "{name}: header column `{}` is not part of a <label>_x,<label>_y,<label>_z triple",
                 c.join(",")
-            ),
+            )
+            }
         }
     }
     let data = &all[1..];
     if data.is_empty() {
-        bail!(Format, "{name}: the header is there but no data rows follow");
+        bail!(
+            Format,
+            "{name}: the header is there but no data rows follow"
+        );
     }
     let rate = match rate {
         Some(r) => r,
@@ -193,7 +198,10 @@ fn rate_from_times(data: &[Vec<String>], name: &str) -> Result<f32> {
         .filter(|d| *d > 0.0)
         .collect();
     if dt.is_empty() {
-        bail!(Format, "{name}: no `# rate:` line and the time column does not increase; add `# rate: HZ`");
+        bail!(
+            Format,
+            "{name}: no `# rate:` line and the time column does not increase; add `# rate: HZ`"
+        );
     }
     dt.sort_by(f32::total_cmp);
     Ok(1.0 / dt[dt.len() / 2])
@@ -226,7 +234,10 @@ fn parse_nexus(text: &str, name: &str, bar: &dyn Progress) -> Result<Recording> 
     let block = lines.get(start + 2..end).unwrap_or(&[]).join("\n");
     let all = rows(&block, b',', bar);
     if all.len() < 3 {
-        bail!(Format, "{name}: the Trajectories block has no label, axis and units rows");
+        bail!(
+            Format,
+            "{name}: the Trajectories block has no label, axis and units rows"
+        );
     }
     let labels: Vec<String> = all[0]
         .iter()
@@ -239,7 +250,10 @@ fn parse_nexus(text: &str, name: &str, bar: &dyn Progress) -> Result<Recording> 
     let scale = scale_of(units, name)?;
     let data = &all[3..];
     if labels.is_empty() || data.is_empty() {
-        bail!(Format, "{name}: the Trajectories block names no markers or has no data rows");
+        bail!(
+            Format,
+            "{name}: the Trajectories block names no markers or has no data rows"
+        );
     }
     Ok(recording(data, labels, rate, scale, units, name))
 }

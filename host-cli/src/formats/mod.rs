@@ -1,22 +1,19 @@
-//! Recordings in and files out: the in-memory [`recording::Recording`], the C3D, TRC and CSV
-//! readers and writers, the reader chosen by the path's extension, and atomic output files.
+//! Recordings in and files out, and nothing else: the C3D, TRC and CSV readers and writers of
+//! [`crate::recording::Recording`], the BVH, the reader chosen by the path's extension, and
+//! atomic output files. What is done to a recording once read is [`crate::prepare`]'s.
 
 pub mod bvh;
 pub mod c3d;
 pub mod c3d_write;
 pub mod csv;
-pub mod despike;
-pub mod pool;
-pub mod recording;
 pub mod stream;
-pub mod swaps;
 pub mod trc;
 pub mod upaxis;
 
-use crate::formats::recording::Recording;
-use crate::error::{Context, Result};
 use crate::bail;
+use crate::error::{Context, Result};
 use crate::progress::Progress;
+use crate::recording::Recording;
 use std::io::Write;
 use std::path::Path;
 
@@ -46,66 +43,6 @@ pub fn read_recording_with(path: &Path, bar: &dyn Progress) -> Result<Recording>
     };
     bar.finish();
     rec
-}
-
-/// How a recording is read for inference: which markers and frames, whether a damaged file
-/// is refused, whether single-frame spikes are kept. Every command and `fbm batch` read
-/// through it.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Input {
-    /// `--markers`, `--exclude`, `--frames`.
-    pub selection: recording::Selection,
-    /// `--strict`: refuse a file the reader found damaged.
-    pub strict: bool,
-    /// `--keep-spikes`: keep single-frame spikes ([`despike`]) as recorded.
-    pub keep_spikes: bool,
-}
-
-impl Input {
-    /// Reads `path` (progress on `bar`), refuses it under `--strict` if the reader found
-    /// damage, applies the selection, reads spikes as missing unless asked to keep them, and
-    /// warns of label swaps.
-    pub fn load_with(&self, path: &Path, bar: &dyn Progress) -> Result<Recording> {
-        let rec = read_recording_with(path, bar)?;
-        self.refuse_damage(&rec.warnings)?;
-        let mut rec = rec
-            .select(&self.selection)
-            .with_context(|| format!("{}", path.display()))?;
-        let name = path.display().to_string();
-        if !self.keep_spikes {
-            despike::despike_with_warning(&mut rec, &name);
-        }
-        swaps::warn_swaps(&mut rec, &name);
-        Ok(rec)
-    }
-
-    /// Reads every file of `files` as [`Input::load_with`] does (each with a fresh progress
-    /// bar from `bar`) and pools them in order (one recording is itself).
-    pub fn load_all<P: AsRef<Path>, B: Progress>(
-        &self,
-        files: &[P],
-        bar: impl Fn() -> B,
-    ) -> Result<Recording> {
-        let recs = files
-            .iter()
-            .map(|f| {
-                let f = f.as_ref();
-                Ok((f.display().to_string(), self.load_with(f, &bar())?))
-            })
-            .collect::<Result<Vec<_>>>()?;
-        pool::pool(recs)
-    }
-
-    /// Under `--strict`, refuses a recording whose reader found damage (its `warnings`).
-    pub fn refuse_damage(&self, warnings: &[String]) -> Result<()> {
-        if self.strict && !warnings.is_empty() {
-            bail!(
-                "{}\n(refused because of --strict; without it those samples are read as missing)",
-                warnings.join("\n")
-            );
-        }
-        Ok(())
-    }
 }
 
 /// Writes `bytes` to `path` through a temporary file in the same folder and a rename, so a

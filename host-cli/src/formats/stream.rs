@@ -3,13 +3,13 @@
 //! frame, not the recording (`docs/scale.md`). The frames are those [`super::Input`] gives
 //! in memory (the same selection, the same spikes read as missing), in the same order.
 
-use crate::formats::c3d::{self, Layout, MarkTally};
-use crate::formats::despike::{spike_warning, Despiker};
-use crate::formats::recording::{Plan, Recording};
-use crate::formats::swaps::SwapFinder;
-use crate::formats::upaxis;
-use crate::formats::Input;
 use crate::error::{Context, Result};
+use crate::formats::c3d::{self, Layout, MarkTally};
+use crate::formats::upaxis;
+use crate::prepare::despike::{spike_warning, Despiker};
+use crate::prepare::swaps::SwapFinder;
+use crate::prepare::Input;
+use crate::recording::{Plan, Recording};
 use std::fs::File;
 use std::io::{BufReader, Read, Seek, SeekFrom};
 use std::path::{Path, PathBuf};

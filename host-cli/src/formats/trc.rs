@@ -9,11 +9,11 @@
 //! the data; short rows (blank trailing columns); missing samples as empty fields, `NaN`, or
 //! exactly (0, 0, 0).
 
-use crate::formats::recording::{unique_labels, Recording, Unreadable};
-use crate::error::{Context, Result};
 use crate::bail;
-use fbm_nostd::params::SignedAxis;
+use crate::error::{Context, Result};
 use crate::progress::Progress;
+use crate::recording::{unique_labels, Recording, Unreadable};
+use fbm_nostd::params::SignedAxis;
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -108,7 +108,10 @@ pub fn parse_with(text: &str, name: &str, bar: &dyn Progress) -> Result<Recordin
         .with_context(|| format!("{name}: unknown Units `{units}` (expected mm, cm or m)"))?;
     let mut labels = marker_labels(cells, lines[3], lines[4]);
     if labels.is_empty() {
-        bail!(Format, "{name}: line 4 names no markers and line 5 has no X1 Y1 Z1 columns");
+        bail!(
+            Format,
+            "{name}: line 4 names no markers and line 5 has no X1 Y1 Z1 columns"
+        );
     }
     let renamed = unique_labels(&mut labels);
     let Rows {
@@ -117,7 +120,10 @@ pub fn parse_with(text: &str, name: &str, bar: &dyn Progress) -> Result<Recordin
         frames,
     } = rows(&lines[5..], cells, labels.len(), scale, name, bar)?;
     if samples.is_empty() {
-        bail!(Format, "{name}: the header is there but no data rows follow");
+        bail!(
+            Format,
+            "{name}: the header is there but no data rows follow"
+        );
     }
     let mut warnings: Vec<String> = bad.warning(name).into_iter().collect();
     if let Some(declared) = get("NumFrames").and_then(|v| v.trim().parse::<usize>().ok()) {
@@ -176,7 +182,8 @@ fn rows(
         frames += 1;
         let row = cells.split(line);
         if row[0].parse::<f64>().is_err() {
-            bail!(Format, 
+            bail!(
+                Format,
                 "{name}: line {}: frame number `{}` is not a number",
                 ln + 6,
                 row[0]

@@ -3,9 +3,9 @@
 //! Field names are a contract: tools read them. They change only with the format string.
 
 use super::settings::{Mode, Settings};
-use crate::formats::recording::Recording;
-use crate::infer::joints::{self, JointJson};
+use crate::apply::joints::{self, JointJson};
 use crate::infer::pipeline::HostModel;
+use crate::recording::Recording;
 use fbm_nostd::model::{MarkerStatus, Measure, Warning};
 use fbm_nostd::params::{Domain, Params, Segmentation};
 use fbm_nostd::threshold::Relationship;
@@ -227,8 +227,8 @@ fn warning_text(w: &Warning, model: &HostModel, rec: &Recording, p: &Params) -> 
         // The warning holds only the axis index; the model holds the signed axis used.
         Warning::UpFromData { .. } => format!(
             "up axis taken from the data ({}), not the file's convention ({}): {}",
-            model.axis.up.to_string(),
-            rec.convention_up.to_string(),
+            model.axis.up,
+            rec.convention_up,
             up_source(model, rec, p)
         ),
         Warning::GmmOverlap { measure } => format!(
@@ -254,7 +254,7 @@ fn up_source(model: &HostModel, rec: &Recording, p: &Params) -> String {
         }
         Up::Auto => format!(
             "the format's convention ({} up){}",
-            rec.convention_up.to_string(),
+            rec.convention_up,
             set_aside(rec)
         ),
     }
@@ -265,10 +265,10 @@ fn set_aside(rec: &Recording) -> String {
     match rec.declared_up_set_aside {
         Some(a) => format!(
             "; the file's POINT:Y_SCREEN ({}) was set aside: it would lay the body flat (the body's extent in each frame is over twice as large along the format's {} as along {}, and its lowest marker is steadier along {})",
-            a.to_string(),
-            rec.convention_up.to_string(),
-            a.to_string(),
-            rec.convention_up.to_string()
+            a,
+            rec.convention_up,
+            a,
+            rec.convention_up
         ),
         None => String::new(),
     }

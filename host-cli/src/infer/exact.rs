@@ -6,10 +6,10 @@
 //! The frames go in blocks; within a block the samples are regrouped marker by marker and
 //! the pairs are spread over all cores.
 
+use crate::progress::Progress;
 use fbm_nostd::params::{Levels, Params};
 use fbm_nostd::ranges::{self, percentile_type7, MarkerSample, PairRanges};
 use fbm_nostd::{pair_at, pairs};
-use crate::progress::Progress;
 use rayon::prelude::*;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;

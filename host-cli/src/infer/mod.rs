@@ -4,10 +4,8 @@
 pub mod check;
 pub mod document;
 pub mod exact;
-pub mod export;
-pub mod joints;
 pub mod method;
+pub mod motion;
 pub mod pipeline;
 pub mod run;
 pub mod settings;
-pub mod smooth;

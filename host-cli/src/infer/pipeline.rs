@@ -3,10 +3,11 @@
 //! per-marker pass and every stage after the ranges.
 
 pub use super::settings::Mode;
-use crate::formats::recording::Recording;
-pub use crate::infer::exact::{exact_ranges, exact_ranges_with};
-use crate::error::Result;
 use crate::bail;
+use crate::error::Result;
+pub use crate::infer::exact::{exact_ranges, exact_ranges_with};
+use crate::progress::Progress;
+use crate::recording::Recording;
 use fbm_nostd::error::Invalid;
 use fbm_nostd::gmm::Join;
 use fbm_nostd::infer::infer_from_ranges_with;
@@ -14,7 +15,6 @@ use fbm_nostd::params::{Params, Statistic};
 use fbm_nostd::ranges::{self, MarkerSample, PairRanges, PairState, RangeConfig};
 use fbm_nostd::steady::{MarkerSummary, Tracker};
 use fbm_nostd::{pairs, Model};
-use crate::progress::Progress;
 use rayon::prelude::*;
 
 /// Most markers the host handles in one recording.

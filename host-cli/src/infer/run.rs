@@ -5,10 +5,10 @@
 use super::document::{document, ModelJson};
 use super::pipeline;
 use super::settings::Settings;
-use crate::formats::recording::Recording;
 use crate::error::{Context, Result};
-use fbm_nostd::ranges::PairRanges;
 use crate::progress::Progress;
+use crate::recording::Recording;
+use fbm_nostd::ranges::PairRanges;
 use std::path::Path;
 
 /// A model document and the ranges it was built on.

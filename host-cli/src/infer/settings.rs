@@ -3,9 +3,9 @@
 //! [`Settings::params`] is the one constructor of the core's [`Params`] from it and the
 //! recording. A model's own JSON therefore reproduces it (`fbm infer --params-from`).
 
-use crate::formats::recording::Recording;
-use crate::error::{Context, Result};
 use crate::bail;
+use crate::error::{Context, Result};
+use crate::recording::Recording;
 use fbm_nostd::params::{
     CoherenceRule, Crossing, Domain, Levels, Params, Segmentation, Statistic, Tree, Up,
 };
@@ -180,7 +180,7 @@ impl Settings {
             t_r: self.t_r,
             t_c: self.t_c,
             // A file's own statement of up (C3D POINT:Y_SCREEN) stands for `auto`; the reader
-            // has set aside one that would lay an upright body flat (`formats::upaxis`).
+            // has set aside one that would lay an upright body flat (`upaxis` of the readers).
             up: match (self.up, rec.declared_up) {
                 (Up::Auto, Some(a)) => Up::Fixed(a),
                 (up, _) => up,
@@ -200,6 +200,17 @@ impl Settings {
         };
         p.validate().context("invalid parameters")?;
         Ok(p)
+    }
+
+    /// The core's parameters for judging `rec`'s motion before it is pooled
+    /// ([`crate::infer::motion`]): these settings without the root marker, which names a
+    /// label of the pooled whole, not necessarily of each recording.
+    pub fn motion_params(&self, rec: &Recording) -> Result<Params> {
+        Settings {
+            root_marker: None,
+            ..self.clone()
+        }
+        .params(rec)
     }
 
     /// These settings with the paper's method as written (see [`Params::paper`]).

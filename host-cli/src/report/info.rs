@@ -1,6 +1,6 @@
 //! `fbm info`: what a recording holds, before any inference.
 
-use crate::formats::recording::Recording;
+use crate::recording::Recording;
 use serde::Serialize;
 use std::fmt::Write as _;
 

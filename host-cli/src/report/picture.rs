@@ -1,8 +1,8 @@
 //! The HTML report of a model (`--picture FILE.html`): the tree and the warnings, the
 //! skeleton picture (`render`) and the paper's figures (`plot`), in one page.
 
-use crate::formats::recording::Recording;
 use crate::infer::document::ModelJson;
+use crate::recording::Recording;
 use crate::report::plot::{classes_svg, matrices_svg};
 use crate::report::render::{esc, skeleton_svg, steady_number};
 use crate::report::tree::tree_text;

@@ -14,9 +14,9 @@
 //! axis when that axis (the TDCB main axis PC1) lies horizontally, as a quadruped's does (so
 //! that view is sagittal).
 
-use crate::formats::recording::Recording;
+use crate::apply::joints::pose_at;
 use crate::infer::document::ModelJson;
-use crate::infer::joints::pose_at;
+use crate::recording::Recording;
 use crate::report::tree::short_label;
 use crate::report::view::segment_name;
 use crate::report::{hull, palette};

@@ -6,12 +6,7 @@ use fbm_nostd::params::Domain;
 use fbm_nostd::spectral::MAY_HOLD_TWO;
 use std::fmt::Write as _;
 
-/// A label without its subject prefix (`Derrick:LKNE` → `LKNE`), as the tree and the
-/// pictures show it; the model file keeps the full label.
-pub fn short_label(l: &str) -> &str {
-    l.rsplit_once(':')
-        .map_or(l, |(_, s)| if s.is_empty() { l } else { s })
-}
+pub use crate::recording::short_label;
 
 /// The subject prefix every marker label shares, if any (`Derrick:`).
 fn common_prefix(m: &ModelJson) -> Option<&str> {

@@ -8,11 +8,11 @@
 //! little-endian, base64url: 8 bytes a marker-frame in the file, 60 markers × 10 000 frames
 //! in 4.8 MB. Frames are decimated only when asked (`--every N`).
 
-use crate::formats::recording::Recording;
+use crate::apply::export;
+use crate::apply::joints::{self, pose_at};
 use crate::infer::document::ModelJson;
-use crate::infer::export;
-use crate::infer::joints::{self, pose_at};
 use crate::infer::pipeline::HostModel;
+use crate::recording::Recording;
 use crate::report::{hull, palette, tree::short_label};
 use base64::Engine as _;
 use serde_json::json;

@@ -2,14 +2,14 @@
 //! against the truth. Used by the end-to-end tests (with bounds) and by `fbm sweep`, which
 //! writes the tables in `docs/`.
 
-use crate::formats::recording::Recording;
+use crate::error::Result;
 use crate::infer::document::segments_json;
 use crate::infer::method::Method;
 use crate::infer::pipeline::{self, HostModel, Mode};
 use crate::infer::settings::Settings;
+use crate::recording::Recording;
 use crate::study::eval::{score, Score};
 use crate::study::synth::{self, RigKind, SynthOptions, Truth};
-use crate::error::Result;
 use fbm_nostd::infer::infer_from_ranges;
 use fbm_nostd::params::{CoherenceRule, Crossing, Domain};
 use fbm_nostd::ranges::PairRanges;

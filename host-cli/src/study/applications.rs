@@ -2,17 +2,17 @@
 //! generated rigs against their truth, and on every labelled recording) and the skeleton
 //! picture of one real recording.
 
+use crate::apply::joints;
+use crate::apply::smooth::smooth;
+use crate::error::Result;
 use crate::formats::{read_recording, write_atomic};
 use crate::infer::document::to_json;
-use crate::infer::joints;
 use crate::infer::pipeline::{self, Mode};
 use crate::infer::settings::Settings;
-use crate::infer::smooth::smooth;
 use crate::report::render::skeleton_svg;
 use crate::study::joints::score;
 use crate::study::synth::{generate, SynthOptions};
 use crate::study::truth::labelled_recordings;
-use crate::error::Result;
 use fbm_nostd::filter::Cutoffs;
 use fbm_nostd::skeleton::Method;
 use std::fmt::Write as _;
@@ -66,11 +66,6 @@ fn joints_table(out: &mut String) -> Result<()> {
     Ok(())
 }
 
-/// A label without its subject prefix (`Derrick:LKNE` → `LKNE`).
-fn short(l: &str) -> &str {
-    l.rsplit(':').next().unwrap_or(l)
-}
-
 fn real_joints(out: &mut String, docs: &Path, data: &Path) {
     let files = labelled_recordings(data);
     if files.is_empty() {
@@ -105,7 +100,7 @@ fn real_joints(out: &mut String, docs: &Path, data: &Path) {
                 let Some(parent) = seg.parent else { continue };
                 let labels: Vec<&str> = model
                     .members(g as u16)
-                    .map(|i| short(&rec.labels[i as usize]))
+                    .map(|i| crate::recording::short_label(&rec.labels[i as usize]))
                     .collect();
                 let cells = match sk.joint(g as u16) {
                     Some(Ok(j)) => format!(

@@ -79,7 +79,7 @@ fn round4(x: f64) -> f64 {
 #[derive(Clone, Debug, Default)]
 pub struct Reading {
     /// `--markers`, `--exclude`, `--frames`, `--strict`, `--keep-spikes`.
-    pub input: crate::formats::Input,
+    pub input: crate::prepare::Input,
     /// `--models DIR`.
     pub models: Option<PathBuf>,
 }
@@ -92,9 +92,7 @@ fn row(dir: &Path, path: &Path, settings: &Settings, reading: &Reading) -> Row {
     };
     let result = (|| -> crate::error::Result<()> {
         let fail = |e: crate::error::Error| crate::err!("{}: {e:#}", path.display());
-        let rec = reading
-            .input
-            .load_with(path, crate::progress::QUIET)?;
+        let rec = reading.input.load_with(path, crate::progress::QUIET)?;
         let p = settings.params(&rec).map_err(fail)?;
         let out = infer(&rec, &p, settings.mode).map_err(fail)?;
         let json = to_json(&out.model, &rec, &r.file, &p, settings.mode);

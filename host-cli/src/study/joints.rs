@@ -1,14 +1,14 @@
 //! Joint centres against ground truth on generated rigs: each joint's median error over the
 //! frames, and how far the BVH's forward kinematics stray from the joint trajectories.
 
-use crate::formats::recording::Recording;
-use crate::infer::export::{self, to_bvh_axes, Motion};
-use crate::infer::joints;
+use crate::apply::export::{self, to_bvh_axes, Motion};
+use crate::apply::joints;
+use crate::error::Result;
 use crate::infer::pipeline::{self, HostModel, Mode};
 use crate::infer::settings::Settings;
+use crate::recording::Recording;
 use crate::study::synth::{self, SynthOptions};
 use crate::study::truth::Truth;
-use crate::error::Result;
 use fbm_nostd::skeleton::rigid::vector;
 use fbm_nostd::skeleton::Method;
 use std::collections::BTreeMap;

@@ -3,13 +3,13 @@
 //! case warns is kept next to its scores. `fbm robustness --docs docs` writes
 //! `docs/robustness.md`; `tests/tests/robustness.rs` asserts where it must hold.
 
-use crate::formats::recording::Recording;
+use crate::error::Result;
 use crate::infer::document::segments_json;
 use crate::infer::pipeline::{infer, Mode};
 use crate::infer::settings::Settings;
+use crate::recording::Recording;
 use crate::study::eval::{score, Score};
 use crate::study::synth::{generate, RigKind, Skin, SynthOptions, Truth};
-use crate::error::Result;
 use std::fmt::Write;
 
 /// One kind of damage and its strength.
@@ -249,9 +249,9 @@ pub fn run(d: Damage, seed: u64) -> Result<Case> {
     let (mut rec, truth) = damaged(d, seed);
     // Read as the commands read by default.
     if !matches!(d, Damage::SpikesKept(_)) {
-        crate::formats::despike::despike_with_warning(&mut rec, "robustness");
+        crate::prepare::despike::despike_with_warning(&mut rec, "robustness");
     }
-    crate::formats::swaps::warn_swaps(&mut rec, "robustness");
+    crate::prepare::swaps::warn_swaps(&mut rec, "robustness");
     let body = damaged(Damage::None, seed).0.labels;
     let p = Settings::default().params(&rec)?;
     let out = infer(&rec, &p, Mode::Exact)?;

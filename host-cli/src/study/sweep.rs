@@ -1,11 +1,11 @@
 //! `fbm sweep`: regenerates `docs/accuracy.md` and `docs/streaming.md` from measurements.
 
+use crate::error::Result;
 use crate::formats::{read_recording, write_atomic};
 use crate::infer::pipeline::Mode;
 use crate::study::accuracy::{grid, rig_name, streaming_errors, variants, Prepared};
 use crate::study::synth::{self, RigKind, SynthOptions};
 use crate::study::truth::{labelled_recordings, read_truth};
-use crate::error::Result;
 use std::fmt::Write as _;
 use std::path::Path;
 

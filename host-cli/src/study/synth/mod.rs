@@ -8,7 +8,7 @@
 
 pub mod rigs;
 
-use crate::formats::recording::Recording;
+use crate::recording::Recording;
 use fbm_nostd::params::SignedAxis;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;

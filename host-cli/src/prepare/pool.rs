@@ -10,66 +10,45 @@
 //! and coordinates in other axes would be another shape.
 //!
 //! A recording without motion (a static trial, judged as the core judges a recording, by
-//! [`MIN_MOTION_RANGE`] with default levels) adds its pose but no motion. A marker seen only in such recordings
+//! [`MIN_MOTION_RANGE`] with the user's levels and visibility: [`motion`]) adds its pose but no motion. A marker seen only in such recordings
 //! keeps every distance there, so its ranges would tie it to every segment: measured on
 //! C3D.ORG sample 26, a walk pooled with its standing trial's 12 extra anatomical markers
 //! scored ARI 0.15, without them 1.000. Such markers are left out, each named with its file.
 
-use super::recording::Recording;
-use crate::infer::exact::exact_ranges;
-use crate::infer::pipeline::marker_pass;
-use crate::error::Result;
 use crate::bail;
-use fbm_nostd::infer::{motion_p90, MIN_MOTION_RANGE};
-use fbm_nostd::params::Params;
+use crate::error::{Context, Result};
+use crate::infer::motion::{self, motion_p90, MIN_MOTION_RANGE};
+use crate::infer::settings::Settings;
+use crate::recording::{short_label, Recording};
+use fbm_nostd::params::SignedAxis;
 use std::collections::{BTreeMap, BTreeSet};
 
 /// Rates within this share of the first recording's count as the same.
 const RATE_TOLERANCE: f32 = 0.01;
 
 /// The recordings (with their names for messages) as one; one recording is returned as is.
-pub fn pool(mut recs: Vec<(String, Recording)>) -> Result<Recording> {
+/// `settings` judge each recording's motion.
+pub fn pool(mut recs: Vec<(String, Recording)>, settings: &Settings) -> Result<Recording> {
     if recs.len() == 1 {
         if let Some((_, r)) = recs.pop() {
             return Ok(r);
         }
     }
-    let Some((first_name, first)) = recs.first() else {
-        bail!("no recording to pool");
-    };
+    check(&recs)?;
+    let mut warnings = match_prefixes(&mut recs)?;
     let mut labels: Vec<String> = Vec::new();
     let mut known: BTreeSet<String> = BTreeSet::new();
-    for (name, r) in &recs {
-        if !(r.rate.is_finite() && r.rate > 0.0) {
-            bail!(
-                "{name}: frame rate {} Hz; pooling needs each recording's rate",
-                r.rate
-            );
-        }
-        if let Some((file_label, used)) = r.renamed.first() {
-            bail!(
-                "{name}: pooling matches markers by label, but this file has unlabelled or repeated labels (`{file_label}` is read as `{used}`); label them in the file first, or infer it alone"
-            );
-        }
-        if (r.rate - first.rate).abs() > RATE_TOLERANCE * first.rate {
-            bail!(
-                "{name}: recorded at {} Hz, {first_name} at {} Hz; pool recordings of one frame rate (resample one of them first)",
-                r.rate,
-                first.rate
-            );
-        }
-        if r.convention_up != first.convention_up {
-            bail!(
-                "{name}: its axes follow another convention than {first_name}'s (one is C3D, Z up, the other TRC, Y up); pool recordings of one format, or export them in the same axes"
-            );
-        }
+    for (_, r) in &recs {
         for l in &r.labels {
             if known.insert(l.clone()) {
                 labels.push(l.clone());
             }
         }
     }
-    let (labels, mut dropped, mut warnings) = leave_out_still_only(&recs, labels);
+    let (declared_up, up_warning) = declared_up(&recs);
+    warnings.extend(up_warning);
+    let (labels, mut dropped, still) = leave_out_still_only(&recs, labels, settings)?;
+    warnings.extend(still);
     let column: BTreeMap<&str, usize> = labels
         .iter()
         .enumerate()
@@ -103,6 +82,7 @@ pub fn pool(mut recs: Vec<(String, Recording)>) -> Result<Recording> {
         }
         warnings.extend(r.warnings.iter().cloned());
     }
+    let first = &recs[0].1;
     Ok(Recording {
         labels,
         rate: first.rate,
@@ -113,77 +93,141 @@ pub fn pool(mut recs: Vec<(String, Recording)>) -> Result<Recording> {
         units: first.units.clone(),
         first_frame: first.first_frame,
         warnings,
-        declared_up: first.declared_up,
-        declared_up_set_aside: first.declared_up_set_aside,
+        declared_up,
+        declared_up_set_aside: recs.iter().find_map(|(_, r)| r.declared_up_set_aside),
     })
 }
 
-/// Frames of each recording the motion check takes at most (evenly spaced): a 90th
-/// percentile judged against 20 mm needs no more, and a long recording costs no more.
-const MOTION_FRAMES: usize = 2000;
-
-/// Frames a marker must be present in a moving recording to count as seen moving (the
-/// core's fewest common samples for a known range).
-const SEEN_FRAMES: usize = Params::DEFAULT.min_common as usize;
-
-/// The 90th percentile of `rec`'s exact R^E (default levels) over the pairs of its markers
-/// present in at least the default visibility share of [`MOTION_FRAMES`] evenly spaced frames:
-/// the figure the core judges a recording's motion by. NaN when no pair is known (too few
-/// frames or markers), which counts as no motion.
-fn motion(rec: &Recording) -> f32 {
-    let p = Params::default();
-    let m = rec.markers();
-    let step = rec.frames().div_ceil(MOTION_FRAMES).max(1);
-    let frames: Vec<&[Option<[f32; 3]>]> = rec.iter_frames().step_by(step).collect();
-    let shown = |c: usize| frames.iter().filter(|f| f[c].is_some()).count();
-    let used: Vec<bool> = (0..m)
-        .map(|c| shown(c) as f32 >= p.min_visibility * frames.len() as f32)
-        .collect();
-    let thin = Recording {
-        samples: frames.iter().flat_map(|f| f.iter().copied()).collect(),
-        ..Recording::new(rec.labels.clone(), rec.rate, Vec::new(), rec.convention_up)
+/// Refuses recordings that cannot be pooled: no rate, unlabelled markers, another rate or
+/// another axis convention than the first's.
+fn check(recs: &[(String, Recording)]) -> Result<()> {
+    let Some((first_name, first)) = recs.first() else {
+        bail!("no recording to pool");
     };
-    let Ok((_, samples)) = marker_pass(&thin, &p) else {
-        return f32::NAN;
-    };
-    let ranges = exact_ranges(&samples, m, &p);
-    let mut e = Vec::new();
-    let mut k = 0;
-    for a in 0..m {
-        for b in a + 1..m {
-            let r = ranges[k].e;
-            k += 1;
-            if used[a] && used[b] && r.is_finite() {
-                e.push(r);
-            }
+    for (name, r) in recs {
+        if !(r.rate.is_finite() && r.rate > 0.0) {
+            bail!(
+                "{name}: frame rate {} Hz; pooling needs each recording's rate",
+                r.rate
+            );
+        }
+        if let Some((file_label, used)) = r.renamed.first() {
+            bail!(
+                "{name}: pooling matches markers by label, but this file has unlabelled or repeated labels (`{file_label}` is read as `{used}`); label them in the file first, or infer it alone"
+            );
+        }
+        if (r.rate - first.rate).abs() > RATE_TOLERANCE * first.rate {
+            bail!(
+                "{name}: recorded at {} Hz, {first_name} at {} Hz; pool recordings of one frame rate (resample one of them first)",
+                r.rate,
+                first.rate
+            );
+        }
+        if r.convention_up != first.convention_up {
+            bail!(
+                "{name}: its axes follow another convention than {first_name}'s (one is C3D, Z up, the other TRC, Y up); pool recordings of one format, or export them in the same axes"
+            );
         }
     }
-    motion_p90(&mut e)
+    Ok(())
 }
 
-/// Whether column `c` of `rec` is present in at least [`SEEN_FRAMES`] frames.
-fn seen(rec: &Recording, c: usize) -> bool {
+/// When two recordings share no label as written but do without their subject prefixes
+/// (`A22:LKNE`, `S1:LKNE`), every label is read without its prefix (and said so); when they
+/// share none either way, pooling is refused.
+fn match_prefixes(recs: &mut [(String, Recording)]) -> Result<Vec<String>> {
+    let shares = |a: &Recording, b: &Recording, f: fn(&str) -> &str| {
+        let set: BTreeSet<&str> = a.labels.iter().map(|l| f(l)).collect();
+        b.labels.iter().any(|l| set.contains(f(l)))
+    };
+    let Some((first, rest)) = recs.split_first_mut() else {
+        return Ok(Vec::new());
+    };
+    if rest.iter().all(|(_, r)| shares(&first.1, r, |l| l)) {
+        return Ok(Vec::new());
+    }
+    let unique = |r: &Recording| {
+        let set: BTreeSet<&str> = r.labels.iter().map(|l| short_label(l)).collect();
+        set.len() == r.labels.len()
+    };
+    let all = std::iter::once(&*first).chain(rest.iter());
+    let bare_ok = rest.iter().all(|(_, r)| shares(&first.1, r, short_label))
+        && all.clone().all(|(_, r)| unique(r));
+    let names: Vec<&str> = all.map(|(n, _)| n.as_str()).collect();
+    if !bare_ok {
+        bail!(
+            "{}: these recordings share no marker labels, with or without a subject prefix; pool recordings of one subject's marker set",
+            names.join(", ")
+        );
+    }
+    let warning = format!(
+        "{}: their labels differ only in the subject prefix (`{}`); markers are matched without it",
+        names.join(", "),
+        first.1.labels.first().map_or("", |l| l.as_str())
+    );
+    for (_, r) in std::iter::once(first).chain(rest.iter_mut()) {
+        r.labels = r
+            .labels
+            .iter()
+            .map(|l| short_label(l).to_string())
+            .collect();
+    }
+    Ok(vec![warning])
+}
+
+/// The up axis the recordings declare, when they all declare the same; otherwise none (up is
+/// judged from the frames) and a warning naming each declaration.
+fn declared_up(recs: &[(String, Recording)]) -> (Option<SignedAxis>, Option<String>) {
+    let first = recs.first().and_then(|(_, r)| r.declared_up);
+    if recs.iter().all(|(_, r)| r.declared_up == first) {
+        return (first, None);
+    }
+    let each: Vec<String> = recs
+        .iter()
+        .map(|(n, r)| match r.declared_up {
+            Some(a) => format!("{n} {a}"),
+            None => format!("{n} none"),
+        })
+        .collect();
+    let w = format!(
+        "the pooled recordings declare different up axes ({}); each declaration is set aside and up is judged from the frames (give --up to choose it)",
+        each.join(", ")
+    );
+    (None, Some(w))
+}
+
+/// Whether column `c` of `rec` is present in at least `need` frames.
+fn seen(rec: &Recording, c: usize, need: usize) -> bool {
     rec.iter_frames()
         .filter(|f| f[c].is_some())
-        .take(SEEN_FRAMES)
+        .take(need)
         .count()
-        >= SEEN_FRAMES
+        >= need
 }
+
+/// The labels kept, the labels left out with their reasons, and the warnings.
+type StillOnly = (Vec<String>, Vec<(String, String)>, Vec<String>);
 
 /// The labels left after leaving out the markers present only in recordings without motion
 /// (when another recording moves), with the reasons and warnings.
 fn leave_out_still_only(
     recs: &[(String, Recording)],
     labels: Vec<String>,
-) -> (Vec<String>, Vec<(String, String)>, Vec<String>) {
-    let p90: Vec<f32> = recs.iter().map(|(_, r)| motion(r)).collect();
-    let moves = |i: usize| p90[i] >= MIN_MOTION_RANGE;
+    settings: &Settings,
+) -> Result<StillOnly> {
+    let mut p90 = Vec::with_capacity(recs.len());
+    for (name, r) in recs {
+        let p = settings.motion_params(r).with_context(|| name.clone())?;
+        p90.push(motion_p90(r, &p));
+    }
+    let need = settings.min_common as usize;
+    let moves = |i: usize| motion::moves(p90[i]);
     // Labels seen in a moving recording, and the still recordings each other label has data in.
     let mut seen_moving: BTreeSet<&str> = BTreeSet::new();
     let mut still_in: BTreeMap<&str, Vec<&str>> = BTreeMap::new();
     for (i, (name, r)) in recs.iter().enumerate() {
         for (c, l) in r.labels.iter().enumerate() {
-            if moves(i) && seen(r, c) {
+            if moves(i) && seen(r, c, need) {
                 seen_moving.insert(l);
             } else if !moves(i) && r.iter_frames().any(|f| f[c].is_some()) {
                 still_in.entry(l).or_default().push(name);
@@ -198,7 +242,7 @@ fn leave_out_still_only(
         match still_in.get(l.as_str()) {
             Some(files) if judge && !seen_moving.contains(l.as_str()) => {
                 let reason = format!(
-                    "present only in {} (no motion; in no moving recording in {SEEN_FRAMES} frames or more): its distances never change there, so they cannot tell its segment",
+                    "present only in {} (no motion; in no moving recording in {need} frames or more, --min-common): its distances never change there, so they cannot tell its segment",
                     files.join(", ")
                 );
                 dropped.push((l, reason));
@@ -212,7 +256,7 @@ fn leave_out_still_only(
         .filter(|(i, _)| judge && !moves(*i))
         .map(|(i, (name, r))| still_warning(name, p90[i], r, &dropped))
         .collect();
-    (kept, dropped, warnings)
+    Ok((kept, dropped, warnings))
 }
 
 /// The warning for a pooled recording without motion, naming the markers left out with it.
@@ -260,7 +304,7 @@ mod tests {
     fn frames_follow_each_other_with_a_gap_and_markers_match_by_label() {
         let a = rec(&["A", "B"], 2, 100.0);
         let b = rec(&["B", "C"], 1, 100.0);
-        let p = pool(vec![("a".into(), a), ("b".into(), b)]).unwrap();
+        let p = pool(vec![("a".into(), a), ("b".into(), b)], &Settings::default()).unwrap();
         assert_eq!(p.labels, ["A", "B", "C"]);
         assert_eq!(p.frames(), 2 + 1 + 1);
         let x = |v: f32| Some([v, 0.0, 0.0]);
@@ -299,10 +343,13 @@ mod tests {
     fn markers_seen_only_in_a_still_recording_are_left_out_by_name() {
         let walk = walking(&["A", "B", "C"]);
         let stand = moving(&["A", "B", "C", "D"], 100, |i, _| 100.0 * i as f32);
-        let p = pool(vec![
-            ("walk.c3d".into(), walk),
-            ("stand.c3d".into(), stand.clone()),
-        ])
+        let p = pool(
+            vec![
+                ("walk.c3d".into(), walk),
+                ("stand.c3d".into(), stand.clone()),
+            ],
+            &Settings::default(),
+        )
         .unwrap();
         assert_eq!(p.labels, ["A", "B", "C"]);
         assert_eq!(p.frame(101).len(), 3);
@@ -322,10 +369,10 @@ mod tests {
         for f in 3..100 {
             walk_d.samples[f * 4 + 3] = None;
         }
-        let p = pool(vec![
-            ("walk.c3d".into(), walk_d),
-            ("short.c3d".into(), short),
-        ])
+        let p = pool(
+            vec![("walk.c3d".into(), walk_d), ("short.c3d".into(), short)],
+            &Settings::default(),
+        )
         .unwrap();
         assert_eq!(p.labels, ["A", "B", "C"]);
         assert!(p
@@ -333,42 +380,58 @@ mod tests {
             .join("\n")
             .contains("short.c3d: no motion (too few frames"));
         // With nothing that moves, every marker stays (the core refuses the whole).
-        let both = pool(vec![("a".into(), stand.clone()), ("b".into(), stand)]).unwrap();
+        let both = pool(
+            vec![("a".into(), stand.clone()), ("b".into(), stand)],
+            &Settings::default(),
+        )
+        .unwrap();
         assert_eq!(both.labels, ["A", "B", "C", "D"]);
         assert!(both.warnings.is_empty());
     }
 
     #[test]
     fn other_rates_or_axes_are_refused_by_name() {
-        let e = pool(vec![
-            ("walk.c3d".into(), rec(&["A"], 2, 100.0)),
-            ("rom.c3d".into(), rec(&["A"], 2, 120.0)),
-        ])
+        let e = pool(
+            vec![
+                ("walk.c3d".into(), rec(&["A"], 2, 100.0)),
+                ("rom.c3d".into(), rec(&["A"], 2, 120.0)),
+            ],
+            &Settings::default(),
+        )
         .unwrap_err()
         .to_string();
         assert!(e.contains("rom.c3d") && e.contains("120 Hz"), "{e}");
         let mut y = rec(&["A"], 2, 100.0);
         y.convention_up = SignedAxis::Y;
-        let e = pool(vec![
-            ("walk.c3d".into(), rec(&["A"], 2, 100.0)),
-            ("rom.trc".into(), y),
-        ])
+        let e = pool(
+            vec![
+                ("walk.c3d".into(), rec(&["A"], 2, 100.0)),
+                ("rom.trc".into(), y),
+            ],
+            &Settings::default(),
+        )
         .unwrap_err()
         .to_string();
         assert!(e.contains("rom.trc") && e.contains("convention"), "{e}");
         let mut unnamed = rec(&["A"], 2, 100.0);
         unnamed.renamed = vec![(String::new(), "M1".into())];
-        let e = pool(vec![
-            ("walk.c3d".into(), rec(&["A"], 2, 100.0)),
-            ("rom.c3d".into(), unnamed),
-        ])
+        let e = pool(
+            vec![
+                ("walk.c3d".into(), rec(&["A"], 2, 100.0)),
+                ("rom.c3d".into(), unnamed),
+            ],
+            &Settings::default(),
+        )
         .unwrap_err()
         .to_string();
         assert!(e.contains("rom.c3d") && e.contains("`M1`"), "{e}");
-        let e = pool(vec![
-            ("a".into(), rec(&["A"], 2, f32::NAN)),
-            ("b".into(), rec(&["A"], 2, 100.0)),
-        ])
+        let e = pool(
+            vec![
+                ("a".into(), rec(&["A"], 2, f32::NAN)),
+                ("b".into(), rec(&["A"], 2, 100.0)),
+            ],
+            &Settings::default(),
+        )
         .unwrap_err()
         .to_string();
         assert!(e.contains("frame rate"), "{e}");

@@ -2,9 +2,9 @@
 //! rigidity on its segment earns (core [`fbm_nostd::filter`]), zero-phase (forward and
 //! backward, as scipy's `filtfilt` with odd extension) or causal (as a device would).
 
-use crate::formats::recording::Recording;
-use crate::infer::pipeline::HostModel;
 use crate::error::Result;
+use crate::infer::pipeline::HostModel;
+use crate::recording::Recording;
 use biquad::{Biquad, Coefficients, DirectForm2Transposed};
 use fbm_nostd::filter::{cutoffs, lowpass, lowpass_f64, steady_state, Causal, Cutoffs, Rigidity};
 use fbm_nostd::steady::Welford;

@@ -2,10 +2,10 @@
 //! lengths (JSON), the joint trajectories (one virtual marker per joint, for a TRC) and a BVH
 //! whose hierarchy is the inferred tree.
 
+use crate::apply::joints::{self, pose_at, HostSkeleton, JointJson};
 use crate::formats::bvh::{self, Bvh};
-use crate::formats::recording::Recording;
-use crate::infer::joints::{self, pose_at, HostSkeleton, JointJson};
 use crate::infer::pipeline::HostModel;
+use crate::recording::Recording;
 use fbm_nostd::params::SignedAxis;
 use fbm_nostd::skeleton::rigid::{vector, Pose};
 use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
@@ -142,7 +142,11 @@ pub struct Motion {
 }
 
 /// Plays the recording through the fitted skeleton once more.
-pub fn play(model: &HostModel, rec: &Recording, s: &mut HostSkeleton) -> crate::error::Result<Motion> {
+pub fn play(
+    model: &HostModel,
+    rec: &Recording,
+    s: &mut HostSkeleton,
+) -> crate::error::Result<Motion> {
     let g = model.segments.len();
     let mut m = Motion {
         joints: Vec::with_capacity(rec.frames()),

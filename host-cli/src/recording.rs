@@ -2,6 +2,13 @@
 
 use fbm_nostd::params::SignedAxis;
 
+/// A label without its subject prefix (`Derrick:LKNE` → `LKNE`), as the tree and the
+/// pictures show it and pooling matches it; the model file keeps the full label.
+pub fn short_label(l: &str) -> &str {
+    l.rsplit_once(':')
+        .map_or(l, |(_, s)| if s.is_empty() { l } else { s })
+}
+
 /// A motion-capture recording.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Recording {

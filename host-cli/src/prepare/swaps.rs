@@ -13,7 +13,7 @@ pub const MIN_APART_MM: f32 = 50.0;
 /// Each must land this close to the other's last place, as a share of their separation.
 pub const TOLERANCE: f32 = 0.1;
 
-use crate::formats::despike::dist;
+use crate::prepare::despike::dist;
 
 /// Finds swaps in frames fed one at a time.
 #[derive(Clone, Debug, Default)]
@@ -74,7 +74,7 @@ impl SwapFinder {
 }
 
 /// The swaps of a whole recording, as a warning on it.
-pub fn warn_swaps(rec: &mut crate::formats::recording::Recording, name: &str) {
+pub fn warn_swaps(rec: &mut crate::recording::Recording, name: &str) {
     let mut finder = SwapFinder::default();
     for frame in rec.iter_frames() {
         finder.push(frame);

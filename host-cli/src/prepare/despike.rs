@@ -9,7 +9,7 @@
 //! frames (2 × speed × dt) unless the marker nearly stands still, where the floor keeps
 //! camera noise from counting.
 
-use crate::formats::recording::Recording;
+use crate::recording::Recording;
 
 /// Deviations below this are never spikes (mm): far above camera noise (≤ 5 mm).
 pub const FLOOR_MM: f32 = 25.0;

@@ -2,9 +2,9 @@
 //! [`PASSES`] times, the steady pose it needs, and the `joint` entries and warnings of the
 //! model document.
 
-use crate::formats::recording::Recording;
-use crate::infer::pipeline::{HostModel, HOST_CAPACITY};
 use crate::error::Result;
+use crate::infer::pipeline::{HostModel, HOST_CAPACITY};
+use crate::recording::Recording;
 use fbm_nostd::skeleton::{Joint, Method, Skeleton, Unavailable, LITTLE_MOTION, PASSES};
 
 /// The host's skeleton type.
@@ -172,8 +172,8 @@ pub fn model_from_json(
     rec: &Recording,
     name: &str,
 ) -> Result<Box<HostModel>> {
+    use crate::bail;
     use crate::error::Context;
-use crate::bail;
     let m = rec.markers();
     if m > HOST_CAPACITY {
         bail!("{name}: {m} markers, more than the {HOST_CAPACITY} fbm handles");

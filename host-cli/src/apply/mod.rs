@@ -1,0 +1,8 @@
+//! What a model is used for, once inferred (the last step of the data flow in
+//! [`crate::prepare`]): the joint centres of the recording ([`joints`]), the skeleton's
+//! exports (JSON, joint TRC, BVH: [`export`]) and smoothing at each marker's cut-off
+//! ([`smooth`]).
+
+pub mod export;
+pub mod joints;
+pub mod smooth;
