@@ -162,16 +162,8 @@ impl Model {
     /// A model from its `fbm-model/1` JSON text (as `fbm infer -o` writes it).
     #[staticmethod]
     fn from_json(text: &str) -> PyResult<Self> {
-        let doc: ModelJson = serde_json::from_str(text).map_err(|e| {
-            PyValueError::new_err(format!(
-                "not an fbm-model/1 JSON document ({e}); write one with fbm infer -o"
-            ))
-        })?;
-        doc.check().map_err(|e| {
-            PyValueError::new_err(format!(
-                "not a model fbm can use: {e}; write one with fbm infer -o"
-            ))
-        })?;
+        let doc = ModelJson::parse(text, "the model JSON")
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
         Model::new(doc)
     }
 

@@ -3,7 +3,7 @@
 //! enumerated value is parsed by clap, so a bad flag fails before any file is read.
 
 use super::output::progress;
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::{Args, ValueEnum};
 use fbm::infer::method::Method;
 use fbm::infer::settings::{Mode, Settings};
@@ -395,24 +395,7 @@ impl ModelInput {
     )> {
         let rec = self.select.load(&self.file, quiet)?;
         let doc: fbm::infer::document::ModelJson = match &self.model {
-            Some(path) => {
-                let text = std::fs::read_to_string(path)
-                    .with_context(|| format!("{}: cannot read the model", path.display()))?;
-                let doc: fbm::infer::document::ModelJson = serde_json::from_str(&text)
-                    .with_context(|| {
-                        format!(
-                            "{}: not an fbm-model/1 JSON (write one with fbm infer -o)",
-                            path.display()
-                        )
-                    })?;
-                doc.check().map_err(|e| {
-                    anyhow::anyhow!(
-                        "{}: not a model fbm can use: {e} (write one with fbm infer -o)",
-                        path.display()
-                    )
-                })?;
-                doc
-            }
+            Some(path) => fbm::infer::document::ModelJson::read(path)?,
             None => super::infer::infer(&[&self.file], &rec, &Settings::default(), quiet)?.model,
         };
         let name = self

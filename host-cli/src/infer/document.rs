@@ -106,6 +106,45 @@ pub struct SegmentJson {
 }
 
 impl ModelJson {
+    /// Reads the model document at `path`: [`ModelJson::parse`] of its text.
+    pub fn read(path: &std::path::Path) -> crate::error::Result<ModelJson> {
+        use crate::error::Context;
+        let text = std::fs::read_to_string(path)
+            .with_context(|| format!("{}: cannot read the model file", path.display()))?;
+        Self::parse(&text, &path.display().to_string())
+    }
+
+    /// Parses and checks a model document (`name` names it in messages): the one parser of
+    /// model files, for `--model`, `--params-from` and Python's `Model.from_json`. Says
+    /// which of these is wrong: not JSON, not an fbm model, another format version,
+    /// parameters an older fbm wrote, or a model that is not a tree ([`ModelJson::check`]).
+    pub fn parse(text: &str, name: &str) -> crate::error::Result<ModelJson> {
+        use crate::{bail, err};
+        let how = "write one with fbm infer -o";
+        let v: serde_json::Value = serde_json::from_str(text)
+            .map_err(|e| err!(Format, "{name}: not an fbm model file ({e}); {how}"))?;
+        match v.get("format").and_then(|f| f.as_str()) {
+            Some(FORMAT) => {}
+            Some(f) => bail!(Format, "{name}: format `{f}`, this fbm reads {FORMAT}"),
+            None => bail!(
+                Format,
+                "{name}: not an fbm model file (fbm-model/1 JSON with `format` and `params`); {how}"
+            ),
+        }
+        let params = v.get("params").cloned().unwrap_or_default();
+        if Settings::deserialize(params).is_err() {
+            bail!(
+                Format,
+                "{name}: its `params` do not reproduce a model (written by an older fbm?); give the parameters as flags instead"
+            );
+        }
+        let doc: ModelJson = serde_json::from_value(v)
+            .map_err(|e| err!(Format, "{name}: not an fbm-model/1 JSON ({e}); {how}"))?;
+        doc.check()
+            .map_err(|e| err!(Format, "{name}: not a model fbm can use: {e} ({how})"))?;
+        Ok(doc)
+    }
+
     /// Whether the document describes a model at all: segment ids in order, one root, parents
     /// among the segments and no cycle, each segment's markers among `markers` and in one
     /// segment only. Says what is wrong (a model file edited by hand, or not fbm's).

@@ -3,7 +3,6 @@
 //! [`Settings::params`] is the one constructor of the core's [`Params`] from it and the
 //! recording. A model's own JSON therefore reproduces it (`fbm infer --params-from`).
 
-use crate::bail;
 use crate::error::{Context, Result};
 use crate::recording::Recording;
 use fbm_nostd::params::{
@@ -229,33 +228,7 @@ impl Settings {
 
     /// The settings a model file recorded (its `params`), to infer the same model again.
     pub fn from_model_file(path: &Path) -> Result<Self> {
-        #[derive(Deserialize)]
-        struct Doc {
-            format: String,
-            params: serde_json::Value,
-        }
-        let text = std::fs::read_to_string(path)
-            .with_context(|| format!("{}: cannot read the model file", path.display()))?;
-        let doc: Doc = serde_json::from_str(&text).with_context(|| {
-            format!(
-                "{}: not an fbm model file (JSON with `format` and `params`)",
-                path.display()
-            )
-        })?;
-        if doc.format != super::document::FORMAT {
-            bail!(
-                "{}: format `{}`, this fbm reads {}",
-                path.display(),
-                doc.format,
-                super::document::FORMAT
-            );
-        }
-        serde_json::from_value(doc.params).with_context(|| {
-            format!(
-                "{}: its `params` do not reproduce a model (written by an older fbm?); give the parameters as flags instead",
-                path.display()
-            )
-        })
+        Ok(super::document::ModelJson::read(path)?.params)
     }
 }
 
