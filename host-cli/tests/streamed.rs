@@ -1,4 +1,4 @@
-//! `fbm replay` on one C3D file reads it frame by frame (`formats::stream`), never whole; the
+//! `fbm replay` on one C3D file reads it frame by frame (`prepare::stream`), never whole; the
 //! model must be the one the in-memory reading gives (taken when a picture is asked for),
 //! byte for byte, through a selection, spikes and a frame range.
 

@@ -9,11 +9,11 @@ use super::output::{
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use fbm::apply::joints::{self, Nearest};
-use fbm::formats::stream::Streamed;
 use fbm::infer::document::{document, document_fitted};
 use fbm::infer::pipeline;
 use fbm::infer::run::shown;
 use fbm::infer::settings::{Mode, Settings};
+use fbm::prepare::stream::Streamed;
 use fbm::recording::Recording;
 use fbm::report::tree::tree_text;
 use std::path::{Path, PathBuf};

@@ -223,16 +223,9 @@ pub fn parse(b: &[u8], name: &str) -> Result<Recording> {
 /// [`parse`], advancing `bar` over the frames.
 pub fn parse_with(b: &[u8], name: &str, bar: &dyn Progress) -> Result<Recording> {
     let mut layout = layout(b, b.len(), name)?;
-    let (at, fb) = (layout.data_at, layout.frame_bytes);
+    let (at, fb, n) = (layout.data_at, layout.frame_bytes, layout.frames);
     let frame = |f: usize| &b[at + f * fb..at + (f + 1) * fb];
-    let mut tally = MarkTally::default();
-    for f in 0..layout.frames {
-        layout.tally_marks(frame(f), &mut tally);
-    }
-    let honour = tally.informative();
-    if !honour {
-        layout.note_residuals_ignored();
-    }
+    let honour = layout.settle(|each| (0..n).try_for_each(|f| each(frame(f))))?;
     bar.start(layout.frames as u64);
     let mut samples = Vec::with_capacity(layout.frames * layout.channels.len());
     for f in 0..layout.frames {
@@ -241,17 +234,10 @@ pub fn parse_with(b: &[u8], name: &str, bar: &dyn Progress) -> Result<Recording>
         }
         layout.decode(frame(f), honour, &mut samples);
     }
-    let mut rec = Recording {
+    Ok(Recording {
         samples,
         ..layout.header
-    };
-    if let Some(a) = rec.declared_up {
-        let m = rec.markers().max(1);
-        if upaxis::declared_is_flat(rec.convention_up, a, rec.samples.chunks(m)) {
-            rec.set_declared_up_aside();
-        }
-    }
-    Ok(rec)
+    })
 }
 
 /// Samples with real coordinates, valid and marked invalid by their fourth word.
@@ -273,7 +259,7 @@ impl MarkTally {
 
 /// Where a C3D file's frames lie and how to decode them, with everything else the file says
 /// as a [`Recording`] without samples (`header`): what [`parse`] and the streamed reading
-/// (`formats::stream`) share.
+/// (`prepare::stream`) share.
 pub struct Layout {
     /// Labels, rate, units, dropped channels, warnings …; `samples` empty.
     pub header: Recording,
@@ -554,7 +540,49 @@ impl Layout {
 
     /// Counts `frame`'s kept samples with non-zero, finite coordinates into `t`: valid ones
     /// and those marked invalid.
-    pub fn tally_marks(&self, frame: &[u8], t: &mut MarkTally) {
+    /// What the frames tell about the whole file before any is used, read from `frames`
+    /// (which hands each raw frame of the file, in order, to the function it is given; called
+    /// once or twice): whether the file's invalid marks are honoured (its residuals may be
+    /// never filled, [`MarkTally`]), and whether its declared up axis is set aside for laying
+    /// the body flat ([`upaxis`]). The whole and the streamed readers both call it, so they
+    /// read every file alike. Returns whether the marks are honoured.
+    pub fn settle(
+        &mut self,
+        frames: impl Fn(&mut dyn FnMut(&[u8]) -> Result<()>) -> Result<()>,
+    ) -> Result<bool> {
+        let mut tally = MarkTally::default();
+        frames(&mut |b| {
+            self.tally_marks(b, &mut tally);
+            Ok(())
+        })?;
+        let honour = tally.informative();
+        if !honour {
+            self.note_residuals_ignored();
+        }
+        let conv = self.header.convention_up;
+        if let Some(a) = self
+            .header
+            .declared_up
+            .filter(|&a| upaxis::worth_judging(conv, a))
+        {
+            let mut e = upaxis::UpEvidence::new(conv, a, self.frames);
+            let mut all = Vec::new();
+            frames(&mut |b| {
+                all.clear();
+                if e.wants_next() {
+                    self.decode(b, honour, &mut all);
+                }
+                e.push(&all);
+                Ok(())
+            })?;
+            if e.declared_is_flat() {
+                self.header.set_declared_up_aside();
+            }
+        }
+        Ok(honour)
+    }
+
+    fn tally_marks(&self, frame: &[u8], t: &mut MarkTally) {
         for &i in &self.channels {
             let (xyz, invalid) = self.point(frame, i);
             if xyz != [0.0, 0.0, 0.0] && xyz.iter().all(|c| c.is_finite()) {
@@ -565,7 +593,7 @@ impl Layout {
     }
 
     /// Adds the warning that the file's invalid marks were ignored.
-    pub fn note_residuals_ignored(&mut self) {
+    fn note_residuals_ignored(&mut self) {
         self.header.warnings.push(format!(
             "{}: every sample's residual is negative (the standard's mark of an invalid point) while the coordinates vary: the writer did not fill the residual, so it was ignored and only (0, 0, 0) or non-finite coordinates read as missing",
             self.name

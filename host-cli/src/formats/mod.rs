@@ -6,7 +6,6 @@ pub mod bvh;
 pub mod c3d;
 pub mod c3d_write;
 pub mod csv;
-pub mod stream;
 pub mod trc;
 pub mod upaxis;
 

@@ -12,6 +12,7 @@
 
 pub mod despike;
 pub mod pool;
+pub mod stream;
 pub mod swaps;
 
 use crate::bail;

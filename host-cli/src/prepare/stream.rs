@@ -1,11 +1,12 @@
 //! A C3D recording read frame by frame from its file, each time it is walked, never whole:
 //! what `fbm replay` uses on one C3D file, so that the host holds the core's budget and one
 //! frame, not the recording (`docs/scale.md`). The frames are those [`super::Input`] gives
-//! in memory (the same selection, the same spikes read as missing), in the same order.
+//! in memory (the same selection, the same spikes read as missing), in the same order,
+//! decoded by the same [`Layout`], whose `settle` judges the file's marks and declared up on
+//! the same raw frames as the whole reader.
 
 use crate::error::{Context, Result};
-use crate::formats::c3d::{self, Layout, MarkTally};
-use crate::formats::upaxis;
+use crate::formats::c3d::{self, Layout};
 use crate::prepare::despike::{spike_warning, Despiker};
 use crate::prepare::swaps::SwapFinder;
 use crate::prepare::Input;
@@ -51,34 +52,8 @@ impl Streamed {
         f.seek(SeekFrom::Start(0)).with_context(cannot)?;
         f.read_exact(&mut prefix).with_context(cannot)?;
         let mut layout = c3d::layout(&prefix, len, &name)?;
-        let mut tally = MarkTally::default();
-        each_frame(path, &layout, 0, layout.frames, |b| {
-            layout.tally_marks(b, &mut tally);
-            Ok(())
-        })?;
-        let honour = tally.informative();
-        if !honour {
-            layout.note_residuals_ignored();
-        }
-        let declared = layout.header.declared_up;
-        let conv = layout.header.convention_up;
-        if let Some(a) = declared.filter(|&a| upaxis::worth_judging(conv, a)) {
-            // The same raw frames the whole reader judges (`c3d::parse_with`); one more pass
-            // over the file, only for a declaration that could be contradicted.
-            let mut e = upaxis::UpEvidence::new(conv, a, layout.frames);
-            let mut all = Vec::new();
-            each_frame(path, &layout, 0, layout.frames, |b| {
-                all.clear();
-                if e.wants_next() {
-                    layout.decode(b, honour, &mut all);
-                }
-                e.push(&all);
-                Ok(())
-            })?;
-            if e.declared_is_flat() {
-                layout.header.set_declared_up_aside();
-            }
-        }
+        let (at, fb, n) = (layout.data_at, layout.frame_bytes, layout.frames);
+        let honour = layout.settle(|each| each_frame(path, at, fb, 0, n, each))?;
         input.refuse_damage(&layout.header.warnings)?;
         let plan = layout
             .header
@@ -115,7 +90,8 @@ impl Streamed {
             }
             f(fr)
         };
-        each_frame(&self.path, layout, plan.first, plan.end, |b| {
+        let (at, fb) = (layout.data_at, layout.frame_bytes);
+        each_frame(&self.path, at, fb, plan.first, plan.end, &mut |b| {
             all.clear();
             layout.decode(b, self.honour, &mut all);
             frame.clear();
@@ -139,20 +115,22 @@ impl Streamed {
     }
 }
 
-/// Reads frames `first..end` of the C3D file at `path` one at a time into a reused buffer.
+/// Reads frames `first..end` (of `frame_bytes` each, the first at byte `data_at`) of the C3D
+/// file at `path` one at a time into a reused buffer.
 fn each_frame(
     path: &Path,
-    layout: &Layout,
+    data_at: usize,
+    frame_bytes: usize,
     first: usize,
     end: usize,
-    mut f: impl FnMut(&[u8]) -> Result<()>,
+    f: &mut dyn FnMut(&[u8]) -> Result<()>,
 ) -> Result<()> {
     let cannot = || format!("{}: cannot read the file", path.display());
     let mut file = File::open(path).with_context(cannot)?;
-    let at = layout.data_at + first * layout.frame_bytes;
+    let at = data_at + first * frame_bytes;
     file.seek(SeekFrom::Start(at as u64)).with_context(cannot)?;
     let mut r = BufReader::with_capacity(1 << 20, file);
-    let mut buf = vec![0u8; layout.frame_bytes];
+    let mut buf = vec![0u8; frame_bytes];
     for _ in first..end {
         r.read_exact(&mut buf).with_context(cannot)?;
         f(&buf)?;
