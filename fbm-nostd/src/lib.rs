@@ -15,6 +15,10 @@
     deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
 )]
 
+// clap's derived code names `std`; the feature is for hosts only.
+#[cfg(feature = "clap")]
+extern crate std;
+
 pub mod cluster;
 pub mod eigen;
 pub mod engine;

@@ -6,10 +6,13 @@ use crate::error::{Error, Invalid};
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
+#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 pub enum Domain {
     /// The ranges themselves, as the paper does.
+    #[cfg_attr(feature = "clap", value(help = "The ranges themselves (the paper)."))]
     Linear,
     /// Natural logarithms of the ranges (DESIGN §12 default).
+    #[cfg_attr(feature = "clap", value(help = "Their logarithms."))]
     Log,
 }
 
@@ -17,11 +20,17 @@ pub enum Domain {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
+#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 pub enum CoherenceRule {
     /// Eq. 9 on the R^C mixture alone, as the paper.
+    #[cfg_attr(feature = "clap", value(help = "Eq. 9 alone (the paper)."))]
     Eq9,
     /// Eq. 9, raised to cover the R^C of the pairs that R^E calls same-segment (their
     /// log-mean + 3 SD), so gradient noise does not split rigid segments (DESIGN §12 note).
+    #[cfg_attr(
+        feature = "clap",
+        value(help = "Raised to cover the R^C of pairs R^E calls same-segment.")
+    )]
     Calibrated,
 }
 
@@ -29,11 +38,17 @@ pub enum CoherenceRule {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
+#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 pub enum Crossing {
     /// w1·N1 = w2·N2, the paper's classification boundary (eq. 8).
+    #[cfg_attr(
+        feature = "clap",
+        value(help = "Of the weighted components (the paper's eq. 8 boundary).")
+    )]
     Weighted,
     /// N1 = N2: the same boundary without the class sizes, which depend on how many markers
     /// each segment carries rather than on how rigid it is.
+    #[cfg_attr(feature = "clap", value(help = "Of equal-weight components."))]
     Balanced,
 }
 
@@ -41,11 +56,20 @@ pub enum Crossing {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
+#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 pub enum Segmentation {
     /// The paper's incremental clustering: a marker joins the first seed (TDCB order) whose
     /// R^E and R^C to it are within T_R and T_C ([`crate::cluster`]).
+    #[cfg_attr(
+        feature = "clap",
+        value(help = "The paper's threshold clustering from seeds in TDCB order.")
+    )]
     Threshold,
     /// Local-scale spectral clustering of R^E with a gap split ([`crate::spectral`]).
+    #[cfg_attr(
+        feature = "clap",
+        value(help = "Local-scale spectral clustering of R^E with a gap split.")
+    )]
     Spectral,
 }
 
@@ -53,12 +77,21 @@ pub enum Segmentation {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
+#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 pub enum Statistic {
     /// The percentile range (paper eq. 2), as the streaming core computes it.
+    #[cfg_attr(
+        feature = "clap",
+        value(help = "The percentile range of the distance (paper eq. 2).")
+    )]
     Range,
     /// 4 × the standard deviation of the distance (Kirk et al. 2005; the factor puts it on
     /// the scale of a range for the motion check; the clustering is scale-free). Computed by
     /// the host's exact mode only: the streaming core refuses it.
+    #[cfg_attr(
+        feature = "clap",
+        value(help = "4 × the SD of the distance (exact mode only).")
+    )]
     Sd,
 }
 
@@ -66,10 +99,18 @@ pub enum Statistic {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
+#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 pub enum Tree {
     /// The paper's bottom-up voting of each segment's markers ([`crate::parents`]).
+    #[cfg_attr(feature = "clap", value(help = "The paper's bottom-up parent voting."))]
     Voting,
     /// A minimum spanning tree over the closest cross-segment ranges ([`crate::spanning`]).
+    #[cfg_attr(
+        feature = "clap",
+        value(
+            help = "A minimum spanning tree over the closest cross-segment ranges, from the top."
+        )
+    )]
     Spanning,
 }
 

@@ -7,9 +7,10 @@
 
 mod held;
 pub mod p2;
+mod rank;
 mod tails;
 
-pub use p2::percentile_type7;
+pub use rank::percentile_type7;
 pub use tails::{QuantileConfig, Tails, SPAN};
 
 use crate::params::Params;

@@ -41,7 +41,7 @@
 //! stepped on every sample) is kept as the benchmark baseline.
 
 use super::held::{self, f32_at, set_f32};
-use super::p2::{nearest, percentile_type7, ONE};
+use super::rank::{nearest, percentile_type7, step_height, ONE};
 use crate::params::Levels;
 
 /// Samples held in each tail during the first two phases.
@@ -673,7 +673,7 @@ impl<const K: usize> Side<K> {
         if nn <= n || n <= np {
             return hi;
         }
-        super::p2::step_height([np, n, nn], [hp, hi, hn], d)
+        step_height([np, n, nn], [hp, hi, hn], d)
     }
 
     /// Height of the level-p knot's (the second's) curve at its exact desired position.

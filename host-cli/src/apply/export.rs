@@ -305,9 +305,7 @@ pub fn bvh(
                 None => global[s],
                 Some(p) => global[p as usize].transpose() * global[s],
             };
-            let m = c * local * c.transpose();
-            let rows = [0, 1, 2].map(|i| [0, 1, 2].map(|j| m[(i, j)]));
-            row.extend(bvh::to_zxy(&rows));
+            row.extend(bvh::to_zxy(&(c * local * c.transpose())));
         }
         b.frames.push(row);
     }

@@ -4,7 +4,7 @@
 
 use super::output::progress;
 use anyhow::Result;
-use clap::{Args, ValueEnum};
+use clap::Args;
 use fbm::infer::method::Method;
 use fbm::infer::settings::{Mode, Settings};
 use fbm::prepare::Input;
@@ -13,114 +13,6 @@ use fbm_nostd::params::{
     CoherenceRule, Crossing, Domain, Params, Segmentation, Statistic, Tree, Up,
 };
 use std::path::{Path, PathBuf};
-
-/// `--gmm-domain`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub(crate) enum DomainArg {
-    /// The ranges themselves (the paper).
-    Linear,
-    /// Their logarithms.
-    Log,
-}
-
-/// `--crossing`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub(crate) enum CrossingArg {
-    /// Of the weighted components (the paper's eq. 8 boundary).
-    Weighted,
-    /// Of equal-weight components.
-    Balanced,
-}
-
-/// `--coherence-rule`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub(crate) enum CoherenceArg {
-    /// Eq. 9 alone (the paper).
-    Eq9,
-    /// Raised to cover the R^C of pairs R^E calls same-segment.
-    Calibrated,
-}
-
-/// `--segmentation`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub(crate) enum SegmentationArg {
-    /// The paper's threshold clustering from seeds in TDCB order.
-    Threshold,
-    /// Local-scale spectral clustering of R^E with a gap split.
-    Spectral,
-}
-
-/// `--statistic`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub(crate) enum StatisticArg {
-    /// The percentile range of the distance (paper eq. 2).
-    Range,
-    /// 4 × the SD of the distance (exact mode only).
-    Sd,
-}
-
-impl StatisticArg {
-    const fn of(s: Statistic) -> Self {
-        match s {
-            Statistic::Range => Self::Range,
-            Statistic::Sd => Self::Sd,
-        }
-    }
-}
-
-/// `--tree`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub(crate) enum TreeArg {
-    /// The paper's bottom-up parent voting.
-    Voting,
-    /// A minimum spanning tree over the closest cross-segment ranges, from the top.
-    Spanning,
-}
-
-impl SegmentationArg {
-    const fn of(s: Segmentation) -> Self {
-        match s {
-            Segmentation::Threshold => Self::Threshold,
-            Segmentation::Spectral => Self::Spectral,
-        }
-    }
-}
-
-impl TreeArg {
-    const fn of(t: Tree) -> Self {
-        match t {
-            Tree::Voting => Self::Voting,
-            Tree::Spanning => Self::Spanning,
-        }
-    }
-}
-
-impl DomainArg {
-    const fn of(d: Domain) -> Self {
-        match d {
-            Domain::Linear => Self::Linear,
-            Domain::Log => Self::Log,
-        }
-    }
-}
-
-impl CrossingArg {
-    const fn of(c: Crossing) -> Self {
-        match c {
-            Crossing::Weighted => Self::Weighted,
-            Crossing::Balanced => Self::Balanced,
-        }
-    }
-}
-
-impl CoherenceArg {
-    const fn of(c: CoherenceRule) -> Self {
-        match c {
-            CoherenceRule::Eq9 => Self::Eq9,
-            CoherenceRule::Calibrated => Self::Calibrated,
-        }
-    }
-}
 
 const D: Params = Params::DEFAULT;
 
@@ -147,17 +39,17 @@ pub(crate) struct ParamArgs {
     #[arg(long, help_heading = "Thresholds")]
     pub(crate) t_c: Option<f32>,
     /// Domain of the GMM fit.
-    #[arg(long, value_enum, default_value_t = DomainArg::of(D.domain), help_heading = "Thresholds")]
-    pub(crate) gmm_domain: DomainArg,
+    #[arg(long, value_enum, default_value_t = D.domain, help_heading = "Thresholds")]
+    pub(crate) gmm_domain: Domain,
     /// o(g1, g2) of eq. 9: crossing of the weighted components (paper) or of equal-weight ones.
-    #[arg(long, value_enum, default_value_t = CrossingArg::of(D.crossing), help_heading = "Thresholds")]
-    pub(crate) crossing: CrossingArg,
+    #[arg(long, value_enum, default_value_t = D.crossing, help_heading = "Thresholds")]
+    pub(crate) crossing: Crossing,
     /// Do not move the boundary into a clear empty gap above the first class.
     #[arg(long, help_heading = "Thresholds")]
     pub(crate) no_natural_break: bool,
     /// T_C by eq. 9 alone (paper) or raised to cover the R^C of pairs R^E calls same-segment.
-    #[arg(long, value_enum, default_value_t = CoherenceArg::of(D.coherence_rule), help_heading = "Thresholds")]
-    pub(crate) coherence_rule: CoherenceArg,
+    #[arg(long, value_enum, default_value_t = D.coherence_rule, help_heading = "Thresholds")]
+    pub(crate) coherence_rule: CoherenceRule,
     /// The paper's method as written: linear GMM, weighted crossing, no gap, T_C by eq. 9,
     /// threshold clustering, parent voting.
     #[arg(long, help_heading = "Thresholds")]
@@ -167,11 +59,11 @@ pub(crate) struct ParamArgs {
     #[arg(long, value_enum, help_heading = "Segments", conflicts_with_all = ["paper", "segmentation", "tree", "statistic", "scale_neighbour", "split_ratio", "split_floor"])]
     pub(crate) method: Option<Method>,
     /// Which statistic of each pair's distance stands for R^E.
-    #[arg(long, value_enum, default_value_t = StatisticArg::of(D.statistic), help_heading = "Segments")]
-    pub(crate) statistic: StatisticArg,
+    #[arg(long, value_enum, default_value_t = D.statistic, help_heading = "Segments")]
+    pub(crate) statistic: Statistic,
     /// How markers are grouped into segments.
-    #[arg(long, value_enum, default_value_t = SegmentationArg::of(D.segmentation), help_heading = "Segments")]
-    pub(crate) segmentation: SegmentationArg,
+    #[arg(long, value_enum, default_value_t = D.segmentation, help_heading = "Segments")]
+    pub(crate) segmentation: Segmentation,
     /// Spectral: which nearest range sets a marker's local scale (1–8).
     #[arg(long, default_value_t = D.scale_neighbour, help_heading = "Segments")]
     pub(crate) scale_neighbour: u8,
@@ -184,8 +76,8 @@ pub(crate) struct ParamArgs {
     #[arg(long, default_value_t = D.split_floor, help_heading = "Segments")]
     pub(crate) split_floor: f32,
     /// How segments get their parents.
-    #[arg(long, value_enum, default_value_t = TreeArg::of(D.tree), help_heading = "Tree")]
-    pub(crate) tree: TreeArg,
+    #[arg(long, value_enum, default_value_t = D.tree, help_heading = "Tree")]
+    pub(crate) tree: Tree,
     /// Voting: parent candidates proposed per marker.
     #[arg(long, default_value_t = D.candidates, help_heading = "Tree")]
     pub(crate) candidates: u8,
@@ -227,19 +119,10 @@ impl ParamArgs {
             s_r: self.s_r,
             s_g: self.s_g,
             candidates: self.candidates,
-            gmm_domain: match self.gmm_domain {
-                DomainArg::Linear => Domain::Linear,
-                DomainArg::Log => Domain::Log,
-            },
-            crossing: match self.crossing {
-                CrossingArg::Weighted => Crossing::Weighted,
-                CrossingArg::Balanced => Crossing::Balanced,
-            },
+            gmm_domain: self.gmm_domain,
+            crossing: self.crossing,
             natural_break: !self.no_natural_break,
-            coherence_rule: match self.coherence_rule {
-                CoherenceArg::Eq9 => CoherenceRule::Eq9,
-                CoherenceArg::Calibrated => CoherenceRule::Calibrated,
-            },
+            coherence_rule: self.coherence_rule,
             em_iterations: self.em_iterations,
             em_tolerance: self.em_tolerance,
             stride: self.stride,
@@ -248,21 +131,12 @@ impl ParamArgs {
             min_visibility: self.min_visibility,
             t_r: self.t_r,
             t_c: self.t_c,
-            segmentation: match self.segmentation {
-                SegmentationArg::Threshold => Segmentation::Threshold,
-                SegmentationArg::Spectral => Segmentation::Spectral,
-            },
-            tree: match self.tree {
-                TreeArg::Voting => Tree::Voting,
-                TreeArg::Spanning => Tree::Spanning,
-            },
+            segmentation: self.segmentation,
+            tree: self.tree,
             scale_neighbour: self.scale_neighbour,
             split_ratio: self.split_ratio,
             split_floor: self.split_floor,
-            statistic: match self.statistic {
-                StatisticArg::Range => Statistic::Range,
-                StatisticArg::Sd => Statistic::Sd,
-            },
+            statistic: self.statistic,
             // Not flags: the documented defaults.
             levels_e: d.levels_e,
             levels_c: d.levels_c,

@@ -6,6 +6,7 @@
 
 use crate::bail;
 use crate::error::{Context, Result};
+use nalgebra::{Matrix3, Vector3};
 use std::fmt::Write as _;
 
 /// A BVH skeleton and its motion.
@@ -25,42 +26,28 @@ pub struct Bvh {
     pub frames: Vec<Vec<f64>>,
 }
 
-/// A 3 × 3 rotation, row-major.
-pub type Mat = [[f64; 3]; 3];
-
-fn mul(a: &Mat, b: &Mat) -> Mat {
-    let mut c = [[0.0; 3]; 3];
-    for (i, row) in c.iter_mut().enumerate() {
-        for (j, x) in row.iter_mut().enumerate() {
-            *x = (0..3).map(|k| a[i][k] * b[k][j]).sum();
-        }
-    }
-    c
-}
-
-fn apply(a: &Mat, v: [f64; 3]) -> [f64; 3] {
-    [0, 1, 2].map(|i| (0..3).map(|k| a[i][k] * v[k]).sum())
-}
+/// A 3 × 3 rotation (nalgebra's, as the exports use).
+pub type Mat = Matrix3<f64>;
 
 /// R = R_z(z) R_x(x) R_y(y), angles in degrees.
 pub fn from_zxy(z: f64, x: f64, y: f64) -> Mat {
     let (sz, cz) = z.to_radians().sin_cos();
     let (sx, cx) = x.to_radians().sin_cos();
     let (sy, cy) = y.to_radians().sin_cos();
-    let rz = [[cz, -sz, 0.0], [sz, cz, 0.0], [0.0, 0.0, 1.0]];
-    let rx = [[1.0, 0.0, 0.0], [0.0, cx, -sx], [0.0, sx, cx]];
-    let ry = [[cy, 0.0, sy], [0.0, 1.0, 0.0], [-sy, 0.0, cy]];
-    mul(&mul(&rz, &rx), &ry)
+    let rz = Mat::new(cz, -sz, 0.0, sz, cz, 0.0, 0.0, 0.0, 1.0);
+    let rx = Mat::new(1.0, 0.0, 0.0, 0.0, cx, -sx, 0.0, sx, cx);
+    let ry = Mat::new(cy, 0.0, sy, 0.0, 1.0, 0.0, -sy, 0.0, cy);
+    rz * rx * ry
 }
 
 /// The Z, X, Y angles (degrees) of `r` = R_z R_x R_y (x in [−90°, 90°]; at ±90° z takes all
 /// of the turn about the vertical and y is 0).
 pub fn to_zxy(r: &Mat) -> [f64; 3] {
-    let x = r[2][1].clamp(-1.0, 1.0).asin();
+    let x = r[(2, 1)].clamp(-1.0, 1.0).asin();
     let (z, y) = if x.cos() > 1e-9 {
-        ((-r[0][1]).atan2(r[1][1]), (-r[2][0]).atan2(r[2][2]))
+        ((-r[(0, 1)]).atan2(r[(1, 1)]), (-r[(2, 0)]).atan2(r[(2, 2)]))
     } else {
-        (r[1][0].atan2(r[0][0]), 0.0)
+        (r[(1, 0)].atan2(r[(0, 0)]), 0.0)
     };
     [z.to_degrees(), x.to_degrees(), y.to_degrees()]
 }
@@ -77,8 +64,8 @@ impl Bvh {
                 None => (local, [row[0], row[1], row[2]]),
                 Some(p) => {
                     let (pr, pp) = global[p];
-                    let o = apply(&pr, self.offsets[j]);
-                    (mul(&pr, &local), [pp[0] + o[0], pp[1] + o[1], pp[2] + o[2]])
+                    let o = pr * Vector3::from(self.offsets[j]);
+                    (pr * local, [pp[0] + o[0], pp[1] + o[1], pp[2] + o[2]])
                 }
             };
             global.push(g);
@@ -218,7 +205,7 @@ mod tests {
             let r2 = from_zxy(back[0], back[1], back[2]);
             for i in 0..3 {
                 for j in 0..3 {
-                    assert!((r[i][j] - r2[i][j]).abs() < 1e-12);
+                    assert!((r[(i, j)] - r2[(i, j)]).abs() < 1e-12);
                 }
             }
             assert!((back[0] - z).abs() < 1e-9 && (back[1] - x).abs() < 1e-9);

@@ -10,6 +10,8 @@ use crate::infer::settings::Settings;
 use crate::recording::Recording;
 use crate::study::eval::{score, Score};
 use crate::study::synth::{generate, RigKind, Skin, SynthOptions, Truth};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
 use std::fmt::Write;
 
 /// One kind of damage and its strength.
@@ -86,16 +88,13 @@ impl Damage {
     }
 }
 
-/// A deterministic sequence in [0, 1) (the study must not change between runs).
-struct Lcg(u64);
+/// A seeded sequence in [0, 1), the generator's own (`ChaCha8Rng`, as `synth` draws its
+/// rigs): the study does not change between runs.
+struct Draws(ChaCha8Rng);
 
-impl Lcg {
+impl Draws {
     fn next(&mut self) -> f32 {
-        self.0 = self
-            .0
-            .wrapping_mul(6_364_136_223_846_793_005)
-            .wrapping_add(1_442_695_040_888_963_407);
-        (self.0 >> 40) as f32 / (1u64 << 24) as f32
+        self.0.random::<f32>()
     }
 }
 
@@ -116,7 +115,7 @@ pub fn damaged(d: Damage, seed: u64) -> (Recording, Truth) {
         _ => {}
     }
     let (mut rec, truth) = generate(&o);
-    let mut rng = Lcg(seed ^ 0x5eed);
+    let mut rng = Draws(ChaCha8Rng::seed_from_u64(seed ^ 0x5eed));
     match d {
         Damage::Phantoms(k) => add_phantoms(&mut rec, k, &mut rng),
         Damage::Reflection => add_reflection(&mut rec, &mut rng),
@@ -145,7 +144,7 @@ fn append(
     rec.labels.extend_from_slice(labels);
 }
 
-fn add_phantoms(rec: &mut Recording, k: usize, rng: &mut Lcg) {
+fn add_phantoms(rec: &mut Recording, k: usize, rng: &mut Draws) {
     let frames = rec.frames();
     let runs: Vec<(usize, usize, [f32; 3])> = (0..k)
         .map(|_| {
@@ -169,7 +168,7 @@ fn add_phantoms(rec: &mut Recording, k: usize, rng: &mut Lcg) {
     });
 }
 
-fn add_reflection(rec: &mut Recording, rng: &mut Lcg) {
+fn add_reflection(rec: &mut Recording, rng: &mut Draws) {
     let at = [800.0, 300.0, 2.0];
     let labels = ["FLOOR".to_string()];
     let noise: Vec<f32> = (0..rec.frames()).map(|_| rng.next()).collect();
@@ -187,7 +186,7 @@ fn swap_labels(rec: &mut Recording, a: &str, b: &str) {
     }
 }
 
-fn add_box(rec: &mut Recording, moving: bool, rng: &mut Lcg) {
+fn add_box(rec: &mut Recording, moving: bool, rng: &mut Draws) {
     let corners = [
         [0.0, 0.0, 0.0],
         [300.0, 0.0, 0.0],
@@ -209,7 +208,7 @@ fn add_box(rec: &mut Recording, moving: bool, rng: &mut Lcg) {
     });
 }
 
-fn add_spikes(rec: &mut Recording, share: f64, rng: &mut Lcg) {
+fn add_spikes(rec: &mut Recording, share: f64, rng: &mut Draws) {
     for s in rec.samples.iter_mut().flatten() {
         if (rng.next() as f64) < share {
             let (r, a, b) = (
