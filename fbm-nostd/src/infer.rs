@@ -13,7 +13,11 @@ use crate::steady::MarkerSummary;
 use crate::threshold::{self, Relationship};
 use crate::{pairs, spanning, spectral, tdcb};
 
-/// Below this 90th percentile of R^E (mm) a recording counts as motionless.
+/// Below this 90th percentile of R^E (mm) a recording counts as motionless. Measured on every
+/// recording of the shared data (`docs/design-changes.md`): static trials and still poses
+/// reach 0.8–5.9 mm (cadop-pyCGM's static trial 5.9, C3D.ORG sample 26's standing trials 2.6
+/// and 3.8), the least moving recording with motion 41.5 mm (a face, C3D.ORG sample 29), the
+/// next 95 mm; 20 mm is over three times the stillest static trial and half the face.
 pub const MIN_MOTION_RANGE: f32 = 20.0;
 
 /// The 90th percentile of the finite ranges `vals` (sorted in place; NaN when none), the

@@ -19,7 +19,11 @@ use crate::error::Error;
 use crate::params::{Params, SignedAxis, Up};
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 
-/// |PC1·up| below which the body counts as horizontal.
+/// |PC1·up| below which the body counts as horizontal (PC1 within 17.5° of the floor).
+/// Measured on every recording of the shared data: upright subjects reach down to 0.32 (a
+/// golf swing, C3D.ORG sample 13) and 0.47 (markers_analogs); lying or crawling subjects and
+/// props reach 0.19 at most (MotionMonitor's sample 24; the prone trials of
+/// aclouthier-auto-marker-label 0.004 and 0.008).
 pub const HORIZONTAL: f32 = 0.3;
 
 /// The main axis and how its direction was chosen.

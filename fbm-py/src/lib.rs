@@ -329,6 +329,29 @@ fn infer(
     Model::new(got.model)
 }
 
+/// Replays `points` (or a `Recording`) through the streaming engine frame by frame, as a
+/// device does: the model a device must equal, byte for byte the one `fbm replay -o` writes
+/// (always the streaming mode). Arguments and keywords are `infer`'s. Runs with the GIL
+/// released.
+#[pyfunction]
+#[pyo3(signature = (points, labels = None, rate = None, *, convention_up = "+z", name = "recording", **params))]
+fn replay(
+    py: Python<'_>,
+    points: &Bound<'_, PyAny>,
+    labels: Option<Vec<String>>,
+    rate: Option<f32>,
+    convention_up: &str,
+    name: &str,
+    params: Option<&Bound<'_, PyDict>>,
+) -> PyResult<Model> {
+    let (rec, name) = host_recording(py, points, labels, rate, convention_up, name)?;
+    let settings = params::settings(params)?;
+    let got = py
+        .detach(|| run::replay(&[&name], &rec, &settings))
+        .map_err(fbm_error)?;
+    Model::new(got.model)
+}
+
 /// The host recording of `infer`'s first arguments (a Recording, or points, labels and
 /// rate), and its name.
 fn host_recording(
@@ -491,6 +514,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(read, m)?)?;
     m.add_function(wrap_pyfunction!(infer, m)?)?;
     m.add_function(wrap_pyfunction!(infer_file, m)?)?;
+    m.add_function(wrap_pyfunction!(replay, m)?)?;
     m.add_function(wrap_pyfunction!(skeleton, m)?)?;
     m.add_function(wrap_pyfunction!(smooth, m)?)?;
     m.add_function(wrap_pyfunction!(default_params, m)?)?;

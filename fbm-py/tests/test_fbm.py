@@ -267,3 +267,11 @@ def test_a_model_that_is_no_tree_is_refused():
     for bad, words in [(bad_id, "has id 7"), (cycle, "no parent|cycle"), (twice, "is in segments")]:
         with pytest.raises(ValueError, match=words):
             fbm.Model.from_json(json.dumps(bad))
+
+
+@pytest.mark.parametrize("name", ["human.trc", "quadruped.c3d"])
+def test_replay_equals_the_cli_replay_and_the_streaming_golden(name):
+    path = FIXTURES / name
+    model = fbm.replay(fbm.read(path))
+    assert model.to_json() == cli("replay", str(path), "-o", "-")
+    assert model.to_json() == (FIXTURES / f"{name}.streaming.json").read_text()

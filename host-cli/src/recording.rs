@@ -36,7 +36,7 @@ pub struct Recording {
     /// The up axis the file itself states (C3D `POINT:Y_SCREEN`, the axis drawn upward on
     /// screen), which `--up auto` takes as given.
     pub declared_up: Option<SignedAxis>,
-    /// An up axis the file stated but its frames contradict ([`super::upaxis`]): not taken,
+    /// An up axis the file stated but its frames contradict ([`crate::formats::upaxis`]): not taken,
     /// named in the model's `up_source`.
     pub declared_up_set_aside: Option<SignedAxis>,
 }

@@ -22,6 +22,7 @@ from ._core import (
     infer,
     infer_file,
     read,
+    replay,
     skeleton,
     smooth,
 )
@@ -35,6 +36,7 @@ __all__ = [
     "infer",
     "infer_file",
     "read",
+    "replay",
     "skeleton",
     "smooth",
 ]

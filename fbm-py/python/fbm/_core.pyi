@@ -111,6 +111,18 @@ def infer(
     """Infers the model of ``points`` (frames × markers × 3, NaN = missing) or of a Recording.
     The GIL is released while it runs."""
 
+def replay(
+    points: Union[_Points, Recording],
+    labels: Optional[Sequence[str]] = None,
+    rate: Optional[float] = None,
+    *,
+    convention_up: str = "+z",
+    name: str = "recording",
+    **params: Any,
+) -> Model:
+    """Replays ``points`` or a Recording through the streaming engine frame by frame, as a
+    device does: byte for byte the model ``fbm replay -o`` writes. The GIL is released."""
+
 def infer_file(path: _Path, *more: _Path, **params: Any) -> Model:
     """Infers the model of a recording file; several files of one subject are pooled. The
     result is byte for byte ``fbm infer PATH... -o``."""

@@ -8,11 +8,8 @@ use super::output::{
 };
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use fbm::apply::joints::{self, Nearest};
-use fbm::infer::document::{document, document_fitted};
-use fbm::infer::pipeline;
-use fbm::infer::run::shown;
-use fbm::infer::settings::{Mode, Settings};
+use fbm::infer::run;
+use fbm::infer::settings::Settings;
 use fbm::prepare::stream::Streamed;
 use fbm::recording::Recording;
 use fbm::report::tree::tree_text;
@@ -87,12 +84,13 @@ impl InferArgs {
         // One C3D file without a picture is read frame by frame, never whole.
         if let ([file], None) = (&self.files[..], &self.picture) {
             if let Some(mut s) = Streamed::open(file, &self.select.input())? {
-                let got = replay_streamed(file, &mut s, &settings, quiet)?;
+                let got =
+                    run::replay_streamed(file, &mut s, &settings, |what| progress(quiet, what))?;
                 return self.write(&got, &s.header);
             }
         }
         let rec = self.select.load_all(&self.files, &settings, quiet)?;
-        let got = replay(&self.files, &rec, &settings)?;
+        let got = run::replay(&self.files, &rec, &settings)?;
         self.write(&got, &rec)
     }
 
@@ -134,7 +132,7 @@ impl CheckArgs {
         let rec = self.select.load(&self.file, quiet)?;
         let files = [&self.file];
         let model = if self.replay {
-            replay(&files, &rec, &settings)?.model
+            run::replay(&files, &rec, &settings)?.model
         } else {
             infer(&files, &rec, &settings, quiet)?.model
         };
@@ -196,71 +194,4 @@ pub(crate) fn infer<P: AsRef<Path>>(
         settings,
         &progress(quiet, "ranges"),
     )?)
-}
-
-/// Replays the recording through the engine, as a device: the model a device must equal.
-/// [`replay`] of a recording streamed from its file: the engine pass, the steady pose, then
-/// the joint passes, each reading the file again; the same document, byte for byte.
-fn replay_streamed(
-    file: &Path,
-    s: &mut Streamed,
-    settings: &Settings,
-    quiet: bool,
-) -> Result<Inferred> {
-    let p = settings.params(&s.header)?;
-    let bar = super::output::progress(quiet, "replaying");
-    bar.set_length(s.frames() as u64);
-    let out = pipeline::replay_with(s.header.markers(), &p, |f| {
-        s.walk(|frame| {
-            bar.inc(1);
-            f(frame)
-        })
-    })
-    .with_context(|| format!("{}: inference failed", file.display()))?;
-    bar.finish_and_clear();
-    // The steady pose and the joint passes: more readings of the file.
-    let bar = super::output::progress(quiet, "joint centres");
-    bar.set_length((1 + fbm_nostd::skeleton::PASSES) as u64 * s.frames() as u64);
-    let mut nearest = Nearest::new(out.model.steady_frame as usize, s.header.markers());
-    s.walk(|frame| {
-        bar.inc(1);
-        nearest.push(frame);
-        Ok(())
-    })?;
-    let fitted = joints::fit_with(&out.model, &nearest.pose(), joints::MODEL_METHOD, |f| {
-        s.walk(|frame| {
-            bar.inc(1);
-            f(frame)
-        })
-    });
-    bar.finish_and_clear();
-    let name = file
-        .file_name()
-        .and_then(|n| n.to_str())
-        .unwrap_or("recording");
-    Ok(Inferred {
-        model: document_fitted(
-            &out.model,
-            &s.header,
-            name,
-            &p,
-            Mode::Streaming,
-            Some(fitted),
-        ),
-        ranges: out.ranges,
-    })
-}
-
-pub(crate) fn replay<P: AsRef<Path>>(
-    files: &[P],
-    rec: &Recording,
-    settings: &Settings,
-) -> Result<Inferred> {
-    let p = settings.params(rec)?;
-    let out =
-        pipeline::replay(rec, &p).with_context(|| format!("{}: inference failed", shown(files)))?;
-    Ok(Inferred {
-        model: document(files, &out.model, rec, &p, Mode::Streaming),
-        ranges: out.ranges,
-    })
 }

@@ -10,13 +10,14 @@
 //! (labels listed in `POINT:ANGLES`, `FORCES`, `MOMENTS`, `POWERS`, `SCALARS`, `REACTIONS`,
 //! unlabelled `*NN` channels) are dropped and reported.
 
+use super::channels;
 use crate::bail;
 use crate::error::{Context, Result};
 use crate::formats::upaxis;
 use crate::progress::Progress;
 use crate::recording::Recording;
 use fbm_nostd::params::SignedAxis;
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
 
 /// Byte order and float format of a file (parameter section byte 4).
@@ -160,61 +161,6 @@ fn parse_params(b: &[u8], start: usize, proc: Processor, name: &str) -> Result<P
         .collect())
 }
 
-/// Point groups whose labels are not markers.
-const NON_MARKER_GROUPS: [&str; 6] = [
-    "ANGLES",
-    "FORCES",
-    "MOMENTS",
-    "POWERS",
-    "SCALARS",
-    "REACTIONS",
-];
-
-/// Plug-in Gait writes each bone as four points `XXXO`, `XXXA`, `XXXL`, `XXXP` (origin and
-/// three axis points) and the centre of mass as `CentreOfMass…`: computed, not measured.
-fn is_model_output(label: &str, all: &[String]) -> bool {
-    // Vicon Nexus prefixes every label with the subject (`A22:PELO`): the bone-point
-    // pattern is read on the part after it, among labels of the same subject.
-    let (subject, bare) = split_subject(label);
-    if bare.starts_with("CentreOfMass") || is_axis_point(subject, bare, all) {
-        return true;
-    }
-    let (stem, last) = match bare.char_indices().last() {
-        Some((i, c)) if bare.len() == 4 => (&bare[..i], c),
-        _ => return false,
-    };
-    "OALP".contains(last)
-        && "OALP".chars().all(|c| {
-            all.iter().any(|l| {
-                let (s, b) = split_subject(l);
-                s == subject && b.len() == 4 && b.starts_with(stem) && b.ends_with(c)
-            })
-        })
-}
-
-/// One of the four points a capture program writes to draw a segment's frame: `o_Trunk`,
-/// `x_Trunk`, `y_Trunk` and `z_Trunk` (origin and axis tips), all four present.
-fn is_axis_point(subject: &str, bare: &str, all: &[String]) -> bool {
-    let Some(name) = ["o_", "x_", "y_", "z_"]
-        .iter()
-        .find_map(|p| bare.strip_prefix(p))
-        .filter(|n| !n.is_empty())
-    else {
-        return false;
-    };
-    ["o_", "x_", "y_", "z_"]
-        .iter()
-        .all(|p| all.contains(&format!("{subject}{p}{name}")))
-}
-
-/// A label's subject prefix (up to and with its last `:`, empty when there is none) and the rest.
-fn split_subject(label: &str) -> (&str, &str) {
-    match label.rfind(':') {
-        Some(i) => label.split_at(i + 1),
-        None => ("", label),
-    }
-}
-
 /// Parses C3D bytes; `name` is used in messages.
 pub fn parse(b: &[u8], name: &str) -> Result<Recording> {
     parse_with(b, name, crate::progress::QUIET)
@@ -287,33 +233,8 @@ pub fn prefix_len(first_byte: u8, len: usize) -> usize {
 /// Reads the header and parameters in `b` (at least the file's first [`prefix_len`] bytes)
 /// of a file of `len` bytes.
 pub fn layout(b: &[u8], len: usize, name: &str) -> Result<Layout> {
-    if b.len() < 512 || b[1] != 0x50 {
-        bail!(
-            Format,
-            "{name}: not a C3D file (byte 2 of the header must be 0x50)"
-        );
-    }
-    let pblock = (b[0] as usize).max(1);
-    let ps = (pblock - 1) * 512;
-    if ps + 4 > b.len() {
-        bail!(
-            Format,
-            "{name}: the parameter section lies past the end of the file; the file is truncated"
-        );
-    }
-    let proc = match b[ps + 3] {
-        84 => Processor::Intel,
-        85 => Processor::Dec,
-        86 => Processor::Mips,
-        other => {
-            bail!(
-                Format,
-                "{name}: unknown processor type {other} (84 Intel, 85 DEC, 86 MIPS expected)"
-            )
-        }
-    };
-    let params = parse_params(b, ps, proc, name)?;
-    let get = |g: &str, n: &str| params.get(&(g.to_string(), n.to_string()));
+    let (proc, params, pblock) = sections(b, name)?;
+    let get = |g: &str, n: &str| param(&params, g, n);
     let (points, used_note) = point_count(
         proc.u16(&b[2..4]) as usize,
         get("POINT", "USED").and_then(|p| number(p, proc)),
@@ -342,62 +263,9 @@ pub fn layout(b: &[u8], len: usize, name: &str) -> Result<Layout> {
     }
     let float = scale < 0.0;
     let word = if float { 4 } else { 2 };
-    let corrupt = || {
-        crate::err!(
-            Format,
-            "{name}: corrupt header: the point data's size overflows; the file is damaged"
-        )
-    };
-    let frame_bytes = points
-        .checked_mul(4)
-        .and_then(|v| v.checked_add(analog_words))
-        .and_then(|v| v.checked_mul(word))
-        .ok_or_else(corrupt)?;
-    let data_at = data_block
-        .saturating_sub(1)
-        .checked_mul(512)
-        .ok_or_else(corrupt)?;
-    if data_at > len {
-        bail!(Format, "{name}: the point data (block {data_block}) lie past the end of the file; the file is truncated");
-    }
-    if points == 0 {
-        bail!(Format,
-            "{name}: the file holds no marker data (0 point channels{}); fbm infers structure from marker trajectories",
-            if analog_words > 0 { ", analog channels only" } else { "" }
-        );
-    }
+    let (data_at, frame_bytes) = data_bytes(points, analog_words, word, data_block, len, name)?;
     let fit = (len - data_at) / frame_bytes;
-    // The header's first and last frame numbers are the count, as the standard and ezc3d
-    // have it. POINT:FRAMES (16 bits) and the 32-bit TRIAL:ACTUAL_*_FIELD exist for what the
-    // header cannot say: no count (0) or more than 65 535 frames. Where a file's POINT:FRAMES
-    // disagrees with its header (C3D.ORG's Dance1 and golfswing1 say one frame more than
-    // their first–last range) the header wins.
-    let mut frames = (last + 1).saturating_sub(first);
-    let mut first_frame = first.max(1) as u32;
-    if frames == 0 || last >= 65_535 {
-        if let Some(f) = get("POINT", "FRAMES").and_then(|p| number(p, proc)) {
-            frames = frames.max(f as usize);
-        }
-    }
-    let counted = frames;
-    if let (Some(s), Some(e)) = (
-        get("TRIAL", "ACTUAL_START_FIELD"),
-        get("TRIAL", "ACTUAL_END_FIELD"),
-    ) {
-        let long = |p: &Param| {
-            (p.data.len() >= 4).then(|| {
-                proc.u16(&p.data[0..2]) as usize | ((proc.u16(&p.data[2..4]) as usize) << 16)
-            })
-        };
-        if let (Some(s), Some(e)) = (long(s), long(e)) {
-            if counted >= 65_535 || counted == 0 {
-                frames = frames.max((e + 1).saturating_sub(s));
-            }
-            if s >= 1 {
-                first_frame = s as u32;
-            }
-        }
-    }
+    let (mut frames, first_frame) = frame_count(&params, proc, first, last);
     if frames == 0 {
         bail!(Format, "{name}: the file holds no frames of marker data (header frames {first}–{last}); fbm infers structure from marker trajectories");
     }
@@ -408,73 +276,18 @@ pub fn layout(b: &[u8], len: usize, name: &str) -> Result<Layout> {
         ));
         frames = fit;
     }
-    let mut labels: Vec<String> = get("POINT", "LABELS").map(strings).unwrap_or_default();
-    for k in 2.. {
-        match get("POINT", &format!("LABELS{k}")) {
-            Some(p) => labels.extend(strings(p)),
-            None => break,
-        }
-    }
-    labels.resize(points, String::new());
-    let units = get("POINT", "UNITS")
-        .map(strings)
-        .and_then(|v| v.into_iter().next())
-        .unwrap_or_else(|| "mm".into());
-    let to_mm = match units.to_ascii_lowercase().as_str() {
-        "m" => 1000.0,
-        "cm" => 10.0,
-        "mm" | "" => 1.0,
-        other => bail!(
-            Format,
-            "{name}: unknown POINT:UNITS `{other}` (m, cm or mm expected)"
-        ),
-    };
+    let labels = point_labels(&params, points);
+    let (units, to_mm) = units(&params, name)?;
     let coord_scale = if float { to_mm } else { scale * to_mm };
-    let non_marker: std::collections::BTreeSet<String> = NON_MARKER_GROUPS
+    let non_marker: BTreeSet<String> = channels::NON_MARKER_GROUPS
         .iter()
         .filter_map(|g| get("POINT", g))
         .flat_map(strings)
         .filter(|s| !s.is_empty())
         .collect();
-    let mut keep = Vec::new();
-    let mut dropped = Vec::new();
-    // A file of unlabelled trajectories only (`*1` … `*10`, as Vicon writes before
-    // labelling) is still a recording of markers: fbm needs no labels.
-    // A file without POINT:LABELS (C3D.ORG's PhaseSpace sample) likewise: its channels are
-    // named `M1` … by position, as empty labels are everywhere.
-    let unlabelled_only = labels.iter().all(|l| l.is_empty() || l.starts_with('*'));
-    if unlabelled_only {
-        let shown = if labels[0].is_empty() {
-            "M1"
-        } else {
-            &labels[0]
-        };
-        warnings.push(format!(
-            "{name}: no point channel has a label; they were read as markers named {shown} …"
-        ));
-    }
-    for (i, l) in labels.iter().enumerate() {
-        let reason = if non_marker.contains(l) {
-            Some("a computed quantity (listed in a POINT group of non-marker channels)")
-        } else if !unlabelled_only && (l.is_empty() || l.starts_with('*')) {
-            Some("an unlabelled channel")
-        } else if is_model_output(l, &labels) {
-            Some("a model output (a Plug-in Gait bone point, a segment frame point or the centre of mass)")
-        } else {
-            None
-        };
-        match reason {
-            Some(r) => dropped.push((
-                if l.is_empty() {
-                    format!("#{}", i + 1)
-                } else {
-                    l.clone()
-                },
-                r.to_string(),
-            )),
-            None => keep.push((i, l.clone())),
-        }
-    }
+    let kept = channels::markers(&labels, &non_marker, name);
+    warnings.extend(kept.warning);
+    let (keep, dropped) = (kept.keep, kept.dropped);
     let mut kept: Vec<String> = keep.iter().map(|(_, l)| l.clone()).collect();
     let renamed = crate::recording::unique_labels(&mut kept);
     let channels: Vec<usize> = keep.iter().map(|(i, _)| *i).collect();
@@ -504,6 +317,148 @@ pub fn layout(b: &[u8], len: usize, name: &str) -> Result<Layout> {
         coord_scale,
         name: name.to_string(),
     })
+}
+
+/// Where the point data start and how many bytes a frame holds, checked against the file.
+fn data_bytes(
+    points: usize,
+    analog_words: usize,
+    word: usize,
+    data_block: usize,
+    len: usize,
+    name: &str,
+) -> Result<(usize, usize)> {
+    let corrupt = || {
+        crate::err!(
+            Format,
+            "{name}: corrupt header: the point data's size overflows; the file is damaged"
+        )
+    };
+    let frame_bytes = points
+        .checked_mul(4)
+        .and_then(|v| v.checked_add(analog_words))
+        .and_then(|v| v.checked_mul(word))
+        .ok_or_else(corrupt)?;
+    let data_at = data_block
+        .saturating_sub(1)
+        .checked_mul(512)
+        .ok_or_else(corrupt)?;
+    if data_at > len {
+        bail!(Format, "{name}: the point data (block {data_block}) lie past the end of the file; the file is truncated");
+    }
+    if points == 0 {
+        bail!(Format,
+            "{name}: the file holds no marker data (0 point channels{}); fbm infers structure from marker trajectories",
+            if analog_words > 0 { ", analog channels only" } else { "" }
+        );
+    }
+    Ok((data_at, frame_bytes))
+}
+
+/// The frame count and the first frame's number. The header's first and last frame numbers
+/// are the count, as the standard and ezc3d have it. POINT:FRAMES (16 bits) and the 32-bit
+/// TRIAL:ACTUAL_*_FIELD exist for what the header cannot say: no count (0) or more than
+/// 65 535 frames. Where a file's POINT:FRAMES disagrees with its header (C3D.ORG's Dance1
+/// and golfswing1 say one frame more than their first–last range) the header wins.
+fn frame_count(params: &Params, proc: Processor, first: usize, last: usize) -> (usize, u32) {
+    let get = |g: &str, n: &str| param(params, g, n);
+    let mut frames = (last + 1).saturating_sub(first);
+    let mut first_frame = first.max(1) as u32;
+    if frames == 0 || last >= 65_535 {
+        if let Some(f) = get("POINT", "FRAMES").and_then(|p| number(p, proc)) {
+            frames = frames.max(f as usize);
+        }
+    }
+    let counted = frames;
+    if let (Some(s), Some(e)) = (
+        get("TRIAL", "ACTUAL_START_FIELD"),
+        get("TRIAL", "ACTUAL_END_FIELD"),
+    ) {
+        let long = |p: &Param| {
+            (p.data.len() >= 4).then(|| {
+                proc.u16(&p.data[0..2]) as usize | ((proc.u16(&p.data[2..4]) as usize) << 16)
+            })
+        };
+        if let (Some(s), Some(e)) = (long(s), long(e)) {
+            if counted >= 65_535 || counted == 0 {
+                frames = frames.max((e + 1).saturating_sub(s));
+            }
+            if s >= 1 {
+                first_frame = s as u32;
+            }
+        }
+    }
+    (frames, first_frame)
+}
+
+/// The point labels, `POINT:LABELS` then `LABELS2`, `LABELS3` …, one per point channel.
+fn point_labels(params: &Params, points: usize) -> Vec<String> {
+    let mut labels: Vec<String> = param(params, "POINT", "LABELS")
+        .map(strings)
+        .unwrap_or_default();
+    for k in 2.. {
+        match param(params, "POINT", &format!("LABELS{k}")) {
+            Some(p) => labels.extend(strings(p)),
+            None => break,
+        }
+    }
+    labels.resize(points, String::new());
+    labels
+}
+
+/// `POINT:UNITS` and the factor to millimetres.
+fn units(params: &Params, name: &str) -> Result<(String, f32)> {
+    let units = param(params, "POINT", "UNITS")
+        .map(strings)
+        .and_then(|v| v.into_iter().next())
+        .unwrap_or_else(|| "mm".into());
+    let to_mm = match units.to_ascii_lowercase().as_str() {
+        "m" => 1000.0,
+        "cm" => 10.0,
+        "mm" | "" => 1.0,
+        other => bail!(
+            Format,
+            "{name}: unknown POINT:UNITS `{other}` (m, cm or mm expected)"
+        ),
+    };
+    Ok((units, to_mm))
+}
+
+/// The parameter `group:name`.
+fn param<'a>(params: &'a Params, group: &str, name: &str) -> Option<&'a Param> {
+    params.get(&(group.to_string(), name.to_string()))
+}
+
+/// The header's check, the processor type and the parameters (with the parameter block's
+/// number): everything the rest of the layout reads.
+fn sections(b: &[u8], name: &str) -> Result<(Processor, Params, usize)> {
+    if b.len() < 512 || b[1] != 0x50 {
+        bail!(
+            Format,
+            "{name}: not a C3D file (byte 2 of the header must be 0x50)"
+        );
+    }
+    let pblock = (b[0] as usize).max(1);
+    let ps = (pblock - 1) * 512;
+    if ps + 4 > b.len() {
+        bail!(
+            Format,
+            "{name}: the parameter section lies past the end of the file; the file is truncated"
+        );
+    }
+    let proc = match b[ps + 3] {
+        84 => Processor::Intel,
+        85 => Processor::Dec,
+        86 => Processor::Mips,
+        other => {
+            bail!(
+                Format,
+                "{name}: unknown processor type {other} (84 Intel, 85 DEC, 86 MIPS expected)"
+            )
+        }
+    };
+    let params = parse_params(b, ps, proc, name)?;
+    Ok((proc, params, pblock))
 }
 
 impl Layout {
@@ -664,39 +619,4 @@ pub fn read(path: &Path, bar: &dyn Progress) -> Result<Recording> {
     let b =
         std::fs::read(path).with_context(|| format!("{}: cannot read the file", path.display()))?;
     parse_with(&b, &path.display().to_string(), bar)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::is_model_output;
-
-    fn labels(v: &[&str]) -> Vec<String> {
-        v.iter().map(|s| s.to_string()).collect()
-    }
-
-    #[test]
-    fn bone_points_are_model_outputs_with_or_without_a_subject_prefix() {
-        let bare = labels(&["LASI", "PELO", "PELA", "PELL", "PELP", "LWRA"]);
-        assert!(is_model_output("PELO", &bare));
-        assert!(!is_model_output("LWRA", &bare), "a marker ending in A");
-        let prefixed = labels(&["A22:LASI", "A22:PELO", "A22:PELA", "A22:PELL", "A22:PELP"]);
-        assert!(is_model_output("A22:PELP", &prefixed));
-        assert!(!is_model_output("A22:LASI", &prefixed));
-        assert!(is_model_output("A22:CentreOfMass", &prefixed));
-        // The four points must belong to one subject.
-        let mixed = labels(&["A:PELO", "A:PELA", "B:PELL", "B:PELP"]);
-        assert!(!is_model_output("A:PELO", &mixed));
-    }
-
-    #[test]
-    fn segment_frame_points_are_model_outputs() {
-        let all = labels(&["C7", "o_Trunk", "x_Trunk", "y_Trunk", "z_Trunk", "x_Global"]);
-        assert!(is_model_output("o_Trunk", &all));
-        assert!(is_model_output("z_Trunk", &all));
-        assert!(
-            !is_model_output("x_Global", &all),
-            "three axis points are missing"
-        );
-        assert!(!is_model_output("C7", &all));
-    }
 }

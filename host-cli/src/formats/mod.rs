@@ -5,6 +5,7 @@
 pub mod bvh;
 pub mod c3d;
 pub mod c3d_write;
+pub mod channels;
 pub mod csv;
 pub mod trc;
 pub mod upaxis;

@@ -9,8 +9,19 @@
 
 use fbm_nostd::params::SignedAxis;
 
-/// Frames judged at most (evenly spaced).
+/// Frames judged at most (evenly spaced): the rule compares medians of per-frame extents,
+/// which a thousand frames settle; judged on every frame instead, the four files of the
+/// shared data whose declaration is judged (C3D.ORG sample 37, A.R.T.) get the same
+/// decisions (measured with the ratios in [`UpEvidence::declared_is_flat`]).
 const FRAMES: usize = 1000;
+
+/// How many times larger the body's extent along the convention's axis must be than along
+/// the declared one to set the declaration aside. Measured on every file of the shared data
+/// that declares another axis than its convention's (the A.R.T. files of C3D.ORG sample 37,
+/// median per-frame extents over all frames): set aside at 3.30 (a person standing along +Z,
+/// declared +Y) and 2.24 (the same with hands), kept at 1.45 and 1.20 (two persons, tools);
+/// twice lies between.
+pub const FLAT_RATIO: f32 = 2.0;
 
 /// The evidence of the frames pushed: per-frame extents and lowest markers along the
 /// convention's axis and the declared one.
@@ -73,8 +84,8 @@ impl UpEvidence {
         }
     }
 
-    /// True when the body's median per-frame extent along the convention's axis is over twice
-    /// that along the declared axis, and its lowest marker is steadier along the convention's
+    /// True when the body's median per-frame extent along the convention's axis is over
+    /// [`FLAT_RATIO`] times that along the declared axis, and its lowest marker is steadier along the convention's
     /// axis (a floor there, not along the declared one): an upright body the declared axis
     /// would lay flat. A small animal recorded in a lab whose up is the declared axis is long
     /// along a horizontal axis, but its floor is along the declared one, so it stays.
@@ -84,7 +95,7 @@ impl UpEvidence {
         }
         let [conv, decl] = [0, 1].map(|k| median(&self.extent[k]));
         let [conv_floor, decl_floor] = [0, 1].map(|k| sd(&self.lowest[k]));
-        conv > 2.0 * decl && conv_floor < decl_floor
+        conv > FLAT_RATIO * decl && conv_floor < decl_floor
     }
 }
 

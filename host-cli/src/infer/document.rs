@@ -275,7 +275,7 @@ fn warning_text(w: &Warning, model: &HostModel, rec: &Recording, p: &Params) -> 
             if measure == Measure::Distance { "R^E" } else { "R^C" }
         ),
         Warning::SteadyFrameFilled { markers } => format!("{markers} markers missing in the steady frame were filled from their nearest frame"),
-        Warning::UnknownPairs { pairs } => format!("{pairs} marker pairs share fewer than 16 samples and were treated as unrelated"),
+        Warning::UnknownPairs { pairs } => format!("{pairs} marker pairs share fewer than {} samples (min_common) and were treated as unrelated", p.min_common),
         Warning::ExtendedTruncated { segment } => format!("extended set of segment {segment} was truncated"),
         Warning::MayHoldTwo { segment } => format!("segment {segment} may hold two segments"),
     }
@@ -322,6 +322,8 @@ fn segment_names(model: &HostModel, labels: &[String], g: u16) -> String {
     names.join(" ")
 }
 
+/// The warning that segment `g` may hold two segments, with its markers, how far apart its
+/// two groups are (its merge ratio) and what to record to separate them.
 fn may_hold_two(model: &HostModel, labels: &[String], g: u16) -> String {
     let ratio = model
         .segments

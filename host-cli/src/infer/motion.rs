@@ -11,15 +11,23 @@ use fbm_nostd::params::Params;
 pub use fbm_nostd::infer::MIN_MOTION_RANGE;
 
 /// Frames of a recording the check takes at most (evenly spaced), so that a long recording
-/// costs no more than a short one.
+/// costs no more than a short one. Measured on every recording of the shared data: the figure
+/// from 2 000 frames is within 1.2 mm (0.3 %) of the one from all frames on the seven longer
+/// than that (AlbertoINT 330.7 against 331.6 mm, 128analogchannels 4564.2 against 4565.4 mm),
+/// far from the 20 mm it is judged by.
 pub const MOTION_FRAMES: usize = 2000;
 
 /// The 90th percentile of `rec`'s exact R^E (levels of `p`) over the pairs of its markers
 /// present in at least `p.min_visibility` of [`MOTION_FRAMES`] evenly spaced frames. NaN when
 /// no pair is known (too few frames or markers), which counts as no motion.
 pub fn motion_p90(rec: &Recording, p: &Params) -> f32 {
+    motion_p90_of(rec, p, MOTION_FRAMES)
+}
+
+/// [`motion_p90`] on at most `frames` evenly spaced frames (`rec.frames()`: all of them).
+pub fn motion_p90_of(rec: &Recording, p: &Params, frames: usize) -> f32 {
     let m = rec.markers();
-    let step = rec.frames().div_ceil(MOTION_FRAMES).max(1);
+    let step = rec.frames().div_ceil(frames.max(1)).max(1);
     let frames: Vec<&[Option<[f32; 3]>]> = rec.iter_frames().step_by(step).collect();
     let shown = |c: usize| frames.iter().filter(|f| f[c].is_some()).count();
     let used: Vec<bool> = (0..m)

@@ -1,11 +1,13 @@
 //! One inference as every front end runs it (the `fbm` command, the Python package): the
-//! settings' mode on a recording, the `fbm-model/1` document and the ranges it was built on,
+//! settings' mode on a recording or the device's frame-by-frame replay of it, the `fbm-model/1` document and the ranges it was built on,
 //! and the document's bytes as every model file is written.
 
-use super::document::{document, ModelJson};
+use super::document::{document, document_fitted, ModelJson};
 use super::pipeline;
-use super::settings::Settings;
+use super::settings::{Mode, Settings};
+use crate::apply::joints::{self, Nearest};
 use crate::error::{Context, Result};
+use crate::prepare::stream::Streamed;
 use crate::progress::Progress;
 use crate::recording::Recording;
 use fbm_nostd::ranges::PairRanges;
@@ -32,6 +34,75 @@ pub fn infer<P: AsRef<Path>>(
         .with_context(|| format!("{}: inference failed", shown(files)))?;
     Ok(Inferred {
         model: document(files, &out.model, rec, &p, settings.mode),
+        ranges: out.ranges,
+    })
+}
+
+/// Replays the recording through the engine frame by frame, as a device does: the model a
+/// device must equal, byte for byte (what `fbm replay` writes).
+pub fn replay<P: AsRef<Path>>(
+    files: &[P],
+    rec: &Recording,
+    settings: &Settings,
+) -> Result<Inferred> {
+    let p = settings.params(rec)?;
+    let out =
+        pipeline::replay(rec, &p).with_context(|| format!("{}: inference failed", shown(files)))?;
+    Ok(Inferred {
+        model: document(files, &out.model, rec, &p, Mode::Streaming),
+        ranges: out.ranges,
+    })
+}
+
+/// [`replay`] of a recording streamed from its file: the engine pass, the steady pose, then
+/// the joint passes, each reading the file again; the same document, byte for byte.
+/// `progress` gives the progress of each of these phases by name.
+pub fn replay_streamed<B: Progress>(
+    file: &Path,
+    s: &mut Streamed,
+    settings: &Settings,
+    progress: impl Fn(&str) -> B,
+) -> Result<Inferred> {
+    let p = settings.params(&s.header)?;
+    let bar = progress("replaying");
+    bar.start(s.frames() as u64);
+    let out = pipeline::replay_with(s.header.markers(), &p, |f| {
+        s.walk(|frame| {
+            bar.advance(1);
+            f(frame)
+        })
+    })
+    .with_context(|| format!("{}: inference failed", file.display()))?;
+    bar.finish();
+    // The steady pose and the joint passes: more readings of the file.
+    let bar = progress("joint centres");
+    bar.start((1 + fbm_nostd::skeleton::PASSES) as u64 * s.frames() as u64);
+    let mut nearest = Nearest::new(out.model.steady_frame as usize, s.header.markers());
+    s.walk(|frame| {
+        bar.advance(1);
+        nearest.push(frame);
+        Ok(())
+    })?;
+    let fitted = joints::fit_with(&out.model, &nearest.pose(), joints::MODEL_METHOD, |f| {
+        s.walk(|frame| {
+            bar.advance(1);
+            f(frame)
+        })
+    });
+    bar.finish();
+    let name = file
+        .file_name()
+        .and_then(|n| n.to_str())
+        .unwrap_or("recording");
+    Ok(Inferred {
+        model: document_fitted(
+            &out.model,
+            &s.header,
+            name,
+            &p,
+            Mode::Streaming,
+            Some(fitted),
+        ),
         ranges: out.ranges,
     })
 }

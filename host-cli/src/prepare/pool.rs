@@ -242,7 +242,7 @@ fn leave_out_still_only(
         match still_in.get(l.as_str()) {
             Some(files) if judge && !seen_moving.contains(l.as_str()) => {
                 let reason = format!(
-                    "present only in {} (no motion; in no moving recording in {need} frames or more, --min-common): its distances never change there, so they cannot tell its segment",
+                    "present only in {} (no motion; in no moving recording in {need} frames or more, min_common): its distances never change there, so they cannot tell its segment",
                     files.join(", ")
                 );
                 dropped.push((l, reason));
