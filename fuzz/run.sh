@@ -6,11 +6,14 @@ set -euo pipefail
 cd "$(dirname "$0")"
 runs="${1:-100000}"
 mkdir -p corpus/{c3d,trc,csv,wire_device,wire_model,engine}
-# Short recordings of the fixtures' rigs (small seeds run fast), and the fixtures' headers.
+# Short recordings of the fixtures' rigs (small seeds run fast), and the headers of a quadruped
+# generated as the fixture is (fixtures/ holds it as TRC and C3D only).
 fbm=(cargo run --quiet --release --manifest-path ../Cargo.toml -p fbm --)
 for f in c3d trc csv; do
   "${fbm[@]}" synth --rig arm --frames 40 --seed 1 -o "corpus/$f/arm.$f" --truth corpus/arm.truth.json -q
-  head -c 3000 "../fixtures/quadruped.$f" > "corpus/$f/quadruped-head.$f"
+  "${fbm[@]}" synth --rig quadruped --frames 800 --rate 100 --noise 1 --gaps 0.10 --soft 2 --seed 22 --up z -o "corpus/quadruped.$f" -q
+  head -c 3000 "corpus/quadruped.$f" > "corpus/$f/quadruped-head.$f"
+  rm "corpus/quadruped.$f"
 done
 head -c 4000 ../fixtures/arm.trc > corpus/engine/arm-bytes
 for t in c3d trc csv wire_device wire_model engine; do

@@ -2,7 +2,7 @@
 NaN as missing, clear errors for arrays of the wrong shape or dtype, the GIL released.
 
 The command is $FBM_BIN (cargo test sets it; default: target/release/fbm), the fixtures are
-the repository's (fixtures/)."""
+the repository's (fixtures/); the quadruped as CSV is generated (quadruped_csv)."""
 
 import json
 import os
@@ -18,7 +18,7 @@ import fbm
 
 ROOT = Path(__file__).resolve().parents[2]
 FIXTURES = ROOT / "fixtures"
-FILES = ["human.trc", "quadruped.trc", "arm.trc", "quadruped.c3d", "quadruped.csv"]
+FILES = ["human.trc", "quadruped.trc", "arm.trc", "quadruped.c3d"]
 
 
 def cli(*args: str) -> str:
@@ -43,6 +43,26 @@ def test_streaming_model_equals_the_cli_and_the_replay(name):
     model = fbm.infer_file(path, mode="streaming")
     assert model.to_json() == cli("infer", str(path), "--streaming", "-o", "-")
     assert model.to_json() == (FIXTURES / f"{name}.streaming.json").read_text()
+
+
+def quadruped_csv(folder: Path) -> Path:
+    """The fixtures' quadruped as CSV, written into folder by `fbm synth` with the arguments
+    fixtures/regenerate.sh gives quadruped.trc (the repository keeps it as TRC and C3D only)."""
+    script = (FIXTURES / "regenerate.sh").read_text().splitlines()
+    words = next(l for l in script if l.startswith("fbm synth") and "-o fixtures/quadruped.trc" in l).split()
+    path = folder / "quadruped.csv"
+    cli(*words[1 : words.index("-o")], "-o", str(path))
+    return path
+
+
+def test_a_csv_gives_the_models_of_the_cli_and_the_segments_of_the_trc(tmp_path):
+    path = quadruped_csv(tmp_path)
+    for mode, flags in (("exact", []), ("streaming", ["--streaming"])):
+        model = fbm.infer_file(path, mode=mode)
+        assert model.to_json() == cli("infer", str(path), *flags, "-o", "-")
+        golden = fbm.Model.from_json((FIXTURES / f"quadruped.trc.{mode}.json").read_text())
+        assert (model.segments, model.parents) == (golden.segments, golden.parents)
+    assert fbm.infer(fbm.read(path)).to_json() == fbm.infer_file(path).to_json()
 
 
 @pytest.mark.parametrize("name", FILES)

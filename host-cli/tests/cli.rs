@@ -3,7 +3,7 @@
 use std::path::{Path, PathBuf};
 
 mod common;
-use common::{fbm, fixture, tmp};
+use common::{fbm, fixture, quadruped_csv, tmp};
 
 #[test]
 fn infer_writes_the_fbm_model_contract() {
@@ -318,13 +318,7 @@ fn truncated_and_corrupt_c3d_are_refused() {
 
 #[test]
 fn golden_models_match_and_a_change_is_explained() {
-    for r in [
-        "human.trc",
-        "quadruped.trc",
-        "arm.trc",
-        "quadruped.c3d",
-        "quadruped.csv",
-    ] {
+    for r in ["human.trc", "quadruped.trc", "arm.trc", "quadruped.c3d"] {
         let rec = fixture(r);
         let (exact, streaming) = (
             fixture(&format!("{r}.exact.json")),
@@ -351,11 +345,32 @@ fn golden_models_match_and_a_change_is_explained() {
         }
     }
     // The same quadruped through three readers: the same segments (their confidence figures
-    // follow the readers' last digits) and joint centres within 0.01 mm.
-    let read = |f: &str| -> serde_json::Value {
-        serde_json::from_slice(&std::fs::read(fixture(f)).unwrap()).unwrap()
+    // follow the readers' last digits) and joint centres within 0.01 mm. The CSV is generated
+    // (common::quadruped_csv), its models inferred here.
+    let csv = quadruped_csv();
+    let (csv_exact, csv_streaming) = (
+        tmp("quadruped.csv.exact.json"),
+        tmp("quadruped.csv.streaming.json"),
+    );
+    for (extra, model) in [(vec![], &csv_exact), (vec!["--streaming"], &csv_streaming)] {
+        let mut args = vec![
+            "infer",
+            csv.to_str().unwrap(),
+            "-o",
+            model.to_str().unwrap(),
+        ];
+        args.extend(extra.iter().copied());
+        let out = fbm(&args);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    let read = |f: &Path| -> serde_json::Value {
+        serde_json::from_slice(&std::fs::read(f).unwrap()).unwrap()
     };
-    let segments = |f: &str| -> serde_json::Value {
+    let segments = |f: &Path| -> serde_json::Value {
         let mut v = read(f);
         for s in v["segments"].as_array_mut().unwrap() {
             let s = s.as_object_mut().unwrap();
@@ -365,7 +380,7 @@ fn golden_models_match_and_a_change_is_explained() {
         }
         v["segments"].clone()
     };
-    let centres = |f: &str| -> Vec<f64> {
+    let centres = |f: &Path| -> Vec<f64> {
         let v = read(f);
         let segs = v["segments"].as_array().unwrap();
         segs.iter()
@@ -374,22 +389,19 @@ fn golden_models_match_and_a_change_is_explained() {
             .map(|x| x.as_f64().unwrap())
             .collect()
     };
-    for other in ["quadruped.c3d.exact.json", "quadruped.csv.exact.json"] {
-        let (a, b) = (centres("quadruped.trc.exact.json"), centres(other));
+    let trc = fixture("quadruped.trc.exact.json");
+    for other in [fixture("quadruped.c3d.exact.json"), csv_exact] {
+        let (a, b) = (centres(&trc), centres(&other));
         assert_eq!(a.len(), b.len());
         assert!(
             a.iter().zip(&b).all(|(x, y)| (x - y).abs() < 0.01),
-            "{other}"
+            "{}",
+            other.display()
         );
+        assert_eq!(segments(&trc), segments(&other), "{}", other.display());
     }
-    assert_eq!(
-        segments("quadruped.trc.exact.json"),
-        segments("quadruped.c3d.exact.json")
-    );
-    assert_eq!(
-        segments("quadruped.trc.exact.json"),
-        segments("quadruped.csv.exact.json")
-    );
+    let trc = fixture("quadruped.trc.streaming.json");
+    assert_eq!(segments(&trc), segments(&csv_streaming), "streaming");
     let mut golden: serde_json::Value =
         serde_json::from_slice(&std::fs::read(fixture("arm.trc.exact.json")).unwrap()).unwrap();
     golden["thresholds"]["range_e"] = serde_json::json!(99.5);

@@ -1,11 +1,14 @@
 //! The fuzz targets' properties on stable (`fbm::robust`; `fuzz/` runs them under libFuzzer):
-//! arbitrary bytes and damaged copies of the fixtures through the C3D, TRC and CSV readers,
+//! arbitrary bytes and damaged copies of the fixtures (and of the quadruped as CSV, generated)
+//! through the C3D, TRC and CSV readers,
 //! the device's wire session, the host's model reassembly and the core's engine return
 //! without a panic. Regressions found by fuzzing are kept at the end.
 
 use fbm::robust;
 use proptest::prelude::*;
 use std::path::Path;
+
+mod common;
 
 fn fixture(name: &str) -> Vec<u8> {
     std::fs::read(
@@ -14,6 +17,12 @@ fn fixture(name: &str) -> Vec<u8> {
             .join(name),
     )
     .unwrap()
+}
+
+/// The bytes of the quadruped as CSV (`common::quadruped_csv`), read once.
+fn quadruped_csv() -> &'static [u8] {
+    static CSV: std::sync::OnceLock<Vec<u8>> = std::sync::OnceLock::new();
+    CSV.get_or_init(|| std::fs::read(common::quadruped_csv()).unwrap())
 }
 
 /// `base` with bytes overwritten at the given places (positions taken modulo its length),
@@ -52,7 +61,7 @@ proptest! {
     #[test]
     fn damaged_text_never_panics(hits in prop::collection::vec((any::<usize>(), any::<u8>()), 1..16), keep in any::<usize>()) {
         robust::trc(&damaged(&fixture("arm.trc"), &hits, keep));
-        robust::csv(&damaged(&fixture("quadruped.csv"), &hits, keep));
+        robust::csv(&damaged(&quadruped_csv(), &hits, keep));
     }
 
     #[test]

@@ -19,6 +19,33 @@ pub fn fixture(name: &str) -> PathBuf {
         .join(name)
 }
 
+/// The fixtures' quadruped as CSV, written once per test process into its temporary folder by
+/// `fbm synth` with the arguments `fixtures/regenerate.sh` gives the quadruped (read from the
+/// script, so they cannot drift): the repository keeps the quadruped as TRC and C3D only, and
+/// the tests that compare the readers generate the third format.
+pub fn quadruped_csv() -> PathBuf {
+    static CSV: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    CSV.get_or_init(|| {
+        let script = repo().join("fixtures/regenerate.sh");
+        let text = std::fs::read_to_string(&script).unwrap();
+        let line = text
+            .lines()
+            .find(|l| l.starts_with("fbm synth") && l.contains("-o fixtures/quadruped.trc"))
+            .unwrap_or_else(|| panic!("{} generates no quadruped.trc", script.display()));
+        let path = tmp("quadruped.csv");
+        let mut args: Vec<&str> = line
+            .split_whitespace()
+            .skip(1)
+            .take_while(|&a| a != "-o")
+            .collect();
+        args.extend(["-o", path.to_str().unwrap()]);
+        let r = fbm(&args);
+        assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+        path
+    })
+    .clone()
+}
+
 /// A path in this test process's own temporary folder.
 pub fn tmp(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("fbm-test-{}", std::process::id()));
