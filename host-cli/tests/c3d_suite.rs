@@ -1,13 +1,14 @@
-//! Every file of the C3D.ORG sample suite (`../shared/data/c3d.org-samples/`, skipped with a
-//! notice when absent) read by `fbm`'s C3D reader and checked against values derived without
-//! it (`tests/data/c3d_suite.tsv`, written by `tests/data/c3d_suite.py` from the raw bytes with
-//! numpy, and the labels from ezc3d or the `c3d` package): frame count, point channels, the
-//! missing samples of every labelled channel, the refusal of files without marker data, and
-//! exactly the files that warn (each for its documented reason, `docs/c3d.md`).
+//! Every file of the C3D.ORG sample suite (`../shared/data/c3d.org-samples/`; skipped with a
+//! notice when absent, failed under CI) read by `fbm`'s C3D reader and checked against values
+//! derived without it (`tests/data/c3d_suite.tsv`, written by `tests/data/c3d_suite.py` from
+//! the raw bytes with numpy, and the labels from ezc3d or the `c3d` package): frame count,
+//! point channels, the missing samples of every labelled channel, the refusal of files without
+//! marker data, and exactly the files that warn (each for its documented reason, `docs/c3d.md`).
 
 use fbm::formats::c3d;
 use std::collections::BTreeMap;
-use std::path::Path;
+
+mod common;
 
 /// One row of the expected table.
 struct Expected {
@@ -62,14 +63,9 @@ const WARN: [(&str, &str); 7] = [
 
 #[test]
 fn every_sample_file_reads_as_derived_independently() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/c3d.org-samples");
-    if !root.is_dir() {
-        println!(
-            "NOTICE: {} not found; C3D suite test skipped",
-            root.display()
-        );
+    let Some(root) = common::shared_data("c3d.org-samples") else {
         return;
-    }
+    };
     let rows = table();
     assert!(rows.len() >= 80, "the table lists the suite");
     let mut compared = 0usize;

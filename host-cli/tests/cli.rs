@@ -286,15 +286,7 @@ fn piped_runs_print_no_progress_and_completions_exist() {
 
 #[test]
 fn truncated_and_corrupt_c3d_are_refused() {
-    let real = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../shared/data/Biomechanical-ToolKit-BTKData/PiG_Motion-FlatFoot-Full.c3d");
-    let Ok(bytes) = std::fs::read(&real) else {
-        println!(
-            "NOTICE: {} not found; C3D error test skipped",
-            real.display()
-        );
-        return;
-    };
+    let bytes = std::fs::read(fixture("quadruped.c3d")).unwrap();
     // Half a file: the frames that are there are read, with a warning; --strict refuses.
     let cut = tmp("cut.c3d");
     std::fs::write(&cut, &bytes[..bytes.len() / 2]).unwrap();

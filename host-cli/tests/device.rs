@@ -11,7 +11,7 @@ use common::{fbm, fixture, tmp};
 
 /// The firmware image, or `None` (with a notice) where QEMU or the target is missing.
 fn firmware() -> Option<PathBuf> {
-    let ci = std::env::var("CI").is_ok_and(|v| v == "true");
+    let ci = common::under_ci();
     let qemu = Command::new("qemu-system-arm").arg("--version").output();
     if qemu.is_err() && !ci {
         eprintln!("NOTICE: qemu-system-arm not installed; device tests skipped (apt-get install qemu-system-arm)");

@@ -2,7 +2,7 @@
 //! silent damage (issue 11's list, each with the message it must now give).
 
 mod common;
-use common::{fbm, fixture, tmp};
+use common::{fbm, fixture, shared_data, tmp};
 use std::path::Path;
 
 fn stderr_of(args: &[&str]) -> String {
@@ -146,19 +146,14 @@ fn batch_fails_loudly_and_keeps_failed_cells_empty() {
     assert!(models.join("arm.trc.model.json").exists());
 }
 
-/// The C3D.ORG sample suite (skipped with a notice when absent), as a user sees it: frame
+/// The C3D.ORG sample suite (skipped with a notice when absent, failed under CI), as a user sees it: frame
 /// counts where the first frame is not 1, analog-only files named as such (every file is
 /// checked in `c3d_suite.rs`).
 #[test]
 fn c3d_org_samples_that_were_misread() {
-    let s = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/c3d.org-samples");
-    if !s.is_dir() {
-        println!(
-            "NOTICE: {} not found; C3D.ORG sample test skipped",
-            s.display()
-        );
+    let Some(s) = shared_data("c3d.org-samples") else {
         return;
-    }
+    };
     let info = |f: &str| {
         let r = fbm(&["info", s.join(f).to_str().unwrap()]);
         (
@@ -336,12 +331,9 @@ fn flags_mean_the_same_everywhere() {
 
 #[test]
 fn excluded_channels_are_summarised_by_reason() {
-    let f = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../shared/data/cadop-pyCGM/Movement_trial.c3d");
-    if !f.exists() {
-        println!("NOTICE: {} not found; summary test skipped", f.display());
+    let Some(f) = shared_data("cadop-pyCGM/Movement_trial.c3d") else {
         return;
-    }
+    };
     let text = String::from_utf8_lossy(&fbm(&["info", f.to_str().unwrap()]).stdout).to_string();
     assert!(
         text.contains("excluded: 42 channels, an unlabelled channel: *"),

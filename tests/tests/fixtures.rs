@@ -1,5 +1,5 @@
 //! The committed fixtures (fixtures/regenerate.sh), read through the TRC reader: both modes
-//! recover their truth and agree on the segments.
+//! recover their truth exactly (ARI 1.0, every edge) and agree on the segments.
 
 use fbm::formats::read_recording;
 use fbm::infer::document::to_json;
@@ -25,7 +25,14 @@ fn fixtures_recover_their_truth_in_both_modes() {
                 "{name} {mode:?}: ARI {:.4}, edges {}/{}",
                 s.ari, s.edges_found, s.edges_total
             );
-            assert!(s.ari >= 0.95 && s.edge_share() >= 0.95, "{name} {mode:?}");
+            // The fixtures score 1.0 and find every edge; anything less is a regression.
+            assert!(
+                s.ari == 1.0 && s.edges_found == s.edges_total,
+                "{name} {mode:?}: ARI {:.6}, edges {}/{} (every fixture scores 1.0 with every edge)",
+                s.ari,
+                s.edges_found,
+                s.edges_total
+            );
             segments.push(
                 json.segments
                     .iter()

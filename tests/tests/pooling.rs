@@ -7,6 +7,7 @@ use fbm::infer::pipeline::{infer, Mode};
 use fbm::infer::settings::Settings;
 use fbm::study::eval::score;
 use fbm::study::synth::{generate, Motion, SynthOptions};
+use fbm_e2e::shared_data;
 
 #[test]
 fn a_range_of_motion_trial_separates_what_a_walk_merges() {
@@ -60,19 +61,14 @@ fn a_range_of_motion_trial_separates_what_a_walk_merges() {
 /// Real markers: five walks of one subject (Qualisys clusters, C3D.ORG sample 26). Walks 1
 /// and 5 each lose a shank marker occluded in over half their frames; pooled, every marker is
 /// kept and every segment and edge is right, in both modes (skipped with a notice without the
-/// shared data).
+/// shared data, failed under CI).
 #[test]
 fn pooled_walks_of_one_subject_keep_every_marker() {
     use fbm::study::suite::pooled_run;
-    let repo = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-    let data = repo.join("../shared/data");
-    if !data.is_dir() {
-        println!(
-            "NOTICE: {} not found; pooled real walks skipped",
-            data.display()
-        );
+    let repo = fbm_e2e::repo();
+    let Some(data) = shared_data() else {
         return;
-    }
+    };
     let truths = repo.join("docs/truth");
     let group = fbm::study::truth::pooled_groups(&truths)
         .unwrap()
@@ -121,17 +117,13 @@ fn pooled_walks_of_one_subject_keep_every_marker() {
 /// Real markers: a walk pooled with its subject's standing trial (C3D.ORG sample 26), which
 /// adds 12 anatomical markers the walk never has. Seen only without motion, they would tie
 /// every segment together (ARI 0.15); they are left out by name and the walk's segments stay
-/// whole, now with the shank marker the walk alone loses (skipped without the shared data).
+/// whole, now with the shank marker the walk alone loses (skipped without the shared data, failed
+/// under CI).
 #[test]
 fn a_standing_trial_adds_its_pose_but_not_its_still_only_markers() {
-    let data = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data");
-    if !data.is_dir() {
-        println!(
-            "NOTICE: {} not found; walk + standing skipped",
-            data.display()
-        );
+    let Some(data) = shared_data() else {
         return;
-    }
+    };
     let dir = data.join("c3d.org-samples/sample_26");
     let read = |f: &str| {
         let p = dir.join(f);

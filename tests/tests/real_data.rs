@@ -1,4 +1,5 @@
-//! Every labelled recording in `../shared/data/` (skipped with a notice when absent): it loads,
+//! Every labelled recording in `../shared/data/` (skipped with a notice when absent, failed
+//! under CI: `fbm_e2e::shared_data`): it loads,
 //! inference completes (or, for the static trial, refuses with the no-motion error), and the
 //! ARI against its label map is at least the floor below (the figures in docs/accuracy.md).
 
@@ -41,19 +42,15 @@ use fbm::infer::pipeline::Mode;
 use fbm::infer::settings::Settings;
 use fbm::study::accuracy::Prepared;
 use fbm::study::truth::{labelled_recordings, read_truth};
+use fbm_e2e::{missing, shared_data};
 use fbm_nostd::Error;
 use std::path::Path;
 
 #[test]
 fn labelled_recordings_load_and_infer() {
-    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data");
-    if !data.is_dir() {
-        println!(
-            "NOTICE: {} not found; real-recording test skipped",
-            data.display()
-        );
+    let Some(data) = shared_data() else {
         return;
-    }
+    };
     let files = labelled_recordings(&data);
     assert!(
         !files.is_empty(),
@@ -105,15 +102,10 @@ fn labelled_recordings_load_and_infer() {
 #[test]
 fn further_recordings_of_other_labs_hold_their_floors() {
     use fbm::study::truth::kept_label_maps;
-    let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-    let data = repo.join("../shared/data");
-    if !data.is_dir() {
-        println!(
-            "NOTICE: {} not found; further recordings skipped",
-            data.display()
-        );
+    let repo = fbm_e2e::repo();
+    let Some(data) = shared_data() else {
         return;
-    }
+    };
     let truths = repo.join("docs/truth");
     let files = fbm::study::truth::label_maps_under(&truths);
     assert_eq!(
@@ -122,13 +114,22 @@ fn further_recordings_of_other_labs_hold_their_floors() {
         "a label map without a floor"
     );
     let maps = kept_label_maps(&truths, &data);
-    if maps.len() < files.len() {
-        println!(
-            "NOTICE: {} of {} further recordings are absent from {}; they are skipped",
-            files.len() - maps.len(),
+    let absent: Vec<String> = files
+        .iter()
+        .filter(|t| maps.iter().all(|(_, m)| m != *t))
+        .map(|t| {
+            let rel = t.strip_prefix(&truths).unwrap().to_string_lossy();
+            let rel = rel.strip_suffix(".truth.json").unwrap_or(&rel).to_string();
+            data.join(rel).display().to_string()
+        })
+        .collect();
+    if !absent.is_empty() {
+        missing(&format!(
+            "{} of {} further recordings not found ({}); the others are scored",
+            absent.len(),
             files.len(),
-            data.display()
-        );
+            absent.join(", ")
+        ));
     }
     for (rec_path, truth_path) in maps {
         let name = rec_path.file_name().unwrap().to_string_lossy().to_string();
@@ -158,17 +159,20 @@ fn further_recordings_of_other_labs_hold_their_floors() {
 
 /// Labels, frame count and missing-sample mask of every real C3D recording of the data folder
 /// against an independent byte-level decode (tests/tests/c3d_real.py); skipped with a notice
-/// without the data or Python. The C3D.ORG conformance suite (`c3d.org-samples/`, analog-only
+/// without the data or Python (failed under CI, which has both). The C3D.ORG conformance suite (`c3d.org-samples/`, analog-only
 /// and exotic files among them) is not this test's: it is checked file by file elsewhere.
 #[test]
 fn real_c3d_files_match_an_independent_decode() {
-    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data");
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/c3d_real.py");
-    if !data.is_dir() {
-        println!(
-            "NOTICE: {} not found; independent C3D decode skipped",
-            data.display()
-        );
+    let Some(data) = shared_data() else {
+        return;
+    };
+    let python = std::process::Command::new("python3")
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !python {
+        missing("python3 unavailable; the independent C3D decode needs it");
         return;
     }
     let files: Vec<_> = fbm::study::batch::recordings(&data)
@@ -178,17 +182,17 @@ fn real_c3d_files_match_an_independent_decode() {
         .collect();
     assert!(!files.is_empty());
     for path in files {
-        let out = match std::process::Command::new("python3")
+        let out = std::process::Command::new("python3")
             .arg(&script)
             .arg(&path)
             .output()
-        {
-            Ok(o) if o.status.success() => o,
-            _ => {
-                println!("NOTICE: python3 unavailable; independent C3D decode skipped");
-                return;
-            }
-        };
+            .expect("python3 runs");
+        assert!(
+            out.status.success(),
+            "{}: {}",
+            script.display(),
+            String::from_utf8_lossy(&out.stderr)
+        );
         let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
         let rec = read_recording(&path).unwrap();
         let name = path.display();
@@ -237,14 +241,9 @@ fn real_c3d_files_match_an_independent_decode() {
 fn the_default_beats_the_paper_and_the_peers_on_the_mean() {
     use fbm::infer::method::Method;
     use fbm::study::suite::run;
-    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data");
-    if !data.is_dir() {
-        println!(
-            "NOTICE: {} not found; method comparison skipped",
-            data.display()
-        );
+    let Some(data) = shared_data() else {
         return;
-    }
+    };
     let trials: Vec<_> = labelled_recordings(&data)
         .into_iter()
         .filter(|(p, _)| !p.to_string_lossy().to_ascii_lowercase().contains("static"))
@@ -264,14 +263,9 @@ fn the_default_beats_the_paper_and_the_peers_on_the_mean() {
 /// of `docs/truth` among them (the default method).
 #[test]
 fn streaming_segments_equal_exact_ones_on_real_trials() {
-    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data");
-    if !data.is_dir() {
-        println!(
-            "NOTICE: {} not found; streaming comparison skipped",
-            data.display()
-        );
+    let Some(data) = shared_data() else {
         return;
-    }
+    };
     let further = fbm::study::truth::kept_label_maps(
         &Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/truth"),
         &data,
@@ -315,11 +309,9 @@ fn streaming_segments_equal_exact_ones_on_real_trials() {
 /// all, are a motionless object, not a floor).
 #[test]
 fn auto_up_is_right_on_every_shared_recording() {
-    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data");
-    if !data.is_dir() {
-        println!("NOTICE: {} not found; up-axis test skipped", data.display());
+    let Some(data) = shared_data() else {
         return;
-    }
+    };
     let cases = [
         (
             "Biomechanical-ToolKit-BTKData/PiG_Motion-FlatFoot-Full.c3d",

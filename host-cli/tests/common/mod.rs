@@ -53,18 +53,39 @@ pub fn tmp(name: &str) -> PathBuf {
     d.join(name)
 }
 
+/// Whether the tests run under CI (`CI` set, as CI services set it to `true`; empty, `0` or
+/// `false` do not count): there a test that would skip must fail instead, since a skip would
+/// hide a failure.
+pub fn under_ci() -> bool {
+    std::env::var("CI").is_ok_and(|v| !matches!(v.as_str(), "" | "0" | "false"))
+}
+
 /// Whether a tool the test needs is there; without it the test is skipped with a notice,
-/// except under CI (`CI` set), where `.ci/run` installs it and a skip would hide a failure.
+/// except under CI, where `.ci/run` installs it and a skip would hide a failure.
 pub fn tool_or_skip(found: bool, notice: &str) -> bool {
     if found {
         return true;
     }
-    assert!(
-        std::env::var_os("CI").is_none(),
-        "under CI this test must run: {notice}"
-    );
+    assert!(!under_ci(), "under CI this test must run: {notice}");
     eprintln!("NOTICE: {notice}; test skipped");
     false
+}
+
+/// A file or folder of the shared recordings beside the repository (`../shared/data/<rel>`;
+/// nothing of them is copied into it), or `None` with a notice when it is absent, and the test
+/// is skipped; under CI the test fails instead, naming the missing path.
+pub fn shared_data(rel: &str) -> Option<PathBuf> {
+    let path = repo().join("../shared/data").join(rel);
+    if path.exists() {
+        return Some(path);
+    }
+    assert!(
+        !under_ci(),
+        "under CI the shared recordings must be there: {} not found",
+        path.display()
+    );
+    eprintln!("NOTICE: {} not found; test skipped", path.display());
+    None
 }
 
 /// Whether `program args…` runs and exits 0.
