@@ -25,7 +25,13 @@ pub fn missing(what: &str) {
 /// The shared recordings beside the repository (`../shared/data`; nothing of them is copied
 /// into it), or `None` after [`missing`] when the folder is absent.
 pub fn shared_data() -> Option<PathBuf> {
-    let data = repo().join("../shared/data");
+    // The folder beside the repository's, named without `..` for the messages.
+    let manifest = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let data = manifest
+        .parent()
+        .unwrap()
+        .with_file_name("shared")
+        .join("data");
     if data.is_dir() {
         return Some(data);
     }

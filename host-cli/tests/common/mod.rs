@@ -75,7 +75,14 @@ pub fn tool_or_skip(found: bool, notice: &str) -> bool {
 /// nothing of them is copied into it), or `None` with a notice when it is absent, and the test
 /// is skipped; under CI the test fails instead, naming the missing path.
 pub fn shared_data(rel: &str) -> Option<PathBuf> {
-    let path = repo().join("../shared/data").join(rel);
+    // The folder beside the repository's, named without `..` for the messages.
+    let manifest = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let path = manifest
+        .parent()
+        .unwrap()
+        .with_file_name("shared")
+        .join("data")
+        .join(rel);
     if path.exists() {
         return Some(path);
     }
