@@ -29,7 +29,7 @@ fn noise_free_centres_and_forward_kinematics_are_exact() {
 
 #[test]
 fn centres_at_1_mm_noise_are_within_2_mm() {
-    // Measured (docs/joints.md): sphere 1.45 mm, SCoRE 1.24 mm without soft tissue.
+    // Measured (docs/applications.md): sphere 1.45 mm, SCoRE 1.24 mm without soft tissue.
     let sphere = score(&rig(1.0, 0.0), Method::Sphere).unwrap();
     let score_ = score(&rig(1.0, 0.0), Method::Score).unwrap();
     assert_eq!(sphere.found, 14);
