@@ -61,7 +61,7 @@ proptest! {
     #[test]
     fn damaged_text_never_panics(hits in prop::collection::vec((any::<usize>(), any::<u8>()), 1..16), keep in any::<usize>()) {
         robust::trc(&damaged(&fixture("arm.trc"), &hits, keep));
-        robust::csv(&damaged(&quadruped_csv(), &hits, keep));
+        robust::csv(&damaged(quadruped_csv(), &hits, keep));
     }
 
     #[test]
