@@ -11,7 +11,7 @@ use fbm_nostd::skeleton::{Joint, Method, Skeleton, Unavailable, LITTLE_MOTION, P
 pub type HostSkeleton = Skeleton<HOST_CAPACITY>;
 
 /// The method the model document's joints use: SCoRE where both segments carry a rigid frame,
-/// the sphere fit elsewhere (SCoRE is the more accurate where it applies: `docs/joints.md`).
+/// the sphere fit elsewhere (SCoRE is the more accurate where it applies: `docs/applications.md`).
 pub const MODEL_METHOD: Method = Method::Score;
 
 /// A joint as the model document writes it: the core's [`Joint`] (method in lower case).
