@@ -322,11 +322,9 @@ fn infer(
     params: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<Model> {
     let (rec, name) = host_recording(py, points, labels, rate, convention_up, name)?;
-    let settings = params::settings(params)?;
-    let got = py
-        .detach(|| run::infer(&[&name], &rec, &settings, fbm::progress::QUIET))
-        .map_err(fbm_error)?;
-    Model::new(got.model)
+    model_of(py, &rec, &name, params, |rec, name, s| {
+        run::infer(&[name], rec, s, fbm::progress::QUIET)
+    })
 }
 
 /// Replays `points` (or a `Recording`) through the streaming engine frame by frame, as a
@@ -345,10 +343,26 @@ fn replay(
     params: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<Model> {
     let (rec, name) = host_recording(py, points, labels, rate, convention_up, name)?;
+    model_of(py, &rec, &name, params, |rec, name, s| {
+        run::replay(&[name], rec, s)
+    })
+}
+
+/// The model `run` makes of `rec` with the settings of `params`, with the GIL released.
+fn model_of(
+    py: Python<'_>,
+    rec: &HostRecording,
+    name: &str,
+    params: Option<&Bound<'_, PyDict>>,
+    run: impl Fn(
+            &HostRecording,
+            &str,
+            &fbm::infer::settings::Settings,
+        ) -> fbm::error::Result<run::Inferred>
+        + Sync,
+) -> PyResult<Model> {
     let settings = params::settings(params)?;
-    let got = py
-        .detach(|| run::replay(&[&name], &rec, &settings))
-        .map_err(fbm_error)?;
+    let got = py.detach(|| run(rec, name, &settings)).map_err(fbm_error)?;
     Model::new(got.model)
 }
 
