@@ -30,3 +30,53 @@ impl Progress for Quiet {}
 
 /// The [`Quiet`] progress, for calls that take `&dyn Progress`.
 pub const QUIET: &Quiet = &Quiet;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::atomic::{AtomicU64, Ordering::Relaxed};
+
+    /// Counts what it is told.
+    #[derive(Default)]
+    struct Tally {
+        total: AtomicU64,
+        done: AtomicU64,
+        finished: AtomicU64,
+    }
+
+    impl Progress for Tally {
+        fn start(&self, total: u64) {
+            self.total.store(total, Relaxed);
+            self.done.store(0, Relaxed);
+        }
+        fn reach(&self, done: u64) {
+            self.done.store(done, Relaxed);
+        }
+        fn advance(&self, n: u64) {
+            self.done.fetch_add(n, Relaxed);
+        }
+        fn finish(&self) {
+            self.finished.fetch_add(1, Relaxed);
+        }
+    }
+
+    #[test]
+    fn inference_tells_a_programs_own_progress_all_of_its_work() {
+        use crate::infer::pipeline::{infer_with, Mode};
+        use crate::study::synth::{generate, SynthOptions};
+        let (rec, _) = generate(&SynthOptions {
+            frames: 600,
+            ..SynthOptions::default()
+        });
+        let p = crate::infer::settings::Settings::default()
+            .params(&rec)
+            .unwrap();
+        for mode in [Mode::Exact, Mode::Streaming] {
+            let t = Tally::default();
+            infer_with(&rec, &p, mode, &t).unwrap();
+            let (total, done) = (t.total.load(Relaxed), t.done.load(Relaxed));
+            assert!(total > 0 && done >= total, "{mode:?}: {done} of {total}");
+            assert_eq!(t.finished.load(Relaxed), 1, "{mode:?}: finished once");
+        }
+    }
+}

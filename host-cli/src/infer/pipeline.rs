@@ -165,6 +165,7 @@ fn exact_by_blocks(
     }
     if !block.is_empty() {
         pass.push_block(&block);
+        bar.advance((block.len() / m) as u64);
     }
     bar.finish();
     Ok((Box::new(tracker.summary().clone()), pass.finish(params)))

@@ -436,4 +436,93 @@ mod tests {
         .to_string();
         assert!(e.contains("frame rate"), "{e}");
     }
+
+    #[test]
+    fn labels_that_differ_only_in_the_subject_prefix_are_matched_without_it() {
+        let a = walking(&["S1:A", "S1:B", "S1:C"]);
+        let b = walking(&["S2:A", "S2:B", "S2:C"]);
+        let two = vec![("a.c3d".into(), a), ("b.c3d".into(), b)];
+        let p = pool(two, &Settings::default()).unwrap();
+        assert_eq!(p.labels, ["A", "B", "C"]);
+        assert!(
+            p.frame(101).iter().all(Option::is_some),
+            "b's frames fill A B C"
+        );
+        let w = p.warnings.join("\n");
+        assert!(
+            w.contains("a.c3d, b.c3d: their labels differ only in the subject prefix"),
+            "{w}"
+        );
+        assert!(!w.contains("too few frames"), "{w}");
+    }
+
+    #[test]
+    fn recordings_that_share_no_label_are_refused_in_one_message() {
+        let a = walking(&["S1:A", "S1:B", "S1:C"]);
+        let b = walking(&["X", "Y", "Z"]);
+        let e = pool(
+            vec![("a.c3d".into(), a), ("b.c3d".into(), b)],
+            &Settings::default(),
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("a.c3d, b.c3d: these recordings share no marker labels"),
+            "{e}"
+        );
+        // Repeated short labels cannot be matched without the prefix either.
+        let a = walking(&["S1:A", "S2:A", "S1:C"]);
+        let b = walking(&["S3:A", "S3:B", "S3:C"]);
+        assert!(pool(vec![("a".into(), a), ("b".into(), b)], &Settings::default()).is_err());
+    }
+
+    #[test]
+    fn declared_up_axes_that_disagree_are_set_aside_and_said() {
+        let mut a = walking(&["A", "B", "C"]);
+        let mut b = walking(&["A", "B", "C"]);
+        a.declared_up = Some(SignedAxis::Y);
+        b.declared_up = Some(SignedAxis::Z);
+        let same = pool(
+            vec![("a".into(), a.clone()), ("a2".into(), a.clone())],
+            &Settings::default(),
+        )
+        .unwrap();
+        assert_eq!(same.declared_up, Some(SignedAxis::Y));
+        let p = pool(vec![("a".into(), a), ("b".into(), b)], &Settings::default()).unwrap();
+        assert_eq!(p.declared_up, None);
+        let w = p.warnings.join("\n");
+        assert!(w.contains("declare different up axes (a +y, b +z)"), "{w}");
+    }
+
+    #[test]
+    fn the_motion_check_takes_the_users_parameters() {
+        // D is seen in the walk in 50 frames: with min_common 16 it is seen moving and kept;
+        // with min_common 64 it is not, and as the stand has it, it is left out.
+        let walk = moving(&["A", "B", "C", "D"], 100, |i, f| {
+            100.0 * i as f32
+                + if i == 2 {
+                    100.0 * (f as f32 / 5.0).sin()
+                } else {
+                    0.0
+                }
+        });
+        let mut walk = walk;
+        for f in 50..100 {
+            walk.samples[f * 4 + 3] = None;
+        }
+        let stand = moving(&["A", "B", "C", "D"], 100, |i, _| 100.0 * i as f32);
+        let recs = vec![("walk".into(), walk), ("stand".into(), stand)];
+        let kept = pool(recs.clone(), &Settings::default()).unwrap();
+        assert_eq!(kept.labels, ["A", "B", "C", "D"]);
+        let strict = Settings {
+            min_common: 64,
+            ..Settings::default()
+        };
+        let p = pool(recs, &strict).unwrap();
+        assert_eq!(p.labels, ["A", "B", "C"]);
+        assert!(p
+            .dropped
+            .iter()
+            .any(|(l, why)| l == "D" && why.contains("64 frames")));
+    }
 }
