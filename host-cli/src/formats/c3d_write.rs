@@ -120,9 +120,9 @@ fn param(o: &mut Out, id: i8, name: &str, v: &Val, last: bool) {
     o.b.extend_from_slice(&body.b);
 }
 
-/// Encodes `rec` as a C3D file.
+/// Encodes `rec` as a C3D file: the parameters, the parameter section, the header that
+/// points to the data, then the frames.
 pub fn render(rec: &Recording, e: Encoding) -> Vec<u8> {
-    let (n, m) = (rec.frames(), rec.markers());
     let max_abs = rec
         .samples
         .iter()
@@ -130,6 +130,18 @@ pub fn render(rec: &Recording, e: Encoding) -> Vec<u8> {
         .flat_map(|p| p.iter())
         .fold(1.0f32, |a, &c| a.max(c.abs()));
     let scale = if e.float { -1.0 } else { max_abs / 32000.0 };
+    let ps = parameter_section(&parameters(rec, scale), e.processor);
+    // DATA_START is known only now; it is not written as a parameter (the header holds it).
+    let data_block = 2 + ps.len() / 512;
+    let mut out = header(rec, e.processor, scale, data_block);
+    out.extend_from_slice(&ps);
+    out.extend_from_slice(&frames(rec, e, scale));
+    out
+}
+
+/// The POINT, ANALOG and TRIAL parameters of `rec` (group id, name, value).
+fn parameters(rec: &Recording, scale: f32) -> Vec<(i8, String, Val)> {
+    let (n, m) = (rec.frames(), rec.markers());
     let labels: Vec<String> = rec
         .labels
         .iter()
@@ -171,12 +183,16 @@ pub fn render(rec: &Recording, e: Encoding) -> Vec<u8> {
     let first = rec.first_frame.max(1) as usize;
     params.push((3, "ACTUAL_START_FIELD".into(), Val::Int(split(first))));
     params.push((3, "ACTUAL_END_FIELD".into(), Val::Int(split(first + n - 1))));
-    // Parameter section.
+    params
+}
+
+/// The parameter section (from block 2, whole blocks) holding `params`.
+fn parameter_section(params: &[(i8, String, Val)], processor: Processor) -> Vec<u8> {
     let mut ps = Out {
-        p: e.processor,
+        p: processor,
         b: vec![1, 0x50, 0, 0],
     };
-    ps.b[3] = match e.processor {
+    ps.b[3] = match processor {
         Processor::Intel => 84,
         Processor::Dec => 85,
         Processor::Mips => 86,
@@ -189,12 +205,16 @@ pub fn render(rec: &Recording, e: Encoding) -> Vec<u8> {
         param(&mut ps, *id, name, v, i + 1 == count);
     }
     ps.pad();
-    let blocks = ps.b.len() / 512;
-    ps.b[2] = blocks as u8;
-    let data_block = 2 + blocks;
-    // DATA_START is known only now; it is not written as a parameter (the header holds it).
+    ps.b[2] = (ps.b.len() / 512) as u8;
+    ps.b
+}
+
+/// The header block: point count, frame numbers, scale, where the data start, the rate.
+fn header(rec: &Recording, processor: Processor, scale: f32, data_block: usize) -> Vec<u8> {
+    let (n, m) = (rec.frames(), rec.markers());
+    let first = rec.first_frame.max(1) as usize;
     let mut h = Out {
-        p: e.processor,
+        p: processor,
         b: vec![2, 0x50],
     };
     h.i16(m as i16);
@@ -208,9 +228,15 @@ pub fn render(rec: &Recording, e: Encoding) -> Vec<u8> {
     h.i16(0);
     h.f32(rec.rate);
     h.pad();
+    h.b
+}
+
+/// The frames: each sample as x, y, z and a residual (−1 where missing), floats or integers
+/// scaled by `scale`, padded to whole blocks.
+fn frames(rec: &Recording, e: Encoding, scale: f32) -> Vec<u8> {
     let mut d = Out {
         p: e.processor,
-        b: Vec::with_capacity(n * m * 16),
+        b: Vec::with_capacity(rec.frames() * rec.markers() * 16),
     };
     for frame in rec.iter_frames() {
         for s in frame {
@@ -229,8 +255,5 @@ pub fn render(rec: &Recording, e: Encoding) -> Vec<u8> {
         }
     }
     d.pad();
-    let mut out = h.b;
-    out.extend_from_slice(&ps.b);
-    out.extend_from_slice(&d.b);
-    out
+    d.b
 }
