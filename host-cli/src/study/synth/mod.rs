@@ -331,35 +331,11 @@ pub fn generate(o: &SynthOptions) -> (Recording, Truth) {
     for f in 0..o.frames {
         let t = f as f64 / o.rate;
         let env = envelope(t, rest);
-        let mut frames_r: Vec<Mat> = Vec::with_capacity(rig.segments.len());
-        // Each joint's angles as shares of their ranges (what locked skin follows).
-        let mut shares: Vec<[f64; 3]> = Vec::with_capacity(rig.segments.len());
-        let mut frames_p: Vec<[f64; 3]> = Vec::with_capacity(rig.segments.len());
-        for (s, seg) in rig.segments.iter().enumerate() {
-            let w = &joint_waves[s];
-            let rom = o.motion.factor(&seg.name);
-            let range = |d: usize| {
-                o.amplitude
-                    .map_or(seg.rom[d], |a| a * (seg.rom[d] != 0.0) as u8 as f64)
-            };
-            let angles = [0, 1, 2].map(|d| seg.rest[d] + rom * range(d) * env * w[d].at(t));
-            shares.push([0, 1, 2].map(|d| rom * env * w[d].at(t) * (range(d) != 0.0) as u8 as f64));
-            let local = rot(angles);
-            let (r, p) = match seg.parent {
-                None => {
-                    let (amp, yaw) = rig.root_motion;
-                    let shift = [0, 1, 2].map(|d| amp[d] * env * root_waves[d].at(t));
-                    let yaw_r = rot([0.0, 0.0, yaw * env * root_waves[3].at(t)]);
-                    (mul(&yaw_r, &local), add(seg.joint, shift))
-                }
-                Some(pi) => (
-                    mul(&frames_r[pi], &local),
-                    add(frames_p[pi], apply(&frames_r[pi], seg.joint)),
-                ),
-            };
-            frames_r.push(r);
-            frames_p.push(p);
-        }
+        let Pose {
+            frames_r,
+            frames_p,
+            shares,
+        } = pose(&rig, o, &joint_waves, &root_waves, t, env);
         let clean: Vec<[f64; 3]> = markers
             .iter()
             .enumerate()
@@ -394,6 +370,62 @@ pub fn generate(o: &SynthOptions) -> (Recording, Truth) {
         o.up,
     );
     (rec, truth_of(&rig, joints))
+}
+
+/// Every segment's frame at one time.
+struct Pose {
+    /// Rotation of each segment.
+    frames_r: Vec<Mat>,
+    /// Position of each segment's joint.
+    frames_p: Vec<[f64; 3]>,
+    /// Each joint's angles as shares of their ranges (what locked skin follows).
+    shares: Vec<[f64; 3]>,
+}
+
+/// The segments' frames at time `t` (`env`: the motion's envelope then), by forward
+/// kinematics from the root (no random draw: the generator's stream is unchanged).
+fn pose(
+    rig: &Rig,
+    o: &SynthOptions,
+    joint_waves: &[[Wave; 3]],
+    root_waves: &[Wave; 4],
+    t: f64,
+    env: f64,
+) -> Pose {
+    let mut frames_r: Vec<Mat> = Vec::with_capacity(rig.segments.len());
+    // Each joint's angles as shares of their ranges (what locked skin follows).
+    let mut shares: Vec<[f64; 3]> = Vec::with_capacity(rig.segments.len());
+    let mut frames_p: Vec<[f64; 3]> = Vec::with_capacity(rig.segments.len());
+    for (s, seg) in rig.segments.iter().enumerate() {
+        let w = &joint_waves[s];
+        let rom = o.motion.factor(&seg.name);
+        let range = |d: usize| {
+            o.amplitude
+                .map_or(seg.rom[d], |a| a * (seg.rom[d] != 0.0) as u8 as f64)
+        };
+        let angles = [0, 1, 2].map(|d| seg.rest[d] + rom * range(d) * env * w[d].at(t));
+        shares.push([0, 1, 2].map(|d| rom * env * w[d].at(t) * (range(d) != 0.0) as u8 as f64));
+        let local = rot(angles);
+        let (r, p) = match seg.parent {
+            None => {
+                let (amp, yaw) = rig.root_motion;
+                let shift = [0, 1, 2].map(|d| amp[d] * env * root_waves[d].at(t));
+                let yaw_r = rot([0.0, 0.0, yaw * env * root_waves[3].at(t)]);
+                (mul(&yaw_r, &local), add(seg.joint, shift))
+            }
+            Some(pi) => (
+                mul(&frames_r[pi], &local),
+                add(frames_p[pi], apply(&frames_r[pi], seg.joint)),
+            ),
+        };
+        frames_r.push(r);
+        frames_p.push(p);
+    }
+    Pose {
+        frames_r,
+        frames_p,
+        shares,
+    }
 }
 
 /// The generator's Z-up point `p` in axes whose `up` is the generator's +Z: a proper
