@@ -417,3 +417,53 @@ fn a_failed_run_leaves_existing_outputs_as_they_were() {
         dir.display()
     );
 }
+
+// Issue 26: what a new user tripped over.
+
+#[test]
+fn a_folder_or_an_empty_file_is_named_as_such() {
+    let dir = tmp("a-folder");
+    std::fs::create_dir_all(&dir).unwrap();
+    let d = format!("{}/", dir.display());
+    let e = stderr_of(&["info", &d]);
+    assert!(
+        e.contains("is a folder, not a recording") && e.contains("fbm batch"),
+        "{e}"
+    );
+    for ext in ["c3d", "trc", "csv"] {
+        let p = tmp(&format!("empty.{ext}"));
+        std::fs::write(&p, b"").unwrap();
+        for cmd in ["info", "infer", "replay"] {
+            let e = stderr_of(&[cmd, p.to_str().unwrap()]);
+            assert!(e.contains(&format!("empty.{ext}: empty file")), "{cmd}: {e}");
+            assert!(!e.contains("byte 2"), "{e}");
+        }
+    }
+}
+
+#[test]
+fn pooled_figures_do_not_replace_a_recordings_own_and_pooled_models_can_be_checked() {
+    let (a, b) = (fixture("arm.trc"), tmp("arm-copy.trc"));
+    std::fs::copy(&a, &b).unwrap();
+    let (a, b) = (a.to_str().unwrap(), b.to_str().unwrap());
+    let dir = tmp("pooled-plots");
+    let d = dir.to_str().unwrap();
+    assert!(fbm(&["plot", a, "-o", d, "-q"]).status.success());
+    let own = std::fs::read(dir.join("arm.trc.matrices.svg")).unwrap();
+    let r = fbm(&["plot", a, b, "-o", d, "-q"]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    assert!(dir.join("arm.trc+arm-copy.trc.matrices.svg").exists());
+    assert!(dir.join("arm.trc+arm-copy.trc.classes.svg").exists());
+    assert_eq!(std::fs::read(dir.join("arm.trc.matrices.svg")).unwrap(), own);
+    let help = String::from_utf8_lossy(&fbm(&["plot", "--help"]).stdout).to_string();
+    assert!(help.contains("joined by `+`"), "{help}");
+    // check takes the files infer pooled, pooled the same way.
+    let model = tmp("arm-pooled.model.json");
+    let m = model.to_str().unwrap();
+    assert!(fbm(&["infer", a, b, "-o", m, "-q"]).status.success());
+    let r = fbm(&["check", a, b, "--expected", m]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    assert!(String::from_utf8_lossy(&r.stdout).contains("matches"));
+    let e = stderr_of(&["check", a, "--expected", m]);
+    assert!(e.contains("differs"), "one file is not the pooled model: {e}");
+}

@@ -44,8 +44,10 @@ pub(crate) struct InferArgs {
 /// The arguments of `check`.
 #[derive(Args, Debug)]
 pub(crate) struct CheckArgs {
-    /// Recording (.c3d, .trc, .csv/.tsv).
-    pub(crate) file: PathBuf,
+    /// Recording (.c3d, .trc, .csv/.tsv); several are pooled as `fbm infer` pools them, so a
+    /// pooled model can be checked.
+    #[arg(required = true, num_args = 1..)]
+    pub(crate) files: Vec<PathBuf>,
     #[command(flatten)]
     pub(crate) select: SelectArgs,
     #[command(flatten)]
@@ -131,19 +133,20 @@ impl CheckArgs {
     pub(crate) fn run(&self, quiet: bool) -> Result<()> {
         let settings = self.params.settings()?;
         let want = read_json(&self.expected)?;
-        let rec = self.select.load(&self.file, quiet)?;
-        let files = [&self.file];
+        let rec = self.select.load_all(&self.files, &settings, quiet)?;
+        let files = &self.files;
         let model = if self.replay {
-            replay(&files, &rec, &settings)?.model
+            replay(files, &rec, &settings)?.model
         } else {
-            infer(&files, &rec, &settings, quiet)?.model
+            infer(files, &rec, &settings, quiet)?.model
         };
+        let name = shown(files);
         // Through text, as the golden file was: f32 values compare by their printed form.
         let got: serde_json::Value = serde_json::from_slice(&json_bytes(&model)?)?;
         let diff = fbm::infer::check::differences(&want, &got, SHOWN, self.tolerance);
         if self.format == Format::Json {
             let v = serde_json::json!({
-                "file": self.file.display().to_string(),
+                "file": name,
                 "expected": self.expected.display().to_string(),
                 "matches": diff.is_empty(),
                 "differences": diff,
@@ -152,7 +155,7 @@ impl CheckArgs {
             if !diff.is_empty() {
                 bail!(
                     "{}: the model differs from {}",
-                    self.file.display(),
+                    name,
                     self.expected.display()
                 );
             }
@@ -161,7 +164,7 @@ impl CheckArgs {
         if !diff.is_empty() {
             bail!(
                 "{}: the model differs from {} in {}{} places:\n  {}\nIf the change is intended, write the expected model again (fbm infer FILE -o EXPECTED, with the same parameters) and review the difference.",
-                self.file.display(),
+                name,
                 self.expected.display(),
                 diff.len(),
                 if diff.len() >= SHOWN { "+" } else { "" },
@@ -170,7 +173,7 @@ impl CheckArgs {
         }
         emit(&format!(
             "{}: matches {}\n",
-            self.file.display(),
+            name,
             self.expected.display()
         ));
         Ok(())

@@ -24,9 +24,7 @@ pub fn read_recording(path: &Path) -> Result<Recording> {
 
 /// [`read_recording`], showing the reading's progress on `bar` (cleared when done).
 pub fn read_recording_with(path: &Path, bar: &dyn Progress) -> Result<Recording> {
-    if !path.exists() {
-        bail!("{}: no such file; check the path", path.display());
-    }
+    check_file(path)?;
     let ext = path
         .extension()
         .and_then(|e| e.to_str())
@@ -43,6 +41,35 @@ pub fn read_recording_with(path: &Path, bar: &dyn Progress) -> Result<Recording>
     };
     bar.finish();
     rec
+}
+
+/// Refuses what no reader can read, before choosing one: a path that does not exist, a
+/// folder (`fbm batch` is the command for a folder) or an empty file, each said as such (a
+/// reader would otherwise report the extension of a folder, or a header byte of nothing).
+pub fn check_file(path: &Path) -> Result<()> {
+    let meta = match std::fs::metadata(path) {
+        Ok(m) => m,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            bail!("{}: no such file; check the path", path.display())
+        }
+        Err(e) => {
+            return Err(e).with_context(|| format!("{}: cannot read the file", path.display()))
+        }
+    };
+    if meta.is_dir() {
+        bail!(
+            "{}: is a folder, not a recording; give a .c3d, .trc or .csv/.tsv file in it (fbm batch FOLDER infers every recording in a folder)",
+            path.display()
+        );
+    }
+    if meta.is_file() && meta.len() == 0 {
+        bail!(
+            Format,
+            "{}: empty file (0 bytes): it holds no recording; export or copy it again",
+            path.display()
+        );
+    }
+    Ok(())
 }
 
 /// Writes `bytes` to `path` through a temporary file in the same folder and a rename, so a

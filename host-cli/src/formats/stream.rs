@@ -41,6 +41,7 @@ impl Streamed {
         if !c3d {
             return Ok(None);
         }
+        super::check_file(path)?;
         let name = path.display().to_string();
         let cannot = || format!("{name}: cannot read the file");
         let mut f = File::open(path).with_context(cannot)?;
