@@ -274,7 +274,7 @@ fn read(
         selection: fbm::recording::Selection {
             markers: markers.map(Patterns::into_vec).unwrap_or_default(),
             exclude: exclude.map(Patterns::into_vec).unwrap_or_default(),
-            frames,
+            frames: frames.map(|(a, b)| fbm::recording::Frames::counted(a, b)),
         },
         strict,
         keep_spikes,

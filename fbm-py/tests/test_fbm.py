@@ -235,7 +235,7 @@ def test_the_ezc3d_example_prints_the_files_tree():
 def test_reading_options_are_checked_and_one_pattern_is_a_string():
     path = FIXTURES / "arm.trc"
     for frames in [(20, 10), (0, 20)]:
-        with pytest.raises(fbm.FbmError, match="numbered from 1"):
+        with pytest.raises(fbm.FbmError, match="counted from 1"):
             fbm.read(path, frames=frames)
     assert fbm.read(path, frames=(11, 20)).first_frame == 11
     assert len(fbm.read(path, frames=(11, 20))) == 10

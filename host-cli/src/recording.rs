@@ -152,15 +152,97 @@ pub struct Selection {
     pub markers: Vec<String>,
     /// Drop labels matching one of these glob patterns.
     pub exclude: Vec<String>,
-    /// First and last frame, 1-based and inclusive.
-    pub frames: Option<(usize, usize)>,
+    /// First and last frame, inclusive: counted from 1, or the file's own numbers.
+    pub frames: Option<Frames>,
 }
 
-/// Parses `A..B` (1-based, inclusive; either side may be left out).
-pub fn parse_frames(s: &str) -> crate::error::Result<(usize, usize)> {
-    let (a, b) = s
-        .split_once("..")
-        .ok_or_else(|| crate::err!("--frames `{s}`: expected A..B, e.g. 100..2500"))?;
+/// A range of frames, first and last inclusive, either counted from 1 (the recording's
+/// first frame is 1 whatever the file numbers it) or by the frame numbers the file itself
+/// gives (`fbm info` shows them; a trimmed C3D or TRC often starts at hundreds or more).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Frames {
+    /// First frame.
+    pub first: usize,
+    /// Last frame (`usize::MAX`: to the end).
+    pub last: usize,
+    /// Whether `first` and `last` are the file's own frame numbers (`--frames @A..B`).
+    pub file_numbers: bool,
+}
+
+impl Frames {
+    /// Frames `first..=last` counted from 1.
+    pub const fn counted(first: usize, last: usize) -> Self {
+        Frames {
+            first,
+            last,
+            file_numbers: false,
+        }
+    }
+
+    /// As the user wrote it: `A..B`, or `@A..B` for the file's numbers.
+    pub fn shown(&self) -> String {
+        let end = if self.last == usize::MAX {
+            String::new()
+        } else {
+            self.last.to_string()
+        };
+        let at = if self.file_numbers { "@" } else { "" };
+        format!("{at}{}..{end}", self.first)
+    }
+
+    /// The 1-based counted range of a recording whose first frame the file numbers
+    /// `first_frame`, with `n` frames (`Err`: the sentence why the range holds none of them).
+    fn counted_in(&self, first_frame: u32, n: usize) -> crate::error::Result<(usize, usize)> {
+        let numbers = file_numbers(first_frame, n);
+        if !self.file_numbers {
+            if self.first > n {
+                crate::bail!(
+                    "--frames {} starts at frame {} but the recording has {n} frames (counted from 1{})",
+                    self.shown(),
+                    self.first,
+                    match first_frame {
+                        1 => String::new(),
+                        _ => format!(
+                            "; the file numbers them {numbers}: give --frames @A..B to select by those numbers"
+                        ),
+                    }
+                );
+            }
+            return Ok((self.first, self.last));
+        }
+        let f = first_frame as usize;
+        let last_number = f + n.max(1) - 1;
+        if self.first > last_number || self.last < f {
+            crate::bail!(
+                "--frames {}: the file numbers its frames {numbers}, so the range holds none of them (without @, --frames counts from 1)",
+                self.shown()
+            );
+        }
+        let a = self.first.max(f) - f + 1;
+        let b = self.last.saturating_sub(f).saturating_add(1);
+        Ok((a, b))
+    }
+}
+
+/// `F–L`: the file's numbers of a recording's `n` frames from `first_frame`.
+pub fn file_numbers(first_frame: u32, n: usize) -> String {
+    let f = first_frame as usize;
+    format!("{f}–{}", f + n.max(1) - 1)
+}
+
+/// Parses `A..B` (counted from 1, inclusive; either side may be left out) or `@A..B` (the
+/// file's own frame numbers, as `fbm info` shows them).
+pub fn parse_frames(s: &str) -> crate::error::Result<Frames> {
+    let t = s.trim();
+    let (file_numbers, t) = match t.strip_prefix('@') {
+        Some(rest) => (true, rest),
+        None => (false, t),
+    };
+    let (a, b) = t.split_once("..").ok_or_else(|| {
+        crate::err!(
+            "--frames `{s}`: expected A..B (counted from 1, e.g. 100..2500) or @A..B (the file's own frame numbers, as fbm info shows them)"
+        )
+    })?;
     let num = |x: &str, d: usize| -> crate::error::Result<usize> {
         if x.trim().is_empty() {
             Ok(d)
@@ -170,11 +252,20 @@ pub fn parse_frames(s: &str) -> crate::error::Result<(usize, usize)> {
                 .map_err(|_| crate::err!("--frames `{s}`: `{x}` is not a frame number"))
         }
     };
-    let (a, b) = (num(a, 1)?, num(b, usize::MAX)?);
-    if a == 0 || a > b {
-        crate::bail!("--frames `{s}`: frames are numbered from 1 and A must not exceed B");
+    let (a, b) = (num(a, if file_numbers { 0 } else { 1 })?, num(b, usize::MAX)?);
+    if a > b {
+        crate::bail!("--frames `{s}`: A must not exceed B");
     }
-    Ok((a, b))
+    if a == 0 && !file_numbers {
+        crate::bail!(
+            "--frames `{s}`: without @ frames are counted from 1 (the recording's first frame is 1); @A..B takes the file's own numbers"
+        );
+    }
+    Ok(Frames {
+        first: a,
+        last: b,
+        file_numbers,
+    })
 }
 
 impl Recording {
@@ -210,7 +301,10 @@ impl Recording {
                 cols.push(i);
             }
         }
-        let (a, b) = sel.frames.unwrap_or((1, n));
+        let (a, b) = match &sel.frames {
+            Some(r) => r.counted_in(self.first_frame, n)?,
+            None => (1, n),
+        };
         if self.labels.is_empty() {
             crate::bail!(
                 "the file holds no marker trajectories{}; fbm infers structure from markers",
@@ -243,11 +337,8 @@ impl Recording {
         }
         if a == 0 || b < a {
             crate::bail!(
-                "--frames {a}..{b}: frames are numbered from 1 and the range must not end before it starts"
+                "--frames {a}..{b}: frames are counted from 1 and the range must not end before it starts"
             );
-        }
-        if a > n {
-            crate::bail!("--frames starts at {a} but the recording has {n} frames");
         }
         Ok(Plan {
             cols,
@@ -303,7 +394,7 @@ mod tests {
         let sel = Selection {
             markers: vec!["*ASI".into(), "LKNE".into()],
             exclude: vec!["R*".into()],
-            frames: Some((2, 3)),
+            frames: Some(Frames::counted(2, 3)),
         };
         let r = rec.select(&sel).unwrap();
         assert_eq!(r.labels, vec!["LASI", "LKNE"]);
@@ -320,7 +411,7 @@ mod tests {
             r.dropped,
             vec![("RASI".to_string(), "excluded by --exclude".to_string())]
         );
-        assert_eq!(parse_frames("..10").unwrap(), (1, 10));
+        assert_eq!(parse_frames("..10").unwrap(), Frames::counted(1, 10));
         assert!(
             parse_frames("5..2").is_err()
                 && parse_frames("0..2").is_err()
@@ -328,9 +419,41 @@ mod tests {
         );
         assert!(rec
             .select(&Selection {
-                frames: Some((9, 10)),
+                frames: Some(Frames::counted(9, 10)),
                 ..Selection::default()
             })
             .is_err());
+    }
+
+    #[test]
+    fn frames_by_count_or_by_the_files_numbers() {
+        let mut rec = Recording::new(
+            vec!["A".into()],
+            100.0,
+            (0..10).map(|i| Some([i as f32, 0.0, 0.0])).collect(),
+            SignedAxis::Z,
+        );
+        rec.first_frame = 701;
+        let pick = |s: &str| {
+            rec.select(&Selection {
+                frames: Some(parse_frames(s).unwrap()),
+                ..Selection::default()
+            })
+        };
+        // Counted from 1: the third and fourth frames, numbered 703 and 704 by the file.
+        let r = pick("3..4").unwrap();
+        assert_eq!((r.samples[0], r.first_frame), (Some([2.0, 0.0, 0.0]), 703));
+        // The file's numbers: the same frames.
+        assert_eq!(pick("@703..704").unwrap(), r);
+        assert_eq!(pick("@..702").unwrap().frames(), 2);
+        assert_eq!(pick("@709..").unwrap().frames(), 2);
+        assert_eq!(pick("@600..701").unwrap().frames(), 1);
+        // Out of the file: each says the numbering it used and the other one.
+        let e = pick("@3..4").unwrap_err().to_string();
+        assert!(e.contains("numbers its frames 701–710") && e.contains("without @"), "{e}");
+        let e = pick("703..704").unwrap_err().to_string();
+        assert!(e.contains("has 10 frames (counted from 1") && e.contains("@A..B"), "{e}");
+        assert!(parse_frames("@0..5").is_ok() && parse_frames("0..5").is_err());
+        assert_eq!(parse_frames("@5..").unwrap().shown(), "@5..");
     }
 }

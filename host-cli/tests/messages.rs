@@ -168,8 +168,8 @@ fn c3d_org_samples_that_were_misread() {
     };
     // Header first/last frames 2..499 and 2..514 (read with Python from bytes 6–9).
     for (f, want) in [
-        ("sample_13/Dance1.c3d", "498 frames (numbered 2–499)"),
-        ("sample_13/golfswing1.c3d", "513 frames (numbered 2–514)"),
+        ("sample_13/Dance1.c3d", "498 frames (numbered 2–499 by the file;"),
+        ("sample_13/golfswing1.c3d", "513 frames (numbered 2–514 by the file;"),
         ("sample_13/Dance.c3d", "499 frames at"),
     ] {
         let (ok, text) = info(f);
@@ -466,4 +466,47 @@ fn pooled_figures_do_not_replace_a_recordings_own_and_pooled_models_can_be_check
     assert!(String::from_utf8_lossy(&r.stdout).contains("matches"));
     let e = stderr_of(&["check", a, "--expected", m]);
     assert!(e.contains("differs"), "one file is not the pooled model: {e}");
+}
+
+/// arm.trc with its frames numbered from 1001 (as a trimmed export is).
+fn renumbered_arm() -> std::path::PathBuf {
+    let text = std::fs::read_to_string(fixture("arm.trc")).unwrap();
+    let mut out = String::new();
+    for (i, line) in text.lines().enumerate() {
+        match line.split_once('\t') {
+            Some((n, rest)) if i >= 5 && n.parse::<u32>().is_ok() => {
+                out += &format!("{}\t{rest}\n", n.parse::<u32>().unwrap() + 1000);
+            }
+            _ => out += &format!("{line}\n"),
+        }
+    }
+    let p = tmp("arm-from-1001.trc");
+    std::fs::write(&p, out).unwrap();
+    p
+}
+
+#[test]
+fn frames_take_the_count_or_the_files_own_numbers_and_say_which() {
+    let p = renumbered_arm();
+    let f = p.to_str().unwrap();
+    let info = |extra: &[&str]| {
+        let mut a = vec!["info", f];
+        a.extend_from_slice(extra);
+        let r = fbm(&a);
+        assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+        String::from_utf8_lossy(&r.stdout).lines().next().unwrap().to_string()
+    };
+    let all = info(&[]);
+    assert!(all.contains("600 frames (numbered 1001–1600 by the file; --frames A..B counts from 1, --frames @A..B takes these numbers)"), "{all}");
+    // The same 100 frames, counted or numbered.
+    let counted = info(&["--frames", "101..200"]);
+    assert!(counted.contains("100 frames (numbered 1101–1200"), "{counted}");
+    assert_eq!(info(&["--frames", "@1101..1200"]), counted);
+    // A range out of the file names both numberings.
+    let e = stderr_of(&["info", f, "--frames", "1101..1200"]);
+    assert!(e.contains("has 600 frames (counted from 1; the file numbers them 1001–1600: give --frames @A..B"), "{e}");
+    let e = stderr_of(&["info", f, "--frames", "@101..200"]);
+    assert!(e.contains("numbers its frames 1001–1600") && e.contains("without @"), "{e}");
+    let help = String::from_utf8_lossy(&fbm(&["infer", "--help"]).stdout).to_string();
+    assert!(help.contains("@A..B takes the file's own frame numbers"), "{help}");
 }

@@ -232,3 +232,36 @@ fn the_same_recording_gives_the_same_page() {
     let (_, again) = view("quadruped.c3d", &[]);
     assert!(first == again, "two runs of fbm view wrote different pages");
 }
+
+/// Issue 26: an excerpt counts its frames from its own start ("Frame 1 of 100"), with the
+/// file's own number beside it, never "Frame 101 of 200" for 100 frames.
+#[test]
+fn an_excerpt_counts_its_own_frames_and_shows_the_files_numbers() {
+    let (_, html) = view("arm.trc", &["--frames", "101..200"]);
+    let d = page_data(&html);
+    assert_eq!((d["frames"].as_u64(), d["first_frame"].as_u64()), (Some(100), Some(101)));
+    let start = html.find("function frameLabel").expect("the frame label function");
+    let end = start + html[start..].find("\n}\n").expect("its end") + 2;
+    let f = &html[start..end];
+    if !tool_or_skip(runs("node", &["--version"]), "node not available") {
+        return;
+    }
+    let o = Command::new("node")
+        .arg("-e")
+        .arg(format!(
+            "{f}\nconsole.log(frameLabel(1, 100, 101)); console.log(frameLabel(100, 100, 101)); console.log(frameLabel(5, 800, 1));"
+        ))
+        .output()
+        .expect("node runs");
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(
+        out.lines().collect::<Vec<_>>(),
+        [
+            "Frame 1 of 100 (file frame 101)",
+            "Frame 100 of 100 (file frame 200)",
+            "Frame 5 of 800"
+        ],
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}

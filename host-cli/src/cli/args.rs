@@ -8,7 +8,7 @@ use clap::{Args, ValueEnum};
 use fbm::infer::method::Method;
 use fbm::infer::settings::{Mode, Settings};
 use fbm::prepare::Input;
-use fbm::recording::{parse_frames, Recording, Selection};
+use fbm::recording::{parse_frames, Frames, Recording, Selection};
 use fbm_nostd::params::{
     CoherenceRule, Crossing, Domain, Params, Segmentation, Statistic, Tree, Up,
 };
@@ -312,9 +312,11 @@ pub(crate) struct SelectArgs {
     /// Leave out markers whose labels match these glob patterns (comma-separated).
     #[arg(long, value_delimiter = ',', help_heading = "Input selection")]
     pub(crate) exclude: Vec<String>,
-    /// Use frames A..B only (1-based, inclusive; either side may be left out).
-    #[arg(long, value_parser = parse_frames_arg, help_heading = "Input selection")]
-    pub(crate) frames: Option<(usize, usize)>,
+    /// Use frames A..B only, inclusive, either side may be left out: A..B counts from 1 (the
+    /// recording's first frame is 1), @A..B takes the file's own frame numbers (those fbm
+    /// info shows), e.g. --frames @2735..2767.
+    #[arg(long, value_parser = parse_frames_arg, value_name = "A..B|@A..B", help_heading = "Input selection")]
+    pub(crate) frames: Option<Frames>,
     /// Refuse a recording the reader found damaged (unreadable coordinates, fewer frames
     /// than its header declares) instead of reading the damaged samples as missing.
     #[arg(long, help_heading = "Input selection")]
@@ -325,7 +327,7 @@ pub(crate) struct SelectArgs {
     pub(crate) keep_spikes: bool,
 }
 
-fn parse_frames_arg(s: &str) -> Result<(usize, usize), String> {
+fn parse_frames_arg(s: &str) -> Result<Frames, String> {
     parse_frames(s).map_err(|e| format!("{e:#}"))
 }
 

@@ -65,7 +65,7 @@ impl SwapFinder {
             n => format!(" ({n} swaps in all)"),
         };
         Some(format!(
-            "{name}: markers {} and {} exchange places at frame {}{more}: a labelling error; correct the labels, or infer from the frames on one side of it (--frames)",
+            "{name}: markers {} and {} exchange places at frame {} (the file's numbering){more}: a labelling error; correct the labels, or infer from the frames on one side of it (--frames @A..B takes the file's numbers)",
             labels[a],
             labels[b],
             first_frame as usize + f

@@ -112,7 +112,10 @@ pub fn text(i: &Info, verbose: bool) -> String {
         i.frames,
         match i.first_frame {
             1 => String::new(),
-            f => format!(" (numbered {f}–{})", f as usize + i.frames.max(1) - 1),
+            f => format!(
+                " (numbered {} by the file; --frames A..B counts from 1, --frames @A..B takes these numbers)",
+                crate::recording::file_numbers(f, i.frames)
+            ),
         },
         i.rate,
         i.frames as f32 / i.rate,
