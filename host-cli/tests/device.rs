@@ -280,3 +280,49 @@ fn a_shared_cargo_target_dir_does_not_lose_the_firmware() {
     // image in the default place would have been run instead of the current one).
     assert!(!shared.join("thumbv7em-none-eabihf").exists());
 }
+
+/// An Arm ELF that loads 16 zero bytes at address 0: a vector table with no reset handler,
+/// on which the guest locks up at once.
+fn lockup_elf() -> Vec<u8> {
+    let mut b = vec![0u8; 84];
+    b[..4].copy_from_slice(b"\x7fELF");
+    b[4] = 1;
+    b[5] = 1;
+    b[6] = 1;
+    b[16..18].copy_from_slice(&2u16.to_le_bytes());
+    b[18..20].copy_from_slice(&40u16.to_le_bytes());
+    b[20..24].copy_from_slice(&1u32.to_le_bytes());
+    b[28..32].copy_from_slice(&52u32.to_le_bytes());
+    b[40..42].copy_from_slice(&52u16.to_le_bytes());
+    b[42..44].copy_from_slice(&32u16.to_le_bytes());
+    b[44..46].copy_from_slice(&1u16.to_le_bytes());
+    b[52..56].copy_from_slice(&1u32.to_le_bytes());
+    b[56..60].copy_from_slice(&84u32.to_le_bytes());
+    b[68..72].copy_from_slice(&16u32.to_le_bytes());
+    b[72..76].copy_from_slice(&16u32.to_le_bytes());
+    b[76..80].copy_from_slice(&5u32.to_le_bytes());
+    b.extend([0u8; 16]);
+    b
+}
+
+/// Issue 26: a bad image said "Connection reset by peer". A truncated image is refused
+/// before QEMU starts; one that loads but locks the guest up is reported with QEMU's words.
+#[test]
+fn a_bad_firmware_image_is_named_not_a_reset_connection() {
+    let Some(elf) = firmware() else { return };
+    let f = fixture("arm.trc");
+    let whole = std::fs::read(&elf).unwrap();
+    let cut = tmp("truncated-firmware.elf");
+    // Cut within its code (what a copy that stopped early leaves; the tail is debug info).
+    std::fs::write(&cut, &whole[..2000]).unwrap();
+    let r = fbm(&["stream", f.to_str().unwrap(), "--qemu", "--firmware", cut.to_str().unwrap()]);
+    let e = String::from_utf8_lossy(&r.stderr);
+    assert!(!r.status.success() && e.contains("truncated-firmware.elf: truncated ELF image"), "{e}");
+    let lock = tmp("lockup.elf");
+    std::fs::write(&lock, lockup_elf()).unwrap();
+    let r = fbm(&["stream", f.to_str().unwrap(), "--qemu", "--firmware", lock.to_str().unwrap(), "-q"]);
+    let e = String::from_utf8_lossy(&r.stderr);
+    assert!(!r.status.success(), "{e}");
+    assert!(e.contains("qemu-system-arm stopped") && e.contains("lockup.elf"), "{e}");
+    assert!(!e.contains("Connection reset"), "{e}");
+}

@@ -510,3 +510,58 @@ fn frames_take_the_count_or_the_files_own_numbers_and_say_which() {
     let help = String::from_utf8_lossy(&fbm(&["infer", "--help"]).stdout).to_string();
     assert!(help.contains("@A..B takes the file's own frame numbers"), "{help}");
 }
+
+#[test]
+fn flags_a_command_lists_work_and_dash_is_stdout_everywhere() {
+    // replay and stream always stream: --streaming is not offered (and said so if given).
+    for cmd in ["replay", "stream"] {
+        let help = String::from_utf8_lossy(&fbm(&[cmd, "--help"]).stdout).to_string();
+        assert!(!help.contains("--streaming "), "{cmd}: {help}");
+    }
+    let f = fixture("arm.trc");
+    let f = f.to_str().unwrap();
+    let out = |args: &[&str]| {
+        let r = fbm(args);
+        assert!(r.status.success(), "{args:?}: {}", String::from_utf8_lossy(&r.stderr));
+        (r.stdout, String::from_utf8_lossy(&r.stderr).to_string())
+    };
+    // skeleton --format json: the joint list on stdout, the table on stderr.
+    let (o, e) = out(&["skeleton", f, "--format", "json", "-q"]);
+    let v: serde_json::Value = serde_json::from_slice(&o).expect("stdout is the JSON");
+    assert_eq!(v["format"], "fbm-skeleton/1");
+    assert!(e.contains("3 joints"), "{e}");
+    // --bvh -, --trc -: the file on stdout, nothing named `-`.
+    let (o, e) = out(&["skeleton", f, "--bvh", "-", "-q"]);
+    assert!(o.starts_with(b"HIERARCHY") && e.contains("3 joints"), "{e}");
+    let (o, _) = out(&["skeleton", f, "--trc", "-", "-q"]);
+    assert!(o.starts_with(b"PathFileType"));
+    // smooth -o -: the smoothed recording as TRC on stdout, the table on stderr.
+    let (o, e) = out(&["smooth", f, "-o", "-", "-q"]);
+    assert!(o.starts_with(b"PathFileType") && e.contains("low-pass"), "{e}");
+    let back = tmp("smoothed-from-stdout.trc");
+    std::fs::write(&back, &o).unwrap();
+    let (i, _) = out(&["info", back.to_str().unwrap()]);
+    assert!(String::from_utf8_lossy(&i).contains("600 frames"));
+    assert!(!Path::new("-").exists(), "no file called `-`");
+    let e = stderr_of(&["skeleton", f, "--bvh", "-", "-o", "-"]);
+    assert!(e.contains("only one of"), "{e}");
+}
+
+#[test]
+fn stream_names_both_devices_and_checks_the_firmware_image_first() {
+    let f = fixture("arm.trc");
+    let f = f.to_str().unwrap();
+    let e = stderr_of(&["stream", f]);
+    assert!(e.contains("--qemu") && e.contains("--port"), "{e}");
+    // Not an image, or not a whole one: refused by name before QEMU starts.
+    let text = tmp("hostname");
+    std::fs::write(&text, "builder\n").unwrap();
+    let e = stderr_of(&["stream", f, "--qemu", "--firmware", text.to_str().unwrap()]);
+    assert!(e.contains("hostname: not an ELF firmware image"), "{e}");
+    assert!(!e.contains("Connection reset"), "{e}");
+    let elf = std::fs::read("/proc/self/exe").unwrap();
+    let cut = tmp("cut.elf");
+    std::fs::write(&cut, &elf[..4096.min(elf.len())]).unwrap();
+    let e = stderr_of(&["stream", f, "--qemu", "--firmware", cut.to_str().unwrap()]);
+    assert!(e.contains("cut.elf: an ELF for another machine"), "{e}");
+}

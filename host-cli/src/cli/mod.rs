@@ -52,11 +52,13 @@ enum Command {
     /// written is the reference a device's result must equal byte for byte.
     ///
     /// Example: fbm replay walk.trc -o walk.replay.json
+    #[command(mut_arg("streaming", |a| a.hide(true)))]
     Replay(infer::InferArgs),
     /// Stream a recording to a device (the firmware under QEMU, or a serial port) and get
     /// its model back: the same fbm-model/1 JSON `fbm replay` writes, byte for byte.
     ///
     /// Example: fbm stream walk.trc --qemu -o walk.device.json
+    #[command(mut_arg("streaming", |a| a.hide(true)))]
     Stream(stream::StreamArgs),
     /// Joint centres of the inferred tree (sphere fit or SCoRE), with joint trajectories as a
     /// TRC and a BVH skeleton that plays in Blender or any BVH viewer.

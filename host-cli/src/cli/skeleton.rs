@@ -2,11 +2,11 @@
 //! and a playable skeleton (BVH).
 
 use super::args::ModelInput;
-use super::output::{check_output, emit_beside, is_stdout, json_bytes, write_output};
+use super::output::{check_output, emit_beside, is_stdout, json_bytes, write_output, Format};
 use anyhow::{bail, Result};
 use clap::{Args, ValueEnum};
 use fbm::apply::export;
-use fbm::formats::{trc, write_atomic};
+use fbm::formats::trc;
 use fbm_nostd::skeleton::Method;
 use std::path::PathBuf;
 
@@ -28,16 +28,22 @@ pub(crate) struct SkeletonArgs {
     /// How joint centres are found.
     #[arg(long, value_enum, default_value = "score")]
     pub(crate) method: JointMethod,
-    /// Write the joint list (fbm-skeleton/1 JSON) here (`-`: to stdout).
+    /// Write the joint list (fbm-skeleton/1 JSON) here (`-`: to stdout, the table then goes
+    /// to stderr).
     #[arg(short, long, help_heading = "Output")]
     pub(crate) output: Option<PathBuf>,
-    /// Write the joint trajectories here as a TRC: one marker `J<child segment id>` per joint.
+    /// `json`: the joint list on stdout (as `-o -`; the table goes to stderr), besides any
+    /// `-o` file.
+    #[arg(long, value_enum, default_value = "text", help_heading = "Output")]
+    pub(crate) format: Format,
+    /// Write the joint trajectories here as a TRC: one marker `J<child segment id>` per joint
+    /// (`-`: to stdout).
     #[arg(long, help_heading = "Output")]
     pub(crate) trc: Option<PathBuf>,
     /// Follow the joints in the TRC with the recording's own markers.
     #[arg(long, requires = "trc", help_heading = "Output")]
     pub(crate) with_markers: bool,
-    /// Write a BVH of the inferred tree (rest pose = the steady frame) here.
+    /// Write a BVH of the inferred tree (rest pose = the steady frame) here (`-`: to stdout).
     #[arg(long, help_heading = "Output")]
     pub(crate) bvh: Option<PathBuf>,
     /// The BVH's up axis comes from this lab axis (default: the model's up axis).
@@ -56,6 +62,16 @@ impl SkeletonArgs {
         for p in [&self.output, &self.trc, &self.bvh].into_iter().flatten() {
             check_output(p, &self.input.inputs())?;
         }
+        let json = self.format == Format::Json;
+        let on_stdout = [&self.output, &self.trc, &self.bvh]
+            .into_iter()
+            .flatten()
+            .filter(|p| is_stdout(p))
+            .count()
+            + usize::from(json && !self.output.as_deref().is_some_and(is_stdout));
+        if on_stdout > 1 {
+            bail!("only one of -o, --trc, --bvh and --format json can write to stdout (`-`); give the others file names");
+        }
         let (rec, doc, model) = self.input.load(quiet)?;
         let name = self.input.file.display().to_string();
         let method = match self.method {
@@ -69,8 +85,12 @@ impl SkeletonArgs {
             .and_then(|n| n.to_str())
             .unwrap_or("recording");
         let (out, mut sk) = export::skeleton(&model, &rec, method, file_name)?;
+        let document = json_bytes(&out)?;
         if let Some(o) = &self.output {
-            write_output(o, &json_bytes(&out)?)?;
+            write_output(o, &document)?;
+        }
+        if json && !self.output.as_deref().is_some_and(is_stdout) {
+            write_output(std::path::Path::new("-"), &document)?;
         }
         if self.trc.is_some() || self.bvh.is_some() {
             let motion = export::play(&model, &rec, &mut sk)?;
@@ -78,9 +98,10 @@ impl SkeletonArgs {
                 let joints = export::joint_recording(&model, &rec, &motion, self.with_markers);
                 let name = t
                     .file_name()
+                    .filter(|_| !is_stdout(t))
                     .and_then(|n| n.to_str())
                     .unwrap_or("joints.trc");
-                write_atomic(t, trc::render(&joints, name).as_bytes())?;
+                write_output(t, trc::render(&joints, name).as_bytes())?;
             }
             if let Some(b) = &self.bvh {
                 let up = match self.bvh_up {
@@ -90,16 +111,13 @@ impl SkeletonArgs {
                     })?,
                 };
                 let skeleton = export::bvh(&model, &rec, &motion, up)?;
-                write_atomic(b, skeleton.render().as_bytes())?;
+                write_output(b, skeleton.render().as_bytes())?;
             }
         }
         if out.joints.is_empty() {
             bail!("{name}: the model has a single segment: there is no joint to find");
         }
-        emit_beside(
-            &summary(&out),
-            self.output.as_deref().is_some_and(is_stdout),
-        );
+        emit_beside(&summary(&out), on_stdout > 0);
         Ok(())
     }
 }

@@ -1,11 +1,11 @@
 //! `fbm smooth`: every marker low-passed at the cut-off its rigidity on its segment earns.
 
 use super::args::ModelInput;
-use super::output::{check_output, emit, json_bytes};
+use super::output::{check_output, emit_beside, is_stdout, json_bytes, write_output};
 use anyhow::{Context, Result};
 use clap::Args;
 use fbm::apply::smooth::{smooth, SmoothReport, PAD};
-use fbm::formats::{output_format, render_recording, write_atomic};
+use fbm::formats::{output_format, render_recording, trc};
 use fbm_nostd::filter::Cutoffs;
 use std::path::PathBuf;
 
@@ -15,7 +15,7 @@ pub(crate) struct SmoothArgs {
     #[command(flatten)]
     pub(crate) input: ModelInput,
     /// The smoothed recording (.trc, .c3d or .csv by extension): gaps stay gaps, labels,
-    /// rate and frame numbers as read.
+    /// rate and frame numbers as read (`-`: to stdout as TRC, the table then goes to stderr).
     #[arg(short, long, help_heading = "Output")]
     pub(crate) output: PathBuf,
     /// Cut-off of the least rigid marker, Hz.
@@ -27,7 +27,7 @@ pub(crate) struct SmoothArgs {
     /// One causal pass, as a device filters live (default: zero-phase, forward and backward).
     #[arg(long)]
     pub(crate) causal: bool,
-    /// Write the per-marker rigidity and cut-off as JSON here.
+    /// Write the per-marker rigidity and cut-off as JSON here (`-`: to stdout).
     #[arg(long, help_heading = "Output")]
     pub(crate) report: Option<PathBuf>,
 }
@@ -35,7 +35,13 @@ pub(crate) struct SmoothArgs {
 impl SmoothArgs {
     /// `fbm smooth`.
     pub(crate) fn run(&self, quiet: bool) -> Result<()> {
-        output_format(&self.output)?;
+        let piped = is_stdout(&self.output);
+        if !piped {
+            output_format(&self.output)?;
+        }
+        if piped && self.report.as_deref().is_some_and(is_stdout) {
+            anyhow::bail!("-o - and --report - would both write to stdout; give one of them a file name");
+        }
         for p in std::iter::once(&self.output).chain(self.report.as_ref()) {
             check_output(p, &self.input.inputs())?;
         }
@@ -46,11 +52,24 @@ impl SmoothArgs {
         };
         let report = smooth(&model, &mut rec, c, self.causal)
             .with_context(|| format!("{}: cannot smooth", self.input.file.display()))?;
-        write_atomic(&self.output, &render_recording(&rec, &self.output)?)?;
+        let bytes = if piped {
+            // No extension to choose by: the text format every reader takes.
+            let name = self
+                .input
+                .file
+                .file_stem()
+                .and_then(|n| n.to_str())
+                .map_or("smooth.trc".into(), |n| format!("{n}.smooth.trc"));
+            trc::render(&rec, &name).into_bytes()
+        } else {
+            render_recording(&rec, &self.output)?
+        };
+        write_output(&self.output, &bytes)?;
         if let Some(r) = &self.report {
-            write_atomic(r, &json_bytes(&report)?)?;
+            write_output(r, &json_bytes(&report)?)?;
         }
-        emit(&table(&report));
+        let piped = piped || self.report.as_deref().is_some_and(is_stdout);
+        emit_beside(&table(&report), piped);
         Ok(())
     }
 }

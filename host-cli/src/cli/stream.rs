@@ -34,7 +34,7 @@ pub(crate) struct StreamArgs {
     #[arg(long, requires = "qemu", help_heading = "Device")]
     pub(crate) icount: bool,
     /// Serial port of a device, e.g. /dev/ttyACM0.
-    #[arg(long, required_unless_present = "qemu", help_heading = "Device")]
+    #[arg(long, help_heading = "Device")]
     pub(crate) port: Option<String>,
     /// Baud rate of --port.
     #[arg(long, default_value_t = 115_200, help_heading = "Device")]
@@ -59,6 +59,12 @@ impl StreamArgs {
         if let Some(o) = &self.output {
             check_output(o, &[&self.file])?;
         }
+        if !self.qemu && self.port.is_none() {
+            anyhow::bail!(
+                "{}: no device given: --qemu runs the firmware under QEMU on this machine (no board needed), --port /dev/ttyACM0 talks to a board on a serial port",
+                self.file.display()
+            );
+        }
         if self.params.flags.streaming {
             anyhow::bail!("--streaming is what a device always does; it is a choice of fbm infer");
         }
@@ -78,9 +84,20 @@ impl StreamArgs {
                 Some(f) => f.clone(),
                 None => build_firmware()?,
             };
-            let (q, sock) = Qemu::start(&elf, self.icount)?;
+            let (mut q, sock) = Qemu::start(&elf, self.icount)?;
             let mut link = IoLink(sock);
-            let s = session::run(&mut link, &rec, &p, wait, &bar).map_err(fail)?;
+            let s = match session::run(&mut link, &rec, &p, wait, &bar) {
+                Ok(s) => s,
+                // The guest stopped (a locked-up image): QEMU's own words, not the socket's.
+                Err(e) => match q.exited() {
+                    Some(why) => anyhow::bail!(
+                        "{}: streaming to the device failed: {why}; check that {} is the firmware-example image (leave out --firmware to build it)",
+                        self.file.display(),
+                        elf.display()
+                    ),
+                    None => return Err(fail(e)),
+                },
+            };
             drop(link);
             let _ = q.finish(Duration::from_secs(5));
             s

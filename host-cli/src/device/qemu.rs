@@ -85,6 +85,7 @@ impl Qemu {
                 elf.display()
             );
         }
+        check_firmware(elf)?;
         let socket =
             std::env::temp_dir().join(format!("fbm-uart-{}-{}.sock", std::process::id(), nonce()));
         let _ = std::fs::remove_file(&socket);
@@ -138,6 +139,32 @@ impl Qemu {
         }
     }
 
+    /// When QEMU has stopped by itself (the guest locked up, the image would not load):
+    /// its exit status and what it printed, for the error the broken session then gives.
+    pub fn exited(&mut self) -> Option<String> {
+        let status = self.child.try_wait().ok().flatten().or_else(|| {
+            // A session that failed on a closed socket: QEMU may be a moment from its exit.
+            std::thread::sleep(Duration::from_millis(300));
+            self.child.try_wait().ok().flatten()
+        })?;
+        let err = self.stderr();
+        // Its own notice that it waits for the UART is no reason; the guest's fault is.
+        let first: Vec<&str> = err
+            .lines()
+            .map(str::trim)
+            .filter(|l| !l.is_empty() && !l.contains("waiting for connection"))
+            .take(2)
+            .collect();
+        Some(format!(
+            "qemu-system-arm stopped ({status}){}",
+            if first.is_empty() {
+                String::new()
+            } else {
+                format!(": {}", first.join(" / "))
+            }
+        ))
+    }
+
     fn stderr(&mut self) -> String {
         use std::io::Read;
         let mut s = String::new();
@@ -171,9 +198,122 @@ impl Drop for Qemu {
     }
 }
 
+/// ELF `e_machine` of Arm.
+const EM_ARM: u16 = 40;
+
+/// Refuses an image QEMU would run as garbage (it loads any file it cannot read as an ELF
+/// as raw bytes, and the guest locks up at once, which the host sees only as a reset
+/// connection): not an ELF, an ELF of another machine or word size, or one cut short of its
+/// loadable segments. Each message names the file and what to give instead.
+pub fn check_firmware(elf: &Path) -> Result<()> {
+    let name = elf.display();
+    let bytes = std::fs::read(elf)
+        .with_context(|| format!("{name}: cannot read the firmware image"))?;
+    let what = "give the ELF that cargo build --release builds in firmware-example/ (target thumbv7em-none-eabihf), or leave out --firmware to build it";
+    if bytes.len() < 4 || &bytes[..4] != b"\x7fELF" {
+        let start: String = bytes
+            .iter()
+            .take(8)
+            .map(|&b| if b.is_ascii_graphic() { b as char } else { '.' })
+            .collect();
+        bail!(
+            Device,
+            "{name}: not an ELF firmware image ({} bytes, starting `{start}`); {what}",
+            bytes.len()
+        );
+    }
+    let u16_at = |i: usize| bytes.get(i..i + 2).map(|b| u16::from_le_bytes([b[0], b[1]]));
+    let u32_at = |i: usize| {
+        bytes
+            .get(i..i + 4)
+            .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as usize)
+    };
+    let machine = u16_at(18);
+    if bytes.get(4) != Some(&1) || bytes.get(5) != Some(&1) || machine != Some(EM_ARM) {
+        bail!(
+            Device,
+            "{name}: an ELF for another machine (e_machine {}, {}-bit); the firmware runs on an Arm Cortex-M4: {what}",
+            machine.map_or("?".into(), |m| m.to_string()),
+            if bytes.get(4) == Some(&2) { 64 } else { 32 }
+        );
+    }
+    let cut = |need: usize| {
+        crate::err!(
+            Device,
+            "{name}: truncated ELF image ({} bytes; its program needs {need}): copy or build it again; {what}",
+            bytes.len()
+        )
+    };
+    let (Some(phoff), Some(phentsize), Some(phnum)) = (u32_at(28), u16_at(42), u16_at(44)) else {
+        return Err(cut(52));
+    };
+    let mut loads = 0;
+    for i in 0..phnum as usize {
+        let at = phoff + i * phentsize as usize;
+        let (Some(kind), Some(offset), Some(size)) = (u32_at(at), u32_at(at + 4), u32_at(at + 16))
+        else {
+            return Err(cut(at + 32));
+        };
+        // PT_LOAD: what is copied into the board's memory must be in the file.
+        if kind == 1 {
+            loads += 1;
+            if offset + size > bytes.len() {
+                return Err(cut(offset + size));
+            }
+        }
+    }
+    if loads == 0 {
+        bail!(Device, "{name}: an Arm ELF with nothing to load (no PT_LOAD segment); {what}");
+    }
+    Ok(())
+}
+
 /// A number that differs between calls in one process (socket names of parallel tests).
 fn nonce() -> u64 {
     use std::sync::atomic::{AtomicU64, Ordering};
     static N: AtomicU64 = AtomicU64::new(0);
     N.fetch_add(1, Ordering::Relaxed)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A minimal Arm ELF32 header with one PT_LOAD of `load` bytes at offset 84.
+    fn elf(machine: u16, load: u32) -> Vec<u8> {
+        let mut b = vec![0u8; 84];
+        b[..4].copy_from_slice(b"\x7fELF");
+        b[4] = 1;
+        b[5] = 1;
+        b[18..20].copy_from_slice(&machine.to_le_bytes());
+        b[28..32].copy_from_slice(&52u32.to_le_bytes());
+        b[42..44].copy_from_slice(&32u16.to_le_bytes());
+        b[44..46].copy_from_slice(&1u16.to_le_bytes());
+        b[52..56].copy_from_slice(&1u32.to_le_bytes());
+        b[56..60].copy_from_slice(&84u32.to_le_bytes());
+        b[68..72].copy_from_slice(&load.to_le_bytes());
+        b.extend(std::iter::repeat_n(0, 16));
+        b
+    }
+
+    #[test]
+    fn an_image_qemu_would_run_as_garbage_is_refused_by_name() {
+        let dir = std::env::temp_dir().join(format!("fbm-elf-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let check = |name: &str, bytes: &[u8]| {
+            let p = dir.join(name);
+            std::fs::write(&p, bytes).unwrap();
+            check_firmware(&p).map_err(|e| e.to_string())
+        };
+        assert_eq!(check("good.elf", &elf(EM_ARM, 16)), Ok(()));
+        let e = check("hostname", b"builder\n").unwrap_err();
+        assert!(e.contains("hostname: not an ELF firmware image") && e.contains("firmware-example"), "{e}");
+        let e = check("x86.elf", &elf(62, 16)).unwrap_err();
+        assert!(e.contains("x86.elf: an ELF for another machine (e_machine 62"), "{e}");
+        let e = check("cut.elf", &elf(EM_ARM, 4000)).unwrap_err();
+        assert!(e.contains("cut.elf: truncated ELF image (100 bytes; its program needs 4084)"), "{e}");
+        let e = check("short.elf", &elf(EM_ARM, 16)[..30]).unwrap_err();
+        assert!(e.contains("short.elf: truncated"), "{e}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }
