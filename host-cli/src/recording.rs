@@ -271,13 +271,17 @@ pub fn parse_frames(s: &str) -> crate::error::Result<Frames> {
 impl Recording {
     /// The recording restricted to `sel`; markers left out are listed in `dropped`.
     pub fn select(&self, sel: &Selection) -> crate::error::Result<Recording> {
-        let plan = self.plan(sel, self.frames())?;
+        Ok(self.take(&self.plan(sel, self.frames())?))
+    }
+
+    /// The recording restricted to `plan` (of this recording's labels and frames).
+    pub fn take(&self, plan: &Plan) -> Recording {
         let mut samples = Vec::with_capacity((plan.end - plan.first) * plan.cols.len());
         for f in plan.first..plan.end {
             let frame = self.frame(f);
             samples.extend(plan.cols.iter().map(|&c| frame[c]));
         }
-        Ok(self.selected(&plan, samples))
+        self.selected(plan, samples)
     }
 
     /// The columns and frames `sel` keeps of this recording's labels and `n` frames.
@@ -301,6 +305,13 @@ impl Recording {
                 cols.push(i);
             }
         }
+        let warnings: Vec<String> = [
+            self.unmatched(&sel.markers, &keep_p, "--markers"),
+            self.unmatched(&sel.exclude, &drop_p, "--exclude"),
+        ]
+        .into_iter()
+        .flatten()
+        .collect();
         let (a, b) = match &sel.frames {
             Some(r) => r.counted_in(self.first_frame, n)?,
             None => (1, n),
@@ -345,7 +356,36 @@ impl Recording {
             dropped,
             first: a - 1,
             end: b.min(n),
+            warnings,
         })
+    }
+
+    /// The sentence naming the patterns of `flag` that match no label (a typo, or a marker
+    /// this recording does not have), or nothing. When none of `--markers` matches, the
+    /// selection is refused instead ([`Recording::plan`]).
+    fn unmatched(
+        &self,
+        written: &[String],
+        patterns: &[glob::Pattern],
+        flag: &str,
+    ) -> Option<String> {
+        let none: Vec<&str> = written
+            .iter()
+            .zip(patterns)
+            .filter(|(_, p)| !self.labels.iter().any(|l| p.matches(l)))
+            .map(|(w, _)| w.as_str())
+            .collect();
+        if none.is_empty() {
+            return None;
+        }
+        let shown: Vec<&str> = self.labels.iter().take(8).map(String::as_str).collect();
+        Some(format!(
+            "{flag} {}: {} no marker of this recording (its labels are {}{}); check the spelling (patterns are globs: * and ?, not regular expressions)",
+            none.iter().map(|p| format!("`{p}`")).collect::<Vec<_>>().join(", "),
+            if none.len() == 1 { "matches" } else { "match" },
+            shown.join(", "),
+            if self.labels.len() > 8 { ", …" } else { "" }
+        ))
     }
 
     /// This recording's description restricted to `plan`, holding `samples`.
@@ -359,7 +399,7 @@ impl Recording {
             renamed: self.renamed.clone(),
             units: self.units.clone(),
             first_frame: self.first_frame.saturating_add(plan.first as u32),
-            warnings: self.warnings.clone(),
+            warnings: self.warnings.iter().chain(&plan.warnings).cloned().collect(),
             declared_up: self.declared_up,
             declared_up_set_aside: self.declared_up_set_aside,
         }
@@ -377,6 +417,18 @@ pub struct Plan {
     pub first: usize,
     /// One past the last frame kept.
     pub end: usize,
+    /// The selection's own warnings: patterns that matched no label.
+    pub warnings: Vec<String>,
+}
+
+impl Plan {
+    /// The plan with its warnings naming the file `name`.
+    pub fn named(mut self, name: &str) -> Plan {
+        for w in &mut self.warnings {
+            *w = format!("{name}: {w}");
+        }
+        self
+    }
 }
 
 #[cfg(test)]

@@ -199,7 +199,8 @@ fn assert_refused(file: &Path, extra: &[&str], expect: &str) {
 #[test]
 fn bad_inputs_are_refused_with_a_reason() {
     assert_refused(&write_tmp("walk.xyz", "hello"), &[], "unknown format");
-    assert_refused(&write_tmp("empty.trc", ""), &[], "not a TRC file");
+    assert_refused(&write_tmp("empty.trc", ""), &[], "empty file");
+    assert_refused(&write_tmp("text.trc", "hello\n"), &[], "not a TRC file");
     let header_only = "PathFileType\t4\t(X/Y/Z)\tx\nDataRate\tUnits\n100\tmm\nFrame#\tTime\tA\t\t\n\t\tX1\tY1\tZ1\n";
     assert_refused(&write_tmp("header.trc", header_only), &[], "no data rows");
     let moving = |f: usize, k: usize| {

@@ -565,3 +565,28 @@ fn stream_names_both_devices_and_checks_the_firmware_image_first() {
     let e = stderr_of(&["stream", f, "--qemu", "--firmware", cut.to_str().unwrap()]);
     assert!(e.contains("cut.elf: an ELF for another machine"), "{e}");
 }
+
+#[test]
+fn a_pattern_that_matches_no_marker_is_named() {
+    let f = fixture("human.trc");
+    let f = f.to_str().unwrap();
+    let model = tmp("human-nope.model.json");
+    let r = fbm(&[
+        "infer", f, "--markers", "R*,NOPE,L*", "--exclude", "XX?", "-o", model.to_str().unwrap(), "-q",
+    ]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let tree = String::from_utf8_lossy(&r.stdout);
+    assert!(tree.contains("human.trc: --markers `NOPE`: matches no marker of this recording"), "{tree}");
+    assert!(tree.contains("--exclude `XX?`: matches no marker"), "{tree}");
+    assert!(!tree.contains("`R*`") && !tree.contains("`L*`"), "{tree}");
+    let m: serde_json::Value = serde_json::from_slice(&std::fs::read(&model).unwrap()).unwrap();
+    let warnings = m["warnings"].to_string();
+    assert!(warnings.contains("`NOPE`"), "{warnings}");
+    // The streamed C3D reader says the same.
+    let c = fixture("quadruped.c3d");
+    let r = fbm(&["replay", c.to_str().unwrap(), "--markers", "NOPE,*", "-q"]);
+    assert!(String::from_utf8_lossy(&r.stdout).contains("--markers `NOPE`: matches no marker"));
+    // When no pattern matches anything, nothing is left: refused, as before.
+    let e = stderr_of(&["infer", f, "--markers", "NOPE"]);
+    assert!(e.contains("no marker is left by --markers NOPE"), "{e}");
+}

@@ -84,7 +84,8 @@ impl Streamed {
         let plan = layout
             .header
             .plan(&input.selection, layout.frames)
-            .with_context(|| name.clone())?;
+            .with_context(|| name.clone())?
+            .named(&name);
         Ok(Some(Streamed {
             header: layout.header.selected(&plan, Vec::new()),
             path: path.to_path_buf(),

@@ -42,10 +42,12 @@ impl Input {
     pub fn load_with(&self, path: &Path, bar: &dyn Progress) -> Result<Recording> {
         let rec = formats::read_recording_with(path, bar)?;
         self.refuse_damage(&rec.warnings)?;
-        let mut rec = rec
-            .select(&self.selection)
-            .with_context(|| format!("{}", path.display()))?;
         let name = path.display().to_string();
+        let plan = rec
+            .plan(&self.selection, rec.frames())
+            .with_context(|| name.clone())?
+            .named(&name);
+        let mut rec = rec.take(&plan);
         if !self.keep_spikes {
             despike::despike_with_warning(&mut rec, &name);
         }
