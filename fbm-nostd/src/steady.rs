@@ -211,8 +211,9 @@ impl<const M: usize> Tracker<M> {
                 self.pending[k] = false;
             } else {
                 self.pending[k] = true;
-                s.steady_filled += 1;
                 if self.seen[k] {
+                    // Filled from its last frame before (or a nearer one after, below).
+                    s.steady_filled += 1;
                     s.steady_pose[k] = self.last_pos[k];
                     s.steady_known[k] = true;
                     self.gap[k] = n - self.last_frame[k];
@@ -232,6 +233,11 @@ impl<const M: usize> Tracker<M> {
                 self.pending[k] = false;
                 let gap = n - s.steady_frame;
                 if gap < self.gap[k] {
+                    // A marker not seen before the steady frame is filled for the first
+                    // time: counted now, so that one never present is never counted.
+                    if !s.steady_known[k] {
+                        s.steady_filled += 1;
+                    }
                     self.gap[k] = gap;
                     s.steady_pose[k] = self.samples[k].pos;
                     s.steady_known[k] = true;
@@ -281,6 +287,24 @@ mod tests {
         // Nearest sample of marker 1: frame 3 and frame 5 are equally near; earlier wins.
         assert_eq!(s.steady_pose[1], [300.0, 0.0, 0.0]);
         assert_eq!(s.present, [7, 6]);
+    }
+
+    #[test]
+    fn a_marker_never_present_is_not_counted_as_filled() {
+        // As above, with marker 2 never present and marker 3 present only from frame 6 on.
+        let mut t = Tracker::<4>::new(4, 0.0).unwrap();
+        let xs = [0.0, 10.0, 20.0, 30.0, 30.0, 31.0, 60.0];
+        for (f, &x) in xs.iter().enumerate() {
+            let m1 = (f != 4).then_some([f as f32 * 100.0, 0.0, 0.0]);
+            let m3 = (f >= 6).then_some([5.0, 5.0, 5.0]);
+            t.push(&[Some([x, 0.0, 0.0]), m1, None, m3]).unwrap();
+        }
+        let s = t.summary();
+        assert_eq!(s.steady_frame, 4);
+        // Marker 1 (from frame 3) and marker 3 (from frame 6) were filled; marker 2 was not.
+        assert_eq!(s.steady_filled, 2);
+        assert_eq!(s.steady_known, [true, true, false, true]);
+        assert_eq!(s.steady_pose[3], [5.0, 5.0, 5.0]);
     }
 
     #[test]

@@ -590,3 +590,48 @@ fn a_pattern_that_matches_no_marker_is_named() {
     let e = stderr_of(&["infer", f, "--markers", "NOPE"]);
     assert!(e.contains("no marker is left by --markers NOPE"), "{e}");
 }
+
+/// human.trc with `extra` more markers that are never present (empty cells throughout).
+fn human_with_absent_markers(extra: usize) -> std::path::PathBuf {
+    let text = std::fs::read_to_string(fixture("human.trc")).unwrap();
+    let mut out = String::new();
+    for (i, line) in text.lines().enumerate() {
+        let mut l = line.to_string();
+        match i {
+            2 => {
+                let mut c: Vec<String> = l.split('\t').map(String::from).collect();
+                c[3] = (c[3].parse::<usize>().unwrap() + extra).to_string();
+                l = c.join("\t");
+            }
+            3 => (0..extra).for_each(|k| l += &format!("\tNEVER{k}\t\t")),
+            4 => (0..extra).for_each(|k| {
+                let n = 55 + k;
+                l += &format!("\tX{n}\tY{n}\tZ{n}");
+            }),
+            _ if i >= 6 && !l.is_empty() => l += &"\t".repeat(3 * extra),
+            _ => {}
+        }
+        out += &l;
+        out.push('\n');
+    }
+    let p = tmp("human-absent.trc");
+    std::fs::write(&p, out).unwrap();
+    p
+}
+
+#[test]
+fn markers_never_present_are_not_counted_as_filled_in_the_steady_frame() {
+    let p = human_with_absent_markers(5);
+    let info = fbm(&["info", p.to_str().unwrap()]);
+    assert!(String::from_utf8_lossy(&info.stdout).contains("NEVER4"));
+    let r = fbm(&["infer", p.to_str().unwrap(), "-q"]);
+    let tree = String::from_utf8_lossy(&r.stdout);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    // As in the golden model of human.trc: the 5 absent markers are not among them.
+    let golden = std::fs::read_to_string(fixture("human.trc.exact.json")).unwrap();
+    assert!(golden.contains("2 markers missing in the steady frame were filled"));
+    assert!(tree.contains("2 markers missing in the steady frame were filled"), "{tree}");
+    let r = fbm(&["replay", p.to_str().unwrap(), "-q"]);
+    let tree = String::from_utf8_lossy(&r.stdout);
+    assert!(tree.contains("2 markers missing in the steady frame were filled"), "{tree}");
+}
