@@ -635,3 +635,32 @@ fn markers_never_present_are_not_counted_as_filled_in_the_steady_frame() {
     let tree = String::from_utf8_lossy(&r.stdout);
     assert!(tree.contains("2 markers missing in the steady frame were filled"), "{tree}");
 }
+
+#[test]
+fn a_recording_of_joint_centres_is_recognised_and_said_so() {
+    // Joint centres, one point per joint, as a pose estimator writes them: the joint
+    // trajectories fbm skeleton writes of a generated human.
+    let rec = tmp("keypoint-source.trc");
+    let joints = tmp("keypoints.trc");
+    let r = fbm(&[
+        "synth", "--rig", "human", "--frames", "2000", "--seed", "9", "-o", rec.to_str().unwrap(),
+    ]);
+    assert!(r.status.success());
+    let r = fbm(&["skeleton", rec.to_str().unwrap(), "--trc", joints.to_str().unwrap(), "-q"]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let model = tmp("keypoints.model.json");
+    let r = fbm(&["infer", joints.to_str().unwrap(), "-o", model.to_str().unwrap(), "-q"]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let tree = String::from_utf8_lossy(&r.stdout);
+    assert!(tree.contains("these points look like joint centres"), "{tree}");
+    assert!(tree.contains("not body parts") && tree.contains("three or more on each body part"), "{tree}");
+    let m: serde_json::Value = serde_json::from_slice(&std::fs::read(&model).unwrap()).unwrap();
+    assert!(m["warnings"].to_string().contains("look like joint centres"));
+    // The markers they came from, and every fixture, are markers.
+    let r = fbm(&["infer", rec.to_str().unwrap(), "-q"]);
+    assert!(!String::from_utf8_lossy(&r.stdout).contains("joint centres ("));
+    for f in ["human.trc", "arm.trc", "quadruped.c3d"] {
+        let golden = std::fs::read_to_string(fixture(&format!("{f}.exact.json"))).unwrap();
+        assert!(!golden.contains("look like joint centres"), "{f}");
+    }
+}

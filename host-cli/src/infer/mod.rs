@@ -4,6 +4,7 @@
 pub mod check;
 pub mod document;
 pub mod exact;
+pub mod keypoints;
 pub mod method;
 pub mod motion;
 pub mod pipeline;

@@ -30,8 +30,12 @@ pub fn infer<P: AsRef<Path>>(
     let p = settings.params(rec)?;
     let out = pipeline::infer_with(rec, &p, settings.mode, bar)
         .with_context(|| format!("{}: inference failed", shown(files)))?;
+    let mut model = document(files, &out.model, rec, &p, settings.mode);
+    // Joint centres instead of markers: said first where the model is read (the tree, the
+    // file). Not in replay's document, which a device's (without the ranges) must equal.
+    super::keypoints::warn(&mut model, &out.model, &out.ranges);
     Ok(Inferred {
-        model: document(files, &out.model, rec, &p, settings.mode),
+        model,
         ranges: out.ranges,
     })
 }

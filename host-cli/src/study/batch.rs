@@ -95,7 +95,8 @@ fn row(dir: &Path, path: &Path, settings: &Settings, reading: &Reading) -> Row {
         let rec = reading.input.load_with(path, crate::progress::QUIET)?;
         let p = settings.params(&rec).map_err(fail)?;
         let out = infer(&rec, &p, settings.mode).map_err(fail)?;
-        let json = to_json(&out.model, &rec, &r.file, &p, settings.mode);
+        let mut json = to_json(&out.model, &rec, &r.file, &p, settings.mode);
+        crate::infer::keypoints::warn(&mut json, &out.model, &out.ranges);
         (r.markers, r.frames, r.rate) = (Some(rec.markers()), Some(rec.frames()), Some(rec.rate));
         r.segments = Some(json.segments.len());
         r.edges = Some(json.segments.iter().filter(|s| s.parent.is_some()).count());
