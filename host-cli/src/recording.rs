@@ -36,7 +36,7 @@ pub struct Recording {
     /// The up axis the file itself states (C3D `POINT:Y_SCREEN`, the axis drawn upward on
     /// screen), which `--up auto` takes as given.
     pub declared_up: Option<SignedAxis>,
-    /// An up axis the file stated but its frames contradict ([`super::upaxis`]): not taken,
+    /// An up axis the file stated but its frames contradict ([`crate::formats::upaxis`]): not taken,
     /// named in the model's `up_source`.
     pub declared_up_set_aside: Option<SignedAxis>,
 }
@@ -252,7 +252,10 @@ pub fn parse_frames(s: &str) -> crate::error::Result<Frames> {
                 .map_err(|_| crate::err!("--frames `{s}`: `{x}` is not a frame number"))
         }
     };
-    let (a, b) = (num(a, if file_numbers { 0 } else { 1 })?, num(b, usize::MAX)?);
+    let (a, b) = (
+        num(a, if file_numbers { 0 } else { 1 })?,
+        num(b, usize::MAX)?,
+    );
     if a > b {
         crate::bail!("--frames `{s}`: A must not exceed B");
     }
@@ -399,7 +402,12 @@ impl Recording {
             renamed: self.renamed.clone(),
             units: self.units.clone(),
             first_frame: self.first_frame.saturating_add(plan.first as u32),
-            warnings: self.warnings.iter().chain(&plan.warnings).cloned().collect(),
+            warnings: self
+                .warnings
+                .iter()
+                .chain(&plan.warnings)
+                .cloned()
+                .collect(),
             declared_up: self.declared_up,
             declared_up_set_aside: self.declared_up_set_aside,
         }
@@ -502,9 +510,15 @@ mod tests {
         assert_eq!(pick("@600..701").unwrap().frames(), 1);
         // Out of the file: each says the numbering it used and the other one.
         let e = pick("@3..4").unwrap_err().to_string();
-        assert!(e.contains("numbers its frames 701–710") && e.contains("without @"), "{e}");
+        assert!(
+            e.contains("numbers its frames 701–710") && e.contains("without @"),
+            "{e}"
+        );
         let e = pick("703..704").unwrap_err().to_string();
-        assert!(e.contains("has 10 frames (counted from 1") && e.contains("@A..B"), "{e}");
+        assert!(
+            e.contains("has 10 frames (counted from 1") && e.contains("@A..B"),
+            "{e}"
+        );
         assert!(parse_frames("@0..5").is_ok() && parse_frames("0..5").is_err());
         assert_eq!(parse_frames("@5..").unwrap().shown(), "@5..");
     }

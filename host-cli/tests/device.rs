@@ -315,14 +315,33 @@ fn a_bad_firmware_image_is_named_not_a_reset_connection() {
     let cut = tmp("truncated-firmware.elf");
     // Cut within its code (what a copy that stopped early leaves; the tail is debug info).
     std::fs::write(&cut, &whole[..2000]).unwrap();
-    let r = fbm(&["stream", f.to_str().unwrap(), "--qemu", "--firmware", cut.to_str().unwrap()]);
+    let r = fbm(&[
+        "stream",
+        f.to_str().unwrap(),
+        "--qemu",
+        "--firmware",
+        cut.to_str().unwrap(),
+    ]);
     let e = String::from_utf8_lossy(&r.stderr);
-    assert!(!r.status.success() && e.contains("truncated-firmware.elf: truncated ELF image"), "{e}");
+    assert!(
+        !r.status.success() && e.contains("truncated-firmware.elf: truncated ELF image"),
+        "{e}"
+    );
     let lock = tmp("lockup.elf");
     std::fs::write(&lock, lockup_elf()).unwrap();
-    let r = fbm(&["stream", f.to_str().unwrap(), "--qemu", "--firmware", lock.to_str().unwrap(), "-q"]);
+    let r = fbm(&[
+        "stream",
+        f.to_str().unwrap(),
+        "--qemu",
+        "--firmware",
+        lock.to_str().unwrap(),
+        "-q",
+    ]);
     let e = String::from_utf8_lossy(&r.stderr);
     assert!(!r.status.success(), "{e}");
-    assert!(e.contains("qemu-system-arm stopped") && e.contains("lockup.elf"), "{e}");
+    assert!(
+        e.contains("qemu-system-arm stopped") && e.contains("lockup.elf"),
+        "{e}"
+    );
     assert!(!e.contains("Connection reset"), "{e}");
 }

@@ -168,8 +168,14 @@ fn c3d_org_samples_that_were_misread() {
     };
     // Header first/last frames 2..499 and 2..514 (read with Python from bytes 6–9).
     for (f, want) in [
-        ("sample_13/Dance1.c3d", "498 frames (numbered 2–499 by the file;"),
-        ("sample_13/golfswing1.c3d", "513 frames (numbered 2–514 by the file;"),
+        (
+            "sample_13/Dance1.c3d",
+            "498 frames (numbered 2–499 by the file;",
+        ),
+        (
+            "sample_13/golfswing1.c3d",
+            "513 frames (numbered 2–514 by the file;",
+        ),
         ("sample_13/Dance.c3d", "499 frames at"),
     ] {
         let (ok, text) = info(f);
@@ -435,7 +441,10 @@ fn a_folder_or_an_empty_file_is_named_as_such() {
         std::fs::write(&p, b"").unwrap();
         for cmd in ["info", "infer", "replay"] {
             let e = stderr_of(&[cmd, p.to_str().unwrap()]);
-            assert!(e.contains(&format!("empty.{ext}: empty file")), "{cmd}: {e}");
+            assert!(
+                e.contains(&format!("empty.{ext}: empty file")),
+                "{cmd}: {e}"
+            );
             assert!(!e.contains("byte 2"), "{e}");
         }
     }
@@ -454,7 +463,10 @@ fn pooled_figures_do_not_replace_a_recordings_own_and_pooled_models_can_be_check
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
     assert!(dir.join("arm.trc+arm-copy.trc.matrices.svg").exists());
     assert!(dir.join("arm.trc+arm-copy.trc.classes.svg").exists());
-    assert_eq!(std::fs::read(dir.join("arm.trc.matrices.svg")).unwrap(), own);
+    assert_eq!(
+        std::fs::read(dir.join("arm.trc.matrices.svg")).unwrap(),
+        own
+    );
     let help = String::from_utf8_lossy(&fbm(&["plot", "--help"]).stdout).to_string();
     assert!(help.contains("joined by `+`"), "{help}");
     // check takes the files infer pooled, pooled the same way.
@@ -465,7 +477,10 @@ fn pooled_figures_do_not_replace_a_recordings_own_and_pooled_models_can_be_check
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
     assert!(String::from_utf8_lossy(&r.stdout).contains("matches"));
     let e = stderr_of(&["check", a, "--expected", m]);
-    assert!(e.contains("differs"), "one file is not the pooled model: {e}");
+    assert!(
+        e.contains("differs"),
+        "one file is not the pooled model: {e}"
+    );
 }
 
 /// arm.trc with its frames numbered from 1001 (as a trimmed export is).
@@ -494,21 +509,39 @@ fn frames_take_the_count_or_the_files_own_numbers_and_say_which() {
         a.extend_from_slice(extra);
         let r = fbm(&a);
         assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
-        String::from_utf8_lossy(&r.stdout).lines().next().unwrap().to_string()
+        String::from_utf8_lossy(&r.stdout)
+            .lines()
+            .next()
+            .unwrap()
+            .to_string()
     };
     let all = info(&[]);
     assert!(all.contains("600 frames (numbered 1001–1600 by the file; --frames A..B counts from 1, --frames @A..B takes these numbers)"), "{all}");
     // The same 100 frames, counted or numbered.
     let counted = info(&["--frames", "101..200"]);
-    assert!(counted.contains("100 frames (numbered 1101–1200"), "{counted}");
+    assert!(
+        counted.contains("100 frames (numbered 1101–1200"),
+        "{counted}"
+    );
     assert_eq!(info(&["--frames", "@1101..1200"]), counted);
     // A range out of the file names both numberings.
     let e = stderr_of(&["info", f, "--frames", "1101..1200"]);
-    assert!(e.contains("has 600 frames (counted from 1; the file numbers them 1001–1600: give --frames @A..B"), "{e}");
+    assert!(
+        e.contains(
+            "has 600 frames (counted from 1; the file numbers them 1001–1600: give --frames @A..B"
+        ),
+        "{e}"
+    );
     let e = stderr_of(&["info", f, "--frames", "@101..200"]);
-    assert!(e.contains("numbers its frames 1001–1600") && e.contains("without @"), "{e}");
+    assert!(
+        e.contains("numbers its frames 1001–1600") && e.contains("without @"),
+        "{e}"
+    );
     let help = String::from_utf8_lossy(&fbm(&["infer", "--help"]).stdout).to_string();
-    assert!(help.contains("@A..B takes the file's own frame numbers"), "{help}");
+    assert!(
+        help.contains("@A..B takes the file's own frame numbers"),
+        "{help}"
+    );
 }
 
 #[test]
@@ -522,7 +555,11 @@ fn flags_a_command_lists_work_and_dash_is_stdout_everywhere() {
     let f = f.to_str().unwrap();
     let out = |args: &[&str]| {
         let r = fbm(args);
-        assert!(r.status.success(), "{args:?}: {}", String::from_utf8_lossy(&r.stderr));
+        assert!(
+            r.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&r.stderr)
+        );
         (r.stdout, String::from_utf8_lossy(&r.stderr).to_string())
     };
     // skeleton --format json: the joint list on stdout, the table on stderr.
@@ -537,7 +574,10 @@ fn flags_a_command_lists_work_and_dash_is_stdout_everywhere() {
     assert!(o.starts_with(b"PathFileType"));
     // smooth -o -: the smoothed recording as TRC on stdout, the table on stderr.
     let (o, e) = out(&["smooth", f, "-o", "-", "-q"]);
-    assert!(o.starts_with(b"PathFileType") && e.contains("low-pass"), "{e}");
+    assert!(
+        o.starts_with(b"PathFileType") && e.contains("low-pass"),
+        "{e}"
+    );
     let back = tmp("smoothed-from-stdout.trc");
     std::fs::write(&back, &o).unwrap();
     let (i, _) = out(&["info", back.to_str().unwrap()]);
@@ -572,12 +612,26 @@ fn a_pattern_that_matches_no_marker_is_named() {
     let f = f.to_str().unwrap();
     let model = tmp("human-nope.model.json");
     let r = fbm(&[
-        "infer", f, "--markers", "R*,NOPE,L*", "--exclude", "XX?", "-o", model.to_str().unwrap(), "-q",
+        "infer",
+        f,
+        "--markers",
+        "R*,NOPE,L*",
+        "--exclude",
+        "XX?",
+        "-o",
+        model.to_str().unwrap(),
+        "-q",
     ]);
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
     let tree = String::from_utf8_lossy(&r.stdout);
-    assert!(tree.contains("human.trc: --markers `NOPE`: matches no marker of this recording"), "{tree}");
-    assert!(tree.contains("--exclude `XX?`: matches no marker"), "{tree}");
+    assert!(
+        tree.contains("human.trc: --markers `NOPE`: matches no marker of this recording"),
+        "{tree}"
+    );
+    assert!(
+        tree.contains("--exclude `XX?`: matches no marker"),
+        "{tree}"
+    );
     assert!(!tree.contains("`R*`") && !tree.contains("`L*`"), "{tree}");
     let m: serde_json::Value = serde_json::from_slice(&std::fs::read(&model).unwrap()).unwrap();
     let warnings = m["warnings"].to_string();
@@ -630,10 +684,16 @@ fn markers_never_present_are_not_counted_as_filled_in_the_steady_frame() {
     // As in the golden model of human.trc: the 5 absent markers are not among them.
     let golden = std::fs::read_to_string(fixture("human.trc.exact.json")).unwrap();
     assert!(golden.contains("2 markers missing in the steady frame were filled"));
-    assert!(tree.contains("2 markers missing in the steady frame were filled"), "{tree}");
+    assert!(
+        tree.contains("2 markers missing in the steady frame were filled"),
+        "{tree}"
+    );
     let r = fbm(&["replay", p.to_str().unwrap(), "-q"]);
     let tree = String::from_utf8_lossy(&r.stdout);
-    assert!(tree.contains("2 markers missing in the steady frame were filled"), "{tree}");
+    assert!(
+        tree.contains("2 markers missing in the steady frame were filled"),
+        "{tree}"
+    );
 }
 
 #[test]
@@ -643,19 +703,47 @@ fn a_recording_of_joint_centres_is_recognised_and_said_so() {
     let rec = tmp("keypoint-source.trc");
     let joints = tmp("keypoints.trc");
     let r = fbm(&[
-        "synth", "--rig", "human", "--frames", "2000", "--seed", "9", "-o", rec.to_str().unwrap(),
+        "synth",
+        "--rig",
+        "human",
+        "--frames",
+        "2000",
+        "--seed",
+        "9",
+        "-o",
+        rec.to_str().unwrap(),
     ]);
     assert!(r.status.success());
-    let r = fbm(&["skeleton", rec.to_str().unwrap(), "--trc", joints.to_str().unwrap(), "-q"]);
+    let r = fbm(&[
+        "skeleton",
+        rec.to_str().unwrap(),
+        "--trc",
+        joints.to_str().unwrap(),
+        "-q",
+    ]);
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
     let model = tmp("keypoints.model.json");
-    let r = fbm(&["infer", joints.to_str().unwrap(), "-o", model.to_str().unwrap(), "-q"]);
+    let r = fbm(&[
+        "infer",
+        joints.to_str().unwrap(),
+        "-o",
+        model.to_str().unwrap(),
+        "-q",
+    ]);
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
     let tree = String::from_utf8_lossy(&r.stdout);
-    assert!(tree.contains("these points look like joint centres"), "{tree}");
-    assert!(tree.contains("not body parts") && tree.contains("three or more on each body part"), "{tree}");
+    assert!(
+        tree.contains("these points look like joint centres"),
+        "{tree}"
+    );
+    assert!(
+        tree.contains("not body parts") && tree.contains("three or more on each body part"),
+        "{tree}"
+    );
     let m: serde_json::Value = serde_json::from_slice(&std::fs::read(&model).unwrap()).unwrap();
-    assert!(m["warnings"].to_string().contains("look like joint centres"));
+    assert!(m["warnings"]
+        .to_string()
+        .contains("look like joint centres"));
     // The markers they came from, and every fixture, are markers.
     let r = fbm(&["infer", rec.to_str().unwrap(), "-q"]);
     assert!(!String::from_utf8_lossy(&r.stdout).contains("joint centres ("));

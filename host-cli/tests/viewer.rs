@@ -239,8 +239,13 @@ fn the_same_recording_gives_the_same_page() {
 fn an_excerpt_counts_its_own_frames_and_shows_the_files_numbers() {
     let (_, html) = view("arm.trc", &["--frames", "101..200"]);
     let d = page_data(&html);
-    assert_eq!((d["frames"].as_u64(), d["first_frame"].as_u64()), (Some(100), Some(101)));
-    let start = html.find("function frameLabel").expect("the frame label function");
+    assert_eq!(
+        (d["frames"].as_u64(), d["first_frame"].as_u64()),
+        (Some(100), Some(101))
+    );
+    let start = html
+        .find("function frameLabel")
+        .expect("the frame label function");
     let end = start + html[start..].find("\n}\n").expect("its end") + 2;
     let f = &html[start..end];
     if !tool_or_skip(runs("node", &["--version"]), "node not available") {

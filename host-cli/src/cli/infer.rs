@@ -171,11 +171,7 @@ impl CheckArgs {
                 diff.join("\n  ")
             );
         }
-        emit(&format!(
-            "{}: matches {}\n",
-            name,
-            self.expected.display()
-        ));
+        emit(&format!("{}: matches {}\n", name, self.expected.display()));
         Ok(())
     }
 }

@@ -40,7 +40,9 @@ impl SmoothArgs {
             output_format(&self.output)?;
         }
         if piped && self.report.as_deref().is_some_and(is_stdout) {
-            anyhow::bail!("-o - and --report - would both write to stdout; give one of them a file name");
+            anyhow::bail!(
+                "-o - and --report - would both write to stdout; give one of them a file name"
+            );
         }
         for p in std::iter::once(&self.output).chain(self.report.as_ref()) {
             check_output(p, &self.input.inputs())?;

@@ -207,8 +207,8 @@ const EM_ARM: u16 = 40;
 /// loadable segments. Each message names the file and what to give instead.
 pub fn check_firmware(elf: &Path) -> Result<()> {
     let name = elf.display();
-    let bytes = std::fs::read(elf)
-        .with_context(|| format!("{name}: cannot read the firmware image"))?;
+    let bytes =
+        std::fs::read(elf).with_context(|| format!("{name}: cannot read the firmware image"))?;
     let what = "give the ELF that cargo build --release builds in firmware-example/ (target thumbv7em-none-eabihf), or leave out --firmware to build it";
     if bytes.len() < 4 || &bytes[..4] != b"\x7fELF" {
         let start: String = bytes
@@ -222,7 +222,11 @@ pub fn check_firmware(elf: &Path) -> Result<()> {
             bytes.len()
         );
     }
-    let u16_at = |i: usize| bytes.get(i..i + 2).map(|b| u16::from_le_bytes([b[0], b[1]]));
+    let u16_at = |i: usize| {
+        bytes
+            .get(i..i + 2)
+            .map(|b| u16::from_le_bytes([b[0], b[1]]))
+    };
     let u32_at = |i: usize| {
         bytes
             .get(i..i + 4)
@@ -263,7 +267,10 @@ pub fn check_firmware(elf: &Path) -> Result<()> {
         }
     }
     if loads == 0 {
-        bail!(Device, "{name}: an Arm ELF with nothing to load (no PT_LOAD segment); {what}");
+        bail!(
+            Device,
+            "{name}: an Arm ELF with nothing to load (no PT_LOAD segment); {what}"
+        );
     }
     Ok(())
 }
@@ -307,11 +314,20 @@ mod tests {
         };
         assert_eq!(check("good.elf", &elf(EM_ARM, 16)), Ok(()));
         let e = check("hostname", b"builder\n").unwrap_err();
-        assert!(e.contains("hostname: not an ELF firmware image") && e.contains("firmware-example"), "{e}");
+        assert!(
+            e.contains("hostname: not an ELF firmware image") && e.contains("firmware-example"),
+            "{e}"
+        );
         let e = check("x86.elf", &elf(62, 16)).unwrap_err();
-        assert!(e.contains("x86.elf: an ELF for another machine (e_machine 62"), "{e}");
+        assert!(
+            e.contains("x86.elf: an ELF for another machine (e_machine 62"),
+            "{e}"
+        );
         let e = check("cut.elf", &elf(EM_ARM, 4000)).unwrap_err();
-        assert!(e.contains("cut.elf: truncated ELF image (100 bytes; its program needs 4084)"), "{e}");
+        assert!(
+            e.contains("cut.elf: truncated ELF image (100 bytes; its program needs 4084)"),
+            "{e}"
+        );
         let e = check("short.elf", &elf(EM_ARM, 16)[..30]).unwrap_err();
         assert!(e.contains("short.elf: truncated"), "{e}");
         std::fs::remove_dir_all(&dir).unwrap();

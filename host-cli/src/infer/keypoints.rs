@@ -25,7 +25,7 @@ pub struct Rigidity {
     /// Used markers in at least one rigid triangle (three markers, each pair rigid).
     pub in_triangle: usize,
     /// Used markers between two rigid partners that are clearly not rigid with each other
-    /// (R^E above [`APART`] × T_R): a point at a joint, shared by two bones.
+    /// (R^E above `APART` × T_R): a point at a joint, shared by two bones.
     pub hinges: usize,
     /// Rigid pairs among the used markers.
     pub rigid_pairs: usize,
@@ -46,11 +46,7 @@ pub fn rigidity(model: &HostModel, ranges: &[PairRanges]) -> Rigidity {
         .filter(|&k| matches!(model.status[k], MarkerStatus::Used))
         .collect();
     let t = model.range_e.threshold;
-    let e = |a: usize, b: usize| {
-        ranges
-            .get(pair_of(m, a, b))
-            .map_or(f32::INFINITY, |r| r.e)
-    };
+    let e = |a: usize, b: usize| ranges.get(pair_of(m, a, b)).map_or(f32::INFINITY, |r| r.e);
     let rigid = |a: usize, b: usize| e(a, b) <= t;
     let mut r = Rigidity {
         used: used.len(),
@@ -155,6 +151,10 @@ mod tests {
             ..keypoints
         };
         assert!(!sparse.looks_like_joint_centres());
-        assert!(!Rigidity { used: 6, ..keypoints }.looks_like_joint_centres());
+        assert!(!Rigidity {
+            used: 6,
+            ..keypoints
+        }
+        .looks_like_joint_centres());
     }
 }
