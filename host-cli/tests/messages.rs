@@ -163,8 +163,14 @@ fn c3d_org_samples_that_were_misread() {
     };
     // Header first/last frames 2..499 and 2..514 (read with Python from bytes 6–9).
     for (f, want) in [
-        ("sample_13/Dance1.c3d", "498 frames (numbered 2–499)"),
-        ("sample_13/golfswing1.c3d", "513 frames (numbered 2–514)"),
+        (
+            "sample_13/Dance1.c3d",
+            "498 frames (numbered 2–499 by the file;",
+        ),
+        (
+            "sample_13/golfswing1.c3d",
+            "513 frames (numbered 2–514 by the file;",
+        ),
         ("sample_13/Dance.c3d", "499 frames at"),
     ] {
         let (ok, text) = info(f);
@@ -408,4 +414,333 @@ fn a_failed_run_leaves_existing_outputs_as_they_were() {
         "a temporary file was left in {}",
         dir.display()
     );
+}
+
+// Issue 26: what a new user tripped over.
+
+#[test]
+fn a_folder_or_an_empty_file_is_named_as_such() {
+    let dir = tmp("a-folder");
+    std::fs::create_dir_all(&dir).unwrap();
+    let d = format!("{}/", dir.display());
+    let e = stderr_of(&["info", &d]);
+    assert!(
+        e.contains("is a folder, not a recording") && e.contains("fbm batch"),
+        "{e}"
+    );
+    for ext in ["c3d", "trc", "csv"] {
+        let p = tmp(&format!("empty.{ext}"));
+        std::fs::write(&p, b"").unwrap();
+        for cmd in ["info", "infer", "replay"] {
+            let e = stderr_of(&[cmd, p.to_str().unwrap()]);
+            assert!(
+                e.contains(&format!("empty.{ext}: empty file")),
+                "{cmd}: {e}"
+            );
+            assert!(!e.contains("byte 2"), "{e}");
+        }
+    }
+}
+
+#[test]
+fn pooled_figures_do_not_replace_a_recordings_own_and_pooled_models_can_be_checked() {
+    let (a, b) = (fixture("arm.trc"), tmp("arm-copy.trc"));
+    std::fs::copy(&a, &b).unwrap();
+    let (a, b) = (a.to_str().unwrap(), b.to_str().unwrap());
+    let dir = tmp("pooled-plots");
+    let d = dir.to_str().unwrap();
+    assert!(fbm(&["plot", a, "-o", d, "-q"]).status.success());
+    let own = std::fs::read(dir.join("arm.trc.matrices.svg")).unwrap();
+    let r = fbm(&["plot", a, b, "-o", d, "-q"]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    assert!(dir.join("arm.trc+arm-copy.trc.matrices.svg").exists());
+    assert!(dir.join("arm.trc+arm-copy.trc.classes.svg").exists());
+    assert_eq!(
+        std::fs::read(dir.join("arm.trc.matrices.svg")).unwrap(),
+        own
+    );
+    let help = String::from_utf8_lossy(&fbm(&["plot", "--help"]).stdout).to_string();
+    assert!(help.contains("joined by `+`"), "{help}");
+    // check takes the files infer pooled, pooled the same way.
+    let model = tmp("arm-pooled.model.json");
+    let m = model.to_str().unwrap();
+    assert!(fbm(&["infer", a, b, "-o", m, "-q"]).status.success());
+    let r = fbm(&["check", a, b, "--expected", m]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    assert!(String::from_utf8_lossy(&r.stdout).contains("matches"));
+    let e = stderr_of(&["check", a, "--expected", m]);
+    assert!(
+        e.contains("differs"),
+        "one file is not the pooled model: {e}"
+    );
+}
+
+/// arm.trc with its frames numbered from 1001 (as a trimmed export is).
+fn renumbered_arm() -> std::path::PathBuf {
+    let text = std::fs::read_to_string(fixture("arm.trc")).unwrap();
+    let mut out = String::new();
+    for (i, line) in text.lines().enumerate() {
+        match line.split_once('\t') {
+            Some((n, rest)) if i >= 5 && n.parse::<u32>().is_ok() => {
+                out += &format!("{}\t{rest}\n", n.parse::<u32>().unwrap() + 1000);
+            }
+            _ => out += &format!("{line}\n"),
+        }
+    }
+    let p = tmp("arm-from-1001.trc");
+    std::fs::write(&p, out).unwrap();
+    p
+}
+
+#[test]
+fn frames_take_the_count_or_the_files_own_numbers_and_say_which() {
+    let p = renumbered_arm();
+    let f = p.to_str().unwrap();
+    let info = |extra: &[&str]| {
+        let mut a = vec!["info", f];
+        a.extend_from_slice(extra);
+        let r = fbm(&a);
+        assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+        String::from_utf8_lossy(&r.stdout)
+            .lines()
+            .next()
+            .unwrap()
+            .to_string()
+    };
+    let all = info(&[]);
+    assert!(all.contains("600 frames (numbered 1001–1600 by the file; --frames A..B counts from 1, --frames @A..B takes these numbers)"), "{all}");
+    // The same 100 frames, counted or numbered.
+    let counted = info(&["--frames", "101..200"]);
+    assert!(
+        counted.contains("100 frames (numbered 1101–1200"),
+        "{counted}"
+    );
+    assert_eq!(info(&["--frames", "@1101..1200"]), counted);
+    // A range out of the file names both numberings.
+    let e = stderr_of(&["info", f, "--frames", "1101..1200"]);
+    assert!(
+        e.contains(
+            "has 600 frames (counted from 1; the file numbers them 1001–1600: give --frames @A..B"
+        ),
+        "{e}"
+    );
+    let e = stderr_of(&["info", f, "--frames", "@101..200"]);
+    assert!(
+        e.contains("numbers its frames 1001–1600") && e.contains("without @"),
+        "{e}"
+    );
+    let help = String::from_utf8_lossy(&fbm(&["infer", "--help"]).stdout).to_string();
+    assert!(
+        help.contains("@A..B takes the file's own frame numbers"),
+        "{help}"
+    );
+}
+
+#[test]
+fn flags_a_command_lists_work_and_dash_is_stdout_everywhere() {
+    // replay and stream always stream: --streaming is not offered (and said so if given).
+    for cmd in ["replay", "stream"] {
+        let help = String::from_utf8_lossy(&fbm(&[cmd, "--help"]).stdout).to_string();
+        assert!(!help.contains("--streaming "), "{cmd}: {help}");
+    }
+    let f = fixture("arm.trc");
+    let f = f.to_str().unwrap();
+    let out = |args: &[&str]| {
+        let r = fbm(args);
+        assert!(
+            r.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&r.stderr)
+        );
+        (r.stdout, String::from_utf8_lossy(&r.stderr).to_string())
+    };
+    // skeleton --format json: the joint list on stdout, the table on stderr.
+    let (o, e) = out(&["skeleton", f, "--format", "json", "-q"]);
+    let v: serde_json::Value = serde_json::from_slice(&o).expect("stdout is the JSON");
+    assert_eq!(v["format"], "fbm-skeleton/1");
+    assert!(e.contains("3 joints"), "{e}");
+    // --bvh -, --trc -: the file on stdout, nothing named `-`.
+    let (o, e) = out(&["skeleton", f, "--bvh", "-", "-q"]);
+    assert!(o.starts_with(b"HIERARCHY") && e.contains("3 joints"), "{e}");
+    let (o, _) = out(&["skeleton", f, "--trc", "-", "-q"]);
+    assert!(o.starts_with(b"PathFileType"));
+    // smooth -o -: the smoothed recording as TRC on stdout, the table on stderr.
+    let (o, e) = out(&["smooth", f, "-o", "-", "-q"]);
+    assert!(
+        o.starts_with(b"PathFileType") && e.contains("low-pass"),
+        "{e}"
+    );
+    let back = tmp("smoothed-from-stdout.trc");
+    std::fs::write(&back, &o).unwrap();
+    let (i, _) = out(&["info", back.to_str().unwrap()]);
+    assert!(String::from_utf8_lossy(&i).contains("600 frames"));
+    assert!(!Path::new("-").exists(), "no file called `-`");
+    let e = stderr_of(&["skeleton", f, "--bvh", "-", "-o", "-"]);
+    assert!(e.contains("only one of"), "{e}");
+}
+
+#[test]
+fn stream_names_both_devices_and_checks_the_firmware_image_first() {
+    let f = fixture("arm.trc");
+    let f = f.to_str().unwrap();
+    let e = stderr_of(&["stream", f]);
+    assert!(e.contains("--qemu") && e.contains("--port"), "{e}");
+    // Not an image, or not a whole one: refused by name before QEMU starts.
+    let text = tmp("hostname");
+    std::fs::write(&text, "builder\n").unwrap();
+    let e = stderr_of(&["stream", f, "--qemu", "--firmware", text.to_str().unwrap()]);
+    assert!(e.contains("hostname: not an ELF firmware image"), "{e}");
+    assert!(!e.contains("Connection reset"), "{e}");
+    let elf = std::fs::read("/proc/self/exe").unwrap();
+    let cut = tmp("cut.elf");
+    std::fs::write(&cut, &elf[..4096.min(elf.len())]).unwrap();
+    let e = stderr_of(&["stream", f, "--qemu", "--firmware", cut.to_str().unwrap()]);
+    assert!(e.contains("cut.elf: an ELF for another machine"), "{e}");
+}
+
+#[test]
+fn a_pattern_that_matches_no_marker_is_named() {
+    let f = fixture("human.trc");
+    let f = f.to_str().unwrap();
+    let model = tmp("human-nope.model.json");
+    let r = fbm(&[
+        "infer",
+        f,
+        "--markers",
+        "R*,NOPE,L*",
+        "--exclude",
+        "XX?",
+        "-o",
+        model.to_str().unwrap(),
+        "-q",
+    ]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let tree = String::from_utf8_lossy(&r.stdout);
+    assert!(
+        tree.contains("human.trc: --markers `NOPE`: matches no marker of this recording"),
+        "{tree}"
+    );
+    assert!(
+        tree.contains("--exclude `XX?`: matches no marker"),
+        "{tree}"
+    );
+    assert!(!tree.contains("`R*`") && !tree.contains("`L*`"), "{tree}");
+    let m: serde_json::Value = serde_json::from_slice(&std::fs::read(&model).unwrap()).unwrap();
+    let warnings = m["warnings"].to_string();
+    assert!(warnings.contains("`NOPE`"), "{warnings}");
+    // The streamed C3D reader says the same.
+    let c = fixture("quadruped.c3d");
+    let r = fbm(&["replay", c.to_str().unwrap(), "--markers", "NOPE,*", "-q"]);
+    assert!(String::from_utf8_lossy(&r.stdout).contains("--markers `NOPE`: matches no marker"));
+    // When no pattern matches anything, nothing is left: refused, as before.
+    let e = stderr_of(&["infer", f, "--markers", "NOPE"]);
+    assert!(e.contains("no marker is left by --markers NOPE"), "{e}");
+}
+
+/// human.trc with `extra` more markers that are never present (empty cells throughout).
+fn human_with_absent_markers(extra: usize) -> std::path::PathBuf {
+    let text = std::fs::read_to_string(fixture("human.trc")).unwrap();
+    let mut out = String::new();
+    for (i, line) in text.lines().enumerate() {
+        let mut l = line.to_string();
+        match i {
+            2 => {
+                let mut c: Vec<String> = l.split('\t').map(String::from).collect();
+                c[3] = (c[3].parse::<usize>().unwrap() + extra).to_string();
+                l = c.join("\t");
+            }
+            3 => (0..extra).for_each(|k| l += &format!("\tNEVER{k}\t\t")),
+            4 => (0..extra).for_each(|k| {
+                let n = 55 + k;
+                l += &format!("\tX{n}\tY{n}\tZ{n}");
+            }),
+            _ if i >= 6 && !l.is_empty() => l += &"\t".repeat(3 * extra),
+            _ => {}
+        }
+        out += &l;
+        out.push('\n');
+    }
+    let p = tmp("human-absent.trc");
+    std::fs::write(&p, out).unwrap();
+    p
+}
+
+#[test]
+fn markers_never_present_are_not_counted_as_filled_in_the_steady_frame() {
+    let p = human_with_absent_markers(5);
+    let info = fbm(&["info", p.to_str().unwrap()]);
+    assert!(String::from_utf8_lossy(&info.stdout).contains("NEVER4"));
+    let r = fbm(&["infer", p.to_str().unwrap(), "-q"]);
+    let tree = String::from_utf8_lossy(&r.stdout);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    // As in the golden model of human.trc: the 5 absent markers are not among them.
+    let golden = std::fs::read_to_string(fixture("human.trc.exact.json")).unwrap();
+    assert!(golden.contains("2 markers missing in the steady frame were filled"));
+    assert!(
+        tree.contains("2 markers missing in the steady frame were filled"),
+        "{tree}"
+    );
+    let r = fbm(&["replay", p.to_str().unwrap(), "-q"]);
+    let tree = String::from_utf8_lossy(&r.stdout);
+    assert!(
+        tree.contains("2 markers missing in the steady frame were filled"),
+        "{tree}"
+    );
+}
+
+#[test]
+fn a_recording_of_joint_centres_is_recognised_and_said_so() {
+    // Joint centres, one point per joint, as a pose estimator writes them: the joint
+    // trajectories fbm skeleton writes of a generated human.
+    let rec = tmp("keypoint-source.trc");
+    let joints = tmp("keypoints.trc");
+    let r = fbm(&[
+        "synth",
+        "--rig",
+        "human",
+        "--frames",
+        "2000",
+        "--seed",
+        "9",
+        "-o",
+        rec.to_str().unwrap(),
+    ]);
+    assert!(r.status.success());
+    let r = fbm(&[
+        "skeleton",
+        rec.to_str().unwrap(),
+        "--trc",
+        joints.to_str().unwrap(),
+        "-q",
+    ]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let model = tmp("keypoints.model.json");
+    let r = fbm(&[
+        "infer",
+        joints.to_str().unwrap(),
+        "-o",
+        model.to_str().unwrap(),
+        "-q",
+    ]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let tree = String::from_utf8_lossy(&r.stdout);
+    assert!(
+        tree.contains("these points look like joint centres"),
+        "{tree}"
+    );
+    assert!(
+        tree.contains("not body parts") && tree.contains("three or more on each body part"),
+        "{tree}"
+    );
+    let m: serde_json::Value = serde_json::from_slice(&std::fs::read(&model).unwrap()).unwrap();
+    assert!(m["warnings"]
+        .to_string()
+        .contains("look like joint centres"));
+    // The markers they came from, and every fixture, are markers.
+    let r = fbm(&["infer", rec.to_str().unwrap(), "-q"]);
+    assert!(!String::from_utf8_lossy(&r.stdout).contains("joint centres ("));
+    for f in ["human.trc", "arm.trc", "quadruped.c3d"] {
+        let golden = std::fs::read_to_string(fixture(&format!("{f}.exact.json"))).unwrap();
+        assert!(!golden.contains("look like joint centres"), "{f}");
+    }
 }

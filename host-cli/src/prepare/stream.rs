@@ -42,6 +42,7 @@ impl Streamed {
         if !c3d {
             return Ok(None);
         }
+        crate::formats::check_file(path)?;
         let name = path.display().to_string();
         let cannot = || format!("{name}: cannot read the file");
         let mut f = File::open(path).with_context(cannot)?;
@@ -58,7 +59,8 @@ impl Streamed {
         let plan = layout
             .header
             .plan(&input.selection, layout.frames)
-            .with_context(|| name.clone())?;
+            .with_context(|| name.clone())?
+            .named(&name);
         Ok(Some(Streamed {
             header: layout.header.selected(&plan, Vec::new()),
             path: path.to_path_buf(),
