@@ -585,6 +585,17 @@ fn flags_a_command_lists_work_and_dash_is_stdout_everywhere() {
     assert!(!Path::new("-").exists(), "no file called `-`");
     let e = stderr_of(&["skeleton", f, "--bvh", "-", "-o", "-"]);
     assert!(e.contains("only one of"), "{e}");
+    // batch -o -: the summary CSV on stdout.
+    let dir = tmp("batch-stdout");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::copy(fixture("arm.trc"), dir.join("arm.trc")).unwrap();
+    let (o, e) = out(&["batch", dir.to_str().unwrap(), "-o", "-"]);
+    assert!(String::from_utf8_lossy(&o)
+        .lines()
+        .nth(1)
+        .unwrap()
+        .starts_with("arm.trc,13,600,"));
+    assert!(e.contains("summary on stdout"), "{e}");
 }
 
 #[test]

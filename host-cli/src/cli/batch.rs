@@ -1,10 +1,9 @@
 //! `fbm batch`: every recording of a folder, one summary row each.
 
 use super::args::{Parameters, SelectArgs};
-use super::output::{check_output, emit, emit_beside, json_bytes, Format};
+use super::output::{check_output, emit, emit_beside, is_stdout, json_bytes, write_output, Format};
 use anyhow::{bail, Result};
 use clap::Args;
-use fbm::formats::write_atomic;
 use fbm::study::batch;
 use std::path::PathBuf;
 
@@ -13,7 +12,7 @@ use std::path::PathBuf;
 pub(crate) struct BatchArgs {
     /// Folder (searched recursively for .c3d, .trc, .csv, .tsv).
     dir: PathBuf,
-    /// Summary CSV.
+    /// Summary CSV (`-`: to stdout, the counts then go to stderr).
     #[arg(short, long, help_heading = "Output")]
     output: PathBuf,
     /// Also write each recording's model into this folder.
@@ -38,25 +37,33 @@ impl BatchArgs {
             );
         }
         check_output(&self.output, &[&self.dir])?;
+        let json = self.format == Format::Json;
+        let piped = is_stdout(&self.output);
+        if piped && json {
+            bail!("-o - and --format json would both write to stdout; give the summary CSV a file name");
+        }
         let reading = batch::Reading {
             input: self.select.input(),
             models: self.models.clone(),
         };
         let rows = batch::batch(&self.dir, &self.params.settings()?, &reading);
-        write_atomic(&self.output, batch::csv_text(&rows)?.as_bytes())?;
+        write_output(&self.output, batch::csv_text(&rows)?.as_bytes())?;
         let failed: Vec<&batch::Row> = rows.iter().filter(|r| !r.error.is_empty()).collect();
-        let json = self.format == Format::Json;
         if json {
             emit(&String::from_utf8(json_bytes(&rows)?)?);
         }
         emit_beside(
             &format!(
-                "{} recordings, {} failed; summary in {}\n",
+                "{} recordings, {} failed; summary {}\n",
                 rows.len(),
                 failed.len(),
-                self.output.display()
+                if piped {
+                    "on stdout".to_string()
+                } else {
+                    format!("in {}", self.output.display())
+                }
             ),
-            json,
+            json || piped,
         );
         if let Some(first) = failed.first() {
             bail!(
