@@ -255,8 +255,10 @@ impl Model {
 /// Reads a recording (.c3d, .trc, .csv/.tsv) as `fbm infer` does.
 ///
 /// `markers` / `exclude`: glob patterns of labels to keep / leave out; `frames`: (first,
-/// last), 1-based and inclusive; `strict`: refuse a file the reader found damaged instead of
-/// reading the damaged samples as missing; `keep_spikes`: keep single-frame spikes (≥ 25 mm
+/// last), inclusive, counted from 1 (the recording's first frame is 1 whatever the file
+/// numbers it; `Recording.first_frame` is the file's number of the first frame kept);
+/// `strict`: refuse a file the reader found damaged instead of reading the damaged samples
+/// as missing; `keep_spikes`: keep single-frame spikes (≥ 25 mm
 /// off the path and back), which are otherwise read as missing. Raises `FbmError` with the
 /// command's message for a file fbm cannot read.
 #[pyfunction]

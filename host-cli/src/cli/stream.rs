@@ -33,7 +33,7 @@ pub(crate) struct StreamArgs {
     /// Count instructions under QEMU (-icount shift=0: guest time = instructions; slower).
     #[arg(long, requires = "qemu", help_heading = "Device")]
     pub(crate) icount: bool,
-    /// Serial port of a device, e.g. /dev/ttyACM0.
+    /// Serial port of a device, e.g. /dev/ttyACM0 (one of --port and --qemu is needed).
     #[arg(long, help_heading = "Device")]
     pub(crate) port: Option<String>,
     /// Baud rate of --port.
