@@ -2,6 +2,12 @@
 
 use fbm_nostd::params::SignedAxis;
 
+/// Whether a marker pattern matches `label`, as written or without its subject prefix
+/// (`R*` selects `Derrick:RASI`, as the tree shows it `RASI`).
+fn matches(p: &glob::Pattern, label: &str) -> bool {
+    p.matches(label) || p.matches(short_label(label))
+}
+
 /// A label without its subject prefix (`Derrick:LKNE` → `LKNE`), as the tree and the
 /// pictures show it and pooling matches it; the model file keeps the full label.
 pub fn short_label(l: &str) -> &str {
@@ -300,9 +306,9 @@ impl Recording {
         let mut dropped = self.dropped.clone();
         let mut cols = Vec::new();
         for (i, l) in self.labels.iter().enumerate() {
-            if !keep_p.is_empty() && !keep_p.iter().any(|p| p.matches(l)) {
+            if !keep_p.is_empty() && !keep_p.iter().any(|p| matches(p, l)) {
                 dropped.push((l.clone(), "not selected by --markers".into()));
-            } else if drop_p.iter().any(|p| p.matches(l)) {
+            } else if drop_p.iter().any(|p| matches(p, l)) {
                 dropped.push((l.clone(), "excluded by --exclude".into()));
             } else {
                 cols.push(i);
@@ -375,7 +381,7 @@ impl Recording {
         let none: Vec<&str> = written
             .iter()
             .zip(patterns)
-            .filter(|(_, p)| !self.labels.iter().any(|l| p.matches(l)))
+            .filter(|(_, p)| !self.labels.iter().any(|l| matches(p, l)))
             .map(|(w, _)| w.as_str())
             .collect();
         if none.is_empty() {
@@ -442,6 +448,28 @@ impl Plan {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn patterns_match_labels_with_or_without_their_subject_prefix() {
+        let rec = Recording::new(
+            vec![
+                "Derrick:RASI".into(),
+                "Derrick:LASI".into(),
+                "Derrick:RKNE".into(),
+            ],
+            100.0,
+            (0..6).map(|i| Some([i as f32, 0.0, 0.0])).collect(),
+            SignedAxis::Z,
+        );
+        let sel = Selection {
+            markers: vec!["R*".into()],
+            exclude: vec!["Derrick:*KNE".into()],
+            frames: None,
+        };
+        let r = rec.select(&sel).unwrap();
+        assert_eq!(r.labels, vec!["Derrick:RASI"]);
+        assert!(r.warnings.is_empty(), "{:?}", r.warnings);
+    }
 
     #[test]
     fn selection_by_pattern_and_frames() {

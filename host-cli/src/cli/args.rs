@@ -180,7 +180,8 @@ impl Parameters {
 /// `--markers`, `--exclude`, `--frames`.
 #[derive(Args, Clone, Debug, Default)]
 pub(crate) struct SelectArgs {
-    /// Use only markers whose labels match these glob patterns (comma-separated), e.g. "L*,RASI".
+    /// Use only markers whose labels match these glob patterns (comma-separated), e.g. "L*,RASI";
+    /// a pattern matches a label with or without its subject prefix (`R*` selects `Derrick:RASI`).
     #[arg(long, value_delimiter = ',', help_heading = "Input selection")]
     pub(crate) markers: Vec<String>,
     /// Leave out markers whose labels match these glob patterns (comma-separated).
