@@ -42,9 +42,18 @@ pub struct Recording {
     /// The up axis the file itself states (C3D `POINT:Y_SCREEN`, the axis drawn upward on
     /// screen), which `--up auto` takes as given.
     pub declared_up: Option<SignedAxis>,
-    /// An up axis the file stated but its frames contradict ([`crate::formats::upaxis`]): not taken,
-    /// named in the model's `up_source`.
-    pub declared_up_set_aside: Option<SignedAxis>,
+    /// An up axis the file stated but its frames contradict ([`crate::formats::upaxis`]), and
+    /// how: not taken, named in the model's `up_source`.
+    pub declared_up_set_aside: Option<(SignedAxis, Contradiction)>,
+}
+
+/// How a recording's frames contradict the up axis its file declares.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Contradiction {
+    /// It would lay an upright body flat (the body is far longer along the format's own up).
+    Flat,
+    /// It points down: the floor (the steady lowest markers) is at its top end.
+    UpsideDown,
 }
 
 impl Recording {
@@ -72,9 +81,9 @@ impl Recording {
         }
     }
 
-    /// Sets the file's declared up axis aside (its frames contradict it).
-    pub fn set_declared_up_aside(&mut self) {
-        self.declared_up_set_aside = self.declared_up.take();
+    /// Sets the file's declared up axis aside (its frames contradict it, as `why` says).
+    pub fn set_declared_up_aside(&mut self, why: Contradiction) {
+        self.declared_up_set_aside = self.declared_up.take().map(|a| (a, why));
     }
 
     /// Number of markers.

@@ -82,3 +82,59 @@ fn a_fixed_up_axis_is_used_as_given() {
             || rec.labels[m.axis.top as usize].ends_with("MT5")
     );
 }
+
+/// A generated rig written as C3D (+Z up) whose `POINT:Y_SCREEN` says `declared`, read back.
+fn c3d_declaring(
+    rig: RigKind,
+    recorded: SignedAxis,
+    declared: SignedAxis,
+) -> fbm::recording::Recording {
+    let (mut rec, _) = generate(&SynthOptions {
+        rig,
+        frames: 2000,
+        gaps: 0.05,
+        seed: 5,
+        up: recorded,
+        ..SynthOptions::default()
+    });
+    rec.declared_up = Some(declared);
+    let bytes = fbm::formats::c3d_write::render(&rec, fbm::formats::c3d_write::Encoding::DEFAULT);
+    fbm::formats::c3d::parse(&bytes, "declared.c3d").expect("reads back")
+}
+
+#[test]
+fn a_declared_up_that_points_down_is_set_aside_and_one_that_points_up_is_kept() {
+    use fbm::recording::Contradiction;
+    const DOWN: SignedAxis = SignedAxis {
+        axis: 2,
+        negative: true,
+    };
+    for rig in [RigKind::Human, RigKind::Quadruped] {
+        // Standing on z = 0, declared -Z: upside down.
+        let rec = c3d_declaring(rig, SignedAxis::Z, DOWN);
+        assert_eq!(rec.declared_up, None, "{}", rig_name(rig));
+        assert_eq!(
+            rec.declared_up_set_aside,
+            Some((DOWN, Contradiction::UpsideDown))
+        );
+        let p = fbm::infer::settings::Settings::default()
+            .params(&rec)
+            .unwrap();
+        let out = infer(&rec, &p, Mode::Exact).expect("inference runs");
+        assert_eq!(out.model.axis.up, SignedAxis::Z, "{}", rig_name(rig));
+        let (_, truth) = generate(&SynthOptions {
+            rig,
+            frames: 2000,
+            gaps: 0.05,
+            seed: 5,
+            ..SynthOptions::default()
+        });
+        let top = &rec.labels[out.model.axis.top as usize];
+        assert!(truth.segments["head"].contains(top), "top marker {top}");
+        // Written with -Z up and declared so: kept. Declared +Z as written: kept.
+        let kept = c3d_declaring(rig, DOWN, DOWN);
+        assert_eq!(kept.declared_up, Some(DOWN), "{}", rig_name(rig));
+        let same = c3d_declaring(rig, SignedAxis::Z, SignedAxis::Z);
+        assert_eq!(same.declared_up, Some(SignedAxis::Z));
+    }
+}

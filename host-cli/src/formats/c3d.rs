@@ -530,8 +530,8 @@ impl Layout {
                 e.push(&all);
                 Ok(())
             })?;
-            if e.declared_is_flat() {
-                self.header.set_declared_up_aside();
+            if let Some(why) = e.contradiction() {
+                self.header.set_declared_up_aside(why);
             }
         }
         Ok(honour)

@@ -7,6 +7,7 @@
 //! Both readers of C3D (whole, and streamed for `fbm replay`) judge the same raw frames, every
 //! file's channels before any selection or despiking, so they always agree.
 
+use crate::recording::Contradiction;
 use fbm_nostd::params::SignedAxis;
 
 /// Frames judged at most (evenly spaced): the rule compares medians of per-frame extents,
@@ -30,15 +31,26 @@ pub struct UpEvidence {
     axes: [SignedAxis; 2],
     extent: [Vec<f32>; 2],
     lowest: [Vec<f32>; 2],
+    /// The channel highest along the declared axis in the last judged frame, and how often
+    /// that changed (a motionless object holding the top is no floor).
+    top: Option<usize>,
+    top_switches: u32,
     step: usize,
     seen: usize,
 }
 
 /// Whether `declared` could be contradicted at all: a declaration of the convention's own
-/// axis (the common case) never is, so its frames need not be read for it.
+/// signed axis (the common case) never is, so its frames need not be read for it; another
+/// axis, or the convention's axis pointing the other way (`-Z` in a C3D file), is judged.
 pub fn worth_judging(convention: SignedAxis, declared: SignedAxis) -> bool {
-    convention.axis != declared.axis
+    convention != declared
 }
+
+/// How much steadier the extreme markers at the declared axis's top must be than those at
+/// its bottom for the declaration to count as upside down: the core's floor rule
+/// (`fbm_nostd::tdcb::choose_up`) lets another axis replace the convention at the same
+/// ratio, less than half.
+pub const FLOOR_RATIO: f32 = 0.5;
 
 impl UpEvidence {
     /// Evidence on `declared` against `convention` over a file of `frames` frames.
@@ -47,6 +59,8 @@ impl UpEvidence {
             axes: [convention, declared],
             extent: Default::default(),
             lowest: Default::default(),
+            top: None,
+            top_switches: 0,
             step: frames.div_ceil(FRAMES).max(1),
             seen: 0,
         }
@@ -68,6 +82,7 @@ impl UpEvidence {
         if present.len() < 2 {
             return;
         }
+        self.note_top(frame);
         for (k, a) in self.axes.iter().enumerate() {
             let d = (a.axis % 3) as usize;
             let sign = if a.negative { -1.0 } else { 1.0 };
@@ -82,6 +97,54 @@ impl UpEvidence {
             self.extent[k].push(hi - lo);
             self.lowest[k].push(lo);
         }
+    }
+
+    /// Notes which channel is highest along the declared axis.
+    fn note_top(&mut self, frame: &[Option<[f32; 3]>]) {
+        let a = self.axes[1];
+        let (d, sign) = ((a.axis % 3) as usize, if a.negative { -1.0 } else { 1.0 });
+        let top = frame
+            .iter()
+            .enumerate()
+            .filter_map(|(c, p)| p.map(|p| (c, sign * p[d])))
+            .max_by(|x, y| x.1.total_cmp(&y.1))
+            .map(|(c, _)| c);
+        if self.top.is_some() && top != self.top {
+            self.top_switches += 1;
+        }
+        self.top = top;
+    }
+
+    /// How the frames contradict the declared axis, if they do: it lays an upright body flat
+    /// ([`UpEvidence::declared_is_flat`]) or it is upside down
+    /// ([`UpEvidence::declared_is_upside_down`]).
+    pub fn contradiction(&self) -> Option<Contradiction> {
+        if self.declared_is_flat() {
+            Some(Contradiction::Flat)
+        } else if self.declared_is_upside_down() {
+            Some(Contradiction::UpsideDown)
+        } else {
+            None
+        }
+    }
+
+    /// True when the declared axis points down: the per-frame extreme marker at its top end
+    /// (the lowest along the opposite direction) is under [`FLOOR_RATIO`] times as variable
+    /// as the one at its bottom end, and is not one motionless object holding the top: the
+    /// floor, where feet, paws and wheels stand, is at the declared top. Measured: no file of
+    /// the shared data declares such an axis; the rule finds generated rigs written with
+    /// `POINT:Y_SCREEN` `-Z` and keeps those written with `+Z` (tests).
+    pub fn declared_is_upside_down(&self) -> bool {
+        if !worth_judging(self.axes[0], self.axes[1]) || self.extent[1].len() < 2 {
+            return false;
+        }
+        let top_lowest: Vec<f32> = self.lowest[1]
+            .iter()
+            .zip(&self.extent[1])
+            .map(|(lo, ext)| -(lo + ext))
+            .collect();
+        let (bottom, top) = (sd(&self.lowest[1]), sd(&top_lowest));
+        self.top_switches > 0 && top < FLOOR_RATIO * bottom
     }
 
     /// True when the body's median per-frame extent along the convention's axis is over

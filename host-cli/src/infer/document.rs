@@ -5,7 +5,7 @@
 use super::settings::{Mode, Settings};
 use crate::apply::joints::{self, JointJson};
 use crate::infer::pipeline::HostModel;
-use crate::recording::Recording;
+use crate::recording::{Contradiction, Recording};
 use fbm_nostd::model::{MarkerStatus, Measure, Warning};
 use fbm_nostd::params::{Domain, Params, Segmentation};
 use fbm_nostd::threshold::Relationship;
@@ -302,12 +302,15 @@ fn up_source(model: &HostModel, rec: &Recording, p: &Params) -> String {
 /// The note on a file's POINT:Y_SCREEN that its frames contradicted, if it has one.
 fn set_aside(rec: &Recording) -> String {
     match rec.declared_up_set_aside {
-        Some(a) => format!(
+        Some((a, Contradiction::Flat)) => format!(
             "; the file's POINT:Y_SCREEN ({}) was set aside: it would lay the body flat (the body's extent in each frame is over twice as large along the format's {} as along {}, and its lowest marker is steadier along {})",
             a,
             rec.convention_up,
             a,
             rec.convention_up
+        ),
+        Some((a, Contradiction::UpsideDown)) => format!(
+            "; the file's POINT:Y_SCREEN ({a}) was set aside: it would turn the body upside down (the markers at its top end are steadier than those at its bottom end: the floor is there)"
         ),
         None => String::new(),
     }
