@@ -45,6 +45,8 @@ pub struct Recording {
     /// An up axis the file stated but its frames contradict ([`crate::formats::upaxis`]), and
     /// how: not taken, named in the model's `up_source`.
     pub declared_up_set_aside: Option<(SignedAxis, Contradiction)>,
+    /// How many recordings were pooled into this one (1: a file read alone).
+    pub pooled: usize,
 }
 
 /// How a recording's frames contradict the up axis its file declares.
@@ -78,6 +80,7 @@ impl Recording {
             warnings: Vec::new(),
             declared_up: None,
             declared_up_set_aside: None,
+            pooled: 1,
         }
     }
 
@@ -425,6 +428,7 @@ impl Recording {
                 .collect(),
             declared_up: self.declared_up,
             declared_up_set_aside: self.declared_up_set_aside,
+            pooled: self.pooled,
         }
     }
 }

@@ -211,6 +211,7 @@ pub fn joint_recording(
         warnings: Vec::new(),
         declared_up: rec.declared_up,
         declared_up_set_aside: rec.declared_up_set_aside,
+        pooled: rec.pooled,
     }
 }
 

@@ -306,6 +306,7 @@ pub fn layout(b: &[u8], len: usize, name: &str) -> Result<Layout> {
                 .and_then(|p| strings(p).into_iter().next())
                 .and_then(|s| s.trim().parse().ok()),
             declared_up_set_aside: None,
+            pooled: 1,
         },
         data_at,
         frame_bytes,

@@ -327,19 +327,25 @@ fn segment_names(model: &HostModel, labels: &[String], g: u16) -> String {
 
 /// The warning that segment `g` may hold two segments, with its markers, how far apart its
 /// two groups are (its merge ratio) and what to record to separate them.
-fn may_hold_two(model: &HostModel, labels: &[String], g: u16) -> String {
+fn may_hold_two(model: &HostModel, rec: &Recording, g: u16) -> String {
     let ratio = model
         .segments
         .get(g as usize)
         .and_then(|s| s.merge_ratio)
         .unwrap_or(f32::NAN);
-    format!(
-        "segment {g} ({}) may hold two segments whose joint hardly moved in this recording: its \
-         markers fall into two groups {ratio:.1} times further apart than its own soft tissue \
-         explains; record a trial with motion at that joint (a range-of-motion trial) and infer \
-         both together (fbm infer this.c3d rom.c3d)",
-        segment_names(model, labels, g)
-    )
+    let names = segment_names(model, &rec.labels, g);
+    let what = format!(
+        "segment {g} ({names}) may hold two: its markers fall into two groups {ratio:.1} times \
+         further apart than its soft tissue explains"
+    );
+    if rec.pooled > 1 {
+        format!(
+            "{what}; none of the {} recordings pooled moves the joint between them enough to tell",
+            rec.pooled
+        )
+    } else {
+        format!("{what}; pool a trial that moves that joint (fbm infer this.c3d rom.c3d)")
+    }
 }
 
 /// One sentence naming all segments of a single marker (one line each would bury the rest), with
@@ -489,7 +495,7 @@ pub fn document_fitted(
         .collect();
     warnings.extend(single_marker_warning(model, labels, p.segmentation));
     warnings.extend(model.warnings.iter().filter_map(|w| match *w {
-        Warning::MayHoldTwo { segment } => Some(may_hold_two(model, labels, segment)),
+        Warning::MayHoldTwo { segment } => Some(may_hold_two(model, rec, segment)),
         _ => None,
     }));
     warnings.extend(rec.warnings.iter().cloned());

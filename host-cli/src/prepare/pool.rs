@@ -95,6 +95,7 @@ pub fn pool(mut recs: Vec<(String, Recording)>, settings: &Settings) -> Result<R
         warnings,
         declared_up,
         declared_up_set_aside: recs.iter().find_map(|(_, r)| r.declared_up_set_aside),
+        pooled: recs.iter().map(|(_, r)| r.pooled).sum(),
     })
 }
 

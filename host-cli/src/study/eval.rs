@@ -146,6 +146,48 @@ pub fn score(model: &ModelJson, truth: &Truth) -> Score {
     }
 }
 
+/// How the merge warning ("may hold two", a segment's merge ratio at
+/// [`fbm_nostd::spectral::MAY_HOLD_TWO`] or more) fares against the truth.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct MergeWarnings {
+    /// Segments warned of that do hold two true segments.
+    pub right: usize,
+    /// Segments warned of.
+    pub flagged: usize,
+    /// Segments that hold two true segments (warned of or not).
+    pub merged: usize,
+}
+
+/// The merge warning of `model` against `truth`. A segment holds two when at least two true
+/// segments are in it, each with two of its scored markers there (or its only one): a
+/// joint-axis marker alone on the other side of its convention is no merge.
+pub fn merge_warnings(model: &ModelJson, truth: &Truth) -> MergeWarnings {
+    let ignore: BTreeSet<&str> = truth.ignore.iter().map(String::as_str).collect();
+    let mut out = MergeWarnings::default();
+    for s in &model.segments {
+        let holds = truth
+            .segments
+            .values()
+            .filter(|labels| {
+                let scored: Vec<&String> = labels
+                    .iter()
+                    .filter(|l| !ignore.contains(l.as_str()) && model.markers.contains(l))
+                    .collect();
+                let here = scored.iter().filter(|l| s.markers.contains(l)).count();
+                here >= 2.min(scored.len()) && here > 0
+            })
+            .count();
+        let two = holds >= 2;
+        let flagged = s
+            .merge_ratio
+            .is_some_and(|r| r >= fbm_nostd::spectral::MAY_HOLD_TWO);
+        out.merged += usize::from(two);
+        out.flagged += usize::from(flagged);
+        out.right += usize::from(two && flagged);
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -13,7 +13,7 @@ use crate::infer::settings::Settings;
 use crate::prepare::Input;
 use crate::recording::Recording;
 use crate::study::accuracy::rig_name;
-use crate::study::eval::score;
+use crate::study::eval::{merge_warnings, score, MergeWarnings};
 use crate::study::synth::{generate, RigKind, SynthOptions, Truth};
 use crate::study::truth::{
     kept_label_maps, labelled_recordings, pooled_groups, read_truth, PooledGroup,
@@ -37,6 +37,8 @@ pub struct Run {
     pub seconds: f64,
     /// Why inference failed, if it did.
     pub error: Option<String>,
+    /// The merge warning against the truth.
+    pub merges: MergeWarnings,
 }
 
 /// Runs `method` on `rec` (exact mode) and scores it.
@@ -59,6 +61,7 @@ pub fn run(method: Method, rec: &Recording, truth: &Truth) -> Run {
                 edges: (s.edges_found, s.edges_total),
                 seconds,
                 error: None,
+                merges: merge_warnings(&json, truth),
             }
         }
         Err(e) => Run {
@@ -283,10 +286,45 @@ fn document(methods: &[Method], r: &Results, data: &Path) -> String {
         let _ = writeln!(out, "Recordings of the C3D.ORG sample suite in the same folder, scored with label maps kept in this repository (`docs/truth/README.md` states their conventions). The split ratio 3 and the rule on declared up axes were chosen after reading them (`docs/EVALUATION.head.md` says how); no other constant was.\n");
         table(&mut out, methods, &r.other);
     }
+    merge_table(&mut out, methods, r);
     if !r.pooled.is_empty() {
         pooled_table(&mut out, &r.pooled);
     }
     out
+}
+
+/// The default method's merge warning on every labelled recording: segments warned of, how
+/// many of them hold two true segments, and how many hold two in all; precision and recall.
+fn merge_table(out: &mut String, methods: &[Method], r: &Results) {
+    let Some(k) = methods.iter().position(|&m| m == Method::Fbm) else {
+        return;
+    };
+    let _ = writeln!(out, "\n## The merge warning (\"may hold two\", fbm)\n");
+    let _ = writeln!(out, "A segment holds two when two true segments each have two of their scored markers in it (or their only one). Precision: warned segments that hold two; recall: segments that hold two that are warned of.\n");
+    let _ = writeln!(out, "| recording | warned | right | hold two |");
+    let _ = writeln!(out, "| --- | --- | --- | --- |");
+    let mut all = MergeWarnings::default();
+    for (name, runs) in r.real.iter().chain(&r.other) {
+        let m = runs[k].merges;
+        let _ = writeln!(
+            out,
+            "| {name} | {} | {} | {} |",
+            m.flagged, m.right, m.merged
+        );
+        all.flagged += m.flagged;
+        all.right += m.right;
+        all.merged += m.merged;
+    }
+    let share = |a: usize, b: usize| if b == 0 { 0.0 } else { a as f64 / b as f64 };
+    let _ = writeln!(
+        out,
+        "| **all** | **{}** | **{}** (precision {:.2}) | **{}** (recall {:.2}) |",
+        all.flagged,
+        all.right,
+        share(all.right, all.flagged),
+        all.merged,
+        share(all.right, all.merged)
+    );
 }
 
 /// One row per recording and a row of means: ARI, segments found and true, edges.
