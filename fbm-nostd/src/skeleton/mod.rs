@@ -124,6 +124,9 @@ pub struct Skeleton<const M: usize> {
     edges: heapless::Vec<Option<Edge>, M>,
     spheres: [SphereSums; M],
     poses: [Option<Pose>; M],
+    /// Per segment, over the first pass: the sum of each frame's mean squared gap between its
+    /// markers and their steady positions carried by its rigid frame, and the frames summed.
+    fit: [(f64, u32); M],
     pass: u8,
 }
 
@@ -155,6 +158,7 @@ impl<const M: usize> Skeleton<M> {
             edges: heapless::Vec::new(),
             spheres: [SphereSums::default(); M],
             poses: [None; M],
+            fit: [(0.0, 0); M],
             pass: 0,
         };
         s.reference[..m].copy_from_slice(reference);
@@ -231,12 +235,18 @@ impl<const M: usize> Skeleton<M> {
             });
         }
         let reference = &self.reference[..self.markers];
-        for (pose, side) in self.poses.iter_mut().zip(self.sides.iter()) {
+        for (g, (pose, side)) in self.poses.iter_mut().zip(self.sides.iter()).enumerate() {
             *pose = if side.rigid {
                 kabsch(&side.set, reference, frame)
             } else {
                 None
             };
+            if let (0, Some(p)) = (self.pass, pose.as_ref()) {
+                if let Some(sq) = mean_gap_sq(p, &side.set, reference, frame) {
+                    self.fit[g].0 += sq;
+                    self.fit[g].1 += 1;
+                }
+            }
         }
         for child in 0..self.edges.len() {
             self.update(child, frame);
@@ -406,6 +416,18 @@ impl<const M: usize> Skeleton<M> {
         }))
     }
 
+    /// Segment `s`'s soft-tissue level (mm): the RMS gap between its markers and their steady
+    /// positions carried by its rigid frame, over the first pass (`None` without a frame).
+    pub fn rigid_rms(&self, s: u16) -> Option<f32> {
+        let (sum, n) = *self.fit.get(s as usize)?;
+        (n > 0).then(|| libm::sqrt(sum / f64::from(n)) as f32)
+    }
+
+    /// Each marker's steady-frame position, as given to [`Skeleton::new`].
+    pub fn reference(&self) -> &[Option<[f32; 3]>] {
+        &self.reference[..self.markers]
+    }
+
     /// Segment `s`'s pose in the last frame pushed (`None` without a rigid frame there).
     pub fn pose(&self, s: u16) -> Option<&Pose> {
         self.poses.get(s as usize)?.as_ref()
@@ -423,6 +445,26 @@ impl<const M: usize> Skeleton<M> {
         };
         Some([x.x as f32, x.y as f32, x.z as f32])
     }
+}
+
+/// The mean squared gap (mm²) between the markers of `set` present in `frame` and their
+/// `reference` positions carried by `pose`; `None` when none is present in both.
+fn mean_gap_sq(
+    pose: &Pose,
+    set: &[u16],
+    reference: &[Option<[f32; 3]>],
+    frame: &[Option<[f32; 3]>],
+) -> Option<f64> {
+    let (mut sum, mut n) = (0.0, 0u32);
+    for &i in set {
+        let (Some(Some(a)), Some(Some(b))) = (reference.get(i as usize), frame.get(i as usize))
+        else {
+            continue;
+        };
+        sum += (pose.apply(&vector(*a)) - vector(*b)).norm_squared();
+        n += 1;
+    }
+    (n > 0).then(|| sum / f64::from(n))
 }
 
 #[cfg(test)]

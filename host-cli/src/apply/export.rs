@@ -27,6 +27,10 @@ pub struct JointEntry {
     pub joint: Option<JointJson>,
     /// Why there is no centre.
     pub unavailable: Option<String>,
+    /// Why the centre is doubtful, when it is ([`joints::doubt`]): no result, left out of the
+    /// joint TRC, the BVH and the lengths. Absent otherwise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub doubtful: Option<String>,
 }
 
 /// A segment's length from its joint to a child's joint.
@@ -72,8 +76,7 @@ pub fn document(
             .map(|i| rec.labels[i as usize].clone())
             .collect()
     };
-    let (found, warnings) =
-        joints::joints_and_warnings(s, model.segments.len(), |g| names(g).join(" "));
+    let (found, doubts, warnings) = joints::joints_and_warnings(model, s, |g| names(g).join(" "));
     let mut entries = Vec::new();
     for (id, seg) in model.segments.iter().enumerate() {
         let Some(parent) = seg.parent else { continue };
@@ -87,9 +90,18 @@ pub fn document(
             markers: names(id as u16),
             joint: found[id],
             unavailable,
+            doubtful: doubts[id].clone(),
         });
     }
-    let centre = |g: usize| found.get(g).cloned().flatten().map(|j| j.centre);
+    let centre = |g: usize| {
+        let doubtful = doubts.get(g).is_some_and(Option::is_some);
+        found
+            .get(g)
+            .cloned()
+            .flatten()
+            .filter(|_| !doubtful)
+            .map(|j| j.centre)
+    };
     let mut lengths = Vec::new();
     for (id, seg) in model.segments.iter().enumerate() {
         let (Some(p), Some(c)) = (seg.parent, centre(id)) else {
@@ -153,10 +165,17 @@ pub fn play(
         poses: Vec::with_capacity(rec.frames()),
         centroids: Vec::with_capacity(rec.frames()),
     };
+    // A doubtful joint is no result: it has no trajectory (the TRC and the BVH leave it out).
+    let sure: Vec<bool> = (0..g as u16)
+        .map(|c| joints::doubt(model, s, c).is_none())
+        .collect();
     for frame in rec.iter_frames() {
         s.push_frame(frame)?;
-        m.joints
-            .push((0..g as u16).map(|c| s.position(c)).collect());
+        m.joints.push(
+            (0..g as u16)
+                .map(|c| s.position(c).filter(|_| sure[c as usize]))
+                .collect(),
+        );
         m.poses
             .push((0..g as u16).map(|c| s.pose(c).copied()).collect());
         m.centroids

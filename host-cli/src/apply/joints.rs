@@ -131,18 +131,109 @@ pub fn reason_text(u: &Unavailable) -> String {
     }
 }
 
-/// The joints of every segment (`None` for the root) and the warnings they raise, each
-/// naming its segment by `name(id)`.
+/// A joint's residual above this many times its segments' soft-tissue level
+/// ([`Skeleton::rigid_rms`], the larger of the two) is doubtful, when it is also above
+/// [`DOUBTFUL_RESIDUAL`]. Measured: on generated humans and quadrupeds (1 and 3 mm noise,
+/// 2 mm soft tissue) every joint's residual is at most 2.8 times that level; on the labelled
+/// recordings the ratio runs on continuously to 400 (a starting block fitted to a foot, 547 mm).
+pub const DOUBTFUL_RATIO: f32 = 10.0;
+
+/// Residuals (mm) at or below this are never doubtful for their size alone: real joints are
+/// no ideal spheres, and rigid marker plates (0.2–1.3 mm soft-tissue level on
+/// aclouthier-auto-marker-label) put a well-fitted 10–20 mm residual far above their level;
+/// twice the largest residual of the generated rigs at 3 mm noise (9.9 mm).
+pub const DOUBTFUL_RESIDUAL: f32 = 20.0;
+
+/// Why the joint of segment `child` is doubtful, if it is: a centre that is no result even
+/// though a fit found one.
+///
+/// - A segment of the joint has a single marker, which shows no rotation about itself: the
+///   fit places the centre anywhere on a sphere through the marker's path and the angle swept
+///   around it means nothing (a centre 16 mm from its one marker reported 106–131°).
+/// - Its residual is far above what soft tissue explains ([`DOUBTFUL_RATIO`],
+///   [`DOUBTFUL_RESIDUAL`]): the two segments share no centre of rotation.
+/// - Its centre lies farther from each segment's nearest marker than twice the segments'
+///   centroids are apart in the steady pose: beyond both, where no joint between them can be
+///   (a starting block's "joint" 1.7 m from it and from the foot it hung under). Not the
+///   segments' own extents: a cluster of four markers on a plate is 80–125 mm across, and a
+///   hip lies 170–190 mm from both its pelvis and its thigh clusters.
+pub fn doubt(model: &HostModel, s: &HostSkeleton, child: u16) -> Option<String> {
+    let j = s.joint(child)?.ok()?;
+    let parent = model.segments.get(child as usize)?.parent?;
+    let reference = s.reference();
+    let at = |g: u16| -> Vec<[f32; 3]> {
+        model
+            .members(g)
+            .filter_map(|i| reference.get(i as usize).copied().flatten())
+            .collect()
+    };
+    let (pm, cm) = (at(parent), at(child));
+    for (g, m) in [(child, &cm), (parent, &pm)] {
+        if m.len() == 1 {
+            return Some(format!(
+                "segment {g} has a single marker, which shows no rotation about itself: the \
+                 centre and its {:.0}° of motion are not measured",
+                j.motion
+            ));
+        }
+    }
+    let soft = [parent, child]
+        .iter()
+        .filter_map(|&g| s.rigid_rms(g))
+        .fold(0.0f32, f32::max);
+    if j.residual > DOUBTFUL_RESIDUAL && j.residual > DOUBTFUL_RATIO * soft {
+        return Some(format!(
+            "its residual, {:.0} mm, is over {DOUBTFUL_RATIO:.0} times what the segments' soft \
+             tissue moves ({soft:.1} mm): the two segments share no centre of rotation",
+            j.residual
+        ));
+    }
+    let dist = |a: [f32; 3], b: [f32; 3]| {
+        (0..3)
+            .map(|k| (a[k] - b[k]) * (a[k] - b[k]))
+            .sum::<f32>()
+            .sqrt()
+    };
+    let nearest = |m: &[[f32; 3]]| {
+        m.iter()
+            .map(|&p| dist(p, j.centre))
+            .fold(f32::INFINITY, f32::min)
+    };
+    let centroid = |m: &[[f32; 3]]| {
+        let n = m.len().max(1) as f32;
+        [0, 1, 2].map(|k| m.iter().map(|p| p[k]).sum::<f32>() / n)
+    };
+    let (dp, dc) = (nearest(&pm), nearest(&cm));
+    let apart = dist(centroid(&pm), centroid(&cm));
+    (dp > 2.0 * apart && dc > 2.0 * apart).then(|| {
+        format!(
+            "its centre lies {dc:.0} mm from segment {child}'s nearest marker and {dp:.0} mm from \
+             segment {parent}'s, beyond both (the segments are {apart:.0} mm apart)"
+        )
+    })
+}
+
+/// The joints of every segment (`None` for the root), each one's doubt ([`doubt`]), and the
+/// warnings they raise, each naming its segment by `name(id)`.
 pub fn joints_and_warnings(
+    model: &HostModel,
     s: &HostSkeleton,
-    segments: usize,
     name: impl Fn(u16) -> String,
-) -> (Vec<Option<JointJson>>, Vec<String>) {
+) -> (Vec<Option<JointJson>>, Vec<Option<String>>, Vec<String>) {
     let mut warnings = Vec::new();
-    let joints = (0..segments as u16)
+    let doubts: Vec<Option<String>> = (0..model.segments.len() as u16)
+        .map(|id| doubt(model, s, id))
+        .collect();
+    let joints = (0..model.segments.len() as u16)
         .map(|id| match s.joint(id)? {
             Ok(j) => {
-                if j.motion < LITTLE_MOTION {
+                if let Some(why) = &doubts[id as usize] {
+                    warnings.push(format!(
+                        "the joint of segment {id} ({}) is doubtful: {why}; it is left out of \
+                         the skeleton's joint TRC and BVH",
+                        name(id)
+                    ));
+                } else if j.motion < LITTLE_MOTION {
                     warnings.push(format!(
                         "the joint of segment {id} ({}) moved only {:.0}° in this recording: its \
                          centre is uncertain (record a trial with more motion at that joint)",
@@ -162,7 +253,7 @@ pub fn joints_and_warnings(
             }
         })
         .collect();
-    (joints, warnings)
+    (joints, doubts, warnings)
 }
 
 /// The core model a model document describes, on the recording `rec` (markers matched by

@@ -103,6 +103,10 @@ pub struct SegmentJson {
     /// Its markers' top average-linkage merge ÷ their typical nearest range (`null` below 3
     /// markers); from 2.15 on the segment may hold two.
     pub merge_ratio: Option<f32>,
+    /// Why the joint is doubtful, when it is ([`joints::doubt`]): it is then no result, and
+    /// the skeleton's TRC and BVH leave it out. Absent otherwise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub joint_doubt: Option<String>,
 }
 
 impl ModelJson {
@@ -443,14 +447,19 @@ pub fn document_fitted(
 ) -> ModelJson {
     let labels = &rec.labels;
     let name = |i: u16| labels[i as usize].clone();
-    let (mut joints, joint_warnings) = match fitted {
-        Some(Ok(sk)) => joints::joints_and_warnings(&sk, model.segments.len(), |g| {
-            segment_names(model, labels, g)
-        }),
-        Some(Err(e)) => (Vec::new(), vec![format!("joint centres not computed: {e}")]),
-        None => (Vec::new(), Vec::new()),
+    let (mut joints, mut doubts, joint_warnings) = match fitted {
+        Some(Ok(sk)) => {
+            joints::joints_and_warnings(model, &sk, |g| segment_names(model, labels, g))
+        }
+        Some(Err(e)) => (
+            Vec::new(),
+            Vec::new(),
+            vec![format!("joint centres not computed: {e}")],
+        ),
+        None => (Vec::new(), Vec::new(), Vec::new()),
     };
     joints.resize(model.segments.len(), None);
+    doubts.resize(model.segments.len(), None);
     let segments = model
         .segments
         .iter()
@@ -463,6 +472,7 @@ pub fn document_fitted(
             joint: joints[id].take(),
             confidence: s.confidence,
             merge_ratio: s.merge_ratio,
+            joint_doubt: doubts[id].take(),
         })
         .collect();
     let excluded: Vec<Excluded> = (0..model.markers)

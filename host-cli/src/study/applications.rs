@@ -78,9 +78,12 @@ fn real_joints(out: &mut String, docs: &Path, data: &Path) {
     );
     let _ = writeln!(
         out,
-        "| recording | joint | child markers | parent | method | residual | motion | frames |"
+        "| recording | joint | child markers | parent | method | residual | motion | frames | doubtful |"
     );
-    let _ = writeln!(out, "| --- | --- | --- | --- | --- | --- | --- | --- |");
+    let _ = writeln!(
+        out,
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"
+    );
     for (path, _) in files {
         let name = path
             .file_name()
@@ -104,14 +107,15 @@ fn real_joints(out: &mut String, docs: &Path, data: &Path) {
                     .collect();
                 let cells = match sk.joint(g as u16) {
                     Some(Ok(j)) => format!(
-                        "{}{} | {:.1} mm | {:.0}° | {}",
+                        "{}{} | {:.1} mm | {:.0}° | {} | {}",
                         joints::method_name(j.method),
                         if j.hinge { " (hinge)" } else { "" },
                         j.residual,
                         j.motion,
-                        j.frames
+                        j.frames,
+                        joints::doubt(&model, &sk, g as u16).unwrap_or_default()
                     ),
-                    Some(Err(u)) => format!("none: {} | | |", joints::reason_text(&u)),
+                    Some(Err(u)) => format!("none: {} | | | |", joints::reason_text(&u)),
                     None => continue,
                 };
                 let _ = writeln!(
