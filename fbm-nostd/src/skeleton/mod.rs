@@ -126,7 +126,7 @@ pub struct Skeleton<const M: usize> {
     poses: [Option<Pose>; M],
     /// Per segment, over the first pass: the sum of each frame's mean squared gap between its
     /// markers and their steady positions carried by its rigid frame, and the frames summed.
-    fit: [(f64, u32); M],
+    fit: [(f32, u32); M],
     pass: u8,
 }
 
@@ -243,7 +243,7 @@ impl<const M: usize> Skeleton<M> {
             };
             if let (0, Some(p)) = (self.pass, pose.as_ref()) {
                 if let Some(sq) = mean_gap_sq(p, &side.set, reference, frame) {
-                    self.fit[g].0 += sq;
+                    self.fit[g].0 += sq as f32;
                     self.fit[g].1 += 1;
                 }
             }
@@ -420,7 +420,7 @@ impl<const M: usize> Skeleton<M> {
     /// positions carried by its rigid frame, over the first pass (`None` without a frame).
     pub fn rigid_rms(&self, s: u16) -> Option<f32> {
         let (sum, n) = *self.fit.get(s as usize)?;
-        (n > 0).then(|| libm::sqrt(sum / f64::from(n)) as f32)
+        (n > 0).then(|| libm::sqrtf(sum / n as f32))
     }
 
     /// Each marker's steady-frame position, as given to [`Skeleton::new`].

@@ -163,7 +163,8 @@ fn refuses_frames_of_the_wrong_width() {
 #[test]
 fn state_is_bounded_for_a_device() {
     // Everything lives in the struct: no allocation, size fixed by the capacity (measured
-    // 55 968 B for 64 markers, 46 352 B for 53; docs/embedded.md).
+    // 56 480 B for 64 markers, 46 776 B for 53, with each segment's rigid-fit sums;
+    // docs/embedded.md).
     assert!(core::mem::size_of::<Skeleton<64>>() <= 56 * 1024);
     assert!(core::mem::size_of::<Skeleton<53>>() <= 46 * 1024);
 }
