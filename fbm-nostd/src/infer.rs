@@ -6,7 +6,7 @@ use crate::cluster::{self, Thresholds, NONE};
 use crate::error::{count, Buffer, Error};
 use crate::gmm::{Join, Serial};
 use crate::model::{MarkerStatus, Measure, Model, Segment, Warning};
-use crate::params::{CoherenceRule, Params, Segmentation, Tree};
+use crate::params::{CoherenceRule, Params, Root, Segmentation, Tree};
 use crate::parents::{self, Clusters};
 use crate::ranges::{percentile_type7, PairRanges, RangeMatrix};
 use crate::steady::MarkerSummary;
@@ -420,6 +420,10 @@ fn build_tree<const M: usize>(
         });
     }
     assess(model, &cl, r, work);
+    let mut sizes = [0u16; M];
+    for (s, seg) in sizes.iter_mut().zip(model.segments.iter()) {
+        *s = seg.size;
+    }
     let mut dropped = [0u16; M];
     let root = match p.tree {
         Tree::Spanning => body_root(model, &cl, r),
@@ -442,7 +446,19 @@ fn build_tree<const M: usize>(
             };
             parents::parents(&cl, r, t, p.candidates as usize, scratch, on_link);
         }
-        Tree::Spanning => spanning::spanning::<M>(&cl, r, t, root, on_link),
+        Tree::Spanning => {
+            let size = |g: usize| sizes[g];
+            let forced = p
+                .root_marker
+                .map(|i| segment_of[i as usize] as usize)
+                .filter(|&g| g < k);
+            let hang = |parent: &[u16]| match (forced, p.root) {
+                (Some(g), _) => g,
+                (None, Root::Hub) => spanning::hub::<M>(parent, size),
+                (None, Root::Top) => root,
+            };
+            spanning::spanning::<M>(&cl, r, t, root, hang, on_link)
+        }
     }
     let singles = model.segments.iter().filter(|s| s.size == 1).count();
     if singles > 0 {

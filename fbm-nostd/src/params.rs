@@ -114,6 +114,24 @@ pub enum Tree {
     Spanning,
 }
 
+/// Which segment the spanning tree hangs from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
+#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
+pub enum Root {
+    /// The hub: the segment from which the tree is shallowest (a human's pelvis or trunk, a
+    /// quadruped's trunk), ties to the larger segment, then the one nearer the top.
+    #[cfg_attr(
+        feature = "clap",
+        value(help = "The segment from which the tree is shallowest (pelvis or trunk).")
+    )]
+    Hub,
+    /// The segment at the top of the body (the first in TDCB order that is no prop).
+    #[cfg_attr(feature = "clap", value(help = "The segment at the top of the body."))]
+    Top,
+}
+
 /// A coordinate axis with a sign.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -266,7 +284,8 @@ pub struct Params {
     pub up: Up,
     /// Up axis of the file's convention (C3D +Z, TRC +Y), used by `Up::Auto`.
     pub convention_up: SignedAxis,
-    /// Marker index forced as the top of the body (P0).
+    /// Marker index forced as the top of the body (P0); with the spanning tree its segment is
+    /// also the root, the tree re-hung from it.
     pub root_marker: Option<u16>,
     /// Share of frames a marker must be present in to take part.
     pub min_visibility: f32,
@@ -280,6 +299,9 @@ pub struct Params {
     pub segmentation: Segmentation,
     /// How segments get their parents.
     pub tree: Tree,
+    /// Spanning: which segment the tree hangs from, unless `root_marker` names one (its
+    /// segment is then the root).
+    pub root: Root,
     /// Spectral: which nearest range sets a marker's local scale (1–8; 2 = second nearest).
     pub scale_neighbour: u8,
     /// Spectral: a cluster splits where its top average-linkage merge exceeds this many times
@@ -334,6 +356,7 @@ impl Params {
         statistic: Statistic::Range,
         segmentation: Segmentation::Spectral,
         tree: Tree::Spanning,
+        root: Root::Hub,
         scale_neighbour: 2,
         split_ratio: 3.0,
         split_floor: 1.0,
@@ -358,6 +381,7 @@ impl Params {
             coherence_rule: CoherenceRule::Eq9,
             segmentation: Segmentation::Threshold,
             tree: Tree::Voting,
+            root: Root::Top,
             ..self
         }
     }

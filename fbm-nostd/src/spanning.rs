@@ -67,14 +67,17 @@ pub fn cost(cl: &Clusters, r: &RangeMatrix, w: &Weights, g: u16, h: u16) -> f32 
     }
 }
 
-/// The tree of the `cl.seeds.len()` segments (at most `M`) grown from segment `root`, each
+/// The tree of the `cl.seeds.len()` segments (at most `M`) grown from segment `root`, then
+/// hung from the segment `hang` chooses given the tree's parents (`root` to keep it), each
 /// segment's [`Link`] handed to `on_link`: its parent and its extended set (parent markers that
-/// pass both thresholds with the segment's seed).
+/// pass both thresholds with the segment's seed). The edges do not depend on the root: only
+/// which end of each is the parent.
 pub fn spanning<const M: usize>(
     cl: &Clusters,
     r: &RangeMatrix,
     t: &Thresholds,
     root: usize,
+    hang: impl FnOnce(&[u16]) -> usize,
     mut on_link: impl FnMut(usize, Link),
 ) {
     let g = cl.seeds.len().min(M);
@@ -115,9 +118,74 @@ pub fn spanning<const M: usize>(
         in_tree[h] = true;
         newest = h;
     }
+    let new_root = hang(&parent[..g]);
+    rehang(&mut parent[..g], new_root);
     for (c, &up) in parent.iter().enumerate().take(g) {
         on_link(c, crate::parents::link(cl, r, t, c, up, cl.order));
     }
+}
+
+/// Hangs the tree of `parent` (one entry per segment, [`NONE`] for the root) from `root`:
+/// the parents along the path from `root` up to the old root are reversed. Any other tree
+/// is left as it is (a `root` out of range, or parents that do not reach the old root).
+pub fn rehang(parent: &mut [u16], root: usize) {
+    let g = parent.len();
+    if root >= g {
+        return;
+    }
+    let (mut at, mut below, mut steps) = (root, NONE, 0);
+    while steps <= g {
+        let up = parent[at];
+        parent[at] = below;
+        if up == NONE || up as usize >= g {
+            return;
+        }
+        below = at as u16;
+        at = up as usize;
+        steps += 1;
+    }
+}
+
+/// The hub of the tree of `parent`: the segment from which the tree is shallowest (least
+/// eccentricity, in edges), ties to the larger `size`, then the lower id (nearer the top in
+/// TDCB order). Bounded: `M` segments, no allocation.
+pub fn hub<const M: usize>(parent: &[u16], size: impl Fn(usize) -> u16) -> usize {
+    let g = parent.len().min(M);
+    let mut best = (usize::MAX, 0u16, 0usize);
+    for s in 0..g {
+        let e = eccentricity::<M>(parent, s);
+        let better = e < best.0 || (e == best.0 && size(s) > best.1);
+        if better {
+            best = (e, size(s), s);
+        }
+    }
+    best.2
+}
+
+/// The greatest number of edges from segment `from` to any other, over the tree of `parent`
+/// taken as undirected (a breadth-first walk over a fixed queue).
+fn eccentricity<const M: usize>(parent: &[u16], from: usize) -> usize {
+    let g = parent.len().min(M);
+    let mut depth = [usize::MAX; M];
+    let mut queue = [0usize; M];
+    let (mut head, mut tail) = (0, 1);
+    queue[0] = from;
+    depth[from] = 0;
+    let mut deepest = 0;
+    while head < tail {
+        let s = queue[head];
+        head += 1;
+        deepest = deepest.max(depth[s]);
+        let up = parent[s] as usize;
+        for n in (0..g).filter(|&n| n == up || parent[n] as usize == s) {
+            if depth[n] == usize::MAX && tail < M {
+                depth[n] = depth[s] + 1;
+                queue[tail] = n;
+                tail += 1;
+            }
+        }
+    }
+    deepest
 }
 
 #[cfg(test)]
@@ -151,7 +219,37 @@ mod tests {
         };
         let th = Thresholds { e: 5.0, c: 5.0 };
         let mut parents = [0u16; 4];
-        spanning::<8>(&cl, &r, &th, 0, |c, l| parents[c] = l.parent);
+        spanning::<8>(&cl, &r, &th, 0, |_| 0, |c, l| parents[c] = l.parent);
         assert_eq!(parents, [NONE, 0, 1, 2]);
+        // The same edges hung from the hub of the chain 0 – 1 – 2 – 3 (1 and 2 tie at two
+        // edges; equal sizes, so the lower id) and from the far end.
+        spanning::<8>(
+            &cl,
+            &r,
+            &th,
+            0,
+            |p| hub::<8>(p, |_| 2),
+            |c, l| parents[c] = l.parent,
+        );
+        assert_eq!(parents, [1, NONE, 1, 2]);
+        spanning::<8>(&cl, &r, &th, 0, |_| 3, |c, l| parents[c] = l.parent);
+        assert_eq!(parents, [1, 2, 3, NONE]);
+    }
+
+    #[test]
+    fn the_hub_of_a_body_is_its_trunk() {
+        // A star of limbs: trunk 0 with head 1, two arms (2 – 3) and two legs (4 – 5, 6 – 7),
+        // first hung from the head.
+        let mut parent = [1, NONE, 0, 2, 0, 4, 0, 6];
+        assert_eq!(hub::<8>(&parent, |_| 1), 0);
+        rehang(&mut parent, 0);
+        assert_eq!(parent, [NONE, 0, 0, 2, 0, 4, 0, 6]);
+        // A tie between two centres goes to the larger segment.
+        let chain = [NONE, 0, 1, 2];
+        assert_eq!(hub::<8>(&chain, |s| if s == 2 { 5 } else { 1 }), 2);
+        // Out of range or a broken tree: left as it is.
+        let mut p = [NONE, 0];
+        rehang(&mut p, 7);
+        assert_eq!(p, [NONE, 0]);
     }
 }

@@ -196,7 +196,8 @@ proptest! {
         prop_assert!(of.iter().all(|&g| (g as usize) < k), "{of:?}");
         let cl = Clusters { order: &order, cluster_of: &of, seeds: &seeds[..k] };
         let mut roots = 0;
-        fbm_nostd::spanning::spanning::<16>(&cl, &r, &Thresholds { e: 10.0, c: 10.0 }, m % 3, |_, l| {
+        let hub = |p: &[u16]| fbm_nostd::spanning::hub::<16>(p, |_| 1);
+        fbm_nostd::spanning::spanning::<16>(&cl, &r, &Thresholds { e: 10.0, c: 10.0 }, m % 3, hub, |_, l| {
             roots += usize::from(l.parent == NONE);
         });
         prop_assert_eq!(roots, 1);

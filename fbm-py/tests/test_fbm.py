@@ -281,7 +281,9 @@ def test_a_model_that_is_no_tree_is_refused():
     bad_id = json.loads(json.dumps(doc))
     bad_id["segments"][1]["id"] = 7
     cycle = json.loads(json.dumps(doc))
-    cycle["segments"][0]["parent"] = 1
+    root = next(s["id"] for s in doc["segments"] if s["parent"] is None)
+    child = next(s["id"] for s in doc["segments"] if s["parent"] == root)
+    cycle["segments"][root]["parent"] = child
     twice = json.loads(json.dumps(doc))
     twice["segments"][1]["markers"].append(twice["segments"][0]["markers"][0])
     for bad, words in [(bad_id, "has id 7"), (cycle, "no parent|cycle"), (twice, "is in segments")]:

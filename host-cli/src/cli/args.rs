@@ -10,7 +10,7 @@ use fbm::infer::settings::{Mode, Settings};
 use fbm::prepare::Input;
 use fbm::recording::{parse_frames, Frames, Recording, Selection};
 use fbm_nostd::params::{
-    CoherenceRule, Crossing, Domain, Params, Segmentation, Statistic, Tree, Up,
+    CoherenceRule, Crossing, Domain, Params, Root, Segmentation, Statistic, Tree, Up,
 };
 use std::path::{Path, PathBuf};
 
@@ -78,6 +78,9 @@ pub(crate) struct ParamArgs {
     /// How segments get their parents.
     #[arg(long, value_enum, default_value_t = D.tree, help_heading = "Tree")]
     pub(crate) tree: Tree,
+    /// Spanning: which segment the tree hangs from (--root-marker names one instead).
+    #[arg(long, value_enum, default_value_t = D.root, help_heading = "Tree")]
+    pub(crate) root: Root,
     /// Voting: parent candidates proposed per marker.
     #[arg(long, default_value_t = D.candidates, help_heading = "Tree")]
     pub(crate) candidates: u8,
@@ -96,7 +99,8 @@ pub(crate) struct ParamArgs {
         help_heading = "Orientation"
     )]
     pub(crate) up: Up,
-    /// Label of the marker at the top of the body.
+    /// Label of a marker at the top of the body; with the spanning tree its segment is also
+    /// the root (the tree hung from it).
     #[arg(long, help_heading = "Orientation")]
     pub(crate) root_marker: Option<String>,
     /// Share of frames (0–1) a marker must be present in.
@@ -133,6 +137,7 @@ impl ParamArgs {
             t_c: self.t_c,
             segmentation: self.segmentation,
             tree: self.tree,
+            root: self.root,
             scale_neighbour: self.scale_neighbour,
             split_ratio: self.split_ratio,
             split_floor: self.split_floor,

@@ -6,7 +6,7 @@
 use crate::error::{Context, Result};
 use crate::recording::Recording;
 use fbm_nostd::params::{
-    CoherenceRule, Crossing, Domain, Levels, Params, Segmentation, Statistic, Tree, Up,
+    CoherenceRule, Crossing, Domain, Levels, Params, Root, Segmentation, Statistic, Tree, Up,
 };
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -71,6 +71,10 @@ pub struct Settings {
     pub segmentation: Segmentation,
     /// How segments get their parents.
     pub tree: Tree,
+    /// Spanning: which segment the tree hangs from (`hub` or `top`; a model written before
+    /// this choice hung from the top, which a file without it reads back).
+    #[serde(default = "top")]
+    pub root: Root,
     /// Spectral: which nearest range sets a marker's local scale.
     pub scale_neighbour: u8,
     /// Spectral: the gap split ratio (0 = no split).
@@ -117,6 +121,7 @@ impl Settings {
             statistic,
             segmentation,
             tree,
+            root,
             scale_neighbour,
             split_ratio,
             split_floor,
@@ -150,6 +155,7 @@ impl Settings {
             statistic,
             segmentation,
             tree,
+            root,
             scale_neighbour,
             split_ratio,
             split_floor,
@@ -193,6 +199,7 @@ impl Settings {
             statistic: self.statistic,
             segmentation: self.segmentation,
             tree: self.tree,
+            root: self.root,
             scale_neighbour: self.scale_neighbour,
             split_ratio: self.split_ratio,
             split_floor: self.split_floor,
@@ -222,6 +229,7 @@ impl Settings {
             coherence_rule: p.coherence_rule,
             segmentation: p.segmentation,
             tree: p.tree,
+            root: p.root,
             ..self
         }
     }
@@ -230,6 +238,11 @@ impl Settings {
     pub fn from_model_file(path: &Path) -> Result<Self> {
         Ok(super::document::ModelJson::read(path)?.params)
     }
+}
+
+/// A model file without `root` was hung from the top.
+fn top() -> Root {
+    Root::Top
 }
 
 /// The index of the marker labelled `label`.
