@@ -245,20 +245,35 @@ fn top() -> Root {
     Root::Top
 }
 
-/// The index of the marker labelled `label`.
+/// The index of the marker labelled `label`, as written or without its subject prefix
+/// (`RPSI` names `Derrick:RPSI` when one label alone ends so).
 fn root_index(label: &str, labels: &[String]) -> Result<u16> {
-    let i = labels.iter().position(|l| l == label).with_context(|| {
-        let shown: Vec<&str> = labels.iter().take(40).map(String::as_str).collect();
-        format!(
-            "--root-marker `{label}` is not a marker of the recording (labels: {}{})",
-            shown.join(", "),
-            if labels.len() > shown.len() {
-                ", …"
-            } else {
-                ""
-            }
-        )
-    })?;
+    let bare = || {
+        let mut it = labels
+            .iter()
+            .enumerate()
+            .filter(|(_, l)| crate::recording::short_label(l) == label);
+        match (it.next(), it.next()) {
+            (Some((i, _)), None) => Some(i),
+            _ => None,
+        }
+    };
+    let i = labels
+        .iter()
+        .position(|l| l == label)
+        .or_else(bare)
+        .with_context(|| {
+            let shown: Vec<&str> = labels.iter().take(40).map(String::as_str).collect();
+            format!(
+                "--root-marker `{label}` is not a marker of the recording (labels: {}{})",
+                shown.join(", "),
+                if labels.len() > shown.len() {
+                    ", …"
+                } else {
+                    ""
+                }
+            )
+        })?;
     u16::try_from(i).context("--root-marker: marker index beyond 65 535")
 }
 
@@ -326,6 +341,17 @@ mod tests {
         };
         let e = format!("{:#}", s.params(&rec(&["A", "B"])).unwrap_err());
         assert!(e.contains("`NOPE`") && e.contains("A, B"), "{e}");
+        // Named without the subject prefix, when one label alone ends so.
+        let s = Settings {
+            root_marker: Some("RPSI".into()),
+            ..Settings::default()
+        };
+        let p = s.params(&rec(&["S:LPSI", "S:RPSI"])).unwrap();
+        assert_eq!(p.root_marker, Some(1));
+        assert!(
+            s.params(&rec(&["A:RPSI", "B:RPSI"])).is_err(),
+            "two subjects: ambiguous"
+        );
     }
 
     #[test]
