@@ -131,14 +131,8 @@ impl<T> Context<T> for Option<T> {
 /// `format!`: `bail!("…")`, `bail!(Format, "…")`.
 #[macro_export]
 macro_rules! bail {
-    (Format, $($t:tt)+) => {
-        return Err($crate::error::Error::Format(format!($($t)+)))
-    };
-    (Device, $($t:tt)+) => {
-        return Err($crate::error::Error::Device(format!($($t)+)))
-    };
     ($($t:tt)+) => {
-        return Err($crate::error::Error::Input(format!($($t)+)))
+        return Err($crate::err!($($t)+))
     };
 }
 

@@ -2,6 +2,14 @@
 
 use fbm_nostd::params::SignedAxis;
 
+/// The first `n` of `labels`, comma-separated, with `, …` when there are more: how messages
+/// name a recording's markers.
+pub fn some_labels(labels: &[String], n: usize) -> String {
+    let shown: Vec<&str> = labels.iter().take(n).map(String::as_str).collect();
+    let more = if labels.len() > n { ", …" } else { "" };
+    format!("{}{more}", shown.join(", "))
+}
+
 /// Whether a marker pattern matches `label`, as written or without its subject prefix
 /// (`R*` selects `Derrick:RASI`, as the tree shows it `RASI`).
 fn matches(p: &glob::Pattern, label: &str) -> bool {
@@ -350,9 +358,8 @@ impl Recording {
             );
         }
         if cols.is_empty() {
-            let shown: Vec<&str> = self.labels.iter().take(8).map(String::as_str).collect();
             crate::bail!(
-                "no marker is left by --markers {} --exclude {}; the recording's labels are {}{}",
+                "no marker is left by --markers {} --exclude {}; the recording's labels are {}",
                 if sel.markers.is_empty() {
                     "(all)".into()
                 } else {
@@ -363,8 +370,7 @@ impl Recording {
                 } else {
                     sel.exclude.join(",")
                 },
-                shown.join(", "),
-                if self.labels.len() > 8 { ", …" } else { "" }
+                some_labels(&self.labels, 8)
             );
         }
         if a == 0 || b < a {
@@ -399,13 +405,11 @@ impl Recording {
         if none.is_empty() {
             return None;
         }
-        let shown: Vec<&str> = self.labels.iter().take(8).map(String::as_str).collect();
         Some(format!(
-            "{flag} {}: {} no marker of this recording (its labels are {}{}); check the spelling (patterns are globs: * and ?, not regular expressions)",
+            "{flag} {}: {} no marker of this recording (its labels are {}); check the spelling (patterns are globs: * and ?, not regular expressions)",
             none.iter().map(|p| format!("`{p}`")).collect::<Vec<_>>().join(", "),
             if none.len() == 1 { "matches" } else { "match" },
-            shown.join(", "),
-            if self.labels.len() > 8 { ", …" } else { "" }
+            some_labels(&self.labels, 8)
         ))
     }
 

@@ -188,12 +188,7 @@ pub fn doubt(model: &HostModel, s: &HostSkeleton, child: u16) -> Option<String> 
             j.residual
         ));
     }
-    let dist = |a: [f32; 3], b: [f32; 3]| {
-        (0..3)
-            .map(|k| (a[k] - b[k]) * (a[k] - b[k]))
-            .sum::<f32>()
-            .sqrt()
-    };
+    let dist = crate::prepare::despike::dist;
     let nearest = |m: &[[f32; 3]]| {
         m.iter()
             .map(|&p| dist(p, j.centre))

@@ -162,22 +162,6 @@ impl UpEvidence {
     }
 }
 
-/// Whether `declared` would lay flat the body of `frames` (a recording's frames in order).
-pub fn declared_is_flat<'a>(
-    convention: SignedAxis,
-    declared: SignedAxis,
-    frames: impl ExactSizeIterator<Item = &'a [Option<[f32; 3]>]>,
-) -> bool {
-    if !worth_judging(convention, declared) {
-        return false;
-    }
-    let mut e = UpEvidence::new(convention, declared, frames.len());
-    for f in frames {
-        e.push(f);
-    }
-    e.declared_is_flat()
-}
-
 fn median(v: &[f32]) -> f32 {
     let mut v = v.to_vec();
     v.sort_unstable_by(f32::total_cmp);
@@ -219,8 +203,13 @@ mod tests {
             .collect()
     }
 
+    /// Whether `declared` would lay flat the body of frames `fr` (a C3D file's, +Z up).
     fn flat(fr: &[Vec<Option<[f32; 3]>>], declared: SignedAxis) -> bool {
-        declared_is_flat(SignedAxis::Z, declared, fr.iter().map(|f| f.as_slice()))
+        let mut e = UpEvidence::new(SignedAxis::Z, declared, fr.len());
+        for f in fr {
+            e.push(f);
+        }
+        e.declared_is_flat()
     }
 
     #[test]

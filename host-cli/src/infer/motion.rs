@@ -21,13 +21,8 @@ pub const MOTION_FRAMES: usize = 2000;
 /// present in at least `p.min_visibility` of [`MOTION_FRAMES`] evenly spaced frames. NaN when
 /// no pair is known (too few frames or markers), which counts as no motion.
 pub fn motion_p90(rec: &Recording, p: &Params) -> f32 {
-    motion_p90_of(rec, p, MOTION_FRAMES)
-}
-
-/// [`motion_p90`] on at most `frames` evenly spaced frames (`rec.frames()`: all of them).
-pub fn motion_p90_of(rec: &Recording, p: &Params, frames: usize) -> f32 {
     let m = rec.markers();
-    let step = rec.frames().div_ceil(frames.max(1)).max(1);
+    let step = rec.frames().div_ceil(MOTION_FRAMES).max(1);
     let frames: Vec<&[Option<[f32; 3]>]> = rec.iter_frames().step_by(step).collect();
     let shown = |c: usize| frames.iter().filter(|f| f[c].is_some()).count();
     let used: Vec<bool> = (0..m)

@@ -263,15 +263,9 @@ fn root_index(label: &str, labels: &[String]) -> Result<u16> {
         .position(|l| l == label)
         .or_else(bare)
         .with_context(|| {
-            let shown: Vec<&str> = labels.iter().take(40).map(String::as_str).collect();
             format!(
-                "--root-marker `{label}` is not a marker of the recording (labels: {}{})",
-                shown.join(", "),
-                if labels.len() > shown.len() {
-                    ", …"
-                } else {
-                    ""
-                }
+                "--root-marker `{label}` is not a marker of the recording (labels: {})",
+                crate::recording::some_labels(labels, 40)
             )
         })?;
     u16::try_from(i).context("--root-marker: marker index beyond 65 535")

@@ -111,8 +111,7 @@ fn row(dir: &Path, path: &Path, settings: &Settings, reading: &Reading) -> Row {
         }
         if let Some(dir) = &reading.models {
             let name = format!("{}.model.json", r.file.replace(['/', '\\'], "__"));
-            let mut bytes = serde_json::to_vec_pretty(&json)?;
-            bytes.push(b'\n');
+            let bytes = crate::infer::run::json_bytes(&json)?;
             crate::formats::write_atomic(&dir.join(name), &bytes)?;
         }
         Ok(())
