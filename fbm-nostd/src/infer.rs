@@ -11,7 +11,7 @@ use crate::parents::{self, Clusters};
 use crate::ranges::{percentile_type7, PairRanges, RangeMatrix};
 use crate::steady::MarkerSummary;
 use crate::threshold::{self, Relationship};
-use crate::{pairs, spanning, spectral, tdcb};
+use crate::{linkage, pairs, spanning, spectral, tdcb};
 
 /// Below this 90th percentile of R^E (mm) a recording counts as motionless. Measured on every
 /// recording of the shared data (`docs/design-changes.md`): static trials and still poses
@@ -373,6 +373,125 @@ fn assess<const M: usize>(model: &mut Model<M>, cl: &Clusters, r: &RangeMatrix, 
     }
 }
 
+/// The root `p` asks for, given the tree's `parent`s: the segment of the root marker, the
+/// hub ([`spanning::hub`], ties to the larger of the segments' `sizes`) or `top`.
+fn chosen_root<const M: usize>(
+    sizes: &[u16; M],
+    segment_of: &[u16; M],
+    p: &Params,
+    top: usize,
+    parent: &[u16],
+) -> usize {
+    let k = parent.len();
+    let forced = p
+        .root_marker
+        .and_then(|i| segment_of.get(i as usize))
+        .map(|&g| g as usize)
+        .filter(|&g| g < k);
+    match (forced, p.root) {
+        (Some(g), _) => g,
+        (None, Root::Hub) => spanning::hub::<M>(parent, |g| sizes[g]),
+        (None, Root::Top) => top,
+    }
+}
+
+/// The model's segments as the parent stage sees them: its seeds (into `seeds`) and ranges.
+fn clusters_of<'a, const M: usize>(
+    model: &'a Model<M>,
+    ranges: &'a [PairRanges],
+    seeds: &'a mut [u16; M],
+) -> Result<(Clusters<'a>, RangeMatrix<'a>), Error> {
+    let m = model.markers;
+    let r = RangeMatrix::new(m, ranges).ok_or(Error::BufferTooSmall {
+        what: Buffer::Ranges,
+        needed: count(pairs(m)),
+        got: count(ranges.len()),
+    })?;
+    let k = model.segments.len().min(M);
+    for (s, seg) in seeds.iter_mut().zip(model.segments.iter()) {
+        *s = seg.seed;
+    }
+    let cl = Clusters {
+        order: &model.order,
+        cluster_of: &model.segment_of,
+        seeds: &seeds[..k],
+    };
+    Ok((cl, r))
+}
+
+/// The thresholds `model` was segmented with.
+fn thresholds_of<const M: usize>(model: &Model<M>) -> Thresholds {
+    Thresholds {
+        e: model.range_e.threshold,
+        c: model.range_c.threshold,
+    }
+}
+
+/// The candidate segment pairs of the tree by function ([`linkage::candidates`]) of `model`,
+/// built on `ranges`, into `out`; returns how many.
+pub fn tree_candidates<const M: usize>(
+    model: &Model<M>,
+    ranges: &[PairRanges],
+    out: &mut [(u16, u16)],
+) -> Result<usize, Error> {
+    let mut seeds = [0u16; M];
+    let (cl, r) = clusters_of(model, ranges, &mut seeds)?;
+    let mut edges = [(0u16, 0u16); M];
+    let mut n = 0;
+    for (c, seg) in model.segments.iter().enumerate().take(M) {
+        if let Some(p) = seg.parent {
+            edges[n] = (c as u16, p);
+            n += 1;
+        }
+    }
+    let t = thresholds_of(model);
+    Ok(linkage::candidates::<M>(&cl, &r, &t, &edges[..n], out))
+}
+
+/// Re-trees `model` by function: its parents become the minimum spanning tree over `edges`
+/// (segment pair, [`linkage::Linkage::cost`]) weighed by [`linkage::Cost::weight`], hung as
+/// `p` says (root marker, hub or top of the body), each segment's extended set taken anew
+/// from its new parent (`ranges`: the ranges the model was built on; the weights go into
+/// `weights`, one per edge, at most `M` × ([`linkage::NEIGHBOURS`] + 1) used).
+pub fn retree<const M: usize>(
+    model: &mut Model<M>,
+    ranges: &[PairRanges],
+    p: &Params,
+    edges: &[((u16, u16), linkage::Cost)],
+    weights: &mut [((u16, u16), f32)],
+) -> Result<(), Error> {
+    let mut seeds = [0u16; M];
+    let snapshot = model.clone();
+    let (cl, r) = clusters_of(&snapshot, ranges, &mut seeds)?;
+    let t = thresholds_of(&snapshot);
+    let w = spanning::Weights::of(&t);
+    let n = edges.len().min(weights.len());
+    for (out, &((a, b), cost)) in weights.iter_mut().zip(edges.iter()) {
+        *out = ((a, b), cost.weight(spanning::cost(&cl, &r, &w, a, b)));
+    }
+    let k = cl.seeds.len();
+    let mut sizes = [0u16; M];
+    for (s, seg) in sizes.iter_mut().zip(model.segments.iter()) {
+        *s = seg.size;
+    }
+    let top = body_root(&snapshot, &cl, &r);
+    let mut parent = [NONE; M];
+    let hang = |tree: &[u16]| chosen_root::<M>(&sizes, &snapshot.segment_of, p, top, tree);
+    linkage::tree::<M>(k, &mut weights[..n], &mut parent[..k], hang);
+    for (c, &up) in parent.iter().enumerate().take(k) {
+        let link = parents::link(&cl, &r, &t, c, up, cl.order);
+        let truncated = Warning::ExtendedTruncated { segment: c as u16 };
+        if link.dropped > 0 && !model.warnings.contains(&truncated) {
+            model.warn(truncated);
+        }
+        if let Some(seg) = model.segments.get_mut(c) {
+            seg.parent = (link.parent != NONE).then_some(link.parent);
+            seg.extended = link.extended;
+        }
+    }
+    Ok(())
+}
+
 /// Segments, parents and segment records.
 fn build_tree<const M: usize>(
     model: &mut Model<M>,
@@ -426,7 +545,7 @@ fn build_tree<const M: usize>(
     }
     let mut dropped = [0u16; M];
     let root = match p.tree {
-        Tree::Spanning => body_root(model, &cl, r),
+        Tree::Spanning | Tree::Function => body_root(model, &cl, r),
         Tree::Voting => 0,
     };
     let on_link = |c: usize, link: parents::Link| {
@@ -446,17 +565,8 @@ fn build_tree<const M: usize>(
             };
             parents::parents(&cl, r, t, p.candidates as usize, scratch, on_link);
         }
-        Tree::Spanning => {
-            let size = |g: usize| sizes[g];
-            let forced = p
-                .root_marker
-                .map(|i| segment_of[i as usize] as usize)
-                .filter(|&g| g < k);
-            let hang = |parent: &[u16]| match (forced, p.root) {
-                (Some(g), _) => g,
-                (None, Root::Hub) => spanning::hub::<M>(parent, size),
-                (None, Root::Top) => root,
-            };
+        Tree::Spanning | Tree::Function => {
+            let hang = |parent: &[u16]| chosen_root::<M>(&sizes, &segment_of, p, root, parent);
             spanning::spanning::<M>(&cl, r, t, root, hang, on_link)
         }
     }

@@ -26,6 +26,7 @@ pub mod error;
 pub mod filter;
 pub mod gmm;
 pub mod infer;
+pub mod linkage;
 pub mod math;
 pub mod model;
 pub mod params;

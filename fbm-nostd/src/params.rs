@@ -112,6 +112,17 @@ pub enum Tree {
         )
     )]
     Spanning,
+    /// Edges by function ([`crate::linkage`]): the minimum spanning tree over the joint fits
+    /// of candidate segment pairs, a second pass over the frames after the model. The engine
+    /// alone (a device, which keeps no frames) builds [`Tree::Spanning`]'s tree; the host,
+    /// which holds the frames, completes it with [`crate::infer::retree`].
+    #[cfg_attr(
+        feature = "clap",
+        value(
+            help = "Segments joined where they share a centre of rotation: a spanning tree over joint fits."
+        )
+    )]
+    Function,
 }
 
 /// Which segment the spanning tree hangs from.
@@ -355,7 +366,7 @@ impl Params {
         stride: 1,
         statistic: Statistic::Range,
         segmentation: Segmentation::Spectral,
-        tree: Tree::Spanning,
+        tree: Tree::Function,
         root: Root::Hub,
         scale_neighbour: 2,
         split_ratio: 3.0,

@@ -34,6 +34,19 @@ pub const MIN_MOTION: f32 = 5.0;
 /// Below this range of motion (degrees) a centre is computed but uncertain (DESIGN §8).
 pub const LITTLE_MOTION: f32 = 20.0;
 
+/// A joint's residual above this many times its segments' soft-tissue level
+/// ([`Skeleton::rigid_rms`], the larger of the two) is doubtful, when it is also above
+/// [`DOUBTFUL_RESIDUAL`]. Measured: on generated humans and quadrupeds (1 and 3 mm noise,
+/// 2 mm soft tissue) every joint's residual is at most 2.8 times that level; on the labelled
+/// recordings the ratio runs on continuously to 400 (a starting block fitted to a foot, 547 mm).
+pub const DOUBTFUL_RATIO: f32 = 10.0;
+
+/// Residuals (mm) at or below this are never doubtful for their size alone: real joints are
+/// no ideal spheres, and rigid marker plates (0.2–1.3 mm soft-tissue level on
+/// aclouthier-auto-marker-label) put a well-fitted 10–20 mm residual far above their level;
+/// twice the largest residual of the generated rigs at 3 mm noise (9.9 mm).
+pub const DOUBTFUL_RESIDUAL: f32 = 20.0;
+
 /// How a joint centre is found.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -449,7 +462,7 @@ impl<const M: usize> Skeleton<M> {
 
 /// The mean squared gap (mm²) between the markers of `set` present in `frame` and their
 /// `reference` positions carried by `pose`; `None` when none is present in both.
-fn mean_gap_sq(
+pub(crate) fn mean_gap_sq(
     pose: &Pose,
     set: &[u16],
     reference: &[Option<[f32; 3]>],

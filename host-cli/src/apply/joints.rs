@@ -6,6 +6,7 @@ use crate::error::Result;
 use crate::infer::pipeline::{HostModel, HOST_CAPACITY};
 use crate::recording::Recording;
 use fbm_nostd::skeleton::{Joint, Method, Skeleton, Unavailable, LITTLE_MOTION, PASSES};
+pub use fbm_nostd::skeleton::{DOUBTFUL_RATIO, DOUBTFUL_RESIDUAL};
 
 /// The host's skeleton type.
 pub type HostSkeleton = Skeleton<HOST_CAPACITY>;
@@ -130,19 +131,6 @@ pub fn reason_text(u: &Unavailable) -> String {
         ),
     }
 }
-
-/// A joint's residual above this many times its segments' soft-tissue level
-/// ([`Skeleton::rigid_rms`], the larger of the two) is doubtful, when it is also above
-/// [`DOUBTFUL_RESIDUAL`]. Measured: on generated humans and quadrupeds (1 and 3 mm noise,
-/// 2 mm soft tissue) every joint's residual is at most 2.8 times that level; on the labelled
-/// recordings the ratio runs on continuously to 400 (a starting block fitted to a foot, 547 mm).
-pub const DOUBTFUL_RATIO: f32 = 10.0;
-
-/// Residuals (mm) at or below this are never doubtful for their size alone: real joints are
-/// no ideal spheres, and rigid marker plates (0.2–1.3 mm soft-tissue level on
-/// aclouthier-auto-marker-label) put a well-fitted 10–20 mm residual far above their level;
-/// twice the largest residual of the generated rigs at 3 mm noise (9.9 mm).
-pub const DOUBTFUL_RESIDUAL: f32 = 20.0;
 
 /// Why the joint of segment `child` is doubtful, if it is: a centre that is no result even
 /// though a fit found one.

@@ -43,8 +43,9 @@ fn fastest(repeat: usize, mut f: impl FnMut() -> Result<()>) -> Result<f64> {
     Ok(best)
 }
 
-/// Fastest time of each exact stage: the marker pass, the ranges, everything after them.
-fn exact_stages(rec: &Recording, p: &Params, repeat: usize) -> Result<[f64; 3]> {
+/// Fastest time of each exact stage: the marker pass, the ranges, the core's stages after
+/// them, the tree by function.
+fn exact_stages(rec: &Recording, p: &Params, repeat: usize) -> Result<[f64; 4]> {
     let mut pass = None;
     let t_pass = fastest(repeat, || {
         pass = Some(pipeline::marker_pass(rec, p)?);
@@ -58,17 +59,23 @@ fn exact_stages(rec: &Recording, p: &Params, repeat: usize) -> Result<[f64; 3]> 
         Ok(())
     })?;
     let mut scratch = vec![0.0f32; fbm_nostd::scratch_len(m)];
+    let mut model = None;
     let t_rest = fastest(repeat, || {
-        fbm_nostd::infer::infer_from_ranges_with(
+        model = Some(fbm_nostd::infer::infer_from_ranges_with(
             &summary,
             p,
             &ranges,
             &mut scratch,
             &pipeline::Threads,
-        )?;
+        )?);
         Ok(())
     })?;
-    Ok([t_pass, t_ranges, t_rest])
+    let model = model.context("no inference ran")?;
+    let t_tree = fastest(repeat, || {
+        let mut m = Box::new(model.clone());
+        Ok(fbm::infer::linkage::retree(&mut m, &ranges, p, rec)?)
+    })?;
+    Ok([t_pass, t_ranges, t_rest, t_tree])
 }
 
 /// Pair-frames per second of the streaming range stage with the previous estimator (the
@@ -121,10 +128,11 @@ fn bench(file: &Path, repeat: usize, reference: &Path) -> Result<String> {
     );
     out += &ranges_speed(&rec, &p, repeat)?;
     out += &format!(
-        "  exact stages:  marker pass {:.1} ms, ranges {:.1} ms, classes and tree {:.1} ms\n",
+        "  exact stages:  marker pass {:.1} ms, ranges {:.1} ms, classes and tree {:.1} ms, tree by function {:.1} ms\n",
         stages[0] * 1e3,
         stages[1] * 1e3,
-        stages[2] * 1e3
+        stages[2] * 1e3,
+        stages[3] * 1e3
     );
     let py = std::process::Command::new("python3")
         .arg(reference)

@@ -109,7 +109,17 @@ impl StreamArgs {
                 .with_context(|| format!("{port}: cannot open the serial port"))?;
             session::run(&mut IoLink(dev), &rec, &p, wait, &bar).map_err(fail)?
         };
-        let model = document(&[&self.file], &s.model, &rec, &p, Mode::Streaming);
+        // The tree by function is a second pass over the frames, which the device does not
+        // keep: the host completes it, on the ranges the device computed (the host's
+        // streaming table, bit for bit).
+        let mut device_model = s.model.clone();
+        let ranges = fbm::infer::pipeline::streaming_ranges(
+            &fbm::infer::pipeline::marker_pass(&rec, &p)?.1,
+            rec.markers(),
+            &p,
+        );
+        fbm::infer::linkage::retree(&mut device_model, &ranges, &p, &rec)?;
+        let model = document(&[&self.file], &device_model, &rec, &p, Mode::Streaming);
         if let Some(o) = &self.output {
             write_output(o, &json_bytes(&model)?)?;
         }

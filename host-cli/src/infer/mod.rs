@@ -5,6 +5,7 @@ pub mod check;
 pub mod document;
 pub mod exact;
 pub mod keypoints;
+pub mod linkage;
 pub mod method;
 pub mod motion;
 pub mod pipeline;

@@ -257,13 +257,14 @@ pub fn infer_with(
 ) -> Result<Outcome> {
     let (summary, ranges) = prepare_with(rec, params, mode, bar)?;
     let mut scratch = vec![0.0f32; fbm_nostd::scratch_len(rec.markers())];
-    let model = Box::new(infer_from_ranges_with(
+    let mut model = Box::new(infer_from_ranges_with(
         &summary,
         params,
         &ranges,
         &mut scratch,
         &Threads,
     )?);
+    super::linkage::retree(&mut model, &ranges, params, rec)?;
     Ok(Outcome { model, ranges })
 }
 
@@ -276,7 +277,8 @@ const TABLE_BLOCK: usize = 4096;
 pub const REPLAY_BLOCK: usize = 256;
 
 /// The core engine fed frame by frame, exactly as a device is: the reference a device's
-/// model must equal.
+/// model must equal (its tree by ranges: [`super::linkage::retree`] completes a
+/// [`Tree::Function`](fbm_nostd::params::Tree::Function) tree from the frames).
 pub fn replay(rec: &Recording, params: &Params) -> Result<Outcome> {
     replay_with(rec.markers(), params, |f| rec.iter_frames().try_for_each(f))
 }

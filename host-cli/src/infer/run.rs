@@ -50,8 +50,9 @@ pub fn replay<P: AsRef<Path>>(
     settings: &Settings,
 ) -> Result<Inferred> {
     let p = settings.params(rec)?;
-    let out =
+    let mut out =
         pipeline::replay(rec, &p).with_context(|| format!("{}: inference failed", shown(files)))?;
+    super::linkage::retree(&mut out.model, &out.ranges, &p, rec)?;
     Ok(Inferred {
         model: document(files, &out.model, rec, &p, Mode::Streaming),
         ranges: out.ranges,
@@ -70,7 +71,7 @@ pub fn replay_streamed<B: Progress>(
     let p = settings.params(&s.header)?;
     let bar = progress("replaying");
     bar.start(s.frames() as u64);
-    let out = pipeline::replay_with(s.header.markers(), &p, |f| {
+    let mut out = pipeline::replay_with(s.header.markers(), &p, |f| {
         s.walk(|frame| {
             bar.advance(1);
             f(frame)
@@ -80,14 +81,22 @@ pub fn replay_streamed<B: Progress>(
     bar.finish();
     // The steady pose and the joint passes: more readings of the file.
     let bar = progress("joint centres");
-    bar.start((1 + fbm_nostd::skeleton::PASSES) as u64 * s.frames() as u64);
+    let passes = 1 + fbm_nostd::skeleton::PASSES + fbm_nostd::linkage::PASSES;
+    bar.start(passes as u64 * s.frames() as u64);
     let mut nearest = Nearest::new(out.model.steady_frame as usize, s.header.markers());
     s.walk(|frame| {
         bar.advance(1);
         nearest.push(frame);
         Ok(())
     })?;
-    let fitted = joints::fit_with(&out.model, &nearest.pose(), joints::MODEL_METHOD, |f| {
+    let reference = nearest.pose();
+    super::linkage::retree_with(&mut out.model, &out.ranges, &p, &reference, |f| {
+        s.walk(|frame| {
+            bar.advance(1);
+            f(frame)
+        })
+    })?;
+    let fitted = joints::fit_with(&out.model, &reference, joints::MODEL_METHOD, |f| {
         s.walk(|frame| {
             bar.advance(1);
             f(frame)

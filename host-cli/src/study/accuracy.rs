@@ -149,12 +149,14 @@ impl Prepared {
     pub fn model(&self, settings: &Settings) -> Result<Box<HostModel>> {
         let p = settings.params(&self.rec)?;
         let mut scratch = vec![0.0; fbm_nostd::scratch_len(self.rec.markers())];
-        Ok(Box::new(infer_from_ranges(
+        let mut model = Box::new(infer_from_ranges(
             &self.summary,
             &p,
             &self.ranges,
             &mut scratch,
-        )?))
+        )?);
+        crate::infer::linkage::retree(&mut model, &self.ranges, &p, &self.rec)?;
+        Ok(model)
     }
 
     /// Scores the model under `params` against `truth`.

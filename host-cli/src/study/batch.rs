@@ -65,6 +65,8 @@ pub struct Row {
     pub ari: Option<f64>,
     /// True tree edges found, as `found/total`, when a truth is present.
     pub true_edges: Option<String>,
+    /// Edges across a branching segment ([`crate::study::eval::Score::crossings`]), `child-parent` joined by spaces.
+    pub crossings: Option<String>,
     /// Why inference failed, if it did.
     pub error: String,
 }
@@ -108,6 +110,12 @@ fn row(dir: &Path, path: &Path, settings: &Settings, reading: &Reading) -> Row {
             let s = score(&json, &read_truth(&truth)?);
             r.ari = Some(round4(s.ari));
             r.true_edges = Some(format!("{}/{}", s.edges_found, s.edges_total));
+            let crossing: Vec<String> = s
+                .crossings
+                .iter()
+                .map(|(c, p)| format!("{c}-{p}"))
+                .collect();
+            r.crossings = Some(crossing.join(" "));
         }
         if let Some(dir) = &reading.models {
             let name = format!("{}.model.json", r.file.replace(['/', '\\'], "__"));

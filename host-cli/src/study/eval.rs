@@ -18,6 +18,11 @@ pub struct Score {
     pub scored: usize,
     /// Per true segment: (name, markers, FBM segment holding most of them, share held there).
     pub per_segment: Vec<(String, usize, Option<u16>, f64)>,
+    /// Edges no biomechanist accepts: each joins two true segments whose path in the true tree
+    /// passes a branching segment (degree 3 or more: a pelvis, a thorax) that is neither end,
+    /// as a limb hung from another limb or from the other side's shoulder or hip does (the
+    /// true segments' names, child first).
+    pub crossings: Vec<(String, String)>,
 }
 
 impl Score {
@@ -137,13 +142,60 @@ pub fn score(model: &ModelJson, truth: &Truth) -> Score {
             }
         }
     }
+    let mut crossings = Vec::new();
+    for s in &model.segments {
+        if let (Some(p), Some(&tc)) = (s.parent, to_true.get(&s.id)) {
+            if let Some(&tp) = to_true.get(&p) {
+                if tc != tp && crosses(truth, &names, tc, tp) {
+                    crossings.push((names[tc].clone(), names[tp].clone()));
+                }
+            }
+        }
+    }
     Score {
         ari: adjusted_rand_index(&a, &b),
         edges_found: found,
         edges_total: total,
         scored: a.len(),
         per_segment,
+        crossings,
     }
+}
+
+/// Whether the path between true segments `x` and `y` (indices into `names`) in the true tree
+/// passes a segment of degree 3 or more that is neither end.
+fn crosses(truth: &Truth, names: &[&String], x: usize, y: usize) -> bool {
+    let idx = |n: &str| names.iter().position(|s| s.as_str() == n);
+    let mut adjacent: Vec<Vec<usize>> = vec![Vec::new(); names.len()];
+    for (c, p) in &truth.parents {
+        if let (Some(c), Some(p)) = (idx(c), idx(p)) {
+            adjacent[c].push(p);
+            adjacent[p].push(c);
+        }
+    }
+    // Breadth first from x, then back from y along the parents found.
+    let mut from = vec![usize::MAX; names.len()];
+    from[x] = x;
+    let mut queue = std::collections::VecDeque::from([x]);
+    while let Some(s) = queue.pop_front() {
+        for &n in &adjacent[s] {
+            if from[n] == usize::MAX {
+                from[n] = s;
+                queue.push_back(n);
+            }
+        }
+    }
+    if from[y] == usize::MAX {
+        return false;
+    }
+    let mut at = from[y];
+    while at != x {
+        if adjacent[at].len() >= 3 {
+            return true;
+        }
+        at = from[at];
+    }
+    false
 }
 
 /// How the merge warning ("may hold two", a segment's merge ratio at
