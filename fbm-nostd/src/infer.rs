@@ -102,8 +102,11 @@ pub fn infer_from_ranges_with<const M: usize>(
         params,
         &summary.steady_pose[..m],
         &used,
-        &floor_sd,
-        &summary.floor_switches,
+        &tdcb::Floor {
+            sd: &floor_sd,
+            switches: &summary.floor_switches,
+        },
+        summary.whole_axis(),
     )?;
     model.axis = axis;
     if axis.up_from_data {

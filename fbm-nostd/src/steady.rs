@@ -39,6 +39,26 @@ pub struct MarkerSummary<const M: usize> {
     pub floor_switches: [u32; 6],
     /// The lowest marker of the last counted frame, per signed axis.
     pub floor_last: [u16; 6],
+    /// Σ over the counted frames of each frame's marker scatter about its centroid (per
+    /// marker: xx, yy, zz, xy, xz, yz in mm²): its first principal component is the body's
+    /// main axis over the whole recording, which one pose (a leg raised, an arabesque) does
+    /// not turn.
+    pub scatter: [f32; 6],
+    /// Frames summed into `scatter`.
+    pub scatter_frames: u32,
+}
+
+impl<const M: usize> MarkerSummary<M> {
+    /// The body's main axis over the whole recording (unit, sign arbitrary): PC1 of the
+    /// summed per-frame scatter; `None` before any frame counted.
+    pub fn whole_axis(&self) -> Option<[f32; 3]> {
+        if self.scatter_frames == 0 {
+            return None;
+        }
+        let [xx, yy, zz, xy, xz, yz] = self.scatter;
+        let cov = nalgebra::Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz);
+        crate::tdcb::principal(cov)
+    }
 }
 
 /// Running mean and variance (Welford), in f32 with a fixed update order.
@@ -109,6 +129,8 @@ impl<const M: usize> Tracker<M> {
                 floor: [Welford::default(); 6],
                 floor_switches: [0; 6],
                 floor_last: [u16::MAX; 6],
+                scatter: [0.0; 6],
+                scatter_frames: 0,
             },
             samples: [MarkerSample::MISSING; M],
             need: need.max(1),
@@ -156,6 +178,7 @@ impl<const M: usize> Tracker<M> {
             }
         }
         if present >= self.need {
+            self.add_scatter(present);
             for (w, &x) in self.summary.floor.iter_mut().zip(low.iter()) {
                 w.push(x);
             }
@@ -185,6 +208,46 @@ impl<const M: usize> Tracker<M> {
         self.remember(n);
         self.summary.frames = n.saturating_add(1);
         Ok(&self.samples[..m])
+    }
+
+    /// Adds the scatter of this frame's `present` markers about their centroid, per marker.
+    fn add_scatter(&mut self, present: u16) {
+        let m = self.summary.markers;
+        let here = || {
+            self.samples[..m]
+                .iter()
+                .filter(|s| s.present)
+                .map(|s| s.pos)
+        };
+        let n = f32::from(present.max(1));
+        let mut c = [0.0f32; 3];
+        for p in here() {
+            for (cd, pd) in c.iter_mut().zip(p) {
+                *cd += pd;
+            }
+        }
+        let c = c.map(|v| v / n);
+        let mut add = [0.0f32; 6];
+        for p in here() {
+            let v = [p[0] - c[0], p[1] - c[1], p[2] - c[2]];
+            let terms = [
+                v[0] * v[0],
+                v[1] * v[1],
+                v[2] * v[2],
+                v[0] * v[1],
+                v[0] * v[2],
+                v[1] * v[2],
+            ];
+            for (a, t) in add.iter_mut().zip(terms) {
+                *a += t;
+            }
+        }
+        if add.iter().all(|v| v.is_finite()) {
+            for (s, a) in self.summary.scatter.iter_mut().zip(add) {
+                *s += a / n;
+            }
+            self.summary.scatter_frames += 1;
+        }
     }
 
     fn better(&self, key: (bool, u16, f32)) -> bool {

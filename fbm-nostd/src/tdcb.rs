@@ -11,7 +11,10 @@
 //! frame (starting blocks behind a sprinter, a wheelchair's fixed marker, a mounted base) is
 //! steady there without being a floor. The host gives a file's own statement of up (C3D
 //! `POINT:Y_SCREEN`) as a fixed axis, ahead of both.
-//! A body that is then horizontal (|PC1·up| < 0.3, a quadruped) is oriented by `root_marker`
+//! The floor replaces the convention (or a file's declaration, which stands in for it) only
+//! where the body, over the whole recording, lies flat along the convention and stands along
+//! the floor's axis. A body that is then horizontal (|PC1·up| < 0.3 in the steady pose and over
+//! the whole recording: a quadruped, a prone subject) is oriented by `root_marker`
 //! if given, else towards the end whose extreme markers are higher (heads are carried above
 //! tails), with a warning.
 
@@ -84,9 +87,13 @@ pub fn pc1(pose: &[[f32; 3]], used: &[u16]) -> Result<[f32; 3], Error> {
     if cov.iter().any(|x| !x.is_finite()) {
         return Err(Error::NoSteadyFrame);
     }
-    let Some(eig) = SymmetricEigen::try_new(cov, f32::EPSILON, 256) else {
-        return Ok([0.0, 0.0, 1.0]);
-    };
+    Ok(principal(cov).unwrap_or([0.0, 0.0, 1.0]))
+}
+
+/// The unit eigenvector of the largest eigenvalue of the symmetric `cov` (sign arbitrary),
+/// `None` when it cannot be found.
+pub fn principal(cov: Matrix3<f32>) -> Option<[f32; 3]> {
+    let eig = SymmetricEigen::try_new(cov, f32::EPSILON, 256)?;
     let mut best = 0;
     for k in 1..3 {
         if eig.eigenvalues[k] > eig.eigenvalues[best] {
@@ -96,9 +103,9 @@ pub fn pc1(pose: &[[f32; 3]], used: &[u16]) -> Result<[f32; 3], Error> {
     let v: Vector3<f32> = eig.eigenvectors.column(best).into_owned();
     let len = v.norm();
     if len.is_nan() || len <= 0.0 {
-        return Ok([0.0, 0.0, 1.0]);
+        return None;
     }
-    Ok([v[0] / len, v[1] / len, v[2] / len])
+    Some([v[0] / len, v[1] / len, v[2] / len])
 }
 
 /// Index of a signed axis in the floor statistics (+x, +y, +z, −x, −y, −z).
@@ -111,7 +118,8 @@ fn floor_index(a: SignedAxis) -> usize {
 /// often that marker changed. An axis whose lowest marker never changed is held by a
 /// motionless object (starting blocks, a prop, a fixed mount), not a floor people stand on, and
 /// cannot replace the convention. True when the data overrode the convention.
-pub fn choose_up(p: &Params, floor_sd: &[f32; 6], floor_switches: &[u32; 6]) -> (SignedAxis, bool) {
+pub fn choose_up(p: &Params, floor: &Floor, whole: Option<[f32; 3]>) -> (SignedAxis, bool) {
+    let (floor_sd, floor_switches) = (floor.sd, floor.switches);
     let conv = match p.up {
         Up::Fixed(a) => return (a, false),
         Up::Auto => p.convention_up,
@@ -128,7 +136,14 @@ pub fn choose_up(p: &Params, floor_sd: &[f32; 6], floor_switches: &[u32; 6]) -> 
         }
     }
     let clear = floor_sd[floor_index(best)] < 0.5 * floor_sd[floor_index(conv)];
-    if best != conv && clear {
+    // Over the whole recording ([`crate::steady::MarkerSummary::whole_axis`]), the floor
+    // replaces the convention only where the body does not stand along the convention
+    // ([`HORIZONTAL`]): a walker's head can be steadier than the feet (a floor at the top:
+    // evart.c3d), and that turns no standing body; a quadruped lies flat along every axis but
+    // its floor's. Upside-down declarations are the readers' to judge (`upaxis`), on the
+    // extremes of both ends.
+    let turns = whole.is_none_or(|w| libm::fabsf(dot(w, conv.vector())) < HORIZONTAL);
+    if best != conv && clear && turns {
         (best, true)
     } else {
         (conv, false)
@@ -155,19 +170,40 @@ fn end_height(pose: &[[f32; 3]], used: &[u16], axis: [f32; 3], up: [f32; 3], top
     sum / n.max(1) as f32
 }
 
-/// Orients PC1 and picks P0.
+/// The floor statistics [`choose_up`] reads: per signed axis, the standard deviation of the
+/// per-frame lowest marker and how often that marker changed.
+#[derive(Clone, Copy, Debug)]
+pub struct Floor<'a> {
+    /// Standard deviations (+x, +y, +z, −x, −y, −z).
+    pub sd: &'a [f32; 6],
+    /// Changes of the lowest marker.
+    pub switches: &'a [u32; 6],
+}
+
+/// Orients PC1 and picks P0; `whole` is the body's axis over the whole recording
+/// ([`crate::steady::MarkerSummary::whole_axis`]).
 pub fn main_axis(
     p: &Params,
     pose: &[[f32; 3]],
     used: &[u16],
-    floor_sd: &[f32; 6],
-    floor_switches: &[u32; 6],
+    floor: &Floor,
+    whole: Option<[f32; 3]>,
 ) -> Result<Axis, Error> {
     let mut a = pc1(pose, used)?;
-    let (up, up_from_data) = choose_up(p, floor_sd, floor_switches);
+    let (up, up_from_data) = choose_up(p, floor, whole);
     let u = up.vector();
+    // Horizontal where both the steady pose and the whole recording lie flat: one pose (the
+    // steadiest frame with a leg raised, an arabesque) does not lay a standing subject down,
+    // and where it lies across the body's axis, the up axis itself orders the markers. (The
+    // whole recording's axis alone would lay down a subject whose hands' 40 markers reach
+    // out: A.R.T.'s hands sample, 0.17.)
+    let across = libm::fabsf(dot(a, u)) < HORIZONTAL;
+    let stands = whole.is_some_and(|w| libm::fabsf(dot(w, u)) >= HORIZONTAL);
+    let horizontal = across && !stands;
+    if across && stands {
+        a = u;
+    }
     let along = dot(a, u);
-    let horizontal = libm::fabsf(along) < HORIZONTAL;
     let flip = if !horizontal {
         along < 0.0
     } else if let Some(r) = p.root_marker.filter(|r| used.contains(r)) {
@@ -253,6 +289,11 @@ pub fn order(pose: &[[f32; 3]], used: &[u16], axis: &Axis, buckets: u8, order: &
 mod tests {
     use super::*;
 
+    const FLAT_FLOOR: Floor = Floor {
+        sd: &[1.0; 6],
+        switches: &[1; 6],
+    };
+
     /// A symmetric stick figure standing along +Z (so PC1 is exactly Z).
     fn figure() -> [[f32; 3]; 10] {
         [
@@ -277,7 +318,7 @@ mod tests {
             up: Up::Fixed(SignedAxis::Z),
             ..Params::default()
         };
-        let axis = main_axis(&p, &pose, &used, &[1.0; 6], &[1; 6]).unwrap();
+        let axis = main_axis(&p, &pose, &used, &FLAT_FLOOR, None).unwrap();
         assert!(axis.pc1[2] > 0.999, "{:?}", axis.pc1);
         assert_eq!(axis.top, 0);
         let mut o = [0u16; 10];
@@ -298,22 +339,77 @@ mod tests {
         // Lowest marker along +z barely moves; along +y (the convention) it moves a lot.
         let sd = [300.0, 200.0, 20.0, 300.0, 250.0, 90.0];
         let moving = [5; 6];
-        assert_eq!(choose_up(&p, &sd, &moving), (SignedAxis::Z, true));
+        assert_eq!(
+            choose_up(
+                &p,
+                &Floor {
+                    sd: &sd,
+                    switches: &moving
+                },
+                None
+            ),
+            (SignedAxis::Z, true)
+        );
         // Not clearly steadier (more than half the convention's deviation): keep +y.
         let sd = [300.0, 30.0, 20.0, 300.0, 250.0, 90.0];
-        assert_eq!(choose_up(&p, &sd, &moving), (SignedAxis::Y, false));
+        assert_eq!(
+            choose_up(
+                &p,
+                &Floor {
+                    sd: &sd,
+                    switches: &moving
+                },
+                None
+            ),
+            (SignedAxis::Y, false)
+        );
         // Steadiest along −x, but one marker held that extreme in every frame (starting
         // blocks, a fixed prop): no floor; the next steadiest, +z, is a floor and wins.
         let sd = [300.0, 200.0, 20.0, 1.0, 250.0, 90.0];
         assert_eq!(
-            choose_up(&p, &sd, &[5, 5, 5, 0, 5, 5]),
+            choose_up(
+                &p,
+                &Floor {
+                    sd: &sd,
+                    switches: &[5, 5, 5, 0, 5, 5]
+                },
+                None
+            ),
             (SignedAxis::Z, true)
         );
         // The same with +z not clearly steadier than +y: the convention stays.
         let sd = [300.0, 30.0, 20.0, 1.0, 250.0, 90.0];
         assert_eq!(
-            choose_up(&p, &sd, &[5, 5, 5, 0, 5, 5]),
+            choose_up(
+                &p,
+                &Floor {
+                    sd: &sd,
+                    switches: &[5, 5, 5, 0, 5, 5]
+                },
+                None
+            ),
             (SignedAxis::Y, false)
+        );
+        // Over the whole recording the body stands along the convention (+y): a steadier
+        // extreme elsewhere (a walker's head, a floor at the top) does not turn it; a body
+        // that stands along +z does turn.
+        let sd = [300.0, 200.0, 20.0, 300.0, 250.0, 90.0];
+        let floor = Floor {
+            sd: &sd,
+            switches: &moving,
+        };
+        assert_eq!(
+            choose_up(&p, &floor, Some([0.1, 0.99, 0.1])),
+            (SignedAxis::Y, false)
+        );
+        assert_eq!(
+            choose_up(&p, &floor, Some([0.1, 0.1, 0.99])),
+            (SignedAxis::Z, true)
+        );
+        // A quadruped lies flat along both: its floor decides.
+        assert_eq!(
+            choose_up(&p, &floor, Some([0.99, 0.1, 0.1])),
+            (SignedAxis::Z, true)
         );
         // A fixed axis is never overridden.
         let fixed = Params {
@@ -323,7 +419,17 @@ mod tests {
             }),
             ..p
         };
-        assert!(!choose_up(&fixed, &[300.0, 200.0, 20.0, 300.0, 250.0, 90.0], &[5; 6]).1);
+        assert!(
+            !choose_up(
+                &fixed,
+                &Floor {
+                    sd: &[300.0, 200.0, 20.0, 300.0, 250.0, 90.0],
+                    switches: &[5; 6]
+                },
+                None
+            )
+            .1
+        );
     }
 
     #[test]
@@ -342,10 +448,61 @@ mod tests {
             convention_up: SignedAxis::Z,
             ..Params::default()
         };
-        let axis = main_axis(&p, &pose, &used, &[1.0; 6], &[1; 6]).unwrap();
+        let axis = main_axis(&p, &pose, &used, &FLAT_FLOOR, None).unwrap();
         assert!(axis.horizontal);
         assert!(!axis.up_from_data);
         assert!(axis.pc1[0] > 0.0);
         assert_eq!(axis.top, 0);
+    }
+
+    /// A dancer who stands and moves for most of the recording and holds an arabesque (torso
+    /// forward, a leg raised behind: the body's axis within 17° of the floor) as the stillest
+    /// stretch, so the steady frame is the arabesque: the whole recording stands her up.
+    #[test]
+    fn a_standing_subject_with_a_leg_raised_in_the_steady_frame_is_not_horizontal() {
+        use crate::steady::Tracker;
+        let standing: [[f32; 3]; 8] = [
+            [0.0, 0.0, 0.0],
+            [0.0, 0.0, 450.0],
+            [0.0, 0.0, 900.0],
+            [0.0, 0.0, 1200.0],
+            [0.0, 0.0, 1450.0],
+            [0.0, 0.0, 1650.0],
+            [150.0, 0.0, 450.0],
+            [150.0, 0.0, 50.0],
+        ];
+        let arabesque: [[f32; 3]; 8] = [
+            [0.0, 0.0, 0.0],
+            [0.0, 0.0, 450.0],
+            [0.0, 0.0, 900.0],
+            [350.0, 0.0, 980.0],
+            [650.0, 0.0, 1030.0],
+            [900.0, 0.0, 1060.0],
+            [-500.0, 0.0, 930.0],
+            [-1000.0, 0.0, 960.0],
+        ];
+        let mut t = Tracker::<8>::new(8, 0.5).unwrap();
+        let frame = |pose: &[[f32; 3]; 8], sway: f32| {
+            pose.map(|p| Some([p[0] + sway * p[2] / 1650.0, p[1] + sway, p[2]]))
+        };
+        for f in 0..300 {
+            t.push(&frame(&standing, 60.0 * libm::sinf(f as f32 * 0.2)))
+                .unwrap();
+        }
+        for _ in 0..40 {
+            t.push(&frame(&arabesque, 0.0)).unwrap();
+        }
+        let s = t.summary();
+        assert!(s.steady_frame >= 300, "the arabesque is the steady frame");
+        let used: [u16; 8] = [0, 1, 2, 3, 4, 5, 6, 7];
+        let p = Params::default();
+        let pose = &s.steady_pose[..8];
+        let flat = main_axis(&p, pose, &used, &FLAT_FLOOR, None).unwrap();
+        assert!(flat.horizontal, "the steady pose alone lies flat");
+        let axis = main_axis(&p, pose, &used, &FLAT_FLOOR, s.whole_axis()).unwrap();
+        assert!(!axis.horizontal);
+        // Ordered along up: the head's marker is the top.
+        assert_eq!(axis.pc1, [0.0, 0.0, 1.0]);
+        assert_eq!(axis.top, 5);
     }
 }

@@ -303,7 +303,8 @@ fn streaming_segments_equal_exact_ones_on_real_trials() {
 }
 
 /// `--up auto` on every shared recording (measured by hand from head-above-feet, see
-/// docs/design-changes.md): the file's POINT:Y_SCREEN where it has one, the convention where
+/// docs/design-changes.md): the file's POINT:Y_SCREEN where it has one and the floor does
+/// not clearly turn the body over the whole recording, the convention where
 /// the floor rule has no clear floor, and the floor where the format's convention is wrong
 /// (the sprint TRC is Z-up, its Y is lateral; its starting blocks, the steadiest extreme of
 /// all, are a motionless object, not a floor).
@@ -340,6 +341,13 @@ fn auto_up_is_right_on_every_shared_recording() {
             "convention",
         ),
         ("pyomeca-pyomeca/markers_analogs.c3d", "+z", "Y_SCREEN"),
+        // Declares +Z for a dancer standing along +X on a floor steady to 5 mm (the lowest
+        // marker changes 20 times): the floor overrides it.
+        (
+            "c3d.org-samples/sample_13/Dance.c3d",
+            "+x",
+            "POINT:Y_SCREEN (+z) was overridden",
+        ),
         // Declares +Y (POINT:Y_SCREEN) for a subject standing along +Z.
         (
             "c3d.org-samples/sample_37/ART-Human_real.c3d",

@@ -289,12 +289,16 @@ fn warning_text(w: &Warning, model: &HostModel, rec: &Recording, p: &Params) -> 
 /// Why the model's up axis is the one it is.
 fn up_source(model: &HostModel, rec: &Recording, p: &Params) -> String {
     use fbm_nostd::params::Up;
+    let declared = rec
+        .declared_up
+        .map(|a| format!("; the file's POINT:Y_SCREEN ({a}) was overridden"))
+        .unwrap_or_default();
     match p.up {
-        Up::Fixed(a) if rec.declared_up == Some(a) => "the file's POINT:Y_SCREEN".into(),
         Up::Fixed(_) => "given (--up)".into(),
         Up::Auto if model.axis.up_from_data => {
-            format!("the floor: the lowest marker is clearly steadiest along it, and changes (feet, not a fixed object){}", set_aside(rec))
+            format!("the floor: the lowest marker is clearly steadiest along it, and changes (feet, not a fixed object){declared}{}", set_aside(rec))
         }
+        Up::Auto if rec.declared_up.is_some() => "the file's POINT:Y_SCREEN".into(),
         Up::Auto => format!(
             "the format's convention ({} up){}",
             rec.convention_up,

@@ -184,13 +184,13 @@ impl Settings {
             natural_break: self.natural_break,
             t_r: self.t_r,
             t_c: self.t_c,
-            // A file's own statement of up (C3D POINT:Y_SCREEN) stands for `auto`; the reader
-            // has set aside one that would lay an upright body flat (`upaxis` of the readers).
-            up: match (self.up, rec.declared_up) {
-                (Up::Auto, Some(a)) => Up::Fixed(a),
-                (up, _) => up,
-            },
-            convention_up: rec.convention_up,
+            // A file's own statement of up (C3D POINT:Y_SCREEN) stands in for the format's
+            // convention: `auto` keeps it unless the floor clearly says otherwise, as it keeps
+            // a convention (a dancer declared +Z stands along X on a floor 5 mm steady); the
+            // reader has set aside one that would lay an upright body flat or turn it upside
+            // down (`upaxis` of the readers).
+            up: self.up,
+            convention_up: rec.declared_up.unwrap_or(rec.convention_up),
             root_marker,
             min_visibility: self.min_visibility,
             buckets: self.buckets,
