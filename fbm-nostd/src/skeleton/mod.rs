@@ -4,9 +4,14 @@
 //! (child markers in the parent frame) or by SCoRE (both frames, Ehrig et al. 2006) where both
 //! segments have rigid frames.
 //!
-//! The frames are fed [`PASSES`] times: 1 accumulates the normal equations, 2 measures the
-//! residuals and finds the frame turned furthest from the steady pose, 3 the furthest from
-//! that one (the range of motion: exact for motion in one plane, at least half of it always).
+//! The frames are fed at least [`PASSES`] times, until [`Skeleton::end_pass`] says no more:
+//! the first passes accumulate the normal equations, a level of the tree at a time; then one
+//! measures the residuals and finds the frame turned furthest from the steady pose, and the
+//! last the furthest from that one (the range of motion: exact for motion in one plane, at
+//! least half of it always). A segment of two markers (or collinear ones) has no rigid frame
+//! of its own: once its joint with its parent is found, the joint centre carried by the
+//! parent's pose is a third point of its frame, so its own children's joints can be fitted in
+//! the next pass (a thigh of two markers gets a frame from the hip centre, then a knee).
 //! Positions are in the recording's units (mm); a joint centre "in the parent frame" is its
 //! position when the parent is in its steady-frame pose, i.e. in lab axes at the steady frame.
 
@@ -22,8 +27,25 @@ use rigid::{kabsch, vector, Pose};
 /// Markers of one segment's rigid set at most (its own first, then its extended set).
 pub const MAX_SET: usize = 32;
 
-/// Passes over the frames a [`Skeleton`] needs.
+/// Passes over the frames a [`Skeleton`] needs at least (one more per level of two-marker
+/// segments given frames by their joints).
 pub const PASSES: u8 = 3;
+
+/// Passes at most: [`Skeleton::end_pass`] stops asking for frames after these.
+pub const MAX_PASSES: u8 = 16;
+
+/// What the next pass over the frames does.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Phase {
+    /// Accumulate the sums of the edges being fitted.
+    Fit,
+    /// Residuals and the orientation furthest from the steady pose.
+    Residuals,
+    /// The angle from that orientation.
+    Motion,
+    /// Every pass done.
+    Done,
+}
 
 /// Fewest frames with both sides seen for a joint to be computed.
 pub const MIN_FRAMES: u32 = 10;
@@ -104,6 +126,8 @@ pub struct Joint {
 struct Side {
     set: heapless::Vec<u16, MAX_SET>,
     rigid: bool,
+    /// Its joint centre with its parent completes its frame (two or collinear markers).
+    by_joint: bool,
 }
 
 /// Per-edge state (indexed by the child segment).
@@ -125,6 +149,10 @@ struct Edge {
     motion: f64,
     frames: u32,
     rom_marker: u16,
+    /// Accumulating in the current fitting pass.
+    fitting: bool,
+    /// Fitted in a pass already (solved or not).
+    tried: bool,
 }
 
 /// Joint centres of a model for up to `M` markers: feed the frames [`PASSES`] times.
@@ -140,7 +168,10 @@ pub struct Skeleton<const M: usize> {
     /// Per segment, over the first pass: the sum of each frame's mean squared gap between its
     /// markers and their steady positions carried by its rigid frame, and the frames summed.
     fit: [(f32, u32); M],
+    /// Segments parents first (the order poses are found in).
+    order: [u16; M],
     pass: u8,
+    phase: Phase,
 }
 
 impl<const M: usize> Skeleton<M> {
@@ -172,7 +203,9 @@ impl<const M: usize> Skeleton<M> {
             spheres: [SphereSums::default(); M],
             poses: [None; M],
             fit: [(0.0, 0); M],
+            order: [0; M],
             pass: 0,
+            phase: Phase::Fit,
         };
         s.reference[..m].copy_from_slice(reference);
         for (id, seg) in model.segments.iter().enumerate() {
@@ -197,7 +230,51 @@ impl<const M: usize> Skeleton<M> {
             let edge = seg.parent.map(|p| s.edge(model, id as u16, p, method));
             let _ = s.edges.push(edge);
         }
+        s.parents_first(model);
+        s.start_fitting();
         Ok(s)
+    }
+
+    /// `order`: every segment after its parent (depth first over a fixed stack; a segment no
+    /// root reaches, which a valid model has not, comes last).
+    fn parents_first(&mut self, model: &Model<M>) {
+        let g = model.segments.len().min(M);
+        let mut placed = [false; M];
+        let mut n = 0;
+        for _ in 0..g {
+            for s in 0..g {
+                let ready = match model.segments[s].parent {
+                    None => true,
+                    Some(p) => placed.get(p as usize).copied().unwrap_or(true),
+                };
+                if !placed[s] && ready {
+                    placed[s] = true;
+                    self.order[n] = s as u16;
+                    n += 1;
+                }
+            }
+        }
+        for s in (0..g).filter(|&s| !placed[s]) {
+            self.order[n] = s as u16;
+            n += 1;
+        }
+    }
+
+    /// Marks the edges the next fitting pass accumulates: not tried yet, their parent (and
+    /// for SCoRE their child) carrying a frame; returns whether there is any.
+    fn start_fitting(&mut self) -> bool {
+        let mut any = false;
+        for child in 0..self.edges.len() {
+            let Some(mut e) = self.edges[child] else {
+                continue;
+            };
+            let parent_rigid = self.sides[e.parent as usize].rigid;
+            let child_rigid = self.sides[child].rigid;
+            e.fitting = !e.tried && parent_rigid && (!e.score || child_rigid);
+            any |= e.fitting;
+            self.edges[child] = Some(e);
+        }
+        any
     }
 
     fn edge(&self, model: &Model<M>, child: u16, parent: u16, method: Method) -> Edge {
@@ -235,6 +312,8 @@ impl<const M: usize> Skeleton<M> {
             motion: 0.0,
             frames: 0,
             rom_marker,
+            fitting: false,
+            tried: false,
         }
     }
 
@@ -248,14 +327,19 @@ impl<const M: usize> Skeleton<M> {
             });
         }
         let reference = &self.reference[..self.markers];
-        for (g, (pose, side)) in self.poses.iter_mut().zip(self.sides.iter()).enumerate() {
-            *pose = if side.rigid {
-                kabsch(&side.set, reference, frame)
-            } else {
+        for k in 0..self.sides.len() {
+            let g = self.order[k] as usize;
+            let side = &self.sides[g];
+            let pose = if !side.rigid {
                 None
+            } else if side.by_joint {
+                self.pose_by_joint(g, frame)
+            } else {
+                kabsch(&side.set, reference, frame)
             };
+            self.poses[g] = pose;
             if let (0, Some(p)) = (self.pass, pose.as_ref()) {
-                if let Some(sq) = mean_gap_sq(p, &side.set, reference, frame) {
+                if let Some(sq) = mean_gap_sq(p, &self.sides[g].set, reference, frame) {
                     self.fit[g].0 += sq as f32;
                     self.fit[g].1 += 1;
                 }
@@ -267,8 +351,29 @@ impl<const M: usize> Skeleton<M> {
         Ok(())
     }
 
+    /// Segment `g`'s pose from its markers and its joint centre with its parent, carried by
+    /// the parent's pose in this frame (found before: parents come first).
+    fn pose_by_joint(&self, g: usize, frame: &[Option<[f32; 3]>]) -> Option<Pose> {
+        let e = self.edges.get(g).copied().flatten()?;
+        let parent = self.poses[e.parent as usize]?;
+        let set = &self.sides[g].set;
+        let mut refs = [None; MAX_SET + 1];
+        let mut now = [None; MAX_SET + 1];
+        let mut local: heapless::Vec<u16, { MAX_SET + 1 }> = heapless::Vec::new();
+        let f = |v: Vector3<f64>| Some([v.x as f32, v.y as f32, v.z as f32]);
+        for (k, &i) in set.iter().enumerate() {
+            refs[k] = self.reference.get(i as usize).copied().flatten();
+            now[k] = frame.get(i as usize).copied().flatten();
+            let _ = local.push(k as u16);
+        }
+        let k = set.len();
+        refs[k] = f(e.centre);
+        now[k] = f(parent.apply(&e.centre));
+        let _ = local.push(k as u16);
+        kabsch(&local, &refs, &now)
+    }
+
     fn update(&mut self, child: usize, frame: &[Option<[f32; 3]>]) {
-        let pass = self.pass;
         let Some(mut e) = self.edges[child] else {
             return;
         };
@@ -276,12 +381,13 @@ impl<const M: usize> Skeleton<M> {
             return;
         };
         let c = self.poses[child];
-        match (pass, e.score, c) {
-            (0, true, Some(c)) => {
+        match (self.phase, e.score, c) {
+            (Phase::Fit, _, _) if !e.fitting => {}
+            (Phase::Fit, true, Some(c)) => {
                 e.sums.push(&p, &c, &e.origin);
                 e.frames += 1;
             }
-            (0, false, _) => {
+            (Phase::Fit, false, _) => {
                 let mut seen = false;
                 let own = self.segment_of.iter().zip(self.spheres.iter_mut());
                 for ((&s, sums), x) in own.zip(frame.iter()) {
@@ -292,7 +398,9 @@ impl<const M: usize> Skeleton<M> {
                 }
                 e.frames += u32::from(seen);
             }
-            (1 | 2, _, _) if e.solved => self.measure(&mut e, &p, c.as_ref(), frame, child),
+            (Phase::Residuals | Phase::Motion, _, _) if e.solved => {
+                self.measure(&mut e, &p, c.as_ref(), frame, child)
+            }
             _ => {}
         }
         self.edges[child] = Some(e);
@@ -308,7 +416,7 @@ impl<const M: usize> Skeleton<M> {
         frame: &[Option<[f32; 3]>],
         child: usize,
     ) {
-        let first = self.pass == 1;
+        let first = self.phase == Phase::Residuals;
         if first {
             if let (true, Some(c)) = (e.score, c) {
                 let gap = p.apply(&e.centre) - c.apply(&e.centre_child);
@@ -365,21 +473,69 @@ impl<const M: usize> Skeleton<M> {
         (0..self.markers).filter(move |&k| self.segment_of[k] == s)
     }
 
-    /// Ends a pass; returns whether another pass over the frames is needed.
+    /// Ends a pass; returns whether another pass over the frames is needed (at most
+    /// [`MAX_PASSES`] in all).
     pub fn end_pass(&mut self) -> bool {
-        if self.pass == 0 {
-            for child in 0..self.edges.len() {
-                self.solve(child);
+        self.pass = self.pass.saturating_add(1);
+        self.phase = match self.phase {
+            Phase::Fit => {
+                for child in 0..self.edges.len() {
+                    self.solve(child);
+                }
+                // Leave room for the two measuring passes.
+                let room = self.pass.saturating_add(2) < MAX_PASSES;
+                if room && self.frame_by_joints() && self.start_fitting() {
+                    Phase::Fit
+                } else {
+                    Phase::Residuals
+                }
+            }
+            Phase::Residuals => Phase::Motion,
+            Phase::Motion | Phase::Done => Phase::Done,
+        };
+        if self.pass >= MAX_PASSES {
+            self.phase = Phase::Done;
+        }
+        self.phase != Phase::Done
+    }
+
+    /// Gives a frame to each segment without one whose joint with its parent is now solved
+    /// and whose markers with that centre are not collinear; returns whether any got one.
+    fn frame_by_joints(&mut self) -> bool {
+        let mut any = false;
+        for g in 0..self.sides.len() {
+            let Some(e) = self.edges[g] else { continue };
+            if self.sides[g].rigid || !e.solved || !self.sides[e.parent as usize].rigid {
+                continue;
+            }
+            let f = |v: Vector3<f64>| Some([v.x as f32, v.y as f32, v.z as f32]);
+            let mut refs = [None; MAX_SET + 1];
+            let mut local: heapless::Vec<u16, { MAX_SET + 1 }> = heapless::Vec::new();
+            let set = &self.sides[g].set;
+            for (k, &i) in set.iter().enumerate() {
+                refs[k] = self.reference.get(i as usize).copied().flatten();
+                let _ = local.push(k as u16);
+            }
+            refs[set.len()] = f(e.centre);
+            let _ = local.push(set.len() as u16);
+            if kabsch(&local, &refs, &refs).is_some() {
+                self.sides[g].rigid = true;
+                self.sides[g].by_joint = true;
+                any = true;
             }
         }
-        self.pass = self.pass.saturating_add(1).min(PASSES);
-        self.pass < PASSES
+        any
     }
 
     fn solve(&mut self, child: usize) {
         let Some(mut e) = self.edges[child] else {
             return;
         };
+        if !e.fitting {
+            return;
+        }
+        e.fitting = false;
+        e.tried = true;
         if e.score {
             if let Some(s) = e.sums.solve() {
                 e.centre = Vector3::new(s.x[0], s.x[1], s.x[2]) + e.origin;
@@ -409,7 +565,7 @@ impl<const M: usize> Skeleton<M> {
             return Some(Err(Unavailable::TooFewFrames { frames: e.frames }));
         }
         let motion = e.motion as f32;
-        if !e.solved || self.pass < PASSES || motion < MIN_MOTION {
+        if !e.solved || self.phase != Phase::Done || motion < MIN_MOTION {
             return Some(Err(Unavailable::NoMotion { motion }));
         }
         let f = |v: Vector3<f64>| [v.x as f32, v.y as f32, v.z as f32];

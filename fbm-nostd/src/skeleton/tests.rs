@@ -135,11 +135,13 @@ fn says_why_a_joint_is_missing() {
     ));
     // A parent seen in too few frames.
     let mut few = Skeleton::new(&model(), &c.frames[0], Method::Sphere).unwrap();
-    for _ in 0..PASSES {
+    loop {
         for f in &c.frames[..5] {
             few.push_frame(f).unwrap();
         }
-        few.end_pass();
+        if !few.end_pass() {
+            break;
+        }
     }
     assert_eq!(
         few.joint(1),
@@ -167,4 +169,42 @@ fn state_is_bounded_for_a_device() {
     // docs/embedded.md).
     assert!(core::mem::size_of::<Skeleton<64>>() <= 56 * 1024);
     assert!(core::mem::size_of::<Skeleton<53>>() <= 46 * 1024);
+}
+
+/// The chain with the child cut to two markers (its third left out of the model): it has no
+/// rigid frame of its own, so the tip's joint had none either; its hip-like joint centre
+/// completes its frame, and the tip's joint is found as on the whole chain.
+#[test]
+fn a_two_marker_segment_takes_its_frame_from_its_joint() {
+    let c = chain(0.6);
+    let mut m = model();
+    m.segment_of[6] = crate::cluster::NONE;
+    m.order.retain(|&i| i != 6);
+    m.segments[1].size = 2;
+    let mut s = Skeleton::new(&m, &c.frames[0], Method::Score).unwrap();
+    let mut passes = 0;
+    loop {
+        for f in &c.frames {
+            s.push_frame(f).unwrap();
+        }
+        passes += 1;
+        if !s.end_pass() {
+            break;
+        }
+    }
+    // One more fitting pass: the tip's joint waits for the child's frame.
+    assert_eq!(passes, PASSES + 1);
+    let j1 = s.joint(1).unwrap().unwrap();
+    assert_eq!(j1.method, Method::Sphere);
+    assert!(close(j1.centre, c.j1, 0.05), "{j1:?}");
+    let j2 = s.joint(2).unwrap().unwrap();
+    assert!(j2.hinge);
+    assert!((j2.centre[0] as f64 - c.j2.x).abs() < 0.05, "{j2:?}");
+    assert!((j2.centre[2] as f64 - c.j2.z).abs() < 0.05, "{j2:?}");
+    assert!((50.0..60.0).contains(&j2.motion), "{j2:?}");
+    // The child's pose follows its markers and the joint.
+    s.push_frame(&c.frames[200]).unwrap();
+    let got = s.pose(1).unwrap().apply(&vector([20.0, 10.0, 800.0]));
+    let want = rigid::vector(c.frames[200][4].unwrap());
+    assert!((got - want).norm() < 0.05, "{got:?} {want:?}");
 }

@@ -1,11 +1,11 @@
 //! Joint centres of a model on its recording: the core's [`Skeleton`] fed every frame
-//! [`PASSES`] times, the steady pose it needs, and the `joint` entries and warnings of the
+//! [`PASSES`] times or more, the steady pose it needs, and the `joint` entries and warnings of the
 //! model document.
 
 use crate::error::Result;
 use crate::infer::pipeline::{HostModel, HOST_CAPACITY};
 use crate::recording::Recording;
-use fbm_nostd::skeleton::{Joint, Method, Skeleton, Unavailable, LITTLE_MOTION, PASSES};
+use fbm_nostd::skeleton::{Joint, Method, Skeleton, Unavailable, LITTLE_MOTION};
 pub use fbm_nostd::skeleton::{DOUBTFUL_RATIO, DOUBTFUL_RESIDUAL};
 
 /// The host's skeleton type.
@@ -67,9 +67,11 @@ pub fn fit_with(
     mut walk: impl FnMut(&mut dyn FnMut(&[Option<[f32; 3]>]) -> Result<()>) -> Result<()>,
 ) -> Result<Box<HostSkeleton>> {
     let mut s = Box::new(Skeleton::new(model, reference, method)?);
-    for _ in 0..PASSES {
+    loop {
         walk(&mut |frame| Ok(s.push_frame(frame)?))?;
-        s.end_pass();
+        if !s.end_pass() {
+            break;
+        }
     }
     Ok(s)
 }

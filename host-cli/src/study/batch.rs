@@ -65,6 +65,11 @@ pub struct Row {
     pub ari: Option<f64>,
     /// True tree edges found, as `found/total`, when a truth is present.
     pub true_edges: Option<String>,
+    /// ARI with markers on a joint axis counted right on either side
+    /// ([`crate::study::eval::tolerant_ari`]).
+    pub ari_tolerant: Option<f64>,
+    /// Markers on a joint axis by the truth ([`crate::study::eval::axis_markers`]).
+    pub axis_markers: Option<usize>,
     /// Edges across a branching segment ([`crate::study::eval::Score::crossings`]), `child-parent` joined by spaces.
     pub crossings: Option<String>,
     /// Why inference failed, if it did.
@@ -107,7 +112,13 @@ fn row(dir: &Path, path: &Path, settings: &Settings, reading: &Reading) -> Row {
         r.warnings = Some(json.warnings.len());
         let truth = PathBuf::from(format!("{}.truth.json", path.display()));
         if truth.exists() {
-            let s = score(&json, &read_truth(&truth)?);
+            let truth = read_truth(&truth)?;
+            let s = score(&json, &truth);
+            let axis = crate::study::eval::axis_markers(&json, &truth, &out.ranges);
+            r.ari_tolerant = Some(round4(crate::study::eval::tolerant_ari(
+                &json, &truth, &axis,
+            )));
+            r.axis_markers = Some(axis.len());
             r.ari = Some(round4(s.ari));
             r.true_edges = Some(format!("{}/{}", s.edges_found, s.edges_total));
             let crossing: Vec<String> = s

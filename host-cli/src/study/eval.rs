@@ -240,6 +240,110 @@ pub fn merge_warnings(model: &ModelJson, truth: &Truth) -> MergeWarnings {
     out
 }
 
+/// A marker lies on the axis of a joint when its distance range (R^E) to the markers of the
+/// true segment across the joint is, by median, at most this many times its range to the
+/// other markers of its own: it keeps its distance to both sides (a knee marker on the
+/// flexion axis), where a marker off the axis (mid-thigh) sees the range across the joint
+/// grow with the joint's angle.
+pub const AXIS_RATIO: f32 = 2.0;
+
+/// The scored markers on a joint axis by the truth ([`AXIS_RATIO`], on `ranges`: every pair's,
+/// in the core's pair order over `model.markers`): label → the true segment across the joint.
+/// A marker alone on its segment has no range to its own and is on no axis.
+pub fn axis_markers(
+    model: &ModelJson,
+    truth: &Truth,
+    ranges: &[fbm_nostd::ranges::PairRanges],
+) -> BTreeMap<String, String> {
+    let m = model.markers.len();
+    let index: BTreeMap<&str, usize> = model
+        .markers
+        .iter()
+        .enumerate()
+        .map(|(i, l)| (l.as_str(), i))
+        .collect();
+    let members = |seg: &str| -> Vec<usize> {
+        truth.segments[seg]
+            .iter()
+            .filter(|l| !truth.ignore.contains(l))
+            .filter_map(|l| index.get(l.as_str()).copied())
+            .collect()
+    };
+    let range = |a: usize, b: usize| {
+        ranges
+            .get(fbm_nostd::pair_of(m, a, b))
+            .map_or(f32::INFINITY, |r| r.e)
+    };
+    let median = |i: usize, to: &[usize]| {
+        let mut v: Vec<f32> = to
+            .iter()
+            .filter(|&&j| j != i)
+            .map(|&j| range(i, j))
+            .collect();
+        v.sort_by(f32::total_cmp);
+        v.get(v.len() / 2).copied().filter(|x| x.is_finite())
+    };
+    let mut out = BTreeMap::new();
+    for (child, parent) in &truth.parents {
+        if !truth.segments.contains_key(child) || !truth.segments.contains_key(parent) {
+            continue;
+        }
+        for (own, other) in [(child, parent), (parent, child)] {
+            let (mine, theirs) = (members(own), members(other));
+            for &i in &mine {
+                let (Some(a), Some(b)) = (median(i, &mine), median(i, &theirs)) else {
+                    continue;
+                };
+                if b <= AXIS_RATIO * a {
+                    out.insert(model.markers[i].clone(), other.clone());
+                }
+            }
+        }
+    }
+    out
+}
+
+/// The ARI with each marker of `axis` ([`axis_markers`]) counted right on either side of its
+/// joint: where the model puts it in the segment that holds most of the other side, the truth
+/// is taken to say so too.
+pub fn tolerant_ari(model: &ModelJson, truth: &Truth, axis: &BTreeMap<String, String>) -> f64 {
+    let of: BTreeMap<&str, &str> = truth
+        .segments
+        .iter()
+        .flat_map(|(s, ls)| ls.iter().map(move |l| (l.as_str(), s.as_str())))
+        .collect();
+    let mut held: BTreeMap<u16, BTreeMap<&str, usize>> = BTreeMap::new();
+    for s in &model.segments {
+        for l in &s.markers {
+            if let Some(t) = of.get(l.as_str()) {
+                *held.entry(s.id).or_default().entry(t).or_default() += 1;
+            }
+        }
+    }
+    let majority = |id: u16| {
+        held.get(&id)
+            .and_then(|v| v.iter().max_by_key(|(t, c)| (**c, std::cmp::Reverse(**t))))
+            .map(|(t, _)| *t)
+    };
+    let mut moved = truth.clone();
+    for s in &model.segments {
+        for l in &s.markers {
+            let (Some(across), Some(own)) = (axis.get(l), of.get(l.as_str())) else {
+                continue;
+            };
+            if majority(s.id) == Some(across.as_str()) {
+                if let Some(v) = moved.segments.get_mut(*own) {
+                    v.retain(|x| x != l);
+                }
+                if let Some(v) = moved.segments.get_mut(across) {
+                    v.push(l.clone());
+                }
+            }
+        }
+    }
+    score(model, &moved).ari
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -39,6 +39,11 @@ pub struct Run {
     pub error: Option<String>,
     /// The merge warning against the truth.
     pub merges: MergeWarnings,
+    /// ARI with markers on a joint axis counted right on either side
+    /// ([`crate::study::eval::tolerant_ari`]).
+    pub tolerant: f64,
+    /// Edges across a branching segment ([`crate::study::eval::Score::crossings`]).
+    pub crossings: Vec<(String, String)>,
 }
 
 /// Runs `method` on `rec` (exact mode) and scores it.
@@ -54,6 +59,7 @@ pub fn run(method: Method, rec: &Recording, truth: &Truth) -> Run {
         Ok((out, p)) => {
             let json = segments_json(&out.model, rec, "recording", &p, Mode::Exact);
             let s = score(&json, truth);
+            let axis = crate::study::eval::axis_markers(&json, truth, &out.ranges);
             Run {
                 ari: s.ari,
                 segments: json.segments.len(),
@@ -62,6 +68,8 @@ pub fn run(method: Method, rec: &Recording, truth: &Truth) -> Run {
                 seconds,
                 error: None,
                 merges: merge_warnings(&json, truth),
+                tolerant: crate::study::eval::tolerant_ari(&json, truth, &axis),
+                crossings: s.crossings,
             }
         }
         Err(e) => Run {
@@ -286,11 +294,67 @@ fn document(methods: &[Method], r: &Results, data: &Path) -> String {
         let _ = writeln!(out, "Recordings of the C3D.ORG sample suite in the same folder, scored with label maps kept in this repository (`docs/truth/README.md` states their conventions). The split ratio 3 and the rule on declared up axes were chosen after reading them (`docs/EVALUATION.head.md` says how); no other constant was.\n");
         table(&mut out, methods, &r.other);
     }
+    tree_table(&mut out, methods, r);
     merge_table(&mut out, methods, r);
     if !r.pooled.is_empty() {
         pooled_table(&mut out, &r.pooled);
     }
     out
+}
+
+/// The default method's segments and tree on every labelled recording: strict and tolerant
+/// ARI, tree edges and edges across a branching segment.
+fn tree_table(out: &mut String, methods: &[Method], r: &Results) {
+    let Some(k) = methods.iter().position(|&m| m == Method::Fbm) else {
+        return;
+    };
+    let _ = writeln!(out, "\n## Joint-axis markers and trees (fbm)\n");
+    let _ = writeln!(out, "Label maps place a marker on a joint's axis by convention (Plug-in Gait: KNE on the thigh, ANK on the shank; A.R.T.: each body's origin at its proximal joint); FBM may place it on either side. The tolerant ARI counts such a marker right on either side: a marker whose median R^E to the true segment across the joint is at most {} times its median to its own segment's others (`fbm::study::eval::axis_markers`). A crossing edge joins two true segments whose path in the true tree passes a branching segment that is neither end (a limb hung from another limb, or from the other side's shoulder or hip).\n", crate::study::eval::AXIS_RATIO);
+    let _ = writeln!(
+        out,
+        "| recording | ARI | tolerant ARI | tree edges | crossing edges |"
+    );
+    let _ = writeln!(out, "| --- | --- | --- | --- | --- |");
+    let (mut n, mut strict, mut tolerant, mut found, mut total, mut crossing) =
+        (0, 0.0, 0.0, 0, 0, 0);
+    for (name, runs) in r.real.iter().chain(&r.other) {
+        let run = &runs[k];
+        if run.error.is_some() {
+            continue;
+        }
+        let cross: Vec<String> = run
+            .crossings
+            .iter()
+            .map(|(c, p)| format!("{c} under {p}"))
+            .collect();
+        let _ = writeln!(
+            out,
+            "| {name} | {:.3} | {:.3} | {}/{} | {} |",
+            run.ari,
+            run.tolerant,
+            run.edges.0,
+            run.edges.1,
+            if cross.is_empty() {
+                "none".to_string()
+            } else {
+                cross.join(", ")
+            }
+        );
+        n += 1;
+        strict += run.ari;
+        tolerant += run.tolerant;
+        found += run.edges.0;
+        total += run.edges.1;
+        crossing += run.crossings.len();
+    }
+    let n = f64::from(n.max(1));
+    let _ = writeln!(
+        out,
+        "| **all** | **{:.3}** | **{:.3}** | **{found}/{total}** ({:.1} %) | **{crossing}** |",
+        strict / n,
+        tolerant / n,
+        100.0 * found as f64 / total.max(1) as f64
+    );
 }
 
 /// The default method's merge warning on every labelled recording: segments warned of, how
