@@ -291,13 +291,40 @@ impl<'a, const M: usize> Linkage<'a, M> {
         if frame.len() != self.markers {
             return;
         }
-        for (s, set) in self.sets.iter().enumerate() {
-            self.poses[s] = if self.rigid[s] {
+        let mut poses = [None; M];
+        let g = self.segments();
+        self.poses_into(frame, &mut poses[..g]);
+        self.push_poses(frame, &poses[..g]);
+    }
+
+    /// Segments of the model.
+    pub fn segments(&self) -> usize {
+        self.sets.len()
+    }
+
+    /// Each segment's pose in `frame` into `out` (one per segment; `None` without a rigid
+    /// frame): what [`Linkage::push_frame`] finds first, apart so that a host can find the
+    /// poses of many frames at once, on all cores, and feed both passes the same ones.
+    pub fn poses_into(&self, frame: &[Option<[f32; 3]>], out: &mut [Option<Pose>]) {
+        for ((pose, set), &rigid) in out.iter_mut().zip(&self.sets).zip(&self.rigid) {
+            *pose = if rigid && frame.len() == self.markers {
                 kabsch(set, self.reference, frame)
             } else {
                 None
             };
-            if let (0, Some(p)) = (self.pass, self.poses[s].as_ref()) {
+        }
+    }
+
+    /// Feeds one frame of the current pass with its segments' `poses`
+    /// ([`Linkage::poses_into`] of the same frame).
+    pub fn push_poses(&mut self, frame: &[Option<[f32; 3]>], poses: &[Option<Pose>]) {
+        if frame.len() != self.markers {
+            return;
+        }
+        for (s, set) in self.sets.iter().enumerate() {
+            let pose = poses.get(s).copied().flatten();
+            self.poses[s] = pose;
+            if let (0, Some(p)) = (self.pass, pose.as_ref()) {
                 if let Some(sq) = mean_gap_sq(p, set, self.reference, frame) {
                     self.soft[s].0 += sq as f32;
                     self.soft[s].1 += 1;
@@ -312,6 +339,36 @@ impl<'a, const M: usize> Linkage<'a, M> {
                 _ => measure(f, pa, pb, frame),
             }
         }
+    }
+
+    /// Feeds a block of `frames` of the current pass with their segments' `poses`
+    /// ([`Linkage::segments`] per frame, in frame order), the pairs split over `join`: each
+    /// pair takes the frames in order, so the sums are those of [`Linkage::push_frame`] frame
+    /// by frame, bit for bit.
+    pub fn push_block(
+        &mut self,
+        frames: &[&[Option<[f32; 3]>]],
+        poses: &[Option<Pose>],
+        join: &(impl crate::gmm::Join + Sync),
+    ) {
+        let g = self.segments().max(1);
+        if frames.iter().any(|f| f.len() != self.markers) || poses.len() < frames.len() * g {
+            return;
+        }
+        if self.pass == 0 {
+            for (frame, pose) in frames.iter().zip(poses.chunks(g)) {
+                for (s, set) in self.sets.iter().enumerate() {
+                    let Some(p) = pose.get(s).copied().flatten() else {
+                        continue;
+                    };
+                    if let Some(sq) = mean_gap_sq(&p, set, self.reference, frame) {
+                        self.soft[s].0 += sq as f32;
+                        self.soft[s].1 += 1;
+                    }
+                }
+            }
+        }
+        split(self.fits, frames, poses, g, self.pass, join);
     }
 
     /// Ends a pass; returns whether another pass over the frames is needed.
@@ -382,6 +439,38 @@ impl<'a, const M: usize> Linkage<'a, M> {
             1.0 + (d - REACH).max(0.0) / REACH
         } else {
             1.0
+        }
+    }
+}
+
+/// Pairs fed a block at a time, fewer than this split no further.
+const SPLIT: usize = 8;
+
+/// Feeds `fits` the block, halves of them at once through `join`.
+fn split(
+    fits: &mut [PairFit],
+    frames: &[&[Option<[f32; 3]>]],
+    poses: &[Option<Pose>],
+    g: usize,
+    pass: u8,
+    join: &(impl crate::gmm::Join + Sync),
+) {
+    if fits.len() > SPLIT {
+        let (a, b) = fits.split_at_mut(fits.len() / 2);
+        join.join(
+            || split(a, frames, poses, g, pass, join),
+            || split(b, frames, poses, g, pass, join),
+        );
+        return;
+    }
+    for f in fits.iter_mut() {
+        for (frame, pose) in frames.iter().zip(poses.chunks(g)) {
+            let at = |s: u16| pose.get(s as usize).copied().flatten();
+            let (pa, pb) = (at(f.a), at(f.b));
+            match pass {
+                0 => accumulate(f, pa, pb, frame),
+                _ => measure(f, pa, pb, frame),
+            }
         }
     }
 }

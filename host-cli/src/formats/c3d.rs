@@ -161,6 +161,37 @@ fn parse_params(b: &[u8], start: usize, proc: Processor, name: &str) -> Result<P
         .collect())
 }
 
+/// The point channels of the C3D file at `path` labelled `wanted` (without their subject
+/// prefix), whatever the drop policy says of them: the computed points a study compares
+/// with (Plug-in Gait's bone points). A label the file lacks is left out.
+pub fn read_channels(path: &Path, wanted: &[&str]) -> Result<Recording> {
+    let b =
+        std::fs::read(path).with_context(|| format!("{}: cannot read the file", path.display()))?;
+    let name = path.display().to_string();
+    let mut layout = layout(&b, b.len(), &name)?;
+    let short = crate::recording::short_label;
+    let found: Vec<(usize, String)> = wanted
+        .iter()
+        .filter_map(|w| {
+            let i = layout.all_labels.iter().position(|l| short(l) == *w)?;
+            Some((i, w.to_string()))
+        })
+        .collect();
+    layout.channels = found.iter().map(|(i, _)| *i).collect();
+    layout.header.labels = found.into_iter().map(|(_, l)| l).collect();
+    let (at, fb, n) = (layout.data_at, layout.frame_bytes, layout.frames);
+    let frame = |f: usize| &b[at + f * fb..at + (f + 1) * fb];
+    let honour = layout.settle(|each| (0..n).try_for_each(|f| each(frame(f))))?;
+    let mut samples = Vec::with_capacity(n * layout.channels.len());
+    for f in 0..n {
+        layout.decode(frame(f), honour, &mut samples);
+    }
+    Ok(Recording {
+        samples,
+        ..layout.header
+    })
+}
+
 /// Parses C3D bytes; `name` is used in messages.
 pub fn parse(b: &[u8], name: &str) -> Result<Recording> {
     parse_with(b, name, crate::progress::QUIET)
@@ -219,6 +250,8 @@ pub struct Layout {
     float: bool,
     word: usize,
     channels: Vec<usize>,
+    /// Every point channel's label, kept or not.
+    all_labels: Vec<String>,
     coord_scale: f32,
     name: String,
 }
@@ -315,6 +348,7 @@ pub fn layout(b: &[u8], len: usize, name: &str) -> Result<Layout> {
         float,
         word,
         channels,
+        all_labels: labels,
         coord_scale,
         name: name.to_string(),
     })

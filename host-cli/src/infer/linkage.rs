@@ -7,9 +7,13 @@
 use super::pipeline::{HostModel, HOST_CAPACITY};
 use crate::error::Result;
 use crate::recording::Recording;
-use fbm_nostd::linkage::{Linkage, PairFit, NEIGHBOURS, PASSES};
+use fbm_nostd::linkage::{Cost, Linkage, PairFit, NEIGHBOURS, PASSES};
 use fbm_nostd::params::{Params, Tree};
 use fbm_nostd::ranges::PairRanges;
+use rayon::prelude::*;
+
+/// Frames whose segment poses are found at once (4 096 frames of 15 segments: 6 MB).
+const POSE_BLOCK: usize = 4096;
 
 /// Re-trees `model` (built on `ranges` from `rec` with `p`) by function, when `p` asks for it
 /// ([`Tree::Function`]); any other tree is left as it is.
@@ -19,10 +23,47 @@ pub fn retree(
     p: &Params,
     rec: &Recording,
 ) -> Result<()> {
+    if p.tree != Tree::Function || model.segments.len() < 2 {
+        return Ok(());
+    }
     let reference = crate::apply::joints::pose_at(rec, model.steady_frame as usize);
-    retree_with(model, ranges, p, &reference, |f| {
-        rec.iter_frames().try_for_each(f)
-    })
+    let (pairs, mut fits) = candidates(model, ranges)?;
+    let edges = {
+        let mut l = Linkage::<HOST_CAPACITY>::new(model, &reference, &pairs, &mut fits);
+        // A block of frames' segment poses at once, on all cores (the rigid fits are most of
+        // the work), then fed in frame order: the same sums as push_frame, bit for bit.
+        let g = l.segments().max(1);
+        let frames: Vec<&[Option<[f32; 3]>]> = rec.iter_frames().collect();
+        let mut poses = vec![None; POSE_BLOCK * g];
+        for _ in 0..PASSES {
+            for block in frames.chunks(POSE_BLOCK) {
+                let out = &mut poses[..block.len() * g];
+                out.par_chunks_mut(g)
+                    .zip(block.par_iter())
+                    .for_each(|(out, frame)| l.poses_into(frame, out));
+                l.push_block(block, out, &super::pipeline::Threads);
+            }
+            l.end_pass();
+        }
+        costs(&l, &pairs)
+    };
+    let mut weights = vec![((0, 0), 0.0); edges.len()];
+    fbm_nostd::infer::retree(model, ranges, p, &edges, &mut weights)?;
+    Ok(())
+}
+
+/// The candidate pairs of `model` and a fit for each.
+fn candidates(model: &HostModel, ranges: &[PairRanges]) -> Result<(Vec<(u16, u16)>, Vec<PairFit>)> {
+    let mut pairs = vec![(0u16, 0u16); model.segments.len() * (NEIGHBOURS + 1)];
+    let n = fbm_nostd::infer::tree_candidates(model, ranges, &mut pairs)?;
+    pairs.truncate(n);
+    Ok((pairs, vec![PairFit::default(); n]))
+}
+
+/// Each pair's cost after the last pass.
+fn costs(l: &Linkage<HOST_CAPACITY>, pairs: &[(u16, u16)]) -> Vec<((u16, u16), Cost)> {
+    let costs = (0..pairs.len()).filter_map(|k| l.cost(k));
+    pairs.iter().copied().zip(costs).collect()
 }
 
 /// [`retree`] on frames that `walk` hands over once per pass (a file read again each time),
@@ -37,10 +78,7 @@ pub fn retree_with(
     if p.tree != Tree::Function || model.segments.len() < 2 {
         return Ok(());
     }
-    let mut pairs = vec![(0u16, 0u16); model.segments.len() * (NEIGHBOURS + 1)];
-    let n = fbm_nostd::infer::tree_candidates(model, ranges, &mut pairs)?;
-    pairs.truncate(n);
-    let mut fits = vec![PairFit::default(); n];
+    let (pairs, mut fits) = candidates(model, ranges)?;
     let edges = {
         let mut l = Linkage::<HOST_CAPACITY>::new(model, reference, &pairs, &mut fits);
         for _ in 0..PASSES {
@@ -50,8 +88,7 @@ pub fn retree_with(
             })?;
             l.end_pass();
         }
-        let costs = (0..n).filter_map(|k| l.cost(k));
-        pairs.iter().copied().zip(costs).collect::<Vec<_>>()
+        costs(&l, &pairs)
     };
     let mut weights = vec![((0, 0), 0.0); edges.len()];
     fbm_nostd::infer::retree(model, ranges, p, &edges, &mut weights)?;

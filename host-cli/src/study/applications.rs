@@ -143,6 +143,52 @@ fn real_joints(out: &mut String, docs: &Path, data: &Path) {
     }
 }
 
+/// Every labelled recording that carries Plug-in Gait's bone points: FBM's joint centres
+/// against them ([`crate::study::bones`]).
+fn bones_table(out: &mut String, data: &Path) {
+    let _ = writeln!(out, "Plug-in Gait files carry the model's own bone points: the femur's origin (FEO) is the knee centre, the tibia's (TIO) the ankle centre, the humerus's (HUO) the elbow centre, the radius's (RAO) the wrist centre, the femur's proximal point (FEP) the hip centre. Each FBM joint between the segments that hold most of the two true segments is compared with that point in every frame (default inference, SCoRE); the median distance, in mm.\n");
+    let _ = writeln!(
+        out,
+        "| recording | joint | point | median distance | doubtful |"
+    );
+    let _ = writeln!(out, "| --- | --- | --- | --- | --- |");
+    for (path, truth) in labelled_recordings(data) {
+        let name = path
+            .file_name()
+            .and_then(|n| n.to_str())
+            .unwrap_or("?")
+            .to_string();
+        if name.contains("Static") {
+            continue;
+        }
+        let rows = crate::study::truth::read_truth(&truth)
+            .and_then(|t| crate::study::bones::bone_points(&path, &t));
+        match rows {
+            Ok(rows) => {
+                for r in rows {
+                    let d = match &r.median {
+                        Ok(d) => format!("{d:.1} mm"),
+                        Err(why) => why.replace('|', "/"),
+                    };
+                    let doubt = if r.doubtful { "yes" } else { "" };
+                    let _ = writeln!(
+                        out,
+                        "| {name} | {} | {} | {d} | {doubt} |",
+                        r.joint, r.point
+                    );
+                }
+            }
+            Err(e) => {
+                let _ = writeln!(
+                    out,
+                    "| {name} | not run: {} | | | |",
+                    format!("{e:#}").replace('|', "/")
+                );
+            }
+        }
+    }
+}
+
 fn rms(a: &[Option<[f32; 3]>], b: &[Option<[f32; 3]>]) -> f64 {
     let (mut s, mut n) = (0.0, 0usize);
     for (x, y) in a.iter().zip(b) {
@@ -207,6 +253,8 @@ pub fn applications(docs: &Path, data: &Path) -> Result<()> {
             "\n![the tennis serve's skeleton with its joint centres over the steady pose](joints-tennis.svg)\n",
         );
     }
+    out.push_str("\n## Joint centres against Plug-in Gait's bone points\n\n");
+    bones_table(&mut out, data);
     out.push_str("\n## Smoothing on generated rigs\n\n");
     smoothing_table(&mut out)?;
     write_atomic(&docs.join("applications.md"), out.as_bytes())?;

@@ -4,6 +4,7 @@
 pub mod accuracy;
 pub mod applications;
 pub mod batch;
+pub mod bones;
 pub mod eval;
 pub mod joints;
 pub mod robustness;
