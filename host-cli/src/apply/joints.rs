@@ -1,5 +1,5 @@
 //! Joint centres of a model on its recording: the core's [`Skeleton`] fed every frame
-//! [`PASSES`] times or more, the steady pose it needs, and the `joint` entries and warnings of the
+//! [`fbm_nostd::skeleton::PASSES`] times or more, the steady pose it needs, and the `joint` entries and warnings of the
 //! model document.
 
 use crate::error::Result;

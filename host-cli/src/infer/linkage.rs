@@ -52,8 +52,11 @@ pub fn retree(
     Ok(())
 }
 
+/// Candidate segment pairs and a fit for each.
+type Candidates = (Vec<(u16, u16)>, Vec<PairFit>);
+
 /// The candidate pairs of `model` and a fit for each.
-fn candidates(model: &HostModel, ranges: &[PairRanges]) -> Result<(Vec<(u16, u16)>, Vec<PairFit>)> {
+fn candidates(model: &HostModel, ranges: &[PairRanges]) -> Result<Candidates> {
     let mut pairs = vec![(0u16, 0u16); model.segments.len() * (NEIGHBOURS + 1)];
     let n = fbm_nostd::infer::tree_candidates(model, ranges, &mut pairs)?;
     pairs.truncate(n);

@@ -522,7 +522,7 @@ fn draw_legend(s: &mut String, model: &ModelJson, left: f32, per_column: usize) 
     let (x, y) = row(n);
     let _ = writeln!(s, "<path d=\"M{:.0} {:.0} l5 5 l-5 5 l-5 -5 z\" fill=\"white\" stroke=\"black\"/><text x=\"{:.0}\" y=\"{y:.0}\">joint centre J&lt;id&gt; (with the parent)</text>", x + 5.0, y - 10.0, x + 16.0);
     let (x, y) = row(n + 1);
-    let _ = writeln!(s, "<circle cx=\"{:.0}\" cy=\"{:.0}\" r=\"5\" fill=\"none\" stroke=\"black\" stroke-width=\"2\"/><text x=\"{:.0}\" y=\"{y:.0}\">root (top of the body)</text>", x + 5.0, y - 4.0, x + 16.0);
+    let _ = writeln!(s, "<circle cx=\"{:.0}\" cy=\"{:.0}\" r=\"5\" fill=\"none\" stroke=\"black\" stroke-width=\"2\"/><text x=\"{:.0}\" y=\"{y:.0}\">root of the tree</text>", x + 5.0, y - 4.0, x + 16.0);
     let (x, y) = row(n + 2);
     let _ = writeln!(s, "<circle cx=\"{:.0}\" cy=\"{:.0}\" r=\"3.5\" fill=\"{}\"/><text x=\"{:.0}\" y=\"{y:.0}\">marker in no segment</text>\n</g>", x + 5.0, y - 4.0, palette::UNUSED, x + 16.0);
 }
