@@ -84,15 +84,7 @@ fn real_joints(out: &mut String, docs: &Path, data: &Path) {
         out,
         "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"
     );
-    for (path, _) in files {
-        let name = path
-            .file_name()
-            .and_then(|n| n.to_str())
-            .unwrap_or("?")
-            .to_string();
-        if name.contains("Static") {
-            continue;
-        }
+    for (name, path, _) in motion_trials(files) {
         eprintln!("joints: {name}");
         let row = (|| -> Result<()> {
             let rec = read_recording(&path)?;
@@ -152,15 +144,7 @@ fn bones_table(out: &mut String, data: &Path) {
         "| recording | joint | point | median distance | doubtful |"
     );
     let _ = writeln!(out, "| --- | --- | --- | --- | --- |");
-    for (path, truth) in labelled_recordings(data) {
-        let name = path
-            .file_name()
-            .and_then(|n| n.to_str())
-            .unwrap_or("?")
-            .to_string();
-        if name.contains("Static") {
-            continue;
-        }
+    for (name, path, truth) in motion_trials(labelled_recordings(data)) {
         let rows = crate::study::truth::read_truth(&truth)
             .and_then(|t| crate::study::bones::bone_points(&path, &t));
         match rows {
@@ -187,6 +171,19 @@ fn bones_table(out: &mut String, data: &Path) {
             }
         }
     }
+}
+
+/// The labelled recordings but the static trials, each with its file name.
+fn motion_trials(
+    files: Vec<(std::path::PathBuf, std::path::PathBuf)>,
+) -> Vec<(String, std::path::PathBuf, std::path::PathBuf)> {
+    files
+        .into_iter()
+        .filter_map(|(path, truth)| {
+            let name = path.file_name()?.to_str()?.to_string();
+            (!name.contains("Static")).then_some((name, path, truth))
+        })
+        .collect()
 }
 
 fn rms(a: &[Option<[f32; 3]>], b: &[Option<[f32; 3]>]) -> f64 {
