@@ -40,6 +40,17 @@ pub const NEIGHBOURS: usize = 5;
 /// Passes over the frames a [`Linkage`] needs: sums, then residuals.
 pub const PASSES: u8 = 2;
 
+/// Frames the fits take at most: a longer recording gives every [`step`]-th frame (evenly
+/// spaced over the whole recording). At 100 Hz neighbouring frames barely differ; a thousand
+/// frames spread over the trial hold its motion, and bound the cost of a long recording.
+pub const FIT_FRAMES: u32 = 1000;
+
+/// The spacing of the frames a recording of `frames` frames gives the fits: every frame up
+/// to [`FIT_FRAMES`], then the fewest steps that keep to it.
+pub fn step(frames: u32) -> usize {
+    frames.div_ceil(FIT_FRAMES).max(1) as usize
+}
+
 /// Distance (mm) from the nearest marker of either segment within which a centre costs its
 /// residual alone; beyond it the cost grows by its residual per `REACH` further. A hip centre
 /// lies 70–100 mm from the nearest pelvis marker, a knee's at its marker.

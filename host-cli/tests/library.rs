@@ -53,3 +53,34 @@ fn errors_are_typed_by_what_went_wrong() {
     let e = fbm::formats::read_recording(std::path::Path::new("/no/such/walk.c3d")).unwrap_err();
     assert!(e.to_string().contains("/no/such/walk.c3d"), "{e}");
 }
+
+/// The tree by function is the same whether the frames are in memory (their poses found a
+/// block at a time on all cores) or walked one by one from a file, on a recording long
+/// enough that the fits take every few frames; and it differs from the range tree's parents
+/// only by what the fits say (here, on a generated human, it keeps every true edge).
+#[test]
+fn the_tree_by_function_is_the_same_from_memory_and_from_a_walk() {
+    use fbm::infer::linkage::{retree, retree_with};
+    use fbm::study::synth::{generate, SynthOptions};
+    use fbm_nostd::params::Tree;
+    let (rec, truth) = generate(&SynthOptions {
+        frames: 2500,
+        ..SynthOptions::default()
+    });
+    assert!(fbm_nostd::linkage::step(2500) > 1);
+    let mut p = Settings::default().params(&rec).unwrap();
+    p.tree = Tree::Spanning;
+    let out = infer(&rec, &p, Mode::Exact).unwrap();
+    p.tree = Tree::Function;
+    let (mut a, mut b) = (out.model.clone(), out.model.clone());
+    retree(&mut a, &out.ranges, &p, &rec).unwrap();
+    let reference = fbm::apply::joints::pose_at(&rec, b.steady_frame as usize);
+    retree_with(&mut b, &out.ranges, &p, &reference, |f| {
+        rec.iter_frames().try_for_each(f)
+    })
+    .unwrap();
+    assert_eq!(a, b);
+    let json = fbm::infer::document::segments_json(&a, &rec, "human", &p, Mode::Exact);
+    let s = fbm::study::eval::score(&json, &truth);
+    assert_eq!(s.edges_found, s.edges_total, "{s:?}");
+}

@@ -7,7 +7,7 @@
 use super::pipeline::{HostModel, HOST_CAPACITY};
 use crate::error::Result;
 use crate::recording::Recording;
-use fbm_nostd::linkage::{Cost, Linkage, PairFit, NEIGHBOURS, PASSES};
+use fbm_nostd::linkage::{step, Cost, Linkage, PairFit, NEIGHBOURS, PASSES};
 use fbm_nostd::params::{Params, Tree};
 use fbm_nostd::ranges::PairRanges;
 use rayon::prelude::*;
@@ -33,7 +33,8 @@ pub fn retree(
         // A block of frames' segment poses at once, on all cores (the rigid fits are most of
         // the work), then fed in frame order: the same sums as push_frame, bit for bit.
         let g = l.segments().max(1);
-        let frames: Vec<&[Option<[f32; 3]>]> = rec.iter_frames().collect();
+        let frames: Vec<&[Option<[f32; 3]>]> =
+            rec.iter_frames().step_by(step(model.frames)).collect();
         let mut poses = vec![None; POSE_BLOCK * g];
         for _ in 0..PASSES {
             for block in frames.chunks(POSE_BLOCK) {
@@ -84,9 +85,14 @@ pub fn retree_with(
     let (pairs, mut fits) = candidates(model, ranges)?;
     let edges = {
         let mut l = Linkage::<HOST_CAPACITY>::new(model, reference, &pairs, &mut fits);
+        let every = step(model.frames);
         for _ in 0..PASSES {
+            let mut at = 0usize;
             walk(&mut |frame| {
-                l.push_frame(frame);
+                if at.is_multiple_of(every) {
+                    l.push_frame(frame);
+                }
+                at += 1;
                 Ok(())
             })?;
             l.end_pass();
