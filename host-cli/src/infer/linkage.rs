@@ -12,9 +12,6 @@ use fbm_nostd::params::{Params, Tree};
 use fbm_nostd::ranges::PairRanges;
 use rayon::prelude::*;
 
-/// Frames whose segment poses are found at once (4 096 frames of 15 segments: 6 MB).
-const POSE_BLOCK: usize = 4096;
-
 /// Re-trees `model` (built on `ranges` from `rec` with `p`) by function, when `p` asks for it
 /// ([`Tree::Function`]); any other tree is left as it is.
 pub fn retree(
@@ -30,20 +27,19 @@ pub fn retree(
     let (pairs, mut fits) = candidates(model, ranges)?;
     let edges = {
         let mut l = Linkage::<HOST_CAPACITY>::new(model, &reference, &pairs, &mut fits);
-        // A block of frames' segment poses at once, on all cores (the rigid fits are most of
-        // the work), then fed in frame order: the same sums as push_frame, bit for bit.
+        // The segment poses of the frames the fits take (at most FIT_FRAMES), once, on all
+        // cores (the rigid fits are most of the work), then fed to both passes in frame order,
+        // the pairs split over the threads: the same sums as push_frame, bit for bit.
         let g = l.segments().max(1);
         let frames: Vec<&[Option<[f32; 3]>]> =
             rec.iter_frames().step_by(step(model.frames)).collect();
-        let mut poses = vec![None; POSE_BLOCK * g];
+        let mut poses = vec![None; frames.len() * g];
+        poses
+            .par_chunks_mut(g)
+            .zip(frames.par_iter())
+            .for_each(|(out, frame)| l.poses_into(frame, out));
         for _ in 0..PASSES {
-            for block in frames.chunks(POSE_BLOCK) {
-                let out = &mut poses[..block.len() * g];
-                out.par_chunks_mut(g)
-                    .zip(block.par_iter())
-                    .for_each(|(out, frame)| l.poses_into(frame, out));
-                l.push_block(block, out, &super::pipeline::Threads);
-            }
+            l.push_block(&frames, &poses, &super::pipeline::Threads);
             l.end_pass();
         }
         costs(&l, &pairs)
