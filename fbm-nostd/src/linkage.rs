@@ -124,13 +124,6 @@ pub struct PairFit {
     spread: (f64, f64, u32),
 }
 
-impl PairFit {
-    /// The two segments.
-    pub fn pair(&self) -> (u16, u16) {
-        (self.a, self.b)
-    }
-}
-
 /// Every segment's candidate partners: the segments of `edges` (the range tree: child, parent)
 /// and each segment's [`NEIGHBOURS`] cheapest by the range cost, each unordered pair once, in
 /// ascending order, into `out`; returns how many (at most `out.len()`).
@@ -427,11 +420,6 @@ impl<'a, const M: usize> Linkage<'a, M> {
             fit: residual * reach as f32,
             doubtful: residual > DOUBTFUL_RESIDUAL && residual > DOUBTFUL_RATIO * soft,
         })
-    }
-
-    /// The pairs fitted, in order.
-    pub fn pairs(&self) -> impl Iterator<Item = (u16, u16)> + '_ {
-        self.fits.iter().map(PairFit::pair)
     }
 
     /// `1 + max(0, d − REACH) / REACH`, d the centre's distance to the nearest marker of
