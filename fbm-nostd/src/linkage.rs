@@ -188,7 +188,9 @@ pub struct Linkage<'a, const M: usize> {
 
 impl<'a, const M: usize> Linkage<'a, M> {
     /// Fits of the `pairs` (from [`candidates`]) of `model`'s segments, in `fits` (one per
-    /// pair; extra pairs are left out); `reference` holds each marker's steady-frame position.
+    /// pair; extra pairs, and pairs that are not two of the model's segments, are left out:
+    /// [`Linkage::cost`] `k` is then the `k`-th pair kept); `reference` holds each marker's
+    /// steady-frame position.
     pub fn new(
         model: &Model<M>,
         reference: &'a [Option<[f32; 3]>],
@@ -206,7 +208,10 @@ impl<'a, const M: usize> Linkage<'a, M> {
             let _ = rigid.push(kabsch(&set, reference, reference).is_some());
             let _ = sets.push(set);
         }
-        let n = pairs.len().min(fits.len());
+        // Pairs of two distinct segments of the model only: any other is left out.
+        let g = sets.len();
+        let valid = |&&(a, b): &&(u16, u16)| a != b && (a as usize) < g && (b as usize) < g;
+        let n = pairs.iter().filter(valid).count().min(fits.len());
         let l = Linkage {
             markers: m,
             reference: &reference[..m],
@@ -217,7 +222,7 @@ impl<'a, const M: usize> Linkage<'a, M> {
             fits: &mut fits[..n],
             pass: 0,
         };
-        for (k, &(a, b)) in pairs.iter().take(n).enumerate() {
+        for (k, &(a, b)) in pairs.iter().filter(valid).take(n).enumerate() {
             l.fits[k] = l.start(a, b);
         }
         l

@@ -180,3 +180,20 @@ fn weights_join_the_fit_and_the_ranges_and_set_doubtful_pairs_last() {
     let w = good.weight(f32::INFINITY);
     assert!(w >= IMPLAUSIBLE && w.is_finite());
 }
+
+#[test]
+fn pairs_outside_the_model_are_left_out_not_a_panic() {
+    let f = frames();
+    let m = model();
+    let pairs = [(0, 9), (1, 1), (0, 1), (400, 2)];
+    let mut fits = [PairFit::default(); 4];
+    let mut l = Linkage::<M>::new(&m, &f[0], &pairs, &mut fits);
+    for _ in 0..PASSES {
+        for frame in &f[..50] {
+            l.push_frame(frame);
+        }
+        l.end_pass();
+    }
+    assert!(l.cost(0).is_some_and(|c| c.fit < 1e-2), "{:?}", l.cost(0));
+    assert!(l.cost(1).is_none());
+}
