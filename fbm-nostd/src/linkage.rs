@@ -30,7 +30,7 @@ use crate::model::Model;
 use crate::parents::Clusters;
 use crate::ranges::RangeMatrix;
 use crate::skeleton::fit::{ScoreSums, SphereSums};
-use crate::skeleton::rigid::{kabsch, vector, Pose};
+use crate::skeleton::rigid::{centroid, kabsch, vector, Pose};
 use crate::skeleton::{mean_gap_sq, DOUBTFUL_RATIO, DOUBTFUL_RESIDUAL, MAX_SET, MIN_FRAMES};
 use nalgebra::Vector3;
 
@@ -180,7 +180,6 @@ pub struct Linkage<'a, const M: usize> {
     reference: &'a [Option<[f32; 3]>],
     sets: heapless::Vec<heapless::Vec<u16, MAX_SET>, M>,
     rigid: heapless::Vec<bool, M>,
-    poses: [Option<Pose>; M],
     soft: [(f32, u32); M],
     fits: &'a mut [PairFit],
     pass: u8,
@@ -217,7 +216,6 @@ impl<'a, const M: usize> Linkage<'a, M> {
             reference: &reference[..m],
             sets,
             rigid,
-            poses: [None; M],
             soft: [(0.0, 0); M],
             fits: &mut fits[..n],
             pass: 0,
@@ -236,7 +234,8 @@ impl<'a, const M: usize> Linkage<'a, M> {
             (false, true) => Kind::SphereInB,
             (false, false) => Kind::Spread,
         };
-        let (ca, cb) = (self.centroid(a), self.centroid(b));
+        let centroid = |s: u16| centroid(self.set(s).iter().copied(), self.reference);
+        let (ca, cb) = (centroid(a), centroid(b));
         let mut f = PairFit {
             a,
             b,
@@ -269,15 +268,6 @@ impl<'a, const M: usize> Linkage<'a, M> {
             .map(vector)
     }
 
-    fn centroid(&self, s: u16) -> Vector3<f64> {
-        let (mut c, mut n) = (Vector3::zeros(), 0.0);
-        for x in self.set(s).iter().filter_map(|&i| self.at(i)) {
-            c += x;
-            n += 1.0;
-        }
-        c / f64::max(n, 1.0)
-    }
-
     /// The cross pair of `a` and `b` closest in the steady pose.
     fn closest(&self, a: u16, b: u16) -> (u16, u16) {
         let mut best = (f64::INFINITY, (NONE, NONE));
@@ -303,7 +293,7 @@ impl<'a, const M: usize> Linkage<'a, M> {
         let mut poses = [None; M];
         let g = self.segments();
         self.poses_into(frame, &mut poses[..g]);
-        self.push_poses(frame, &poses[..g]);
+        self.push_block(&[frame], &poses[..g], &crate::gmm::Serial);
     }
 
     /// Segments of the model.
@@ -313,7 +303,8 @@ impl<'a, const M: usize> Linkage<'a, M> {
 
     /// Each segment's pose in `frame` into `out` (one per segment; `None` without a rigid
     /// frame): what [`Linkage::push_frame`] finds first, apart so that a host can find the
-    /// poses of many frames at once, on all cores, and feed both passes the same ones.
+    /// poses of many frames at once, on all cores, and feed both passes the same ones
+    /// ([`Linkage::push_block`]).
     pub fn poses_into(&self, frame: &[Option<[f32; 3]>], out: &mut [Option<Pose>]) {
         for ((pose, set), &rigid) in out.iter_mut().zip(&self.sets).zip(&self.rigid) {
             *pose = if rigid && frame.len() == self.markers {
@@ -324,36 +315,10 @@ impl<'a, const M: usize> Linkage<'a, M> {
         }
     }
 
-    /// Feeds one frame of the current pass with its segments' `poses`
-    /// ([`Linkage::poses_into`] of the same frame).
-    pub fn push_poses(&mut self, frame: &[Option<[f32; 3]>], poses: &[Option<Pose>]) {
-        if frame.len() != self.markers {
-            return;
-        }
-        for (s, set) in self.sets.iter().enumerate() {
-            let pose = poses.get(s).copied().flatten();
-            self.poses[s] = pose;
-            if let (0, Some(p)) = (self.pass, pose.as_ref()) {
-                if let Some(sq) = mean_gap_sq(p, set, self.reference, frame) {
-                    self.soft[s].0 += sq as f32;
-                    self.soft[s].1 += 1;
-                }
-            }
-        }
-        let poses = &self.poses;
-        for f in self.fits.iter_mut() {
-            let (pa, pb) = (poses[f.a as usize], poses[f.b as usize]);
-            match self.pass {
-                0 => accumulate(f, pa, pb, frame),
-                _ => measure(f, pa, pb, frame),
-            }
-        }
-    }
-
     /// Feeds a block of `frames` of the current pass with their segments' `poses`
-    /// ([`Linkage::segments`] per frame, in frame order), the pairs split over `join`: each
-    /// pair takes the frames in order, so the sums are those of [`Linkage::push_frame`] frame
-    /// by frame, bit for bit.
+    /// ([`Linkage::segments`] per frame, in frame order, from [`Linkage::poses_into`]), the
+    /// pairs split over `join`: each pair takes the frames in order, so the sums do not depend
+    /// on the blocks or the threads ([`Linkage::push_frame`] is a block of one frame).
     pub fn push_block(
         &mut self,
         frames: &[&[Option<[f32; 3]>]],
@@ -484,6 +449,16 @@ fn point(frame: &[Option<[f32; 3]>], i: u16) -> Option<Vector3<f64>> {
     frame.get(i as usize).copied().flatten().map(vector)
 }
 
+/// The frame a sphere pair's markers are fitted in: `a`'s pose or `b`'s (`None` for SCoRE and
+/// spread pairs).
+fn sphere_frame(f: &PairFit, pa: Option<Pose>, pb: Option<Pose>) -> Option<Pose> {
+    match f.kind {
+        Kind::SphereInA => pa,
+        Kind::SphereInB => pb,
+        Kind::Score | Kind::Spread => None,
+    }
+}
+
 /// Pass 1: the fit's sums and the closest pair's distance.
 fn accumulate(f: &mut PairFit, pa: Option<Pose>, pb: Option<Pose>, frame: &[Option<[f32; 3]>]) {
     if let (Some(x), Some(y)) = (point(frame, f.close.0), point(frame, f.close.1)) {
@@ -492,19 +467,16 @@ fn accumulate(f: &mut PairFit, pa: Option<Pose>, pb: Option<Pose>, frame: &[Opti
         f.spread.1 += d * d;
         f.spread.2 += 1;
     }
-    let frame_of = match f.kind {
-        Kind::Score => {
-            if let (Some(p), Some(c)) = (pa, pb) {
-                f.score.push(&p, &c, &f.origin);
-                f.frames += 1;
-            }
-            return;
+    if f.kind == Kind::Score {
+        if let (Some(p), Some(c)) = (pa, pb) {
+            f.score.push(&p, &c, &f.origin);
+            f.frames += 1;
         }
-        Kind::SphereInA => pa,
-        Kind::SphereInB => pb,
-        Kind::Spread => return,
+        return;
+    }
+    let Some(p) = sphere_frame(f, pa, pb) else {
+        return;
     };
-    let Some(p) = frame_of else { return };
     let mut seen = false;
     for k in 0..f.sphere_count as usize {
         if let Some(x) = point(frame, f.sphere_markers[k]) {
@@ -541,20 +513,17 @@ fn measure(f: &mut PairFit, pa: Option<Pose>, pb: Option<Pose>, frame: &[Option<
     if !f.solved {
         return;
     }
-    let frame_of = match f.kind {
-        Kind::Score => {
-            if let (Some(p), Some(c)) = (pa, pb) {
-                let gap = p.apply(&f.centre) - c.apply(&f.centre_other);
-                f.residual2 += gap.norm_squared();
-                f.residuals += 1;
-            }
-            return;
+    if f.kind == Kind::Score {
+        if let (Some(p), Some(c)) = (pa, pb) {
+            let gap = p.apply(&f.centre) - c.apply(&f.centre_other);
+            f.residual2 += gap.norm_squared();
+            f.residuals += 1;
         }
-        Kind::SphereInA => pa,
-        Kind::SphereInB => pb,
-        Kind::Spread => return,
+        return;
+    }
+    let Some(p) = sphere_frame(f, pa, pb) else {
+        return;
     };
-    let Some(p) = frame_of else { return };
     let c = f.centre - f.origin;
     for k in 0..f.sphere_count as usize {
         if let Some(x) = point(frame, f.sphere_markers[k]) {

@@ -178,7 +178,7 @@ impl<const M: usize> Tracker<M> {
             }
         }
         if present >= self.need {
-            self.add_scatter(present);
+            self.add_scatter();
             for (w, &x) in self.summary.floor.iter_mut().zip(low.iter()) {
                 w.push(x);
             }
@@ -210,41 +210,26 @@ impl<const M: usize> Tracker<M> {
         Ok(&self.samples[..m])
     }
 
-    /// Adds the scatter of this frame's `present` markers about their centroid, per marker.
-    fn add_scatter(&mut self, present: u16) {
+    /// Adds the scatter of this frame's present markers about their centroid, per marker
+    /// ([`crate::tdcb::scatter`]).
+    fn add_scatter(&mut self) {
         let m = self.summary.markers;
-        let here = || {
-            self.samples[..m]
-                .iter()
-                .filter(|s| s.present)
-                .map(|s| s.pos)
-        };
-        let n = f32::from(present.max(1));
-        let mut c = [0.0f32; 3];
-        for p in here() {
-            for (cd, pd) in c.iter_mut().zip(p) {
-                *cd += pd;
-            }
-        }
-        let c = c.map(|v| v / n);
-        let mut add = [0.0f32; 6];
-        for p in here() {
-            let v = [p[0] - c[0], p[1] - c[1], p[2] - c[2]];
-            let terms = [
-                v[0] * v[0],
-                v[1] * v[1],
-                v[2] * v[2],
-                v[0] * v[1],
-                v[0] * v[2],
-                v[1] * v[2],
-            ];
-            for (a, t) in add.iter_mut().zip(terms) {
-                *a += t;
-            }
-        }
-        if add.iter().all(|v| v.is_finite()) {
-            for (s, a) in self.summary.scatter.iter_mut().zip(add) {
-                *s += a / n;
+        let here = self.samples[..m]
+            .iter()
+            .filter(|s| s.present)
+            .map(|s| s.pos);
+        let c = crate::tdcb::scatter(here);
+        let terms = [
+            c[(0, 0)],
+            c[(1, 1)],
+            c[(2, 2)],
+            c[(0, 1)],
+            c[(0, 2)],
+            c[(1, 2)],
+        ];
+        if terms.iter().all(|v| v.is_finite()) {
+            for (s, t) in self.summary.scatter.iter_mut().zip(terms) {
+                *s += t;
             }
             self.summary.scatter_frames += 1;
         }

@@ -12,8 +12,7 @@
 //! steady there without being a floor. The host gives a file's own statement of up (C3D
 //! `POINT:Y_SCREEN`) as a fixed axis, ahead of both.
 //! The floor replaces the convention (or a file's declaration, which stands in for it) only
-//! where the body, over the whole recording, lies flat along the convention and stands along
-//! the floor's axis. A body that is then horizontal (|PC1·up| < 0.3 in the steady pose and over
+//! where the body, over the whole recording, does not stand along the convention. A body that is then horizontal (|PC1·up| < 0.3 in the steady pose and over
 //! the whole recording: a quadruped, a prone subject) is oriented by `root_marker`
 //! if given, else towards the end whose extreme markers are higher (heads are carried above
 //! tails), with a warning.
@@ -64,30 +63,41 @@ fn cross_norm(a: [f32; 3], b: [f32; 3]) -> f32 {
 
 /// First principal component of the points `pose[i]` for `i` in `used`.
 pub fn pc1(pose: &[[f32; 3]], used: &[u16]) -> Result<[f32; 3], Error> {
-    let n = used.len() as f32;
     if used.is_empty() {
         return Err(Error::NoSteadyFrame);
     }
+    let cov = scatter(used.iter().map(|&i| pose[i as usize]));
+    if cov.iter().any(|x| !x.is_finite()) {
+        return Err(Error::NoSteadyFrame);
+    }
+    Ok(principal(cov).unwrap_or([0.0, 0.0, 1.0]))
+}
+
+/// The scatter of `points` about their centroid, per point: Σ (x − c)(x − c)ᵀ / n (zero
+/// without points). [`pc1`] of a pose and the tracker's body axis over the whole recording
+/// ([`crate::steady::MarkerSummary::whole_axis`]) are both its main axis.
+pub fn scatter(points: impl Iterator<Item = [f32; 3]> + Clone) -> Matrix3<f32> {
+    let n = points.clone().count() as f32;
+    let mut cov = Matrix3::<f32>::zeros();
+    if n == 0.0 {
+        return cov;
+    }
     let mut c = [0.0f32; 3];
-    for &i in used {
-        for (d, cd) in c.iter_mut().enumerate() {
-            *cd += pose[i as usize][d];
+    for p in points.clone() {
+        for (cd, pd) in c.iter_mut().zip(p) {
+            *cd += pd;
         }
     }
     let c = [c[0] / n, c[1] / n, c[2] / n];
-    let mut cov = Matrix3::<f32>::zeros();
-    for &i in used {
-        let v = sub(pose[i as usize], c);
+    for p in points {
+        let v = sub(p, c);
         for r in 0..3 {
             for k in 0..3 {
                 cov[(r, k)] += v[r] * v[k] / n;
             }
         }
     }
-    if cov.iter().any(|x| !x.is_finite()) {
-        return Err(Error::NoSteadyFrame);
-    }
-    Ok(principal(cov).unwrap_or([0.0, 0.0, 1.0]))
+    cov
 }
 
 /// The unit eigenvector of the largest eigenvalue of the symmetric `cov` (sign arbitrary),
@@ -336,79 +346,51 @@ mod tests {
             convention_up: SignedAxis::Y,
             ..Params::default()
         };
+        // The floor rule on per-axis SDs and lowest-marker changes, with the body's axis over
+        // the whole recording (`None`: not known).
+        let up = |sd: [f32; 6], switches: [u32; 6], whole: Option<[f32; 3]>| {
+            choose_up(
+                &p,
+                &Floor {
+                    sd: &sd,
+                    switches: &switches,
+                },
+                whole,
+            )
+        };
         // Lowest marker along +z barely moves; along +y (the convention) it moves a lot.
         let sd = [300.0, 200.0, 20.0, 300.0, 250.0, 90.0];
         let moving = [5; 6];
-        assert_eq!(
-            choose_up(
-                &p,
-                &Floor {
-                    sd: &sd,
-                    switches: &moving
-                },
-                None
-            ),
-            (SignedAxis::Z, true)
-        );
+        assert_eq!(up(sd, moving, None), (SignedAxis::Z, true));
         // Not clearly steadier (more than half the convention's deviation): keep +y.
-        let sd = [300.0, 30.0, 20.0, 300.0, 250.0, 90.0];
-        assert_eq!(
-            choose_up(
-                &p,
-                &Floor {
-                    sd: &sd,
-                    switches: &moving
-                },
-                None
-            ),
-            (SignedAxis::Y, false)
-        );
+        let close = [300.0, 30.0, 20.0, 300.0, 250.0, 90.0];
+        assert_eq!(up(close, moving, None), (SignedAxis::Y, false));
         // Steadiest along −x, but one marker held that extreme in every frame (starting
         // blocks, a fixed prop): no floor; the next steadiest, +z, is a floor and wins.
-        let sd = [300.0, 200.0, 20.0, 1.0, 250.0, 90.0];
+        let held = [5, 5, 5, 0, 5, 5];
         assert_eq!(
-            choose_up(
-                &p,
-                &Floor {
-                    sd: &sd,
-                    switches: &[5, 5, 5, 0, 5, 5]
-                },
-                None
-            ),
+            up([300.0, 200.0, 20.0, 1.0, 250.0, 90.0], held, None),
             (SignedAxis::Z, true)
         );
         // The same with +z not clearly steadier than +y: the convention stays.
-        let sd = [300.0, 30.0, 20.0, 1.0, 250.0, 90.0];
         assert_eq!(
-            choose_up(
-                &p,
-                &Floor {
-                    sd: &sd,
-                    switches: &[5, 5, 5, 0, 5, 5]
-                },
-                None
-            ),
+            up([300.0, 30.0, 20.0, 1.0, 250.0, 90.0], held, None),
             (SignedAxis::Y, false)
         );
         // Over the whole recording the body stands along the convention (+y): a steadier
         // extreme elsewhere (a walker's head, a floor at the top) does not turn it; a body
         // that stands along +z does turn.
-        let sd = [300.0, 200.0, 20.0, 300.0, 250.0, 90.0];
-        let floor = Floor {
-            sd: &sd,
-            switches: &moving,
-        };
         assert_eq!(
-            choose_up(&p, &floor, Some([0.1, 0.99, 0.1])),
+            up(sd, moving, Some([0.1, 0.99, 0.1])),
             (SignedAxis::Y, false)
         );
         assert_eq!(
-            choose_up(&p, &floor, Some([0.1, 0.1, 0.99])),
+            up(sd, moving, Some([0.1, 0.1, 0.99])),
             (SignedAxis::Z, true)
         );
         // A quadruped lies flat along both: its floor decides.
         assert_eq!(
-            choose_up(&p, &floor, Some([0.99, 0.1, 0.1])),
+            up(sd, moving, Some([0.99, 0.1, 0.1])),
             (SignedAxis::Z, true)
         );
         // A fixed axis is never overridden.

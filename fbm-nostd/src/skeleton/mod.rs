@@ -22,7 +22,7 @@ use crate::error::{count, Error};
 use crate::model::Model;
 use fit::{ScoreSums, SphereSums};
 use nalgebra::{Matrix3, Vector3};
-use rigid::{kabsch, vector, Pose};
+use rigid::{centroid, kabsch, vector, Pose};
 
 /// Markers of one segment's rigid set at most (its own first, then its extended set).
 pub const MAX_SET: usize = 32;
@@ -278,18 +278,11 @@ impl<const M: usize> Skeleton<M> {
     }
 
     fn edge(&self, model: &Model<M>, child: u16, parent: u16, method: Method) -> Edge {
-        let centroid = |set: &mut dyn Iterator<Item = u16>| {
-            let (mut c, mut n) = (Vector3::zeros(), 0.0);
-            for i in set {
-                if let Some(p) = self.reference[i as usize] {
-                    c += vector(p);
-                    n += 1.0;
-                }
-            }
-            c / f64::max(n, 1.0)
-        };
-        let a = centroid(&mut self.sides[parent as usize].set.iter().copied());
-        let b = centroid(&mut model.members(child));
+        let a = centroid(
+            self.sides[parent as usize].set.iter().copied(),
+            &self.reference,
+        );
+        let b = centroid(model.members(child), &self.reference);
         let rom_marker = model
             .members(child)
             .max_by_key(|&i| (model.present[i as usize], core::cmp::Reverse(i)))
@@ -357,20 +350,9 @@ impl<const M: usize> Skeleton<M> {
         let e = self.edges.get(g).copied().flatten()?;
         let parent = self.poses[e.parent as usize]?;
         let set = &self.sides[g].set;
-        let mut refs = [None; MAX_SET + 1];
-        let mut now = [None; MAX_SET + 1];
-        let mut local: heapless::Vec<u16, { MAX_SET + 1 }> = heapless::Vec::new();
-        let f = |v: Vector3<f64>| Some([v.x as f32, v.y as f32, v.z as f32]);
-        for (k, &i) in set.iter().enumerate() {
-            refs[k] = self.reference.get(i as usize).copied().flatten();
-            now[k] = frame.get(i as usize).copied().flatten();
-            let _ = local.push(k as u16);
-        }
-        let k = set.len();
-        refs[k] = f(e.centre);
-        now[k] = f(parent.apply(&e.centre));
-        let _ = local.push(k as u16);
-        kabsch(&local, &refs, &now)
+        let refs = with_centre(set, &self.reference, e.centre);
+        let now = with_centre(set, frame, parent.apply(&e.centre));
+        kabsch(&LOCAL[..=set.len()], &refs, &now)
     }
 
     fn update(&mut self, child: usize, frame: &[Option<[f32; 3]>]) {
@@ -508,17 +490,9 @@ impl<const M: usize> Skeleton<M> {
             if self.sides[g].rigid || !e.solved || !self.sides[e.parent as usize].rigid {
                 continue;
             }
-            let f = |v: Vector3<f64>| Some([v.x as f32, v.y as f32, v.z as f32]);
-            let mut refs = [None; MAX_SET + 1];
-            let mut local: heapless::Vec<u16, { MAX_SET + 1 }> = heapless::Vec::new();
             let set = &self.sides[g].set;
-            for (k, &i) in set.iter().enumerate() {
-                refs[k] = self.reference.get(i as usize).copied().flatten();
-                let _ = local.push(k as u16);
-            }
-            refs[set.len()] = f(e.centre);
-            let _ = local.push(set.len() as u16);
-            if kabsch(&local, &refs, &refs).is_some() {
+            let refs = with_centre(set, &self.reference, e.centre);
+            if kabsch(&LOCAL[..=set.len()], &refs, &refs).is_some() {
                 self.sides[g].rigid = true;
                 self.sides[g].by_joint = true;
                 any = true;
@@ -614,6 +588,33 @@ impl<const M: usize> Skeleton<M> {
         };
         Some([x.x as f32, x.y as f32, x.z as f32])
     }
+}
+
+/// Indices `0..=MAX_SET`: a frame's points gathered by [`with_centre`], for [`kabsch`].
+const LOCAL: [u16; MAX_SET + 1] = {
+    let mut a = [0u16; MAX_SET + 1];
+    let mut i = 0;
+    while i <= MAX_SET {
+        a[i] = i as u16;
+        i += 1;
+    }
+    a
+};
+
+/// The positions in `points` of a segment's markers `set`, then its joint centre `centre`:
+/// the points of a frame completed by its joint ([`Side::by_joint`]), the first
+/// `set.len() + 1` of them used.
+fn with_centre(
+    set: &[u16],
+    points: &[Option<[f32; 3]>],
+    centre: Vector3<f64>,
+) -> [Option<[f32; 3]>; MAX_SET + 1] {
+    let mut out = [None; MAX_SET + 1];
+    for (o, &i) in out.iter_mut().zip(set) {
+        *o = points.get(i as usize).copied().flatten();
+    }
+    out[set.len().min(MAX_SET)] = Some([centre.x as f32, centre.y as f32, centre.z as f32]);
+    out
 }
 
 /// The mean squared gap (mm²) between the markers of `set` present in `frame` and their

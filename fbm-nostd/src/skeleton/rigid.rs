@@ -47,6 +47,20 @@ pub fn vector(p: [f32; 3]) -> Vector3<f64> {
     Vector3::new(p[0] as f64, p[1] as f64, p[2] as f64)
 }
 
+/// The mean of the positions of the markers `set` in `points` that are there (the origin when
+/// none is).
+pub fn centroid(set: impl IntoIterator<Item = u16>, points: &[Option<[f32; 3]>]) -> Vector3<f64> {
+    let (mut c, mut n) = (Vector3::zeros(), 0.0);
+    for p in set
+        .into_iter()
+        .filter_map(|i| points.get(i as usize).copied().flatten())
+    {
+        c += vector(p);
+        n += 1.0;
+    }
+    c / f64::max(n, 1.0)
+}
+
 /// The pose carrying the reference positions `reference[i]` to `frame[i]` over the markers
 /// `set` present in both, or `None` below [`MIN_MARKERS`] or when they are collinear.
 pub fn kabsch(

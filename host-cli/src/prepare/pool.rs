@@ -392,49 +392,26 @@ mod tests {
 
     #[test]
     fn other_rates_or_axes_are_refused_by_name() {
-        let e = pool(
-            vec![
-                ("walk.c3d".into(), rec(&["A"], 2, 100.0)),
-                ("rom.c3d".into(), rec(&["A"], 2, 120.0)),
-            ],
-            &Settings::default(),
-        )
-        .unwrap_err()
-        .to_string();
+        // The message of pooling two named recordings, which must be refused.
+        let refused = |first: (&str, Recording), second: (&str, Recording)| {
+            let two = vec![(first.0.into(), first.1), (second.0.into(), second.1)];
+            pool(two, &Settings::default()).unwrap_err().to_string()
+        };
+        let walk = || ("walk.c3d", rec(&["A"], 2, 100.0));
+        let e = refused(walk(), ("rom.c3d", rec(&["A"], 2, 120.0)));
         assert!(e.contains("rom.c3d") && e.contains("120 Hz"), "{e}");
         let mut y = rec(&["A"], 2, 100.0);
         y.convention_up = SignedAxis::Y;
-        let e = pool(
-            vec![
-                ("walk.c3d".into(), rec(&["A"], 2, 100.0)),
-                ("rom.trc".into(), y),
-            ],
-            &Settings::default(),
-        )
-        .unwrap_err()
-        .to_string();
+        let e = refused(walk(), ("rom.trc", y));
         assert!(e.contains("rom.trc") && e.contains("convention"), "{e}");
         let mut unnamed = rec(&["A"], 2, 100.0);
         unnamed.renamed = vec![(String::new(), "M1".into())];
-        let e = pool(
-            vec![
-                ("walk.c3d".into(), rec(&["A"], 2, 100.0)),
-                ("rom.c3d".into(), unnamed),
-            ],
-            &Settings::default(),
-        )
-        .unwrap_err()
-        .to_string();
+        let e = refused(walk(), ("rom.c3d", unnamed));
         assert!(e.contains("rom.c3d") && e.contains("`M1`"), "{e}");
-        let e = pool(
-            vec![
-                ("a".into(), rec(&["A"], 2, f32::NAN)),
-                ("b".into(), rec(&["A"], 2, 100.0)),
-            ],
-            &Settings::default(),
-        )
-        .unwrap_err()
-        .to_string();
+        let e = refused(
+            ("a", rec(&["A"], 2, f32::NAN)),
+            ("b", rec(&["A"], 2, 100.0)),
+        );
         assert!(e.contains("frame rate"), "{e}");
     }
 
