@@ -147,12 +147,15 @@ pub fn rehang(parent: &mut [u16], root: usize) {
 }
 
 /// The hub of the tree of `parent`: the segment from which the tree is shallowest (least
-/// eccentricity, in edges), ties to the larger `size`, then the lower id (nearer the top in
-/// TDCB order). Bounded: `M` segments, no allocation.
+/// eccentricity, in edges) among those of at least [`FRAMED`] markers (any, when none is),
+/// ties to the larger `size`, then the lower id (nearer the top in TDCB order). The root
+/// carries its children's joints in its frame, so a one- or two-marker hub (a lone T8 between
+/// thorax and pelvis) gives way to its framed neighbour. Bounded: `M` segments, no allocation.
 pub fn hub<const M: usize>(parent: &[u16], size: impl Fn(usize) -> u16) -> usize {
     let g = parent.len().min(M);
+    let any_framed = (0..g).any(|s| size(s) >= FRAMED);
     let mut best = (usize::MAX, 0u16, 0usize);
-    for s in 0..g {
+    for s in (0..g).filter(|&s| !any_framed || size(s) >= FRAMED) {
         let e = eccentricity::<M>(parent, s);
         let better = e < best.0 || (e == best.0 && size(s) > best.1);
         if better {
@@ -161,6 +164,9 @@ pub fn hub<const M: usize>(parent: &[u16], size: impl Fn(usize) -> u16) -> usize
     }
     best.2
 }
+
+/// Markers a segment needs to carry a rigid frame, and so to be the hub.
+pub const FRAMED: u16 = 3;
 
 /// The greatest number of edges from segment `from` to any other, over the tree of `parent`
 /// taken as undirected (a breadth-first walk over a fixed queue).
@@ -247,6 +253,14 @@ mod tests {
         // A tie between two centres goes to the larger segment.
         let chain = [NONE, 0, 1, 2];
         assert_eq!(hub::<8>(&chain, |s| if s == 2 { 5 } else { 1 }), 2);
+        // A one-marker centre gives way to a framed neighbour: trunk 1 — T8 0 — pelvis 2,
+        // the pelvis with two legs, the trunk with the head; trunk and pelvis tie, the
+        // larger wins.
+        let star = [NONE, 0, 0, 1, 2, 2];
+        assert_eq!(hub::<8>(&star, |s| [1, 6, 4, 3, 3, 3][s]), 1);
+        assert_eq!(hub::<8>(&star, |s| [1, 4, 6, 3, 3, 3][s]), 2);
+        // With no framed segment at all, the plain hub.
+        assert_eq!(hub::<8>(&star, |_| 2), 0);
         // Out of range or a broken tree: left as it is.
         let mut p = [NONE, 0];
         rehang(&mut p, 7);

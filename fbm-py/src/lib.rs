@@ -459,8 +459,7 @@ fn skeleton<'py>(
     let (json, joints_rec) = py
         .detach(|| -> fbm::error::Result<_> {
             let core = joints::model_from_json(&doc, &rec, &name)?;
-            let (out, mut sk) = export::skeleton(&core, &rec, method, &name)?;
-            let motion = export::play(&core, &rec, &mut sk)?;
+            let (out, motion) = export::skeleton(&core, &rec, method, &name)?;
             let joints_rec = export::joint_recording(&core, &rec, &motion, false);
             Ok((String::from_utf8(json_bytes(&out)?)?, joints_rec))
         })

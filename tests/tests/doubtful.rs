@@ -66,14 +66,13 @@ fn a_single_marker_segments_joint_is_doubtful_and_has_no_trajectory() {
         "{:?}",
         doc.warnings
     );
-    let (json, mut sk) = export::skeleton(&model, &rec, joints::MODEL_METHOD, "rig").unwrap();
+    let (json, motion) = export::skeleton(&model, &rec, joints::MODEL_METHOD, "rig").unwrap();
     let entry = json.joints.iter().find(|e| e.child == seg.id).unwrap();
     assert!(entry.doubtful.is_some());
     assert!(json
         .lengths
         .iter()
         .all(|l| l.to != seg.id && l.segment != seg.id));
-    let motion = export::play(&model, &rec, &mut sk).unwrap();
     assert!(motion
         .joints
         .iter()

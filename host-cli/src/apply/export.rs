@@ -40,7 +40,7 @@ pub struct Length {
     pub segment: u16,
     /// The child segment whose joint ends it.
     pub to: u16,
-    /// Joint to joint at the steady frame (mm).
+    /// Joint to joint (mm): the median over the frames with both joints.
     pub length: f32,
 }
 
@@ -63,11 +63,13 @@ pub struct SkeletonJson {
     pub warnings: Vec<String>,
 }
 
-/// The document of `s` fitted to `model` on `rec` (labels from `rec`).
+/// The document of `s` fitted to `model` on `rec` (labels from `rec`), its lengths from the
+/// joints' trajectories played (`motion`).
 pub fn document(
     model: &HostModel,
     rec: &Recording,
     s: &HostSkeleton,
+    motion: &Motion,
     source: &str,
 ) -> SkeletonJson {
     let names = |g: u16| -> Vec<String> {
@@ -93,26 +95,24 @@ pub fn document(
             doubtful: doubts[id].clone(),
         });
     }
-    let centre = |g: usize| {
-        let doubtful = doubts.get(g).is_some_and(Option::is_some);
-        found
-            .get(g)
-            .cloned()
-            .flatten()
-            .filter(|_| !doubtful)
-            .map(|j| j.centre)
-    };
     let mut lengths = Vec::new();
     for (id, seg) in model.segments.iter().enumerate() {
-        let (Some(p), Some(c)) = (seg.parent, centre(id)) else {
+        let Some(p) = seg
+            .parent
+            .filter(|&p| model.segments[p as usize].parent.is_some())
+        else {
             continue;
         };
-        if let Some(a) = centre(p as usize).filter(|_| model.segments[p as usize].parent.is_some())
-        {
+        let mut d: Vec<f64> = motion
+            .joints
+            .iter()
+            .filter_map(|row| Some((vector(row[id]?) - vector(row[p as usize]?)).norm()))
+            .collect();
+        if let Some(length) = median_of(&mut d) {
             lengths.push(Length {
                 segment: p,
                 to: id as u16,
-                length: (vector(a) - vector(c)).norm() as f32,
+                length: length as f32,
             });
         }
     }
@@ -129,17 +129,18 @@ pub fn document(
 }
 
 /// Joint centres of `model` on `rec` by `method`: the document `fbm skeleton -o` writes
-/// (named by `source`) and the fitted skeleton, to play the recording through.
+/// (named by `source`) and the recording played through the fitted skeleton.
 pub fn skeleton(
     model: &HostModel,
     rec: &Recording,
     method: fbm_nostd::skeleton::Method,
     source: &str,
-) -> crate::error::Result<(SkeletonJson, Box<HostSkeleton>)> {
-    let sk = joints::fit(model, rec, method)?;
-    let mut out = document(model, rec, &sk, source);
+) -> crate::error::Result<(SkeletonJson, Motion)> {
+    let mut sk = joints::fit(model, rec, method)?;
+    let motion = play(model, rec, &mut sk)?;
+    let mut out = document(model, rec, &sk, &motion, source);
     out.method = joints::method_name(method).into();
-    Ok((out, sk))
+    Ok((out, motion))
 }
 
 /// Per frame, every segment's joint position (`None` for the root, where the parent has no
@@ -151,6 +152,9 @@ pub struct Motion {
     pub poses: Vec<Vec<Option<Pose>>>,
     /// `[frame][segment]` centroid of the segment's present markers.
     pub centroids: Vec<Vec<Option<Vector3<f64>>>>,
+    /// `[segment]` the joint's position at the steady frame, or where the steady reference
+    /// pose puts it when its markers are missing there (`None` as in [`Motion::joints`]).
+    pub rest: Vec<Option<Vector3<f64>>>,
 }
 
 /// Plays the recording through the fitted skeleton once more.
@@ -160,15 +164,16 @@ pub fn play(
     s: &mut HostSkeleton,
 ) -> crate::error::Result<Motion> {
     let g = model.segments.len();
-    let mut m = Motion {
-        joints: Vec::with_capacity(rec.frames()),
-        poses: Vec::with_capacity(rec.frames()),
-        centroids: Vec::with_capacity(rec.frames()),
-    };
     // A doubtful joint is no result: it has no trajectory (the TRC and the BVH leave it out).
     let sure: Vec<bool> = (0..g as u16)
         .map(|c| joints::doubt(model, s, c).is_none())
         .collect();
+    let mut m = Motion {
+        joints: Vec::with_capacity(rec.frames()),
+        poses: Vec::with_capacity(rec.frames()),
+        centroids: Vec::with_capacity(rec.frames()),
+        rest: Vec::new(),
+    };
     for frame in rec.iter_frames() {
         s.push_frame(frame)?;
         m.joints.push(
@@ -181,7 +186,17 @@ pub fn play(
         m.centroids
             .push((0..g as u16).map(|c| centroid(model, frame, c)).collect());
     }
+    // At the steady frame where the joint is there; else where the reference pose puts it.
+    m.rest = (0..g as u16)
+        .map(|c| rest_position(s, c).filter(|_| sure[c as usize]))
+        .collect();
     Ok(m)
+}
+
+/// Joint `c`'s centre in its parent's frame: its position in the steady reference pose
+/// ([`pose_at`]) that the skeleton's frames are fitted against.
+fn rest_position(s: &HostSkeleton, c: u16) -> Option<Vector3<f64>> {
+    Some(vector(s.joint(c)?.ok()?.centre))
 }
 
 /// Mean of segment `g`'s present markers in `frame`.
@@ -252,9 +267,12 @@ pub fn to_bvh_axes(up: SignedAxis) -> Matrix3<f64> {
 }
 
 /// The BVH of the tree: segments `S<id>` rooted at the model's root, the rest pose the steady
-/// frame, offsets between joint centres (a joint without a centre sits at its child's marker
-/// nearest the parent), rotations from the segments' rigid frames (a segment without one
-/// swings with the line from its joint to its markers' centroid), axes turned so `up` is +Y.
+/// frame; each bone the mean direction of its joint seen from its parent's joint in the
+/// parent's frame, at the median joint-to-joint length (a joint without a centre follows its
+/// child's marker nearest the parent); rotations from the segments' rigid frames (a segment
+/// without one swings with the line from its joint to its markers' centroid), each turned
+/// the least that points its bones at its children's joints; axes turned so `up`
+/// is +Y.
 pub fn bvh(
     model: &HostModel,
     rec: &Recording,
@@ -268,15 +286,21 @@ pub fn bvh(
     let order = depth_first(model, root)?;
     let reference = pose_at(rec, model.steady_frame as usize);
     let rest_centroid = |s: usize| centroid(model, &reference, s as u16);
-    let steady = model.steady_frame as usize;
+    // A joint with no centre (none fitted, or doubtful) follows its child's nearest marker.
+    let proxy: Vec<Option<u16>> = (0..g)
+        .map(|s| {
+            let free = s != root && motion.rest[s].is_none();
+            free.then(|| nearest_marker(model, &reference, s)).flatten()
+        })
+        .collect();
+    let track = tracks(motion, rec, &proxy);
     let anchor: Vec<Vector3<f64>> = (0..g)
         .map(|s| {
             if s == root {
                 return rest_centroid(s).unwrap_or_else(Vector3::zeros);
             }
-            motion.joints[steady][s]
-                .map(vector)
-                .or_else(|| nearest_marker(model, &reference, s))
+            motion.rest[s]
+                .or_else(|| reference[proxy[s]? as usize].map(vector))
                 .unwrap_or_else(Vector3::zeros)
         })
         .collect();
@@ -293,33 +317,43 @@ pub fn bvh(
         frame_time: 1.0 / rec.rate.max(f32::MIN_POSITIVE) as f64,
         frames: Vec::with_capacity(rec.frames()),
     };
-    for &s in &order {
-        let parent = model.segments[s].parent.map(|p| p as usize);
-        b.parents
-            .push(parent.and_then(|p| order.iter().position(|&o| o == p)));
-        b.offsets.push(a(match parent {
-            None => anchor[s],
-            Some(p) => anchor[s] - anchor[p],
-        }));
-        let leaf = !order
-            .iter()
-            .any(|&o| model.segments[o].parent == Some(s as u16));
-        b.ends
-            .push(leaf.then(|| a(rest_centroid(s).unwrap_or(anchor[s]) - anchor[s])));
-    }
     // Each segment's line from its joint to its markers' centroid in the steady pose.
     let bones: Vec<Option<Vector3<f64>>> = (0..g)
         .map(|s| rest_centroid(s).map(|c| c - anchor[s]))
         .collect();
     let mut held = vec![Matrix3::identity(); g];
     let mut root_at = anchor[root];
-    for f in 0..rec.frames() {
-        let global = globals(model, motion, f, &order, &bones, &mut held);
+    let mut played = Vec::with_capacity(rec.frames());
+    for (f, joints) in track.iter().enumerate() {
+        let global = globals(model, motion, joints, f, &order, &bones, &mut held);
         root_at = motion.poses[f][root]
             .map(|p| p.apply(&anchor[root]))
             .or(motion.centroids[f][root])
             .unwrap_or(root_at);
-        let mut row = a(root_at).to_vec();
+        played.push((root_at, global));
+    }
+    let offsets = fitted_offsets(model, &track, &order, &played, &anchor);
+    for &s in &order {
+        let parent = model.segments[s].parent.map(|p| p as usize);
+        b.parents
+            .push(parent.and_then(|p| order.iter().position(|&o| o == p)));
+        b.offsets.push(a(offsets[s]));
+        let leaf = !order
+            .iter()
+            .any(|&o| model.segments[o].parent == Some(s as u16));
+        b.ends
+            .push(leaf.then(|| a(rest_centroid(s).unwrap_or(anchor[s]) - anchor[s])));
+    }
+    for (root_at, global) in &played {
+        let global = aimed(
+            model,
+            &order,
+            &offsets,
+            *root_at,
+            global,
+            &track[b.frames.len()],
+        );
+        let mut row = a(*root_at).to_vec();
         for &s in &order {
             let local = match model.segments[s].parent {
                 None => global[s],
@@ -330,6 +364,110 @@ pub fn bvh(
         b.frames.push(row);
     }
     Ok(b)
+}
+
+/// Lever (mm) of the rigid frame's axes against the bones in [`aimed`]: short beside a bone, so
+/// the bones point at their joints and the frame settles only the twist they leave free.
+const TWIST_LEVER: f64 = 10.0;
+
+/// Every segment's rotation in one frame, parents first: its `global` rotation (rigid frame,
+/// swing or held) turned the least that points its bones (`offsets` of its children) at
+/// where their joints are (`track`) from where the skeleton puts the segment's own joint,
+/// by a weighted Kabsch fit of the bones and the frame's axes at [`TWIST_LEVER`]. Each joint
+/// is then reached from the one above it, whatever the error above: the forward kinematics
+/// stray from a joint by its bone's change of length, not by the sum of every bone's above.
+fn aimed(
+    model: &HostModel,
+    order: &[usize],
+    offsets: &[Vector3<f64>],
+    root_at: Vector3<f64>,
+    global: &[Matrix3<f64>],
+    track: &[Option<Vector3<f64>>],
+) -> Vec<Matrix3<f64>> {
+    let g = model.segments.len();
+    let mut r = global.to_vec();
+    let mut at = vec![root_at; g];
+    for &s in order {
+        if let Some(p) = model.segments[s].parent.map(|p| p as usize) {
+            at[s] = at[p] + r[p] * offsets[s];
+        }
+        let mut h = Matrix3::zeros();
+        let mut bones = 0;
+        for c in (0..g).filter(|&c| model.segments[c].parent == Some(s as u16)) {
+            if let Some(to) = track[c] {
+                h += (to - at[s]) * offsets[c].transpose();
+                bones += 1;
+            }
+        }
+        if bones == 0 {
+            continue;
+        }
+        let lever = TWIST_LEVER * TWIST_LEVER;
+        h += global[s] * lever;
+        r[s] = nearest_rotation(&h).unwrap_or(global[s]);
+    }
+    r
+}
+
+/// The rotation `R` that maximises trace(Rᵀ h) (Kabsch: `h` = Σ wᵢ bᵢ aᵢᵀ for R aᵢ ≈ bᵢ).
+fn nearest_rotation(h: &Matrix3<f64>) -> Option<Matrix3<f64>> {
+    let svd = h.svd(true, true);
+    let (u, v_t) = (svd.u?, svd.v_t?);
+    let d = (u * v_t).determinant().signum();
+    let fix = Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, d));
+    Some(u * fix * v_t)
+}
+
+/// Every segment's offset from its parent's joint (the root's: its anchor), in the parent's
+/// steady-pose axes, parents first (`order`): the mean over the frames of the joint's
+/// trajectory seen from the parent's joint, turned back by the
+/// parent's rotation (from the parent's joint trajectory where it has one). That is the bone
+/// that comes nearest the joint trajectories in the least-squares sense (a reference pose
+/// pieced from several frames no longer sets the bone lengths, and a joint below one without
+/// a trajectory still lands near its own). The difference of the `anchor`s where a joint has no
+/// trajectory.
+fn fitted_offsets(
+    model: &HostModel,
+    track: &[Vec<Option<Vector3<f64>>>],
+    order: &[usize],
+    played: &[(Vector3<f64>, Vec<Matrix3<f64>>)],
+    anchor: &[Vector3<f64>],
+) -> Vec<Vector3<f64>> {
+    let g = model.segments.len();
+    let mut offsets = anchor.to_vec();
+    // Forward kinematics so far: `[frame][segment]`, filled parents first.
+    let mut at: Vec<Vec<Vector3<f64>>> = played
+        .iter()
+        .map(|(root_at, _)| vec![*root_at; g])
+        .collect();
+    for &s in order {
+        let Some(p) = model.segments[s].parent.map(|p| p as usize) else {
+            continue;
+        };
+        let (mut sum, mut lengths) = (Vector3::zeros(), Vec::new());
+        for (f, (_, global)) in played.iter().enumerate() {
+            if let Some(to) = track[f][s] {
+                let from = track[f][p].unwrap_or(at[f][p]);
+                sum += global[p].transpose() * (to - from);
+                lengths.push((to - from).norm());
+            }
+        }
+        offsets[s] = match median_of(&mut lengths) {
+            Some(l) if sum.norm() > 0.0 => sum.normalize() * l,
+            _ => anchor[s] - anchor[p],
+        };
+        for (f, (_, global)) in played.iter().enumerate() {
+            at[f][s] = at[f][p] + global[p] * offsets[s];
+        }
+    }
+    offsets
+}
+
+/// The median of `v` (sorted in place); `None` when empty.
+fn median_of(v: &mut [f64]) -> Option<f64> {
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    (n > 0).then(|| (v[(n - 1) / 2] + v[n / 2]) / 2.0)
 }
 
 /// Segments in depth-first order from `root`; an error for a cycle or a segment not reached.
@@ -354,13 +492,39 @@ fn depth_first(model: &HostModel, root: usize) -> crate::error::Result<Vec<usize
 }
 
 /// The child's marker nearest the parent's centroid at the steady frame.
-fn nearest_marker(model: &HostModel, pose: &[Option<[f32; 3]>], s: usize) -> Option<Vector3<f64>> {
+fn nearest_marker(model: &HostModel, pose: &[Option<[f32; 3]>], s: usize) -> Option<u16> {
     let p = model.segments[s].parent?;
     let target = centroid(model, pose, p)?;
+    let d = |i: u16| pose[i as usize].map(|x| (vector(x) - target).norm());
     model
         .members(s as u16)
-        .filter_map(|i| pose[i as usize].map(vector))
-        .min_by(|a, b| (a - target).norm().total_cmp(&(b - target).norm()))
+        .filter(|&i| d(i).is_some())
+        .min_by(|&a, &b| d(a).unwrap_or(0.0).total_cmp(&d(b).unwrap_or(0.0)))
+}
+
+/// `[frame][segment]` where the BVH puts each joint: its trajectory, or for a joint with no
+/// centre its child's marker nearest the parent (`proxy`), which the BVH's rest pose puts
+/// there too.
+fn tracks(
+    motion: &Motion,
+    rec: &Recording,
+    proxy: &[Option<u16>],
+) -> Vec<Vec<Option<Vector3<f64>>>> {
+    motion
+        .joints
+        .iter()
+        .enumerate()
+        .map(|(f, row)| {
+            row.iter()
+                .zip(proxy)
+                .map(|(j, m)| match (j, m) {
+                    (Some(j), _) => Some(vector(*j)),
+                    (None, Some(m)) => rec.frame(f)[*m as usize].map(vector),
+                    (None, None) => None,
+                })
+                .collect()
+        })
+        .collect()
 }
 
 /// Every segment's rotation from the steady pose in frame `f` (parents first): its rigid
@@ -369,6 +533,7 @@ fn nearest_marker(model: &HostModel, pose: &[Option<[f32; 3]>], s: usize) -> Opt
 fn globals(
     model: &HostModel,
     motion: &Motion,
+    track: &[Option<Vector3<f64>>],
     f: usize,
     order: &[usize],
     bones: &[Option<Vector3<f64>>],
@@ -380,7 +545,7 @@ fn globals(
         let parent = model.segments[s].parent.map(|p| global[p as usize]);
         let own = motion.poses[f][s].map(|p| p.r).or_else(|| {
             let p = parent?;
-            let joint = vector(motion.joints[f][s]?);
+            let joint = track[s]?;
             let rest = bones[s]?;
             let now = motion.centroids[f][s]? - joint;
             let from = p * rest;

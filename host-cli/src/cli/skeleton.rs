@@ -84,7 +84,7 @@ impl SkeletonArgs {
             .file_name()
             .and_then(|n| n.to_str())
             .unwrap_or("recording");
-        let (out, mut sk) = export::skeleton(&model, &rec, method, file_name)?;
+        let (out, motion) = export::skeleton(&model, &rec, method, file_name)?;
         let document = json_bytes(&out)?;
         if let Some(o) = &self.output {
             write_output(o, &document)?;
@@ -93,7 +93,6 @@ impl SkeletonArgs {
             write_output(std::path::Path::new("-"), &document)?;
         }
         if self.trc.is_some() || self.bvh.is_some() {
-            let motion = export::play(&model, &rec, &mut sk)?;
             if let Some(t) = &self.trc {
                 let joints = export::joint_recording(&model, &rec, &motion, self.with_markers);
                 let name = t

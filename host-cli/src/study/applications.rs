@@ -173,6 +173,70 @@ fn bones_table(out: &mut String, data: &Path) {
     }
 }
 
+/// Every labelled motion recording's BVH ([`crate::study::joints::bvh_on`]): its forward
+/// kinematics against the joint trajectories, its root, and its left and right lengths.
+fn bvh_table(out: &mut String, docs: &Path, data: &Path) {
+    let _ = writeln!(out, "`fbm skeleton --bvh` of the default model (SCoRE). Forward kinematics: the median over frames and joints of the distance from the BVH's joints (parsed back from its text) to the joint TRC. Lengths: joint to joint (the median over the frames, the BVH's bones), per true segment (the one holding most of the FBM segment's markers), left / right.\n");
+    let _ = writeln!(
+        out,
+        "| recording | root | forward kinematics | left / right lengths |"
+    );
+    let _ = writeln!(out, "| --- | --- | --- | --- |");
+    let (mut fks, mut pairs, mut within) = (Vec::new(), 0, 0);
+    let mut files = labelled_recordings(data);
+    files.extend(crate::study::truth::kept_label_maps(
+        &docs.join("truth"),
+        data,
+    ));
+    for (name, path, truth) in motion_trials(files) {
+        let row = crate::study::truth::read_truth(&truth)
+            .and_then(|t| crate::study::joints::bvh_on(&path, &t));
+        match row {
+            Ok(r) => {
+                let lr: Vec<String> = r
+                    .pairs
+                    .iter()
+                    .map(|(n, l, rt)| {
+                        pairs += 1;
+                        let d = (l - rt).abs() / l.max(*rt);
+                        within += usize::from(d <= 0.05);
+                        format!("{n} {l:.0} / {rt:.0} ({:.0} %)", 100.0 * d)
+                    })
+                    .collect();
+                fks.push(r.fk);
+                let kept = if r.root_kept {
+                    ""
+                } else {
+                    " (not the model's)"
+                };
+                let _ = writeln!(
+                    out,
+                    "| {name} | {}{kept} | {:.1} mm | {} |",
+                    r.root,
+                    r.fk,
+                    lr.join(", ")
+                );
+            }
+            Err(e) => {
+                let _ = writeln!(
+                    out,
+                    "| {name} | not run: {} | | |",
+                    format!("{e:#}").replace('|', "/")
+                );
+            }
+        }
+    }
+    fks.sort_by(f64::total_cmp);
+    let within5 = fks.iter().filter(|&&f| f <= 5.0).count();
+    let _ = writeln!(
+        out,
+        "\nForward kinematics within 5 mm on {within5} of {} recordings (median {:.1} mm, worst {:.1} mm); left and right lengths within 5 % on {within} of {pairs} pairs.",
+        fks.len(),
+        fks.get(fks.len() / 2).copied().unwrap_or(f64::NAN),
+        fks.last().copied().unwrap_or(f64::NAN),
+    );
+}
+
 /// The labelled recordings but the static trials, each with its file name.
 fn motion_trials(
     files: Vec<(std::path::PathBuf, std::path::PathBuf)>,
@@ -252,6 +316,8 @@ pub fn applications(docs: &Path, data: &Path) -> Result<()> {
     }
     out.push_str("\n## Joint centres against Plug-in Gait's bone points\n\n");
     bones_table(&mut out, data);
+    out.push_str("\n## The BVH on the labelled recordings\n\n");
+    bvh_table(&mut out, docs, data);
     out.push_str("\n## Smoothing on generated rigs\n\n");
     smoothing_table(&mut out)?;
     write_atomic(&docs.join("applications.md"), out.as_bytes())?;

@@ -146,3 +146,54 @@ pub fn fk_error(
     }
     Ok(median(d))
 }
+
+/// The BVH of a labelled recording's default model, against its own joint trajectories.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BvhRow {
+    /// Median over frames and joints of |forward kinematics − joint trajectory| (mm).
+    pub fk: f64,
+    /// The BVH's root is the model's root.
+    pub root_kept: bool,
+    /// The model's root, named by the true segment holding most of its markers.
+    pub root: String,
+    /// Left and right lengths (mm) of each true segment both sides of which have one:
+    /// (`thigh`, left, right), from the skeleton document's lengths (the BVH's bones).
+    pub pairs: Vec<(String, f64, f64)>,
+}
+
+/// [`BvhRow`] of the recording at `path` (default inference, the model's up, SCoRE).
+pub fn bvh_on(path: &std::path::Path, truth: &Truth) -> Result<BvhRow> {
+    let rec = crate::formats::read_recording(path)?;
+    let p = Settings::default().params(&rec)?;
+    let model = pipeline::infer(&rec, &p, Mode::Exact)?.model;
+    let up = crate::infer::document::segments_json(&model, &rec, "recording", &p, Mode::Exact)
+        .axis
+        .up
+        .parse()
+        .map_err(|e| crate::err!("the model's up axis: {e}"))?;
+    let (doc, motion) = export::skeleton(&model, &rec, joints::MODEL_METHOD, "recording")?;
+    let b = export::bvh(&model, &rec, &motion, up)?;
+    let root = model.segments.iter().position(|s| s.parent.is_none());
+    let names = truth_names(&model, &rec, truth);
+    let mut length: BTreeMap<String, f64> = BTreeMap::new();
+    for l in &doc.lengths {
+        if let Some(n) = &names[l.segment as usize] {
+            length.entry(n.clone()).or_insert(f64::from(l.length));
+        }
+    }
+    let pairs = length
+        .iter()
+        .filter_map(|(n, &left)| {
+            let side = n.strip_prefix("l_")?;
+            Some((side.to_string(), left, *length.get(&format!("r_{side}"))?))
+        })
+        .collect();
+    Ok(BvhRow {
+        fk: fk_error(&model, &rec, &motion, up)?,
+        root_kept: root.is_some_and(|r| b.names.first() == Some(&format!("S{r}"))),
+        root: root
+            .and_then(|r| names[r].clone())
+            .unwrap_or_else(|| "?".into()),
+        pairs,
+    })
+}
