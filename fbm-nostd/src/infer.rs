@@ -354,7 +354,7 @@ fn body_root<const M: usize>(model: &Model<M>, cl: &Clusters, r: &RangeMatrix) -
     (0..cl.seeds.len().min(M)).find(|&g| !prop(g)).unwrap_or(0)
 }
 
-/// Each segment's confidence and merge ratio, and a warning for each that may hold two.
+/// Each segment's confidence and merge ratio (no warning: see [`Warning::MayHoldTwo`]).
 fn assess<const M: usize>(model: &mut Model<M>, cl: &Clusters, r: &RangeMatrix, work: &mut [f32]) {
     let k = cl.seeds.len();
     for g in 0..k {
@@ -369,9 +369,6 @@ fn assess<const M: usize>(model: &mut Model<M>, cl: &Clusters, r: &RangeMatrix, 
         if let Some(seg) = model.segments.get_mut(g) {
             seg.confidence = known.then(|| (1.0 - within / closest).clamp(0.0, 1.0));
             seg.merge_ratio = ratio.is_finite().then_some(ratio);
-        }
-        if ratio >= spectral::MAY_HOLD_TWO {
-            model.warn(Warning::MayHoldTwo { segment: g as u16 });
         }
     }
 }

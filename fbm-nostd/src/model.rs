@@ -75,8 +75,9 @@ pub enum Warning {
         /// Segment id.
         segment: u16,
     },
-    /// A segment's markers fall into two groups further apart than a segment's own soft
-    /// tissue explains: it may hold two segments whose joint hardly moved.
+    /// Retired, never emitted: "a segment may hold two" from its merge ratio was right on 11
+    /// of the 53 segments it named over the labelled recordings (`docs/EVALUATION.md`), and no
+    /// threshold did better. Kept so that the variants after it keep their wire numbers.
     MayHoldTwo {
         /// Segment id.
         segment: u16,
@@ -100,8 +101,8 @@ pub struct Segment {
     /// single marker or a lone segment.
     pub confidence: Option<f32>,
     /// Top average-linkage merge of its markers ÷ the median of their nearest within-segment
-    /// R^E ([`crate::spectral::merge_ratio`]); `None` below 3 markers. At
-    /// [`crate::spectral::MAY_HOLD_TWO`] or more the segment may hold two.
+    /// R^E ([`crate::spectral::merge_ratio`]); `None` below 3 markers. A measure, not a
+    /// verdict: it does not tell a merge from a rigid segment's soft tissue.
     pub merge_ratio: Option<f32>,
 }
 

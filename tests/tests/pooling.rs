@@ -170,38 +170,32 @@ fn a_standing_trial_adds_its_pose_but_not_its_still_only_markers() {
     assert_eq!((s.ari, s.edge_share()), (1.0, 1.0));
 }
 
-/// Two trials of one subject pooled (aclouthier-auto-marker-label): where a segment may still
-/// hold two, the warning says the pooled recordings did not tell them apart and never
-/// advises pooling a trial, as it does for a recording alone.
+/// Two trials of one subject pooled (aclouthier-auto-marker-label): no warning advises pooling
+/// a trial, and none says a segment "may hold two": that warning, which told a recording alone
+/// to pool one, was right 1 time in 5 and is retired (`docs/EVALUATION.md`).
 #[test]
-fn the_merge_warning_of_pooled_recordings_does_not_advise_pooling() {
+fn no_warning_of_pooled_recordings_advises_pooling() {
     let Some(data) = shared_data() else {
         return;
     };
     let dir = data.join("aclouthier-auto-marker-label");
     let files = [dir.join("KneeltoProne01.c3d"), dir.join("PronetoRun01.c3d")];
     let settings = Settings::default();
-    let alone = fbm::prepare::Input::default()
-        .load_all(&files[..1], &settings, || fbm::progress::Quiet)
-        .unwrap();
     let pooled = fbm::prepare::Input::default()
         .load_all(&files, &settings, || fbm::progress::Quiet)
         .unwrap();
-    let warned = |rec: &fbm::recording::Recording| {
-        let got = fbm::infer::run::infer(&files, rec, &settings, fbm::progress::QUIET).unwrap();
-        got.model
-            .warnings
-            .into_iter()
-            .filter(|w| w.contains("may hold two"))
-            .collect::<Vec<_>>()
-    };
-    let (one, two) = (warned(&alone), warned(&pooled));
-    assert!(!two.is_empty(), "the pooled trials still merge a segment");
-    for w in &two {
-        assert!(w.contains("none of the 2 recordings pooled"), "{w}");
-        assert!(!w.contains("pool a trial"), "{w}");
+    let got = fbm::infer::run::infer(&files, &pooled, &settings, fbm::progress::QUIET).unwrap();
+    assert!(
+        !got.model.warnings.is_empty(),
+        "the pooled model has warnings to read"
+    );
+    for w in &got.model.warnings {
+        assert!(
+            !w.contains("pool a") && !w.contains("fbm infer this"),
+            "{w}"
+        );
+        assert!(!w.contains("may hold two"), "{w}");
     }
-    for w in &one {
-        assert!(w.contains("pool a trial that moves that joint"), "{w}");
-    }
+    // The ratio stays in the model, a measure.
+    assert!(got.model.segments.iter().any(|s| s.merge_ratio.is_some()));
 }

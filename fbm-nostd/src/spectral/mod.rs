@@ -29,9 +29,11 @@ pub const fn workspace_len(n: usize) -> usize {
 /// The smallest local scale, mm (computed points can be rigid to float precision).
 const MIN_SCALE: f32 = 1e-3;
 
-/// A segment whose [`merge_ratio`] reaches this may hold two (`../shared/SEGMENTATION.md`:
-/// 14 of 20 true merges flagged, 7 false alarms, none on generated rigs; chosen on those
-/// clusters, so expect fewer hits on new data).
+/// The [`merge_ratio`] from which a segment was said to "hold two" (`../shared/SEGMENTATION.md`:
+/// 14 of 20 true merges flagged, 7 false alarms on the clusters it was chosen on). On every
+/// labelled recording the rule was right on 11 of the 53 segments it named (precision 0.21,
+/// recall 0.61) and no threshold reached 0.2, so no warning is issued any more; the rule is
+/// kept to measure it (`docs/EVALUATION.md`).
 pub const MAY_HOLD_TWO: f32 = 2.15;
 
 /// Lloyd iterations of k-means at most.

@@ -101,7 +101,7 @@ pub struct SegmentJson {
     /// marker): 1 − its markers' typical nearest range ÷ its joining cost to that segment.
     pub confidence: Option<f32>,
     /// Its markers' top average-linkage merge ÷ their typical nearest range (`null` below 3
-    /// markers); from 2.15 on the segment may hold two.
+    /// markers): a measure, not a verdict (it does not tell a merge from soft tissue).
     pub merge_ratio: Option<f32>,
     /// Why the joint is doubtful, when it is ([`joints::doubt`]): it is then no result, and
     /// the skeleton's TRC and BVH leave it out. Absent otherwise.
@@ -285,7 +285,6 @@ fn warning_text(w: &Warning, model: &HostModel, rec: &Recording, p: &Params) -> 
     }
 }
 
-/// The sentence of a segment that may hold two: which, how clearly, and what to record.
 /// Why the model's up axis is the one it is.
 fn up_source(model: &HostModel, rec: &Recording, p: &Params) -> String {
     use fbm_nostd::params::Up;
@@ -331,29 +330,6 @@ fn segment_names(model: &HostModel, labels: &[String], g: u16) -> String {
         .map(|i| labels.get(i as usize).map_or("?", String::as_str))
         .collect();
     names.join(" ")
-}
-
-/// The warning that segment `g` may hold two segments, with its markers, how far apart its
-/// two groups are (its merge ratio) and what to record to separate them.
-fn may_hold_two(model: &HostModel, rec: &Recording, g: u16) -> String {
-    let ratio = model
-        .segments
-        .get(g as usize)
-        .and_then(|s| s.merge_ratio)
-        .unwrap_or(f32::NAN);
-    let names = segment_names(model, &rec.labels, g);
-    let what = format!(
-        "segment {g} ({names}) may hold two: its markers fall into two groups {ratio:.1} times \
-         further apart than its soft tissue explains"
-    );
-    if rec.pooled > 1 {
-        format!(
-            "{what}; none of the {} recordings pooled moves the joint between them enough to tell",
-            rec.pooled
-        )
-    } else {
-        format!("{what}; pool a trial that moves that joint (fbm infer this.c3d rom.c3d)")
-    }
 }
 
 /// One sentence naming all segments of a single marker (one line each would bury the rest), with
@@ -508,10 +484,6 @@ pub fn document_fitted(
         .map(|w| warning_text(w, model, rec, p))
         .collect();
     warnings.extend(single_marker_warning(model, labels, p.segmentation));
-    warnings.extend(model.warnings.iter().filter_map(|w| match *w {
-        Warning::MayHoldTwo { segment } => Some(may_hold_two(model, rec, segment)),
-        _ => None,
-    }));
     warnings.extend(rec.warnings.iter().cloned());
     warnings.extend(joint_warnings);
     if model.warnings_dropped > 0 {

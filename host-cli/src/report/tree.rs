@@ -3,7 +3,6 @@
 
 use crate::infer::document::ModelJson;
 use fbm_nostd::params::Domain;
-use fbm_nostd::spectral::MAY_HOLD_TWO;
 use std::fmt::Write as _;
 
 pub use crate::recording::short_label;
@@ -66,9 +65,6 @@ pub fn tree_text(m: &ModelJson) -> String {
         let mut notes = Vec::new();
         if let Some(c) = seg.confidence {
             notes.push(format!("confidence {c:.2}"));
-        }
-        if seg.merge_ratio.is_some_and(|r| r >= MAY_HOLD_TWO) {
-            notes.push("may hold two".to_string());
         }
         let notes = if notes.is_empty() {
             String::new()

@@ -198,15 +198,15 @@ fn crosses(truth: &Truth, names: &[&String], x: usize, y: usize) -> bool {
     false
 }
 
-/// How the merge warning ("may hold two", a segment's merge ratio at
+/// How the retired merge warning's rule ("may hold two": a segment's merge ratio at
 /// [`fbm_nostd::spectral::MAY_HOLD_TWO`] or more) fares against the truth.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct MergeWarnings {
-    /// Segments warned of that do hold two true segments.
+    /// Segments the rule names that do hold two true segments.
     pub right: usize,
-    /// Segments warned of.
+    /// Segments the rule names.
     pub flagged: usize,
-    /// Segments that hold two true segments (warned of or not).
+    /// Segments that hold two true segments (named or not).
     pub merged: usize,
 }
 

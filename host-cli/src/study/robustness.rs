@@ -272,11 +272,10 @@ pub fn run(d: Damage, seed: u64) -> Result<Case> {
 }
 
 /// Words of a warning and the kind of warning they mark, tried in order.
-const KINDS: [(&str, &str); 9] = [
+const KINDS: [(&str, &str); 8] = [
     ("exchange places", "label swap"),
     ("single-frame spike", "spikes read as missing"),
     ("single marker", "single-marker segment"),
-    ("may hold two", "may hold two"),
     ("excluded", "marker excluded"),
     ("steady frame", "steady frame filled"),
     ("up axis", "up axis"),

@@ -357,15 +357,19 @@ fn tree_table(out: &mut String, methods: &[Method], r: &Results) {
     );
 }
 
-/// The default method's merge warning on every labelled recording: segments warned of, how
-/// many of them hold two true segments, and how many hold two in all; precision and recall.
+/// The retired merge warning's rule on every labelled recording (default method): segments
+/// it names, how many of them hold two true segments, and how many hold two in all;
+/// precision and recall.
 fn merge_table(out: &mut String, methods: &[Method], r: &Results) {
     let Some(k) = methods.iter().position(|&m| m == Method::Fbm) else {
         return;
     };
-    let _ = writeln!(out, "\n## The merge warning (\"may hold two\", fbm)\n");
-    let _ = writeln!(out, "A segment holds two when two true segments each have two of their scored markers in it (or their only one). Precision: warned segments that hold two; recall: segments that hold two that are warned of.\n");
-    let _ = writeln!(out, "| recording | warned | right | hold two |");
+    let _ = writeln!(
+        out,
+        "\n## The merge ratio as a warning (\"may hold two\", retired)\n"
+    );
+    let _ = writeln!(out, "Until 2026-12-20 a segment whose merge ratio reached 2.15 was said to \"hold two\" in a warning. It was right about 1 time in 5, no threshold of the ratio did better, and neither did a segment's rigid-fit level or the rotation between its two halves (measured over these recordings), so `fbm` no longer says it; the model keeps the ratio (`segments[].merge_ratio`) as a measure. The table measures the rule as if it were still a warning. A segment holds two when two true segments each have two of their scored markers in it (or their only one). Precision: segments named that hold two; recall: segments that hold two that are named.\n");
+    let _ = writeln!(out, "| recording | named | right | hold two |");
     let _ = writeln!(out, "| --- | --- | --- | --- |");
     let mut all = MergeWarnings::default();
     for (name, runs) in r.real.iter().chain(&r.other) {
