@@ -147,16 +147,19 @@ pub fn rehang(parent: &mut [u16], root: usize) {
 }
 
 /// The hub of the tree of `parent`: the segment from which the tree is shallowest (least
-/// eccentricity, in edges) among those of at least [`FRAMED`] markers (any, when none is),
-/// ties to the larger `size`, then the lower id (nearer the top in TDCB order). The root
-/// carries its children's joints in its frame, so a one- or two-marker hub (a lone T8 between
-/// thorax and pelvis) gives way to its framed neighbour. Bounded: `M` segments, no allocation.
+/// eccentricity, in edges), a segment of fewer than [`FRAMED`] markers counted one edge
+/// deeper when any segment has that many; ties to the larger `size`, then the lower id
+/// (nearer the top in TDCB order). The root carries its children's joints in its frame, so a
+/// one- or two-marker hub (a lone T8 between thorax and pelvis) gives way to a framed
+/// neighbour, never to a framed segment further out (a foot). Bounded: `M` segments, no
+/// allocation.
 pub fn hub<const M: usize>(parent: &[u16], size: impl Fn(usize) -> u16) -> usize {
     let g = parent.len().min(M);
     let any_framed = (0..g).any(|s| size(s) >= FRAMED);
     let mut best = (usize::MAX, 0u16, 0usize);
-    for s in (0..g).filter(|&s| !any_framed || size(s) >= FRAMED) {
-        let e = eccentricity::<M>(parent, s);
+    for s in 0..g {
+        let unframed = any_framed && size(s) < FRAMED;
+        let e = eccentricity::<M>(parent, s) + usize::from(unframed);
         let better = e < best.0 || (e == best.0 && size(s) > best.1);
         if better {
             best = (e, size(s), s);
@@ -261,6 +264,9 @@ mod tests {
         assert_eq!(hub::<8>(&star, |s| [1, 4, 6, 3, 3, 3][s]), 2);
         // With no framed segment at all, the plain hub.
         assert_eq!(hub::<8>(&star, |_| 2), 0);
+        // Framed segments only at the ends (feet) of a chain of pairs: the plain hub.
+        let chain = [NONE, 0, 1, 2, 3];
+        assert_eq!(hub::<8>(&chain, |s| [2, 2, 2, 2, 3][s]), 2);
         // Out of range or a broken tree: left as it is.
         let mut p = [NONE, 0];
         rehang(&mut p, 7);

@@ -106,14 +106,30 @@ pub fn kabsch(
 }
 
 /// Whether points with scatter matrix `spread` (n points) spread at least [`MIN_SPREAD`]
-/// across their main line: the scatter's second eigenvalue, from its invariants.
+/// across their main line: the scatter's middle eigenvalue, from its invariants.
 fn non_collinear(spread: &Matrix3<f64>, n: usize) -> bool {
-    let Some(eig) = nalgebra::SymmetricEigen::try_new(*spread, f64::EPSILON, SVD_ITERATIONS) else {
-        return false;
-    };
-    let mut e = [eig.eigenvalues[0], eig.eigenvalues[1], eig.eigenvalues[2]];
-    e.sort_unstable_by(f64::total_cmp);
-    e[1] / n as f64 >= MIN_SPREAD * MIN_SPREAD
+    middle_eigenvalue(spread) / n as f64 >= MIN_SPREAD * MIN_SPREAD
+}
+
+/// The middle eigenvalue of the symmetric `a`, in closed form (the trigonometric solution of
+/// its characteristic cubic, Smith 1961): every rigid frame asks it, and an iterative
+/// eigendecomposition there was half of a skeleton fit's time.
+fn middle_eigenvalue(a: &Matrix3<f64>) -> f64 {
+    let off = a[(0, 1)] * a[(0, 1)] + a[(0, 2)] * a[(0, 2)] + a[(1, 2)] * a[(1, 2)];
+    let q = a.trace() / 3.0;
+    if off == 0.0 {
+        let mut d = [a[(0, 0)], a[(1, 1)], a[(2, 2)]];
+        d.sort_unstable_by(f64::total_cmp);
+        return d[1];
+    }
+    let sq = |x: f64| x * x;
+    let p2 = sq(a[(0, 0)] - q) + sq(a[(1, 1)] - q) + sq(a[(2, 2)] - q) + 2.0 * off;
+    let p = libm::sqrt(p2 / 6.0);
+    let b = (a - Matrix3::identity() * q) / p;
+    let phi = libm::acos((b.determinant() / 2.0).clamp(-1.0, 1.0)) / 3.0;
+    let largest = q + 2.0 * p * libm::cos(phi);
+    let smallest = q + 2.0 * p * libm::cos(phi + 2.0 * core::f64::consts::PI / 3.0);
+    3.0 * q - largest - smallest
 }
 
 /// The angle (degrees) of the rotation taking `a` to `b`.
@@ -134,6 +150,7 @@ pub fn direction_angle(a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    extern crate std;
 
     fn rot(ax: f64, ay: f64, az: f64) -> Matrix3<f64> {
         *nalgebra::Rotation3::from_euler_angles(ax, ay, az).matrix()
@@ -160,6 +177,27 @@ mod tests {
         assert!(rotation_angle(&got.r, &truth.r) < 1e-3);
         assert!((got.t - truth.t).norm() < 1e-3);
         assert!((got.r.determinant() - 1.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn the_middle_eigenvalue_matches_an_eigendecomposition() {
+        let cases = [
+            Matrix3::new(4.0, 1.0, 0.5, 1.0, 3.0, 0.2, 0.5, 0.2, 1.0),
+            Matrix3::new(2.0, 0.0, 0.0, 0.0, 5.0, 0.0, 0.0, 0.0, 1.0),
+            Matrix3::new(1e4, 3.0, -2.0, 3.0, 1e-3, 0.0, -2.0, 0.0, 7.0),
+            Matrix3::new(1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0),
+        ];
+        for a in cases {
+            let mut e: std::vec::Vec<f64> =
+                a.symmetric_eigen().eigenvalues.iter().copied().collect();
+            e.sort_by(f64::total_cmp);
+            let got = middle_eigenvalue(&a);
+            assert!(
+                (got - e[1]).abs() <= 1e-9 * e[2].abs().max(1.0),
+                "{got} {}",
+                e[1]
+            );
+        }
     }
 
     #[test]

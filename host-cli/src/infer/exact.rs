@@ -1,18 +1,17 @@
 //! Exact ranges (the reference mode): true type-7 percentiles of every pair's samples.
 //!
 //! Only the tails matter (levels are within 10 % of either end), so each pair's values are
-//! never stored: one pass keeps the smallest and the largest few in two bounded heaps, sized
-//! from the frame count so that they always hold both order statistics type 7 interpolates.
-//! The frames go in blocks; within a block the samples are regrouped marker by marker and
-//! the pairs are spread over all cores.
+//! never stored: one pass keeps the smallest and the largest few, enough of
+//! each for both order statistics type 7 interpolates at any count up to the frame count.
+//! The frames go in blocks; within a block the samples are regrouped marker by marker into
+//! plain arrays, the pairs are spread over all cores, and each pair's measures are computed
+//! for the whole block at once (vectorised) before the few that may enter a tail are kept.
 
 use crate::progress::Progress;
 use fbm_nostd::params::{Levels, Params};
 use fbm_nostd::ranges::{self, percentile_type7, MarkerSample, PairRanges};
 use fbm_nostd::{pair_at, pairs};
 use rayon::prelude::*;
-use std::cmp::Reverse;
-use std::collections::BinaryHeap;
 
 /// An unsigned key with the order of `f32::total_cmp`, so that the heaps compare integers.
 fn order_key(x: f32) -> u32 {
@@ -38,14 +37,86 @@ fn lower_index(n: usize, p: f32) -> usize {
     ((n.saturating_sub(1)) as f32 * p) as usize
 }
 
+/// How far a [`Smallest`] buffer grows, in `keep`s, before it is cut back.
+const GROWTH: usize = 4;
+
+/// The `keep` smallest keys of a stream: a buffer of candidates at or below the `keep`-th
+/// smallest seen so far, cut back to `keep` by a selection whenever it reaches [`GROWTH`]
+/// times that. Most keys of a
+/// long stream are above that bound and cost one comparison; one that enters costs an append
+/// (a heap would sift for each, and the values of a moving pair enter in runs).
+struct Smallest {
+    keep: usize,
+    buf: Vec<u32>,
+    bound: u32,
+}
+
+impl Smallest {
+    fn new(keep: usize) -> Self {
+        Self {
+            keep,
+            buf: Vec::with_capacity(GROWTH * keep.max(1)),
+            bound: u32::MAX,
+        }
+    }
+
+    #[inline(always)]
+    fn push(&mut self, k: u32) {
+        if k <= self.bound {
+            self.buf.push(k);
+            if self.buf.len() >= GROWTH * self.keep.max(1) {
+                self.cut();
+            }
+        }
+    }
+
+    /// Keeps the `keep` smallest; the bound becomes the largest of them.
+    #[inline(never)]
+    fn cut(&mut self) {
+        if self.buf.len() >= self.keep && self.keep > 0 {
+            // The selection leaves the keep-th smallest at keep − 1, the smaller before it.
+            let (_, &mut kth, _) = self.buf.select_nth_unstable(self.keep - 1);
+            self.buf.truncate(self.keep);
+            self.bound = kth;
+        }
+    }
+
+    /// The bound as a value: a key below it may enter (+inf, or NaN, while the buffer fills,
+    /// so that every value is checked one by one: `<=` is then true or the run is taken as
+    /// entering by `>=` of the other side).
+    fn bound_value(&self) -> f32 {
+        if self.bound == u32::MAX {
+            f32::INFINITY
+        } else {
+            from_key(self.bound)
+        }
+    }
+
+    /// [`Self::bound_value`] of a buffer of complemented keys: the value above which one may
+    /// enter.
+    fn bound_value_complement(&self) -> f32 {
+        if self.bound == u32::MAX {
+            f32::NEG_INFINITY
+        } else {
+            from_key(!self.bound)
+        }
+    }
+
+    /// The kept keys, ascending.
+    fn sorted(mut self) -> Vec<u32> {
+        self.cut();
+        self.buf.sort_unstable();
+        self.buf
+    }
+}
+
 /// The smallest and largest values of a stream, enough of each for the percentiles at
 /// `levels` of any count up to `most`.
 struct Tails {
     levels: Levels,
-    low: BinaryHeap<u32>,
-    high: BinaryHeap<Reverse<u32>>,
-    keep_low: usize,
-    keep_high: usize,
+    low: Smallest,
+    /// The largest, as the smallest of the keys' complements.
+    high: Smallest,
     count: usize,
 }
 
@@ -57,29 +128,39 @@ impl Tails {
         let keep_high = (most - lower_index(most, levels.hi) + 2).min(most.max(1));
         Self {
             levels,
-            low: BinaryHeap::with_capacity(keep_low + 1),
-            high: BinaryHeap::with_capacity(keep_high + 1),
-            keep_low,
-            keep_high,
+            low: Smallest::new(keep_low),
+            high: Smallest::new(keep_high),
             count: 0,
         }
     }
 
+    /// Adds one value.
+    #[inline(always)]
     fn push(&mut self, x: f32) {
         let k = order_key(x);
         self.count += 1;
-        if self.low.len() < self.keep_low {
-            self.low.push(k);
-        } else if let Some(mut top) = self.low.peek_mut() {
-            if k < *top {
-                *top = k;
+        self.low.push(k);
+        self.high.push(!k);
+    }
+
+    /// Adds `values`, NaN for none. A run of them that lies strictly between the two tails'
+    /// bounds only counts (checked branch-free, so that it vectorises); one that may enter a
+    /// tail goes value by value.
+    fn push_all(&mut self, values: &[f32]) {
+        for run in values.chunks(RUN) {
+            let (lo, hi) = (self.low.bound_value(), self.high.bound_value_complement());
+            // NaN compares false both ways: a missing frame neither enters nor counts.
+            let (mut inside, mut enters) = (0u32, 0u32);
+            for &v in run {
+                inside += u32::from((v > lo) & (v < hi));
+                enters |= u32::from((v <= lo) | (v >= hi));
             }
-        }
-        if self.high.len() < self.keep_high {
-            self.high.push(Reverse(k));
-        } else if let Some(mut top) = self.high.peek_mut() {
-            if k > top.0 {
-                *top = Reverse(k);
+            if enters != 0 {
+                for &v in run.iter().filter(|v| !v.is_nan()) {
+                    self.push(v);
+                }
+            } else {
+                self.count += inside as usize;
             }
         }
     }
@@ -90,14 +171,14 @@ impl Tails {
         if n == 0 {
             return None;
         }
-        let low: Vec<f32> = self
-            .low
-            .into_sorted_vec()
+        let low: Vec<f32> = self.low.sorted().into_iter().map(from_key).collect();
+        let high: Vec<f32> = self
+            .high
+            .sorted()
             .into_iter()
-            .map(from_key)
+            .rev()
+            .map(|k| from_key(!k))
             .collect();
-        let mut high: Vec<f32> = self.high.into_iter().map(|r| from_key(r.0)).collect();
-        high.sort_unstable_by(f32::total_cmp);
         let skipped = self.count - high.len();
         let lo = percentile_type7(n, self.levels.lo, |r| low[r as usize]);
         let hi = percentile_type7(n, self.levels.hi, |r| high[r as usize - skipped]);
@@ -109,6 +190,15 @@ impl Tails {
 /// every pair reads its two, instead of each pair streaming two whole columns from memory.
 const BLOCK: usize = 1024;
 
+/// Values checked together against a pair's tail bounds before any is pushed one by one.
+const RUN: usize = 64;
+
+/// One block's values of one pair, per measure (a thread's scratch).
+struct BlockValues {
+    e: [f32; BLOCK],
+    c: [f32; BLOCK],
+}
+
 /// Both measures' tails of one pair.
 struct PairTails {
     e: Tails,
@@ -116,16 +206,33 @@ struct PairTails {
 }
 
 impl PairTails {
-    /// Adds one block: the two markers' columns over the same frames.
-    fn push_block(&mut self, a: &[MarkerSample], b: &[MarkerSample]) {
-        for (sa, sb) in a.iter().zip(b) {
-            if let Some(v) = ranges::distance(sa, sb) {
-                self.e.push(v);
-            }
-            if let Some(v) = ranges::cosine(sa, sb) {
-                self.c.push(v);
-            }
+    /// Adds one block: markers `a` and `b` of the block's `cols`. Both measures are first
+    /// computed for every frame of the block from plain arrays, branch-free so that they
+    /// vectorise (the same operations in the same order as the core's `distance` and
+    /// `cosine`, so the same values), a frame without one marked NaN; then the values go to
+    /// the tails.
+    fn push_block(&mut self, cols: &Columns, a: usize, b: usize, work: &mut BlockValues) {
+        let n = cols.len.min(BLOCK);
+        let (ca, cb) = (cols.marker(a), cols.marker(b));
+        for f in 0..n {
+            let (dx, dy, dz) = (ca.x[f] - cb.x[f], ca.y[f] - cb.y[f], ca.z[f] - cb.z[f]);
+            let d = (dx * dx + dy * dy + dz * dz).sqrt();
+            work.e[f] = if ca.present[f] & cb.present[f] != 0 {
+                d
+            } else {
+                f32::NAN
+            };
+            let dot = ca.gx[f] * cb.gx[f] + ca.gy[f] * cb.gy[f] + ca.gz[f] * cb.gz[f];
+            let cos = (dot / (ca.len[f] * cb.len[f])).clamp(-1.0, 1.0);
+            let w = 0.5 * (ca.len[f] + cb.len[f]) * (1.0 - cos);
+            work.c[f] = if ca.moving[f] & cb.moving[f] != 0 {
+                w
+            } else {
+                f32::NAN
+            };
         }
+        self.e.push_all(&work.e[..n]);
+        self.c.push_all(&work.c[..n]);
     }
 
     fn ranges(self, p: &Params) -> PairRanges {
@@ -137,11 +244,85 @@ impl PairTails {
     }
 }
 
-/// One block's samples (frame-major, `m` per frame) regrouped marker by marker.
-fn columns(block: &[MarkerSample], m: usize, out: &mut Vec<MarkerSample>) {
-    out.clear();
-    for a in 0..m {
-        out.extend(block.chunks_exact(m).map(|fr| fr[a]));
+/// One block's samples regrouped marker by marker into plain arrays (structure of arrays),
+/// `len` frames per marker.
+#[derive(Default)]
+struct Columns {
+    len: usize,
+    x: Vec<f32>,
+    y: Vec<f32>,
+    z: Vec<f32>,
+    gx: Vec<f32>,
+    gy: Vec<f32>,
+    gz: Vec<f32>,
+    glen: Vec<f32>,
+    present: Vec<u8>,
+    moving: Vec<u8>,
+}
+
+/// One marker's arrays of a [`Columns`].
+struct Column<'a> {
+    x: &'a [f32],
+    y: &'a [f32],
+    z: &'a [f32],
+    gx: &'a [f32],
+    gy: &'a [f32],
+    gz: &'a [f32],
+    len: &'a [f32],
+    present: &'a [u8],
+    moving: &'a [u8],
+}
+
+impl Columns {
+    /// Regroups `block` (frame-major, `m` samples a frame).
+    fn fill(&mut self, block: &[MarkerSample], m: usize) {
+        self.len = block.len() / m.max(1);
+        let arrays = [
+            &mut self.x,
+            &mut self.y,
+            &mut self.z,
+            &mut self.gx,
+            &mut self.gy,
+            &mut self.gz,
+            &mut self.glen,
+        ];
+        let field = |s: &MarkerSample, k: usize| match k {
+            0..=2 => s.pos[k],
+            3..=5 => s.grad[k - 3],
+            _ => s.len,
+        };
+        for (k, v) in arrays.into_iter().enumerate() {
+            v.clear();
+            for a in 0..m {
+                v.extend(block.chunks_exact(m).map(|fr| field(&fr[a], k)));
+            }
+        }
+        for (v, moving) in [(&mut self.present, false), (&mut self.moving, true)] {
+            v.clear();
+            for a in 0..m {
+                v.extend(
+                    block
+                        .chunks_exact(m)
+                        .map(|fr| u8::from(if moving { fr[a].moving } else { fr[a].present })),
+                );
+            }
+        }
+    }
+
+    /// Marker `a`'s arrays.
+    fn marker(&self, a: usize) -> Column<'_> {
+        let r = a * self.len..(a + 1) * self.len;
+        Column {
+            x: &self.x[r.clone()],
+            y: &self.y[r.clone()],
+            z: &self.z[r.clone()],
+            gx: &self.gx[r.clone()],
+            gy: &self.gy[r.clone()],
+            gz: &self.gz[r.clone()],
+            len: &self.glen[r.clone()],
+            present: &self.present[r.clone()],
+            moving: &self.moving[r],
+        }
     }
 }
 
@@ -173,7 +354,7 @@ pub struct ExactPass {
     tails: Vec<PairTails>,
     m: usize,
     chunk: usize,
-    cols: Vec<MarkerSample>,
+    cols: Columns,
 }
 
 impl ExactPass {
@@ -191,24 +372,26 @@ impl ExactPass {
                 .collect(),
             m,
             chunk: pairs(m).div_ceil(rayon::current_num_threads() * 4).max(1),
-            cols: Vec::with_capacity(BLOCK * m),
+            cols: Columns::default(),
         }
     }
 
     /// Adds one block of frames (frame-major, `m` samples a frame).
     pub fn push_block(&mut self, block: &[MarkerSample]) {
         let m = self.m;
-        columns(block, m, &mut self.cols);
-        let len = block.len() / m.max(1);
+        self.cols.fill(block, m);
         let (cols, chunk) = (&self.cols, self.chunk);
-        let col = |a: usize| &cols[a * len..(a + 1) * len];
         self.tails
             .par_chunks_mut(chunk)
             .enumerate()
             .for_each(|(ci, part)| {
+                let mut work = Box::new(BlockValues {
+                    e: [0.0; BLOCK],
+                    c: [0.0; BLOCK],
+                });
                 for (j, t) in part.iter_mut().enumerate() {
                     let (a, b) = pair_at(m, ci * chunk + j);
-                    t.push_block(col(a), col(b));
+                    t.push_block(cols, a, b, &mut work);
                 }
             });
     }
@@ -269,7 +452,20 @@ mod tests {
         ] {
             let mut t = Tails::new(lv, most);
             data.iter().for_each(|&x| t.push(x));
+            // The same values in runs, with missing frames (NaN) among them: the same tails.
+            let mut runs = Tails::new(lv, most);
+            let gappy: Vec<f32> = data
+                .iter()
+                .enumerate()
+                .flat_map(|(i, &x)| std::iter::once(x).chain((i % 5 == 0).then_some(f32::NAN)))
+                .collect();
+            runs.push_all(&gappy);
             let (lo, hi) = t.percentiles().unwrap();
+            let ran = runs.percentiles().unwrap();
+            assert_eq!(
+                (lo.to_bits(), hi.to_bits()),
+                (ran.0.to_bits(), ran.1.to_bits())
+            );
             for (got, p) in [(lo, lv.lo), (hi, lv.hi)] {
                 let want = sorted_percentile(data, p);
                 assert!(
