@@ -313,13 +313,69 @@ impl<const M: usize> Skeleton<M> {
     /// Feeds one frame of the current pass (one entry per marker, `None` when missing); the
     /// segments' poses in it are then available from [`Skeleton::pose`].
     pub fn push_frame(&mut self, frame: &[Option<[f32; 3]>]) -> Result<(), Error> {
+        self.check_width(frame)?;
+        self.feed(frame, |s, g| s.own_pose(g, frame))
+    }
+
+    /// The poses in `frame` of the segments framed by their own markers (a rigid set of 3 or
+    /// more), into `out` (one per segment; `None` for the others): what every pass of
+    /// [`Skeleton::push_frame`] computes first. They do not change between passes, so a
+    /// caller holding the frames can find them once, on several threads (`&self`), and feed
+    /// them to [`Skeleton::push_frame_posed`].
+    pub fn own_poses(
+        &self,
+        frame: &[Option<[f32; 3]>],
+        out: &mut [Option<Pose>],
+    ) -> Result<(), Error> {
+        self.check_width(frame)?;
+        for (g, o) in out.iter_mut().enumerate().take(self.sides.len()) {
+            *o = self.own_pose(g, frame);
+        }
+        Ok(())
+    }
+
+    /// [`Skeleton::push_frame`] with the poses [`Skeleton::own_poses`] gave for this frame
+    /// (`own`, one per segment); the segments framed by their joint are posed here.
+    pub fn push_frame_posed(
+        &mut self,
+        frame: &[Option<[f32; 3]>],
+        own: &[Option<Pose>],
+    ) -> Result<(), Error> {
+        self.check_width(frame)?;
+        if own.len() < self.sides.len() {
+            return Err(Error::FrameWidth {
+                expected: count(self.sides.len()),
+                got: count(own.len()),
+            });
+        }
+        self.feed(frame, |_, g| own[g])
+    }
+
+    fn check_width(&self, frame: &[Option<[f32; 3]>]) -> Result<(), Error> {
         if frame.len() != self.markers {
             return Err(Error::FrameWidth {
                 expected: count(self.markers),
                 got: count(frame.len()),
             });
         }
-        let reference = &self.reference[..self.markers];
+        Ok(())
+    }
+
+    /// Segment `g`'s pose from its own markers in `frame` (`None` unless it is framed so).
+    fn own_pose(&self, g: usize, frame: &[Option<[f32; 3]>]) -> Option<Pose> {
+        let side = self.sides.get(g)?;
+        let own = side.rigid && !side.by_joint;
+        own.then(|| kabsch(&side.set, &self.reference[..self.markers], frame))
+            .flatten()
+    }
+
+    /// One frame of the current pass, the segments framed by their own markers posed by
+    /// `own_pose`.
+    fn feed(
+        &mut self,
+        frame: &[Option<[f32; 3]>],
+        own_pose: impl Fn(&Self, usize) -> Option<Pose>,
+    ) -> Result<(), Error> {
         for k in 0..self.sides.len() {
             let g = self.order[k] as usize;
             let side = &self.sides[g];
@@ -328,10 +384,11 @@ impl<const M: usize> Skeleton<M> {
             } else if side.by_joint {
                 self.pose_by_joint(g, frame)
             } else {
-                kabsch(&side.set, reference, frame)
+                own_pose(self, g)
             };
             self.poses[g] = pose;
             if let (0, Some(p)) = (self.pass, pose.as_ref()) {
+                let reference = &self.reference[..self.markers];
                 if let Some(sq) = mean_gap_sq(p, &self.sides[g].set, reference, frame) {
                     self.fit[g].0 += sq as f32;
                     self.fit[g].1 += 1;
@@ -344,8 +401,6 @@ impl<const M: usize> Skeleton<M> {
         Ok(())
     }
 
-    /// Segment `g`'s pose from its markers and its joint centre with its parent, carried by
-    /// the parent's pose in this frame (found before: parents come first).
     fn pose_by_joint(&self, g: usize, frame: &[Option<[f32; 3]>]) -> Option<Pose> {
         let e = self.edges.get(g).copied().flatten()?;
         let parent = self.poses[e.parent as usize]?;

@@ -5,8 +5,10 @@
 use crate::error::Result;
 use crate::infer::pipeline::{HostModel, HOST_CAPACITY};
 use crate::recording::Recording;
+use fbm_nostd::skeleton::rigid::Pose;
 use fbm_nostd::skeleton::{Joint, Method, Skeleton, Unavailable, LITTLE_MOTION};
 pub use fbm_nostd::skeleton::{DOUBTFUL_RATIO, DOUBTFUL_RESIDUAL};
+use rayon::prelude::*;
 
 /// The host's skeleton type.
 pub type HostSkeleton = Skeleton<HOST_CAPACITY>;
@@ -51,11 +53,29 @@ pub fn pose_at(rec: &Recording, frame: usize) -> Vec<Option<[f32; 3]>> {
 
 /// The skeleton of `model` on `rec` after every pass (`rec` must be the recording the model
 /// was inferred from, with the same markers).
+///
+/// The poses of the segments framed by their own markers are the same in every pass: they are
+/// found once, the frames spread over all cores, and each pass takes them from there.
 pub fn fit(model: &HostModel, rec: &Recording, method: Method) -> Result<Box<HostSkeleton>> {
     let reference = pose_at(rec, model.steady_frame as usize);
-    fit_with(model, &reference, method, |f| {
-        rec.iter_frames().try_for_each(f)
-    })
+    let mut s = Box::new(Skeleton::new(model, &reference, method)?);
+    let segments = model.segments.len();
+    let own: Vec<Vec<Option<Pose>>> = (0..rec.frames())
+        .into_par_iter()
+        .map(|f| {
+            let mut out = vec![None; segments];
+            s.own_poses(rec.frame(f), &mut out).map(|()| out)
+        })
+        .collect::<std::result::Result<_, _>>()?;
+    loop {
+        for (frame, poses) in rec.iter_frames().zip(&own) {
+            s.push_frame_posed(frame, poses)?;
+        }
+        if !s.end_pass() {
+            break;
+        }
+    }
+    Ok(s)
 }
 
 /// [`fit`] on frames that `walk` hands over once per pass (a file read again each time),
