@@ -96,13 +96,19 @@ pub fn kabsch(
     if !non_collinear(&spread, n) {
         return None;
     }
-    let svd = SVD::try_new(h, true, true, f64::EPSILON, SVD_ITERATIONS)?;
+    let r = best_rotation(&h)?;
+    Some(Pose { r, t: cb - r * ca })
+}
+
+/// The rotation `R` (no reflection) that best carries vectors `aᵢ` to `bᵢ` given their
+/// weighted correlation `h` = Σ wᵢ aᵢ bᵢᵀ: maximises trace(R h), by SVD (Kabsch).
+pub fn best_rotation(h: &Matrix3<f64>) -> Option<Matrix3<f64>> {
+    let svd = SVD::try_new(*h, true, true, f64::EPSILON, SVD_ITERATIONS)?;
     let (u, v_t) = (svd.u?, svd.v_t?);
     let v = v_t.transpose();
     let d = (v * u.transpose()).determinant().signum();
     let fix = Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, d));
-    let r = v * fix * u.transpose();
-    Some(Pose { r, t: cb - r * ca })
+    Some(v * fix * u.transpose())
 }
 
 /// Whether points with scatter matrix `spread` (n points) spread at least [`MIN_SPREAD`]

@@ -7,7 +7,7 @@ use crate::formats::bvh::{self, Bvh};
 use crate::infer::pipeline::HostModel;
 use crate::recording::Recording;
 use fbm_nostd::params::SignedAxis;
-use fbm_nostd::skeleton::rigid::{vector, Pose};
+use fbm_nostd::skeleton::rigid::{best_rotation, vector, Pose};
 use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
 use serde::{Deserialize, Serialize};
 
@@ -152,8 +152,8 @@ pub struct Motion {
     pub poses: Vec<Vec<Option<Pose>>>,
     /// `[frame][segment]` centroid of the segment's present markers.
     pub centroids: Vec<Vec<Option<Vector3<f64>>>>,
-    /// `[segment]` the joint's position at the steady frame, or where the steady reference
-    /// pose puts it when its markers are missing there (`None` as in [`Motion::joints`]).
+    /// `[segment]` the joint's centre in its parent's frame: where the steady reference pose
+    /// ([`pose_at`]) puts it (`None` as in [`Motion::joints`]).
     pub rest: Vec<Option<Vector3<f64>>>,
 }
 
@@ -186,7 +186,6 @@ pub fn play(
         m.centroids
             .push((0..g as u16).map(|c| centroid(model, frame, c)).collect());
     }
-    // At the steady frame where the joint is there; else where the reference pose puts it.
     m.rest = (0..g as u16)
         .map(|c| rest_position(s, c).filter(|_| sure[c as usize]))
         .collect();
@@ -321,17 +320,7 @@ pub fn bvh(
     let bones: Vec<Option<Vector3<f64>>> = (0..g)
         .map(|s| rest_centroid(s).map(|c| c - anchor[s]))
         .collect();
-    let mut held = vec![Matrix3::identity(); g];
-    let mut root_at = anchor[root];
-    let mut played = Vec::with_capacity(rec.frames());
-    for (f, joints) in track.iter().enumerate() {
-        let global = globals(model, motion, joints, f, &order, &bones, &mut held);
-        root_at = motion.poses[f][root]
-            .map(|p| p.apply(&anchor[root]))
-            .or(motion.centroids[f][root])
-            .unwrap_or(root_at);
-        played.push((root_at, global));
-    }
+    let played = rotations(model, motion, &track, &order, &bones, &anchor);
     let offsets = fitted_offsets(model, &track, &order, &played, &anchor);
     for &s in &order {
         let parent = model.segments[s].parent.map(|p| p as usize);
@@ -366,6 +355,31 @@ pub fn bvh(
     Ok(b)
 }
 
+/// Per frame, where the root is (its anchor carried by its pose, else its centroid, else
+/// where it was) and every segment's rotation from the steady pose ([`globals`]).
+fn rotations(
+    model: &HostModel,
+    motion: &Motion,
+    track: &[Vec<Option<Vector3<f64>>>],
+    order: &[usize],
+    bones: &[Option<Vector3<f64>>],
+    anchor: &[Vector3<f64>],
+) -> Vec<(Vector3<f64>, Vec<Matrix3<f64>>)> {
+    let root = order[0];
+    let mut held = vec![Matrix3::identity(); model.segments.len()];
+    let mut root_at = anchor[root];
+    let mut played = Vec::with_capacity(track.len());
+    for (f, joints) in track.iter().enumerate() {
+        let global = globals(model, motion, joints, f, order, bones, &mut held);
+        root_at = motion.poses[f][root]
+            .map(|p| p.apply(&anchor[root]))
+            .or(motion.centroids[f][root])
+            .unwrap_or(root_at);
+        played.push((root_at, global));
+    }
+    played
+}
+
 /// Lever (mm) of the rigid frame's axes against the bones in [`aimed`]: short beside a bone, so
 /// the bones point at their joints and the frame settles only the twist they leave free.
 const TWIST_LEVER: f64 = 10.0;
@@ -391,41 +405,30 @@ fn aimed(
         if let Some(p) = model.segments[s].parent.map(|p| p as usize) {
             at[s] = at[p] + r[p] * offsets[s];
         }
+        // Σ bone · (where its joint is)ᵀ, and the frame's own axes carried by its rotation.
         let mut h = Matrix3::zeros();
         let mut bones = 0;
         for c in (0..g).filter(|&c| model.segments[c].parent == Some(s as u16)) {
             if let Some(to) = track[c] {
-                h += (to - at[s]) * offsets[c].transpose();
+                h += offsets[c] * (to - at[s]).transpose();
                 bones += 1;
             }
         }
         if bones == 0 {
             continue;
         }
-        let lever = TWIST_LEVER * TWIST_LEVER;
-        h += global[s] * lever;
-        r[s] = nearest_rotation(&h).unwrap_or(global[s]);
+        h += global[s].transpose() * (TWIST_LEVER * TWIST_LEVER);
+        r[s] = best_rotation(&h).unwrap_or(global[s]);
     }
     r
 }
 
-/// The rotation `R` that maximises trace(Rᵀ h) (Kabsch: `h` = Σ wᵢ bᵢ aᵢᵀ for R aᵢ ≈ bᵢ).
-fn nearest_rotation(h: &Matrix3<f64>) -> Option<Matrix3<f64>> {
-    let svd = h.svd(true, true);
-    let (u, v_t) = (svd.u?, svd.v_t?);
-    let d = (u * v_t).determinant().signum();
-    let fix = Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, d));
-    Some(u * fix * v_t)
-}
-
 /// Every segment's offset from its parent's joint (the root's: its anchor), in the parent's
-/// steady-pose axes, parents first (`order`): the mean over the frames of the joint's
-/// trajectory seen from the parent's joint, turned back by the
-/// parent's rotation (from the parent's joint trajectory where it has one). That is the bone
-/// that comes nearest the joint trajectories in the least-squares sense (a reference pose
-/// pieced from several frames no longer sets the bone lengths, and a joint below one without
-/// a trajectory still lands near its own). The difference of the `anchor`s where a joint has no
-/// trajectory.
+/// steady-pose axes, parents first (`order`): pointing the mean way from the parent's joint
+/// to its own over the frames (each seen in the parent's frame), as long as the median
+/// distance between the two. A reference pose pieced from several frames so no longer sets
+/// the bones, and a joint below one without a trajectory is measured from where the skeleton
+/// puts that one. The difference of the `anchor`s where a joint has no trajectory.
 fn fitted_offsets(
     model: &HostModel,
     track: &[Vec<Option<Vector3<f64>>>],
