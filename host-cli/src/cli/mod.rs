@@ -7,6 +7,7 @@ mod bench;
 mod budget;
 mod demo;
 mod eval;
+mod fill;
 mod infer;
 mod info;
 mod output;
@@ -70,6 +71,13 @@ enum Command {
     ///
     /// Example: fbm smooth walk.c3d -o walk.smooth.c3d --report walk.smooth.json
     Smooth(smooth::SmoothArgs),
+    /// Fill every gap of a recording where it can be: each marker carried by its most rigid
+    /// partners and the model's joint centres where it rode them rigidly, Gløersen &
+    /// Federolf's PCA (R2) elsewhere; present samples are written as read, and the gaps left
+    /// missing are listed with why.
+    ///
+    /// Example: fbm fill walk.c3d -o walk.filled.c3d --report walk.fill.json
+    Fill(fill::FillArgs),
     /// Play a recording and its model in 3-D in a browser: one self-contained HTML file
     /// (orbit, zoom, play, scrub; markers coloured by segment, hulls, the tree, labels on
     /// hover).
@@ -128,6 +136,11 @@ enum Command {
     ///
     /// Example: fbm applications --docs docs --data ../shared/data
     Applications(sweep::ApplicationsArgs),
+    /// The gap fillers (FBM's rigid partners, Gløersen & Federolf's R2, linear) side by side on
+    /// gaps cut out of every labelled recording: docs/fill.md.
+    ///
+    /// Example: fbm fill-bench --docs docs --data ../shared/data
+    FillBench(sweep::FillBenchArgs),
     /// Inference on a generated human with one kind of damage at a time (gaps, noise,
     /// phantoms, a label swap, props, spikes, short recordings, little motion):
     /// docs/robustness.md.
@@ -166,6 +179,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Stream(a) => a.run(quiet),
         Command::Skeleton(a) => a.run(quiet),
         Command::Smooth(a) => a.run(quiet),
+        Command::Fill(a) => a.run(quiet),
         Command::Check(a) => a.run(quiet),
         Command::View(a) => a.run(quiet),
         Command::Plot(a) => a.run(quiet),
@@ -178,6 +192,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Sweep(a) => a.run(),
         Command::EvalSuite(a) => a.run(),
         Command::Applications(a) => a.run(),
+        Command::FillBench(a) => a.run(),
         Command::Robustness(a) => a.run(),
         Command::Demo { out } => demo::run(&out),
         Command::Completions { shell } => {

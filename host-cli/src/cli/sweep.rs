@@ -45,6 +45,26 @@ pub(crate) struct ApplicationsArgs {
     data: PathBuf,
 }
 
+/// The arguments of `fill-bench`.
+#[derive(Args, Debug)]
+pub(crate) struct FillBenchArgs {
+    /// Folder of the documents.
+    #[arg(long, default_value = "docs")]
+    docs: PathBuf,
+    /// Folder of real recordings with `<file>.truth.json` label maps.
+    #[arg(long, default_value = "../shared/data")]
+    data: PathBuf,
+}
+
+impl FillBenchArgs {
+    /// `fbm fill-bench`.
+    pub(crate) fn run(&self) -> Result<()> {
+        fbm::study::fill::fill_bench(&self.docs, &self.data)?;
+        eprintln!("wrote {}", self.docs.join("fill.md").display());
+        Ok(())
+    }
+}
+
 /// The arguments of `robustness`.
 #[derive(Args, Debug)]
 pub(crate) struct RobustnessArgs {

@@ -238,7 +238,7 @@ fn bvh_table(out: &mut String, docs: &Path, data: &Path) {
 }
 
 /// The labelled recordings but the static trials, each with its file name.
-fn motion_trials(
+pub(crate) fn motion_trials(
     files: Vec<(std::path::PathBuf, std::path::PathBuf)>,
 ) -> Vec<(String, std::path::PathBuf, std::path::PathBuf)> {
     files

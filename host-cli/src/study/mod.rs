@@ -6,6 +6,7 @@ pub mod applications;
 pub mod batch;
 pub mod bones;
 pub mod eval;
+pub mod fill;
 pub mod joints;
 pub mod robustness;
 pub mod suite;

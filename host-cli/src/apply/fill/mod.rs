@@ -1,0 +1,185 @@
+//! Gap filling (issue 22, first part): where a marker is missing, a prediction from the rest of
+//! the recording. Three methods, each a module, each filling a copy of the recording and
+//! leaving every present sample as it was:
+//!
+//! - [`rigid`], FBM's: the marker carried by its most rigid partners (the pair ranges),
+//!   fitted on the frames on both sides of the gap and blended across it;
+//! - [`r2`], the published baseline: Gløersen & Federolf 2016's PCA of marker
+//!   intercorrelations, strategy R2, written here from their description and code;
+//! - [`interp`]: linear interpolation across the gap (not at the recording's ends);
+//!
+//! and [`Method::Auto`], FBM's default: the rigid prediction where the marker rode its
+//! partners rigidly next to the gap, R2 elsewhere.
+//!
+//! `fbm fill-bench` (`crate::study::fill`) measures them side by side on gaps cut out of the
+//! shared recordings.
+
+pub mod interp;
+pub mod r2;
+pub mod rigid;
+
+use crate::recording::Recording;
+
+/// One gap: marker `marker` missing in frames `start..end` (at least one frame).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Gap {
+    /// Marker column.
+    pub marker: usize,
+    /// First missing frame.
+    pub start: usize,
+    /// One past the last missing frame.
+    pub end: usize,
+}
+
+/// Every gap of `rec`, marker by marker, in frame order (a marker never present has one gap
+/// over the whole recording).
+pub fn gaps(rec: &Recording) -> Vec<Gap> {
+    let (n, m) = (rec.frames(), rec.markers());
+    let mut out = Vec::new();
+    for marker in 0..m {
+        let mut start = None;
+        for f in 0..=n {
+            let missing = f < n && rec.frame(f)[marker].is_none();
+            match (missing, start) {
+                (true, None) => start = Some(f),
+                (false, Some(s)) => {
+                    out.push(Gap {
+                        marker,
+                        start: s,
+                        end: f,
+                    });
+                    start = None;
+                }
+                _ => {}
+            }
+        }
+    }
+    out
+}
+
+/// How a gap is filled.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Method {
+    /// FBM's default: [`rigid`] where the marker rode its partners within [`AUTO_SPREAD`]
+    /// next to the gap, [`r2`] for the rest, then the rigid fill at any spread and linear
+    /// interpolation where R2 has no frames to learn from.
+    Auto,
+    /// [`rigid`]: the marker's most rigid partners.
+    Rigid,
+    /// [`r2`]: Gløersen & Federolf's PCA (strategy R2).
+    R2,
+    /// [`interp`]: linear across the gap.
+    Linear,
+}
+
+impl Method {
+    /// Every method, FBM's first.
+    pub const ALL: [Method; 4] = [Method::Auto, Method::Rigid, Method::R2, Method::Linear];
+
+    /// The method's name in tables and options.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Auto => "fbm auto (rigid, else R2)",
+            Method::Rigid => "fbm rigid",
+            Method::R2 => "R2 (Gløersen & Federolf 2016)",
+            Method::Linear => "linear",
+        }
+    }
+}
+
+/// `rec` with its gaps filled by `method`, where it can (a sample it cannot predict stays
+/// missing); present samples are copied unchanged.
+pub fn fill(rec: &Recording, method: Method) -> crate::error::Result<Recording> {
+    match method {
+        Method::Auto => auto(rec, default_model(rec).as_deref()),
+        Method::Rigid => rigid::fill(rec),
+        Method::R2 => Ok(r2::fill(rec)),
+        Method::Linear => Ok(interp::fill(rec)),
+    }
+}
+
+/// A rigid prediction is kept where the marker rode its partners within this RMS (mm) over
+/// the frames next to the gap; elsewhere [`r2`] fills.
+pub const AUTO_SPREAD: f64 = 3.0;
+
+/// [`Method::Auto`] with the joint centres of `model`: each missing sample from the first
+/// that predicts it of the rigid fill within [`AUTO_SPREAD`], R2, the rigid fill at any
+/// spread, and linear interpolation.
+pub fn auto(
+    rec: &Recording,
+    model: Option<&crate::infer::pipeline::HostModel>,
+) -> crate::error::Result<Recording> {
+    let mut out = rigid::fill_within(rec, model, AUTO_SPREAD)?;
+    let rest = [
+        r2::fill(rec),
+        rigid::fill_within(rec, model, f64::INFINITY)?,
+        interp::fill(rec),
+    ];
+    for next in &rest {
+        for (o, p) in out.samples.iter_mut().zip(&next.samples) {
+            if o.is_none() {
+                *o = *p;
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// `rec`'s default model, if one can be inferred.
+pub fn default_model(rec: &Recording) -> Option<Box<crate::infer::pipeline::HostModel>> {
+    let p = crate::infer::settings::Settings::default()
+        .params(rec)
+        .ok()?;
+    let got = crate::infer::pipeline::infer(rec, &p, crate::infer::pipeline::Mode::Exact);
+    got.ok().map(|o| o.model)
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+
+    /// A recording of `m` markers from `at(frame, marker)` (`None` = missing).
+    pub(crate) fn recording(
+        frames: usize,
+        m: usize,
+        at: impl Fn(usize, usize) -> Option<[f32; 3]>,
+    ) -> Recording {
+        Recording::new(
+            (0..m).map(|i| format!("M{i}")).collect(),
+            100.0,
+            (0..frames)
+                .flat_map(|f| (0..m).map(move |i| (f, i)))
+                .map(|(f, i)| at(f, i))
+                .collect(),
+            fbm_nostd::params::SignedAxis::Z,
+        )
+    }
+
+    #[test]
+    fn gaps_are_found_inside_and_at_the_ends() {
+        let rec = recording(10, 2, |f, i| {
+            let gone = (i == 0 && (2..5).contains(&f)) || (i == 1 && !(2..8).contains(&f));
+            (!gone).then_some([f as f32, 0.0, 0.0])
+        });
+        assert_eq!(
+            gaps(&rec),
+            vec![
+                Gap {
+                    marker: 0,
+                    start: 2,
+                    end: 5
+                },
+                Gap {
+                    marker: 1,
+                    start: 0,
+                    end: 2
+                },
+                Gap {
+                    marker: 1,
+                    start: 8,
+                    end: 10
+                },
+            ]
+        );
+    }
+}

@@ -1,0 +1,98 @@
+//! `fbm fill` as a user runs it: a generated recording with gaps filled, every present sample
+//! written back exactly as read (TRC and CSV), the gaps and what was filled in the report.
+
+mod common;
+use common::{fbm, tmp};
+use fbm::formats::read_recording;
+
+#[test]
+fn fill_keeps_every_present_sample_and_reports_every_gap() {
+    let rec = tmp("gappy.trc");
+    let synth = fbm(&[
+        "synth",
+        "--frames",
+        "1500",
+        "--gaps",
+        "0.05",
+        "--seed",
+        "4",
+        "-o",
+        rec.to_str().unwrap(),
+        "--truth",
+        tmp("gappy.truth.json").to_str().unwrap(),
+        "-q",
+    ]);
+    assert!(
+        synth.status.success(),
+        "{}",
+        String::from_utf8_lossy(&synth.stderr)
+    );
+    let before = read_recording(&rec).unwrap();
+    for ext in ["trc", "csv"] {
+        let out = tmp(&format!("gappy.filled.{ext}"));
+        let report = tmp(&format!("gappy.fill.{ext}.json"));
+        let run = fbm(&[
+            "fill",
+            rec.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "--report",
+            report.to_str().unwrap(),
+            "-q",
+        ]);
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        assert!(run.status.success(), "{stderr}");
+        let stdout = String::from_utf8_lossy(&run.stdout);
+        assert!(stdout.contains("gaps,"), "{stdout}");
+        let after = read_recording(&out).unwrap();
+        assert_eq!(after.labels, before.labels);
+        let (mut missing, mut filled) = (0, 0);
+        for (a, b) in after.samples.iter().zip(&before.samples) {
+            match b {
+                Some(b) => assert_eq!(a.map(|p| p.map(f32::to_bits)), Some(b.map(f32::to_bits))),
+                None => {
+                    missing += 1;
+                    filled += usize::from(a.is_some());
+                }
+            }
+        }
+        assert!(missing > 1000, "{missing} missing samples");
+        assert!(filled * 10 >= missing * 9, "{filled} of {missing} filled");
+        let r: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+        assert_eq!(r["format"], "fbm-fill/1");
+        assert_eq!(r["method"], "auto");
+        let gaps = r["gaps"].as_array().unwrap();
+        let frames: u64 = gaps.iter().map(|g| g["frames"].as_u64().unwrap()).sum();
+        assert_eq!(frames as usize, missing);
+        let done: u64 = gaps.iter().map(|g| g["filled"].as_u64().unwrap()).sum();
+        assert_eq!(done as usize, filled);
+    }
+    // --max-gap leaves longer gaps as they were.
+    let out = tmp("gappy.short.trc");
+    let run = fbm(&[
+        "fill",
+        rec.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--max-gap",
+        "0.001",
+        "-q",
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    assert_eq!(read_recording(&out).unwrap().samples, before.samples);
+    let bad = fbm(&[
+        "fill",
+        rec.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--max-gap",
+        "0",
+    ]);
+    assert!(!bad.status.success());
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("--max-gap"));
+}
