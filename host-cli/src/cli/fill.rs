@@ -1,11 +1,10 @@
 //! `fbm fill`: every gap of a recording filled where it can be, present samples kept exactly.
 
 use super::args::ModelInput;
-use super::output::{check_output, emit_beside, is_stdout, json_bytes, write_output};
+use super::output::{check_recording_outputs, emit_beside, write_recording_and_report};
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 use fbm::apply::fill::{self, gaps, Gap};
-use fbm::formats::{output_format, render_recording, trc};
 use fbm::recording::Recording;
 use serde::Serialize;
 use std::path::PathBuf;
@@ -71,20 +70,9 @@ struct FillReport {
 impl FillArgs {
     /// `fbm fill`.
     pub(crate) fn run(&self, quiet: bool) -> Result<()> {
-        let piped = is_stdout(&self.output);
-        if !piped {
-            output_format(&self.output)?;
-        }
-        if piped && self.report.as_deref().is_some_and(is_stdout) {
-            anyhow::bail!(
-                "-o - and --report - would both write to stdout; give one of them a file name"
-            );
-        }
+        check_recording_outputs(&self.output, self.report.as_deref(), &self.input.inputs())?;
         if let Some(s) = self.max_gap.filter(|s| !(s.is_finite() && *s > 0.0)) {
             anyhow::bail!("--max-gap {s}: give a positive number of seconds");
-        }
-        for p in std::iter::once(&self.output).chain(self.report.as_ref()) {
-            check_output(p, &self.input.inputs())?;
         }
         let (rec, _, model) = self.input.load(quiet)?;
         let name = self.input.file.display().to_string();
@@ -117,16 +105,8 @@ impl FillArgs {
                 .map(|g| gap_json(&rec, &out, g, longest, self.method))
                 .collect(),
         };
-        let bytes = if piped {
-            trc::render(&out, "filled.trc").into_bytes()
-        } else {
-            render_recording(&out, &self.output)?
-        };
-        write_output(&self.output, &bytes)?;
-        if let Some(r) = &self.report {
-            write_output(r, &json_bytes(&report)?)?;
-        }
-        let piped = piped || self.report.as_deref().is_some_and(is_stdout);
+        let report_to = self.report.as_deref().map(|p| (p, &report));
+        let piped = write_recording_and_report(&out, &self.output, "filled.trc", report_to)?;
         emit_beside(&summary(&report), piped);
         Ok(())
     }

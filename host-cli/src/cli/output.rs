@@ -167,3 +167,47 @@ pub(crate) fn check_output<P: AsRef<Path>>(path: &Path, inputs: &[P]) -> Result<
     }
     Ok(())
 }
+
+/// The checks of a command that writes a recording to `output` and a report to `report`:
+/// a known format (or `-`), not both to stdout, neither over an input. Returns whether the
+/// recording goes to stdout.
+pub(crate) fn check_recording_outputs<P: AsRef<Path>>(
+    output: &Path,
+    report: Option<&Path>,
+    inputs: &[P],
+) -> Result<bool> {
+    let piped = is_stdout(output);
+    if !piped {
+        fbm::formats::output_format(output)?;
+    }
+    if piped && report.is_some_and(is_stdout) {
+        anyhow::bail!(
+            "-o - and --report - would both write to stdout; give one of them a file name"
+        );
+    }
+    for p in std::iter::once(output).chain(report) {
+        check_output(p, inputs)?;
+    }
+    Ok(piped)
+}
+
+/// Writes `rec` to `output` (by its extension; `-`: TRC named `name` on stdout), then
+/// `report` as JSON where asked; returns whether anything went to stdout.
+pub(crate) fn write_recording_and_report<T: serde::Serialize>(
+    rec: &Recording,
+    output: &Path,
+    name: &str,
+    report: Option<(&Path, &T)>,
+) -> Result<bool> {
+    let piped = is_stdout(output);
+    let bytes = if piped {
+        fbm::formats::trc::render(rec, name).into_bytes()
+    } else {
+        fbm::formats::render_recording(rec, output)?
+    };
+    write_output(output, &bytes)?;
+    if let Some((path, r)) = report {
+        write_output(path, &json_bytes(r)?)?;
+    }
+    Ok(piped || report.is_some_and(|(p, _)| is_stdout(p)))
+}

@@ -1,11 +1,10 @@
 //! `fbm smooth`: every marker low-passed at the cut-off its rigidity on its segment earns.
 
 use super::args::ModelInput;
-use super::output::{check_output, emit_beside, is_stdout, json_bytes, write_output};
+use super::output::{check_recording_outputs, emit_beside, write_recording_and_report};
 use anyhow::{Context, Result};
 use clap::Args;
 use fbm::apply::smooth::{smooth, SmoothReport, PAD};
-use fbm::formats::{output_format, render_recording, trc};
 use fbm_nostd::filter::Cutoffs;
 use std::path::PathBuf;
 
@@ -35,18 +34,7 @@ pub(crate) struct SmoothArgs {
 impl SmoothArgs {
     /// `fbm smooth`.
     pub(crate) fn run(&self, quiet: bool) -> Result<()> {
-        let piped = is_stdout(&self.output);
-        if !piped {
-            output_format(&self.output)?;
-        }
-        if piped && self.report.as_deref().is_some_and(is_stdout) {
-            anyhow::bail!(
-                "-o - and --report - would both write to stdout; give one of them a file name"
-            );
-        }
-        for p in std::iter::once(&self.output).chain(self.report.as_ref()) {
-            check_output(p, &self.input.inputs())?;
-        }
+        check_recording_outputs(&self.output, self.report.as_deref(), &self.input.inputs())?;
         let (mut rec, _, model) = self.input.load(quiet)?;
         let c = Cutoffs {
             min: self.cutoff_min,
@@ -54,23 +42,15 @@ impl SmoothArgs {
         };
         let report = smooth(&model, &mut rec, c, self.causal)
             .with_context(|| format!("{}: cannot smooth", self.input.file.display()))?;
-        let bytes = if piped {
-            // No extension to choose by: the text format every reader takes.
-            let name = self
-                .input
-                .file
-                .file_stem()
-                .and_then(|n| n.to_str())
-                .map_or("smooth.trc".into(), |n| format!("{n}.smooth.trc"));
-            trc::render(&rec, &name).into_bytes()
-        } else {
-            render_recording(&rec, &self.output)?
-        };
-        write_output(&self.output, &bytes)?;
-        if let Some(r) = &self.report {
-            write_output(r, &json_bytes(&report)?)?;
-        }
-        let piped = piped || self.report.as_deref().is_some_and(is_stdout);
+        // No extension to choose by on stdout: the text format every reader takes.
+        let name = self
+            .input
+            .file
+            .file_stem()
+            .and_then(|n| n.to_str())
+            .map_or("smooth.trc".into(), |n| format!("{n}.smooth.trc"));
+        let report_to = self.report.as_deref().map(|p| (p, &report));
+        let piped = write_recording_and_report(&rec, &self.output, &name, report_to)?;
         emit_beside(&table(&report), piped);
         Ok(())
     }
