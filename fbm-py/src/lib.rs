@@ -505,6 +505,46 @@ fn smooth<'py>(
     Ok((Recording::from_host(py, rec, r.name.clone()), report))
 }
 
+/// Fills the recording's gaps where it can (as `fbm fill`): each marker carried by its most
+/// rigid partners and the model's joint centres, else Gløersen & Federolf's R2 (`method`:
+/// "auto", "rigid", "r2" or "linear"); gaps longer than `max_gap` seconds stay missing.
+/// Returns the filled recording and the report of every gap.
+#[pyfunction]
+#[pyo3(signature = (recording, model = None, *, method = "auto", max_gap = None))]
+fn fill<'py>(
+    py: Python<'py>,
+    recording: &Bound<'py, Recording>,
+    model: Option<&Bound<'py, Model>>,
+    method: &str,
+    max_gap: Option<f64>,
+) -> PyResult<(Recording, Bound<'py, PyAny>)> {
+    let m = fbm::apply::fill::Method::by_key(method).ok_or_else(|| {
+        PyValueError::new_err(format!(
+            "unknown fill method `{method}`; use \"auto\", \"rigid\", \"r2\" or \"linear\""
+        ))
+    })?;
+    if let Some(s) = max_gap.filter(|s| !(s.is_finite() && *s > 0.0)) {
+        return Err(PyValueError::new_err(format!(
+            "max_gap {s}: give a positive number of seconds"
+        )));
+    }
+    let r = recording.get();
+    let rec = r.to_host(py)?;
+    let doc = model_or_default(py, &rec, &r.name, model.map(|m| m.get()))?;
+    let name = r.name.clone();
+    let longest = max_gap.map(|s| (s * f64::from(rec.rate)).floor() as usize);
+    let (out, report) = py
+        .detach(|| -> fbm::error::Result<_> {
+            let core = joints::model_from_json(&doc, &rec, &name)?;
+            let (out, report) =
+                fbm::apply::fill::fill_recording(&rec, Some(&core), m, longest, &name)?;
+            Ok((out, String::from_utf8(json_bytes(&report)?)?))
+        })
+        .map_err(fbm_error)?;
+    let report = from_json(py, &report)?;
+    Ok((Recording::from_host(py, out, r.name.clone()), report))
+}
+
 /// The names of the parameters `infer` takes, with their default values (the model's
 /// `params` block).
 #[pyfunction]
@@ -532,6 +572,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(replay, m)?)?;
     m.add_function(wrap_pyfunction!(skeleton, m)?)?;
     m.add_function(wrap_pyfunction!(smooth, m)?)?;
+    m.add_function(wrap_pyfunction!(fill, m)?)?;
     m.add_function(wrap_pyfunction!(default_params, m)?)?;
     Ok(())
 }

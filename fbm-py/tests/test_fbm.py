@@ -240,6 +240,23 @@ def test_smooth_equals_the_cli(tmp_path):
     assert not np.allclose(smoothed.points, rec.points, equal_nan=True)
 
 
+def test_fill_equals_the_cli(tmp_path):
+    path = tmp_path / "gappy.trc"
+    cli("synth", "--frames", "800", "--gaps", "0.05", "--seed", "2", "-o", str(path), "--truth", str(tmp_path / "t.json"), "-q")
+    rec = fbm.read(path)
+    filled, report = fbm.fill(rec)
+    out, rep = tmp_path / "f.trc", tmp_path / "f.json"
+    cli("fill", str(path), "-o", str(out), "--report", str(rep))
+    assert report["gaps"] == json.loads(rep.read_text())["gaps"]
+    assert report["method"] == "auto"
+    np.testing.assert_allclose(filled.points, fbm.read(out).points, atol=6e-4, rtol=0, equal_nan=True)
+    present = ~np.isnan(rec.points)
+    np.testing.assert_array_equal(filled.points[present], rec.points[present])
+    assert np.isnan(rec.points).sum() > np.isnan(filled.points).sum()
+    with pytest.raises(ValueError, match="unknown fill method"):
+        fbm.fill(rec, method="spline")
+
+
 def test_the_ezc3d_example_prints_the_files_tree():
     pytest.importorskip("ezc3d")
     path = FIXTURES / "quadruped.c3d"

@@ -6,6 +6,7 @@ inferred from raw marker trajectories with no template (the Functional Body Mesh
     >>> model = fbm.infer(rec)                  # or fbm.infer(points, labels, rate)
     >>> print(model.tree())
     >>> model.to_json()                         # the fbm-model/1 document `fbm infer -o` writes
+    >>> filled, report = fbm.fill(rec)          # gaps filled from the rigid partners and joints
 
 Parameters of `infer` and `infer_file` are the model's ``params`` block by name
 (``fbm.default_params()``), e.g. ``mode="streaming"``, ``up="+z"``, ``split_ratio=0``, and
@@ -19,6 +20,7 @@ from ._core import (
     Recording,
     __version__,
     default_params,
+    fill,
     infer,
     infer_file,
     read,
@@ -33,6 +35,7 @@ __all__ = [
     "Recording",
     "__version__",
     "default_params",
+    "fill",
     "infer",
     "infer_file",
     "read",

@@ -144,5 +144,17 @@ def smooth(
     """Low-passes each marker at a cut-off set by its rigidity (as ``fbm smooth``): the
     smoothed recording and the per-marker report."""
 
+def fill(
+    recording: Recording,
+    model: Optional[Model] = None,
+    *,
+    method: str = "auto",
+    max_gap: Optional[float] = None,
+) -> tuple[Recording, dict[str, Any]]:
+    """Fills the gaps where it can (as ``fbm fill``): each marker carried by its most rigid
+    partners and the model's joint centres, else Gløersen & Federolf's R2 (``method``:
+    "auto", "rigid", "r2" or "linear"); gaps longer than ``max_gap`` seconds stay missing.
+    The filled recording and the report of every gap."""
+
 def default_params() -> dict[str, Any]:
     """The parameters ``infer`` takes, with their defaults (a model's ``params`` block)."""

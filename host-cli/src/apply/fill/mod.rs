@@ -16,7 +16,10 @@
 
 pub mod interp;
 pub mod r2;
+pub mod report;
 pub mod rigid;
+
+pub use report::{fill_recording, FillReport};
 
 use crate::recording::Recording;
 

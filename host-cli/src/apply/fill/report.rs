@@ -1,0 +1,158 @@
+//! A filled recording and its report (`fbm-fill/1`): every gap, how much of it was filled,
+//! and why the rest was not; what `fbm fill --report` writes and `fbm.fill` returns.
+
+use super::{gaps, Gap, Method};
+use crate::infer::pipeline::HostModel;
+use crate::recording::Recording;
+use serde::{Deserialize, Serialize};
+
+/// `format` of the report.
+pub const FORMAT: &str = "fbm-fill/1";
+
+/// One gap of the report.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GapJson {
+    /// The marker's label.
+    pub marker: String,
+    /// First missing frame, in the file's numbering.
+    pub first_frame: u32,
+    /// Last missing frame, in the file's numbering.
+    pub last_frame: u32,
+    /// Missing frames.
+    pub frames: usize,
+    /// Samples filled.
+    pub filled: usize,
+    /// Why the rest were not filled, when some were not.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub left: Option<String>,
+}
+
+/// The report.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FillReport {
+    /// Always [`FORMAT`].
+    pub format: String,
+    /// The recording.
+    pub source: String,
+    /// `auto`, `rigid`, `r2` or `linear`.
+    pub method: String,
+    /// Every gap, marker by marker, in frame order.
+    pub gaps: Vec<GapJson>,
+}
+
+impl Method {
+    /// The method's name in options and reports.
+    pub fn key(self) -> &'static str {
+        match self {
+            Method::Auto => "auto",
+            Method::Rigid => "rigid",
+            Method::R2 => "r2",
+            Method::Linear => "linear",
+        }
+    }
+
+    /// The method named `key` ([`Method::key`]).
+    pub fn by_key(key: &str) -> Option<Method> {
+        Method::ALL.into_iter().find(|m| m.key() == key)
+    }
+}
+
+/// `rec` (named `source`) filled by `method` with the joint centres of `model`, gaps longer
+/// than `max_gap` frames left missing, and the report.
+pub fn fill_recording(
+    rec: &Recording,
+    model: Option<&HostModel>,
+    method: Method,
+    max_gap: Option<usize>,
+    source: &str,
+) -> crate::error::Result<(Recording, FillReport)> {
+    let mut out = match method {
+        Method::Auto => super::auto(rec, model)?,
+        Method::Rigid => super::rigid::fill_with(rec, model)?,
+        Method::R2 => super::r2::fill(rec),
+        Method::Linear => super::interp::fill(rec),
+    };
+    let found = gaps(rec);
+    let m = rec.markers();
+    let long = |g: &Gap| max_gap.is_some_and(|l| g.end - g.start > l);
+    for g in found.iter().filter(|g| long(g)) {
+        for f in g.start..g.end {
+            out.samples[f * m + g.marker] = None;
+        }
+    }
+    let report = FillReport {
+        format: FORMAT.into(),
+        source: source.into(),
+        method: method.key().into(),
+        gaps: found
+            .iter()
+            .map(|g| gap_json(rec, &out, g, long(g), method))
+            .collect(),
+    };
+    Ok((out, report))
+}
+
+/// Gap `g` of `rec` as filled in `out`.
+fn gap_json(rec: &Recording, out: &Recording, g: &Gap, too_long: bool, method: Method) -> GapJson {
+    let m = rec.markers();
+    let filled = (g.start..g.end)
+        .filter(|&f| out.samples[f * m + g.marker].is_some())
+        .count();
+    let frames = g.end - g.start;
+    let left = if too_long {
+        Some("longer than the longest gap to fill (--max-gap)".into())
+    } else {
+        (filled < frames).then(|| reason(method, rec, g).into())
+    };
+    GapJson {
+        marker: rec.labels[g.marker].clone(),
+        first_frame: rec.first_frame + g.start as u32,
+        last_frame: rec.first_frame + g.end as u32 - 1,
+        frames,
+        filled,
+        left,
+    }
+}
+
+/// Why (some of) gap `g` got no prediction from `method`.
+fn reason(method: Method, rec: &Recording, g: &Gap) -> &'static str {
+    let at_end = g.start == 0 || g.end >= rec.frames();
+    let end_frame = if g.start == 0 { 0 } else { rec.frames() - 1 };
+    let seen = rec.frame(end_frame).iter().filter(|s| s.is_some()).count();
+    if at_end && seen < 3 {
+        return "at an end of the recording where fewer than 3 markers are seen";
+    }
+    match method {
+        Method::Linear if at_end => "at an end of the recording: nothing to interpolate to",
+        Method::Linear => "no sample on one side",
+        Method::Rigid => {
+            "fewer than 3 of its rigid partners are present on a side of the gap and through it"
+        }
+        Method::Auto | Method::R2 => {
+            "fewer than 3 of its rigid partners are present through the gap, and the other markers have too few complete frames to learn from"
+        }
+    }
+}
+
+/// The report as text: the totals, then one line per gap not wholly filled.
+pub fn summary(r: &FillReport) -> String {
+    let all: usize = r.gaps.iter().map(|g| g.frames).sum();
+    let done: usize = r.gaps.iter().map(|g| g.filled).sum();
+    let mut t = format!(
+        "{} gaps, {all} missing samples, {done} filled ({}):\n",
+        r.gaps.len(),
+        r.method
+    );
+    for g in r.gaps.iter().filter(|g| g.filled < g.frames) {
+        t += &format!(
+            "  {} frames {}–{}: {} of {} filled ({})\n",
+            g.marker,
+            g.first_frame,
+            g.last_frame,
+            g.filled,
+            g.frames,
+            g.left.as_deref().unwrap_or("")
+        );
+    }
+    t
+}
