@@ -69,7 +69,13 @@ impl FillArgs {
             fill::fill_recording(&rec, Some(&model), self.method.method(), longest, &name)
                 .with_context(|| format!("{name}: cannot fill"))?;
         let report_to = self.report.as_deref().map(|p| (p, &report));
-        let piped = write_recording_and_report(&out, &self.output, "filled.trc", report_to)?;
+        let piped = write_recording_and_report(
+            &out,
+            &self.input.file,
+            &self.output,
+            "filled.trc",
+            report_to,
+        )?;
         emit_beside(&summary(&report), piped);
         Ok(())
     }

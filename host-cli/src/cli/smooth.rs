@@ -50,7 +50,8 @@ impl SmoothArgs {
             .and_then(|n| n.to_str())
             .map_or("smooth.trc".into(), |n| format!("{n}.smooth.trc"));
         let report_to = self.report.as_deref().map(|p| (p, &report));
-        let piped = write_recording_and_report(&rec, &self.output, &name, report_to)?;
+        let piped =
+            write_recording_and_report(&rec, &self.input.file, &self.output, &name, report_to)?;
         emit_beside(&table(&report), piped);
         Ok(())
     }

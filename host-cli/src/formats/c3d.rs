@@ -246,6 +246,8 @@ pub struct Layout {
     pub frame_bytes: usize,
     /// Frames to read.
     pub frames: usize,
+    /// Analog samples a frame (all channels), which the reader leaves out.
+    pub analog_words: usize,
     proc: Processor,
     float: bool,
     word: usize,
@@ -344,6 +346,7 @@ pub fn layout(b: &[u8], len: usize, name: &str) -> Result<Layout> {
         data_at,
         frame_bytes,
         frames,
+        analog_words,
         proc,
         float,
         word,
@@ -647,6 +650,16 @@ fn data_start(header: usize, param: Option<f32>, pblock: usize) -> usize {
         Some(p) if !valid(header) && valid(p) => p,
         _ => header,
     }
+}
+
+/// Analog samples a frame (all channels) the C3D file at `path` holds: what a C3D written by
+/// fbm does not carry over.
+pub fn analog_words(path: &Path) -> Result<usize> {
+    let b =
+        std::fs::read(path).with_context(|| format!("{}: cannot read the file", path.display()))?;
+    let first = b.first().copied().unwrap_or(1);
+    let head = &b[..prefix_len(first, b.len())];
+    Ok(layout(head, b.len(), &path.display().to_string())?.analog_words)
 }
 
 /// Reads a C3D file, advancing `bar` over its frames.
