@@ -65,3 +65,58 @@ fn the_rigid_fill_of_a_generated_human_is_within_two_millimetres() {
         }
     }
 }
+
+/// Every labelled recording filled (FBM's default) and inferred again: how many keep their
+/// segments, and the ARI against the label map before and after (skipped with a notice when
+/// the shared data are absent, failed under CI). The issue asks for the same segments on
+/// every trial; measured when the filler came, 16 of 22 keep them and the mean ARI falls from
+/// 0.709 to 0.688 (Vicon_analysis 1.0 to 0.745, codamotion 0.58 to 0.41, sample14 0.52 to
+/// 0.44: long gaps at a recording's start filled rigidly from one side). Held there, so that it
+/// can only get better.
+#[test]
+fn a_filled_recording_infers_segments_as_good() {
+    use fbm::formats::read_recording;
+    use fbm::infer::pipeline::Mode;
+    use fbm::infer::settings::Settings;
+    use fbm::study::accuracy::Prepared;
+    use fbm::study::truth::{kept_label_maps, labelled_recordings, read_truth};
+    let Some(data) = fbm_e2e::shared_data() else {
+        return;
+    };
+    let further = kept_label_maps(&fbm_e2e::repo().join("docs/truth"), &data);
+    let (mut same, mut n, mut before_sum, mut after_sum) = (0, 0, 0.0, 0.0);
+    for (path, truth) in labelled_recordings(&data).into_iter().chain(further) {
+        let name = path.file_name().unwrap().to_string_lossy().to_string();
+        if name.to_ascii_lowercase().contains("static") {
+            continue;
+        }
+        let truth = read_truth(&truth).unwrap();
+        let rec = read_recording(&path).unwrap();
+        let filled = fill(&rec, Method::Auto).unwrap();
+        let settings = Settings::default();
+        let score = |r| {
+            Prepared::new(r, Mode::Exact)
+                .unwrap()
+                .score(&settings, &truth)
+                .unwrap()
+                .0
+        };
+        let (a, b) = (score(rec), score(filled));
+        same += usize::from(a.ari == b.ari);
+        n += 1;
+        before_sum += a.ari;
+        after_sum += b.ari;
+        println!("{name}: ARI {:.3} -> {:.3}", a.ari, b.ari);
+    }
+    let (before, after) = (before_sum / n as f64, after_sum / n as f64);
+    println!("{same} of {n} score the same once filled; mean ARI {before:.3} -> {after:.3}");
+    assert!(n >= 22, "{n} recordings");
+    assert!(
+        same >= 16,
+        "{same} of {n} keep their segments, 16 when measured"
+    );
+    assert!(
+        after >= 0.685,
+        "mean ARI {before:.3} -> {after:.3}, 0.688 when measured"
+    );
+}

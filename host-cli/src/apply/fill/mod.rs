@@ -64,8 +64,8 @@ pub fn gaps(rec: &Recording) -> Vec<Gap> {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Method {
     /// FBM's default: [`rigid`] where the marker rode its partners within [`AUTO_SPREAD`]
-    /// next to the gap, [`r2`] for the rest, then the rigid fill at any spread and linear
-    /// interpolation where R2 has no frames to learn from.
+    /// next to the gap, [`r2`] for the rest of the gaps inside the recording, [`interp`] for
+    /// the short ones neither predicts.
     Auto,
     /// [`rigid`]: the marker's most rigid partners.
     Rigid,
@@ -102,31 +102,42 @@ pub fn fill(rec: &Recording, method: Method) -> crate::error::Result<Recording> 
 }
 
 /// A rigid prediction is kept where the marker rode its partners within this RMS (mm) over
-/// the frames next to the gap; elsewhere [`r2`] fills.
+/// the frames next to the gap, or within [`AUTO_OF_RANGE`] of the R^E of its most rigid
+/// partner over the recording (its own soft-tissue level), whichever is larger; elsewhere
+/// [`r2`] fills.
 pub const AUTO_SPREAD: f64 = 3.0;
 
-/// [`Method::Auto`] with the joint centres of `model`: each missing sample from the first
-/// that predicts it of the rigid fill within [`AUTO_SPREAD`], R2, the rigid fill at any
-/// spread, and linear interpolation.
+/// See [`AUTO_SPREAD`].
+pub const AUTO_OF_RANGE: f64 = 0.5;
+
+/// [`Method::Auto`] with the joint centres of `model`: each missing sample from the rigid
+/// fill where the marker rode its partners within [`AUTO_SPREAD`], else, inside the
+/// recording, from R2, else, in a gap of at most [`SHORT_GAP`] seconds, by linear
+/// interpolation. A gap that reaches an end of the recording is left to the rigid fill alone
+/// (R2 would extrapolate from the markers seen there, and a subject walking into view leaves
+/// few).
 pub fn auto(
     rec: &Recording,
     model: Option<&crate::infer::pipeline::HostModel>,
 ) -> crate::error::Result<Recording> {
-    let mut out = rigid::fill_within(rec, model, AUTO_SPREAD)?;
-    let rest = [
-        r2::fill(rec),
-        rigid::fill_within(rec, model, f64::INFINITY)?,
-        interp::fill(rec),
-    ];
-    for next in &rest {
-        for (o, p) in out.samples.iter_mut().zip(&next.samples) {
-            if o.is_none() {
-                *o = *p;
-            }
+    let mut out = rigid::fill_within(rec, model, AUTO_SPREAD, AUTO_OF_RANGE)?;
+    let (pca, line) = (r2::fill(rec), interp::fill(rec));
+    let (n, m) = (rec.frames(), rec.markers());
+    let short = (SHORT_GAP * f64::from(rec.rate)).floor() as usize;
+    for g in gaps(rec).iter().filter(|g| g.start > 0 && g.end < n) {
+        for f in g.start..g.end {
+            let k = f * m + g.marker;
+            let linear = (g.end - g.start <= short)
+                .then_some(line.samples[k])
+                .flatten();
+            out.samples[k] = out.samples[k].or(pca.samples[k]).or(linear);
         }
     }
     Ok(out)
 }
+
+/// The longest gap (s) [`Method::Auto`] interpolates linearly when nothing else predicts it.
+pub const SHORT_GAP: f64 = 0.1;
 
 /// `rec`'s default model, if one can be inferred.
 pub fn default_model(rec: &Recording) -> Option<Box<crate::infer::pipeline::HostModel>> {

@@ -36,20 +36,29 @@ pub fn fill(rec: &Recording) -> Result<Recording> {
 
 /// [`fill`] with the joint centres of `model` (inferred from `rec`; none: the markers alone).
 pub fn fill_with(rec: &Recording, model: Option<&HostModel>) -> Result<Recording> {
-    fill_within(rec, model, f64::INFINITY)
+    fill_within(rec, model, f64::INFINITY, 0.0)
 }
 
 /// [`fill_with`], keeping only the predictions of sides whose partners carried the marker
-/// next to the gap within `spread` mm (RMS).
-pub fn fill_within(rec: &Recording, model: Option<&HostModel>, spread: f64) -> Result<Recording> {
+/// next to the gap within `spread` mm (RMS), or within the share `of_range` of the R^E of
+/// its most rigid partner, whichever is larger (a marker on soft tissue moves that much
+/// against its partners wherever it is seen).
+pub fn fill_within(
+    rec: &Recording,
+    model: Option<&HostModel>,
+    spread: f64,
+    of_range: f64,
+) -> Result<Recording> {
     let with_joints = model.and_then(|m| with_joint_centres(rec, m));
     let all = with_joints.as_ref().unwrap_or(rec);
     let partners = partners(all)?;
     let mut out = rec.clone();
     let m = rec.markers();
     for g in gaps(rec) {
+        let own = partners[g.marker].first().map_or(0.0, |p| f64::from(p.0));
+        let limit = spread.max(of_range * own);
         for (f, p, s) in fill_gap(all, &partners[g.marker], g) {
-            if s <= spread {
+            if s <= limit {
                 out.samples[f * m + g.marker] = Some([p.x as f32, p.y as f32, p.z as f32]);
             }
         }
