@@ -11,7 +11,8 @@ use std::path::PathBuf;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub(crate) enum FillMethod {
     /// FBM's: the rigid fill where the marker rode its partners rigidly next to the gap
-    /// (within 3 mm RMS), Gløersen & Federolf's R2 for the rest.
+    /// (within 3 mm RMS or half its own soft-tissue level), else Gløersen & Federolf's R2
+    /// inside the recording, else linear for gaps up to 0.1 s.
     Auto,
     /// Each marker carried by its most rigid partners and the model's joint centres.
     Rigid,
