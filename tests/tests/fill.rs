@@ -39,19 +39,6 @@ fn the_rigid_fill_of_a_generated_human_is_within_two_millimetres() {
         .filter_map(|&(f, i)| Some(d(out.frame(f)[i]?, clean.frame(f)[i]?)))
         .collect();
     assert_eq!(errors.len(), cut.len(), "every removed sample is filled");
-    for i in [3usize, 20, 40, 7] {
-        let mut e: Vec<f32> = cut
-            .iter()
-            .filter(|c| c.1 == i)
-            .filter_map(|&(f, i)| Some(d(out.frame(f)[i]?, clean.frame(f)[i]?)))
-            .collect();
-        e.sort_by(f32::total_cmp);
-        println!(
-            "marker {i} {}: median {:.2}",
-            noisy.labels[i],
-            e[e.len() / 2]
-        );
-    }
     errors.sort_by(f32::total_cmp);
     let median = errors[errors.len() / 2];
     println!(

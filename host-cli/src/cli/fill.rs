@@ -3,35 +3,9 @@
 use super::args::ModelInput;
 use super::output::{check_recording_outputs, emit_beside, write_recording_and_report};
 use anyhow::{Context, Result};
-use clap::{Args, ValueEnum};
+use clap::Args;
 use fbm::apply::fill::{self, report::summary, Method};
 use std::path::PathBuf;
-
-/// How gaps are filled.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub(crate) enum FillMethod {
-    /// FBM's: the rigid fill where the marker rode its partners rigidly next to the gap
-    /// (within 3 mm RMS or half its own soft-tissue level), else Gløersen & Federolf's R2
-    /// inside the recording, else linear for gaps up to 0.1 s.
-    Auto,
-    /// Each marker carried by its most rigid partners and the model's joint centres.
-    Rigid,
-    /// Gløersen & Federolf 2016's PCA of marker intercorrelations (strategy R2).
-    R2,
-    /// Linear interpolation across each inner gap.
-    Linear,
-}
-
-impl FillMethod {
-    fn method(self) -> Method {
-        match self {
-            FillMethod::Auto => Method::Auto,
-            FillMethod::Rigid => Method::Rigid,
-            FillMethod::R2 => Method::R2,
-            FillMethod::Linear => Method::Linear,
-        }
-    }
-}
 
 /// The arguments of `fill`.
 #[derive(Args, Debug)]
@@ -44,7 +18,7 @@ pub(crate) struct FillArgs {
     pub(crate) output: PathBuf,
     /// How gaps are filled.
     #[arg(long, value_enum, default_value = "auto")]
-    pub(crate) method: FillMethod,
+    pub(crate) method: Method,
     /// Leave gaps longer than this many seconds missing.
     #[arg(long, value_name = "SECONDS")]
     pub(crate) max_gap: Option<f64>,
@@ -66,9 +40,8 @@ impl FillArgs {
         let longest = self
             .max_gap
             .map(|s| (s * f64::from(rec.rate)).floor() as usize);
-        let (out, report) =
-            fill::fill_recording(&rec, Some(&model), self.method.method(), longest, &name)
-                .with_context(|| format!("{name}: cannot fill"))?;
+        let (out, report) = fill::fill_recording(&rec, Some(&model), self.method, longest, &name)
+            .with_context(|| format!("{name}: cannot fill"))?;
         let report_to = self.report.as_deref().map(|p| (p, &report));
         let piped = write_recording_and_report(
             &out,

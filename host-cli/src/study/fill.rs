@@ -10,11 +10,10 @@
 //! A marker is a candidate when present in at least [`PRESENT`] of the frames; only samples
 //! present in the recording are removed and scored.
 
-use crate::apply::fill::{fill, Method};
+use crate::apply::fill::{default_model, fill_with, Method};
 use crate::error::Result;
 use crate::formats::{read_recording, write_atomic};
-use crate::infer::pipeline::{self, Mode};
-use crate::infer::settings::Settings;
+use crate::infer::pipeline::HostModel;
 use crate::recording::Recording;
 use crate::study::applications::motion_trials;
 use crate::study::truth::{kept_label_maps, labelled_recordings};
@@ -187,9 +186,16 @@ fn without(rec: &Recording, cut: &Cut) -> Recording {
     out
 }
 
-/// The error (mm) of `method` at each removed sample of one case (`None`: not filled).
-fn score(rec: &Recording, cut: &Cut, method: Method) -> Result<Vec<Option<f64>>> {
-    let filled = fill(&without(rec, cut), method)?;
+/// The error (mm) of `method` at each removed sample of one case (`gapped`: `rec` less the
+/// `cut`, `model` inferred from it; `None`: not filled).
+fn score(
+    rec: &Recording,
+    gapped: &Recording,
+    model: Option<&HostModel>,
+    cut: &Cut,
+    method: Method,
+) -> Result<Vec<Option<f64>>> {
+    let filled = fill_with(gapped, model, method)?;
     let m = rec.markers();
     Ok(cut
         .iter()
@@ -205,13 +211,13 @@ fn score(rec: &Recording, cut: &Cut, method: Method) -> Result<Vec<Option<f64>>>
         .collect())
 }
 
-/// The segments (marker columns) of `rec`'s default model.
-fn segments(rec: &Recording) -> Result<Vec<Vec<usize>>> {
-    let p = Settings::default().params(rec)?;
-    let model = pipeline::infer(rec, &p, Mode::Exact)?.model;
-    Ok((0..model.segments.len() as u16)
-        .map(|g| model.members(g).map(|i| i as usize).collect())
-        .collect())
+/// The segments (marker columns) of `rec`'s default model (none without one).
+fn segments(rec: &Recording) -> Vec<Vec<usize>> {
+    default_model(rec).map_or_else(Vec::new, |model| {
+        (0..model.segments.len() as u16)
+            .map(|g| model.members(g).map(|i| i as usize).collect())
+            .collect()
+    })
 }
 
 /// Every protocol's errors per method (`[protocol][method]`, methods as [`Method::ALL`]) on
@@ -221,15 +227,18 @@ pub fn bench(paths: &[std::path::PathBuf]) -> Result<(Vec<Vec<Errors>>, Vec<usiz
     let mut used = vec![0; PROTOCOLS.len()];
     for (r, path) in paths.iter().enumerate() {
         let rec = read_recording(path)?;
-        let segs = segments(&rec)?;
+        let segs = segments(&rec);
         for k in 0..PROTOCOLS.len() {
             let mut rng = ChaCha8Rng::seed_from_u64((r * PROTOCOLS.len() + k) as u64);
             let cuts = cases(k, &rec, &segs, &mut rng);
             used[k] += usize::from(!cuts.is_empty());
             for cut in &cuts {
+                // One gapped copy and one model of it for every method.
+                let gapped = without(&rec, cut);
+                let model = default_model(&gapped);
                 let got: Vec<Vec<Option<f64>>> = Method::ALL
                     .iter()
-                    .map(|&method| score(&rec, cut, method))
+                    .map(|&method| score(&rec, &gapped, model.as_deref(), cut, method))
                     .collect::<Result<_>>()?;
                 for (j, errors) in got.iter().enumerate() {
                     let e = &mut all[k][j];

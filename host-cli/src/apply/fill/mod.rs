@@ -60,18 +60,19 @@ pub fn gaps(rec: &Recording) -> Vec<Gap> {
     out
 }
 
-/// How a gap is filled.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// How a gap is filled (the help texts of `fbm fill --method`; the modules: [`auto`],
+/// [`rigid`], [`r2`], [`interp`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum Method {
-    /// FBM's default: [`rigid`] where the marker rode its partners within [`AUTO_SPREAD`]
-    /// next to the gap, [`r2`] for the rest of the gaps inside the recording, [`interp`] for
-    /// the short ones neither predicts.
+    /// FBM's: the rigid fill where the marker rode its partners rigidly next to the gap
+    /// (within 3 mm RMS or half its own soft-tissue level), else Gløersen & Federolf's R2
+    /// inside the recording, else linear for gaps up to 0.1 s.
     Auto,
-    /// [`rigid`]: the marker's most rigid partners.
+    /// Each marker carried by its most rigid partners and the model's joint centres.
     Rigid,
-    /// [`r2`]: Gløersen & Federolf's PCA (strategy R2).
+    /// Gløersen & Federolf 2016's PCA of marker intercorrelations (strategy R2).
     R2,
-    /// [`interp`]: linear across the gap.
+    /// Linear interpolation across each inner gap.
     Linear,
 }
 
@@ -79,7 +80,12 @@ impl Method {
     /// Every method, FBM's first.
     pub const ALL: [Method; 4] = [Method::Auto, Method::Rigid, Method::R2, Method::Linear];
 
-    /// The method's name in tables and options.
+    /// Whether the method takes a model's joint centres as partners.
+    pub fn uses_joints(self) -> bool {
+        matches!(self, Method::Auto | Method::Rigid)
+    }
+
+    /// The method's name in tables.
     pub fn name(self) -> &'static str {
         match self {
             Method::Auto => "fbm auto (rigid, else R2)",
@@ -91,11 +97,22 @@ impl Method {
 }
 
 /// `rec` with its gaps filled by `method`, where it can (a sample it cannot predict stays
-/// missing); present samples are copied unchanged.
+/// missing); present samples are copied unchanged. The methods that use joint centres take
+/// those of `rec`'s default model.
 pub fn fill(rec: &Recording, method: Method) -> crate::error::Result<Recording> {
+    let model = method.uses_joints().then(|| default_model(rec)).flatten();
+    fill_with(rec, model.as_deref(), method)
+}
+
+/// [`fill`] with the joint centres of `model` (inferred from `rec`; none: the markers alone).
+pub fn fill_with(
+    rec: &Recording,
+    model: Option<&crate::infer::pipeline::HostModel>,
+    method: Method,
+) -> crate::error::Result<Recording> {
     match method {
-        Method::Auto => auto(rec, default_model(rec).as_deref()),
-        Method::Rigid => rigid::fill(rec),
+        Method::Auto => auto(rec, model),
+        Method::Rigid => rigid::fill_with(rec, model),
         Method::R2 => Ok(r2::fill(rec)),
         Method::Linear => Ok(interp::fill(rec)),
     }

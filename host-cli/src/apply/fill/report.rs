@@ -66,12 +66,7 @@ pub fn fill_recording(
     max_gap: Option<usize>,
     source: &str,
 ) -> crate::error::Result<(Recording, FillReport)> {
-    let mut out = match method {
-        Method::Auto => super::auto(rec, model)?,
-        Method::Rigid => super::rigid::fill_with(rec, model)?,
-        Method::R2 => super::r2::fill(rec),
-        Method::Linear => super::interp::fill(rec),
-    };
+    let mut out = super::fill_with(rec, model, method)?;
     let found = gaps(rec);
     let m = rec.markers();
     let long = |g: &Gap| max_gap.is_some_and(|l| g.end - g.start > l);

@@ -28,13 +28,9 @@ pub const WINDOW: usize = 10;
 
 /// `rec` with its gaps filled from each marker's most rigid partners, where at least three
 /// of them are present on a side of the gap and through it. The partners include the joint
-/// centres of the recording's default model, as points that ride their segments: a segment
-/// of three markers, one of them missing, is carried by the other two and its joint.
-pub fn fill(rec: &Recording) -> Result<Recording> {
-    fill_with(rec, super::default_model(rec).as_deref())
-}
-
-/// [`fill`] with the joint centres of `model` (inferred from `rec`; none: the markers alone).
+/// centres of `model` (inferred from `rec`; none: the markers alone), as points that ride
+/// their segments: a segment of three markers, one of them missing, is carried by the other
+/// two and its joint.
 pub fn fill_with(rec: &Recording, model: Option<&HostModel>) -> Result<Recording> {
     fill_within(rec, model, f64::INFINITY, 0.0)
 }
@@ -69,7 +65,8 @@ pub fn fill_within(
 /// `rec` followed by one column per joint centre of `model` that has a trajectory (`None`
 /// when the joints cannot be fitted: the markers alone then).
 fn with_joint_centres(rec: &Recording, model: &HostModel) -> Option<Recording> {
-    let (_, motion) = export::skeleton(model, rec, joints::MODEL_METHOD, "recording").ok()?;
+    let mut sk = joints::fit(model, rec, joints::MODEL_METHOD).ok()?;
+    let motion = export::play(model, rec, &mut sk).ok()?;
     let centres: Vec<usize> = (0..model.segments.len())
         .filter(|&c| motion.joints.iter().any(|row| row[c].is_some()))
         .collect();
@@ -237,7 +234,7 @@ mod tests {
             let gone = i == 0 && ((40..70).contains(&f) || f >= 110);
             (!gone).then(|| at(f, i))
         });
-        let out = fill(&rec).unwrap();
+        let out = fill_with(&rec, None).unwrap();
         for f in (40..70).chain(110..120) {
             let (got, want) = (out.frame(f)[0].unwrap(), at(f, 0));
             let d: f32 = (0..3)
