@@ -652,14 +652,26 @@ fn data_start(header: usize, param: Option<f32>, pblock: usize) -> usize {
     }
 }
 
+/// The [`layout`] of the C3D file at `path`, reading only its header and parameters (the
+/// first [`prefix_len`] bytes), not its frames.
+pub fn read_layout(path: &Path) -> Result<Layout> {
+    use std::io::{Read, Seek, SeekFrom};
+    let name = path.display().to_string();
+    let cannot = || format!("{name}: cannot read the file");
+    let mut f = std::fs::File::open(path).with_context(cannot)?;
+    let len = f.metadata().with_context(cannot)?.len() as usize;
+    let mut first = [0u8; 1];
+    f.read_exact(&mut first).with_context(cannot)?;
+    let mut prefix = vec![0u8; prefix_len(first[0], len)];
+    f.seek(SeekFrom::Start(0)).with_context(cannot)?;
+    f.read_exact(&mut prefix).with_context(cannot)?;
+    layout(&prefix, len, &name)
+}
+
 /// Analog samples a frame (all channels) the C3D file at `path` holds: what a C3D written by
 /// fbm does not carry over.
 pub fn analog_words(path: &Path) -> Result<usize> {
-    let b =
-        std::fs::read(path).with_context(|| format!("{}: cannot read the file", path.display()))?;
-    let first = b.first().copied().unwrap_or(1);
-    let head = &b[..prefix_len(first, b.len())];
-    Ok(layout(head, b.len(), &path.display().to_string())?.analog_words)
+    Ok(read_layout(path)?.analog_words)
 }
 
 /// Reads a C3D file, advancing `bar` over its frames.

@@ -44,15 +44,7 @@ impl Streamed {
         }
         crate::formats::check_file(path)?;
         let name = path.display().to_string();
-        let cannot = || format!("{name}: cannot read the file");
-        let mut f = File::open(path).with_context(cannot)?;
-        let len = f.metadata().with_context(cannot)?.len() as usize;
-        let mut first = [0u8; 1];
-        f.read_exact(&mut first).with_context(cannot)?;
-        let mut prefix = vec![0u8; c3d::prefix_len(first[0], len)];
-        f.seek(SeekFrom::Start(0)).with_context(cannot)?;
-        f.read_exact(&mut prefix).with_context(cannot)?;
-        let mut layout = c3d::layout(&prefix, len, &name)?;
+        let mut layout = c3d::read_layout(path)?;
         let (at, fb, n) = (layout.data_at, layout.frame_bytes, layout.frames);
         let honour = layout.settle(|each| each_frame(path, at, fb, 0, n, each))?;
         input.refuse_damage(&layout.header.warnings)?;
