@@ -166,11 +166,7 @@ pub fn bvh_on(path: &std::path::Path, truth: &Truth) -> Result<BvhRow> {
     let rec = crate::formats::read_recording(path)?;
     let p = Settings::default().params(&rec)?;
     let model = pipeline::infer(&rec, &p, Mode::Exact)?.model;
-    let up = crate::infer::document::segments_json(&model, &rec, "recording", &p, Mode::Exact)
-        .axis
-        .up
-        .parse()
-        .map_err(|e| crate::err!("the model's up axis: {e}"))?;
+    let up = model.axis.up;
     let (doc, motion) = export::skeleton(&model, &rec, joints::MODEL_METHOD, "recording")?;
     let b = export::bvh(&model, &rec, &motion, up)?;
     let root = model.segments.iter().position(|s| s.parent.is_none());
