@@ -191,9 +191,9 @@ pub(crate) fn check_recording_outputs<P: AsRef<Path>>(
     Ok(piped)
 }
 
-/// Writes `rec` (read from `input`) to `output` (by its extension; `-`: TRC named `name` on
-/// stdout), then `report` as JSON where asked; returns whether anything went to stdout. A
-/// C3D written from a C3D with analog data says that the analog data is not carried over.
+/// Writes `rec` (read from `input`) to `output` (by its extension, a C3D over a C3D input:
+/// [`fbm::formats::render_recording_over`]; `-`: TRC named `name` on stdout), then `report`
+/// as JSON where asked; returns whether anything went to stdout.
 pub(crate) fn write_recording_and_report<T: serde::Serialize>(
     rec: &Recording,
     input: &Path,
@@ -202,20 +202,12 @@ pub(crate) fn write_recording_and_report<T: serde::Serialize>(
     report: Option<(&Path, &T)>,
 ) -> Result<bool> {
     let piped = is_stdout(output);
-    let c3d = |p: &Path| p.extension().is_some_and(|e| e.eq_ignore_ascii_case("c3d"));
-    if !piped && c3d(output) && c3d(input) {
-        if let Ok(n @ 1..) = fbm::formats::c3d::analog_words(input) {
-            eprintln!(
-                "note: {}: the markers only; the {n} analog samples a frame of {} (force plates, EMG) are not carried over yet",
-                output.display(),
-                input.display()
-            );
-        }
-    }
     let bytes = if piped {
         fbm::formats::trc::render(rec, name).into_bytes()
     } else {
-        fbm::formats::render_recording(rec, output)?
+        let (bytes, note) = fbm::formats::render_recording_over(rec, output, input)?;
+        note.into_iter().for_each(|n| eprintln!("{n}"));
+        bytes
     };
     write_output(output, &bytes)?;
     if let Some((path, r)) = report {

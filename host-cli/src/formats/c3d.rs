@@ -32,7 +32,7 @@ pub enum Processor {
 }
 
 impl Processor {
-    fn u16(self, b: &[u8]) -> u16 {
+    pub(super) fn u16(self, b: &[u8]) -> u16 {
         match self {
             Processor::Mips => u16::from_be_bytes([b[0], b[1]]),
             _ => u16::from_le_bytes([b[0], b[1]]),
@@ -70,6 +70,8 @@ pub struct Param {
     pub dims: Vec<usize>,
     /// Raw bytes.
     pub data: Vec<u8>,
+    /// Where the raw bytes lie in the file (to patch a value in place).
+    pub at: usize,
 }
 
 /// Parsed parameter section: (GROUP, NAME) upper-case → value.
@@ -148,7 +150,16 @@ fn parse_params(b: &[u8], start: usize, proc: Processor, name: &str) -> Result<P
                 .and_then(|n| b.get(data_at..data_at.checked_add(n)?))
                 .map(<[u8]>::to_vec)
                 .unwrap_or_default();
-            raw.push((gid, pname, Param { kind, dims, data }));
+            raw.push((
+                gid,
+                pname,
+                Param {
+                    kind,
+                    dims,
+                    data,
+                    at: data_at,
+                },
+            ));
         }
         if offset <= 0 {
             break;
@@ -248,14 +259,14 @@ pub struct Layout {
     pub frames: usize,
     /// Analog samples a frame (all channels), which the reader leaves out.
     pub analog_words: usize,
-    proc: Processor,
-    float: bool,
-    word: usize,
-    channels: Vec<usize>,
+    pub(super) proc: Processor,
+    pub(super) float: bool,
+    pub(super) word: usize,
+    pub(super) channels: Vec<usize>,
     /// Every point channel's label, kept or not.
     all_labels: Vec<String>,
-    coord_scale: f32,
-    name: String,
+    pub(super) coord_scale: f32,
+    pub(super) name: String,
 }
 
 /// How many of a C3D file's first bytes hold its header and parameter section, all
@@ -463,13 +474,13 @@ fn units(params: &Params, name: &str) -> Result<(String, f32)> {
 }
 
 /// The parameter `group:name`.
-fn param<'a>(params: &'a Params, group: &str, name: &str) -> Option<&'a Param> {
+pub(super) fn param<'a>(params: &'a Params, group: &str, name: &str) -> Option<&'a Param> {
     params.get(&(group.to_string(), name.to_string()))
 }
 
 /// The header's check, the processor type and the parameters (with the parameter block's
 /// number): everything the rest of the layout reads.
-fn sections(b: &[u8], name: &str) -> Result<(Processor, Params, usize)> {
+pub(super) fn sections(b: &[u8], name: &str) -> Result<(Processor, Params, usize)> {
     if b.len() < 512 || b[1] != 0x50 {
         bail!(
             Format,
@@ -514,7 +525,7 @@ impl Layout {
     /// files the word is stored as a float: negative (−1.0; −32 768.0 in Codamotion's file)
     /// or the unsigned value of a word with its sign bit set (65 535.0 in Qualisys and DEC
     /// files) is invalid.
-    fn point(&self, frame: &[u8], i: usize) -> ([f32; 3], bool) {
+    pub(super) fn point(&self, frame: &[u8], i: usize) -> ([f32; 3], bool) {
         let (at, w) = (4 * i * self.word, self.word);
         let xyz = [
             self.value(frame, at),

@@ -1,7 +1,9 @@
 //! C3D writer of the project's own: Intel, DEC or MIPS, float or integer storage; missing
 //! samples written as (0, 0, 0) with residual −1 (what Vicon, Qualisys and ezc3d use); more
 //! than 255 points in `LABELS2…`; more than 65 535 frames in `TRIAL:ACTUAL_*_FIELD`.
-//! `c3dio` writes files other readers reject (`../shared/C3D.md`), hence this.
+//! `c3dio` writes files other readers reject (`../shared/C3D.md`), hence this. A recording
+//! read from a C3D is written over that file instead ([`super::c3d_rewrite`]), which keeps its
+//! analog data, parameters and events.
 
 use crate::formats::c3d::Processor;
 use crate::recording::Recording;
@@ -24,23 +26,37 @@ impl Encoding {
     };
 }
 
-struct Out {
+/// Bytes in a processor's encoding.
+pub(super) struct Out {
     p: Processor,
-    b: Vec<u8>,
+    /// The bytes so far.
+    pub(super) b: Vec<u8>,
 }
 
 impl Out {
+    /// No bytes yet, encoded for `p`.
+    pub(super) fn new(p: Processor) -> Self {
+        Self { p, b: Vec::new() }
+    }
+    /// `v` as a float word or a 16-bit integer word (rounded).
+    pub(super) fn value(&mut self, v: f32, float: bool) {
+        if float {
+            self.f32(v);
+        } else {
+            self.i16(v.round().clamp(-32_768.0, 32_767.0) as i16);
+        }
+    }
     fn u8(&mut self, v: u8) {
         self.b.push(v);
     }
-    fn i16(&mut self, v: i16) {
+    pub(super) fn i16(&mut self, v: i16) {
         let bytes = match self.p {
             Processor::Mips => v.to_be_bytes(),
             _ => v.to_le_bytes(),
         };
         self.b.extend_from_slice(&bytes);
     }
-    fn f32(&mut self, v: f32) {
+    pub(super) fn f32(&mut self, v: f32) {
         let bytes = match self.p {
             Processor::Intel => v.to_le_bytes(),
             Processor::Mips => v.to_be_bytes(),

@@ -4,6 +4,7 @@
 
 pub mod bvh;
 pub mod c3d;
+pub mod c3d_rewrite;
 pub mod c3d_write;
 pub mod channels;
 pub mod csv;
@@ -144,6 +145,33 @@ pub fn render_recording(rec: &Recording, path: &Path) -> Result<Vec<u8>> {
         "csv" => csv::render(rec).into_bytes(),
         _ => trc::render(rec, name).into_bytes(),
     })
+}
+
+/// The bytes of `rec` for `path`, written over `source` (the file `rec` was read from) when
+/// both are C3D ([`c3d_rewrite`]: the source's analog data, parameters, events and other
+/// channels kept); otherwise [`render_recording`]. The note says why a C3D source could not
+/// be written over and what is then left out.
+pub fn render_recording_over(
+    rec: &Recording,
+    path: &Path,
+    source: &Path,
+) -> Result<(Vec<u8>, Option<String>)> {
+    let is_c3d = |p: &Path| p.extension().is_some_and(|e| e.eq_ignore_ascii_case("c3d"));
+    if !(is_c3d(path) && is_c3d(source)) {
+        return Ok((render_recording(rec, path)?, None));
+    }
+    let input = std::fs::read(source)
+        .with_context(|| format!("{}: cannot read the file", source.display()))?;
+    match c3d_rewrite::rewrite(&input, &source.display().to_string(), rec) {
+        Ok(bytes) => Ok((bytes, None)),
+        Err(why) => {
+            let note = format!(
+                "note: {}: written as a new C3D of the markers only, without the analog data, events and other parameters of the input ({why:#})",
+                path.display()
+            );
+            Ok((render_recording(rec, path)?, Some(note)))
+        }
+    }
 }
 
 #[cfg(test)]

@@ -1,0 +1,139 @@
+//! A C3D written over the C3D it was read from: every byte of the input is kept (header,
+//! every parameter group, events, analog channels, point channels the recording left out)
+//! except the point words of the recording's markers whose samples changed, and, where the
+//! recording covers only some of the file's frames, the frame range (header words 4–5,
+//! `POINT:FRAMES`, `TRIAL:ACTUAL_*_FIELD`) with the analog samples of those frames.
+//!
+//! A changed sample is written in the file's own encoding (processor, float or scaled
+//! integer, units). Its fourth word says how it came to be, as the C3D user guide has it: a
+//! sample the input lacked (filled) gets 0, "valid, not measured by the cameras" (camera mask
+//! and residual 0); a measured sample moved (smoothed) keeps its input's fourth word; a sample
+//! the recording removed is written missing, (0, 0, 0) with −1.
+
+use super::c3d::{self, Layout, Param, Processor};
+use super::c3d_write::Out;
+use crate::bail;
+use crate::error::Result;
+use crate::recording::Recording;
+
+/// The bytes of `input` (a C3D file named `name`) with `rec`'s samples written into it;
+/// an error when `rec` is not a selection of that file's channels and frames.
+pub fn rewrite(input: &[u8], name: &str, rec: &Recording) -> Result<Vec<u8>> {
+    let mut layout = c3d::layout(input, input.len(), name)?;
+    let (at, fb, n) = (layout.data_at, layout.frame_bytes, layout.frames);
+    let frame = |f: usize| &input[at + f * fb..at + (f + 1) * fb];
+    let honour = layout.settle(|each| (0..n).try_for_each(|f| each(frame(f))))?;
+    let columns = columns(&layout, rec, name)?;
+    let first = rec.first_frame.saturating_sub(layout.header.first_frame) as usize;
+    if rec.first_frame < layout.header.first_frame || first + rec.frames() > n {
+        bail!(
+            Format,
+            "{name}: the recording's frames {}–{} are not among the file's {}–{}",
+            rec.first_frame,
+            rec.first_frame as usize + rec.frames().saturating_sub(1),
+            layout.header.first_frame,
+            layout.header.first_frame as usize + n.saturating_sub(1)
+        );
+    }
+    let mut out = input[..at].to_vec();
+    if first != 0 || rec.frames() != n {
+        frame_range(&mut out, name, layout.proc, rec)?;
+    }
+    let mut was = Vec::with_capacity(layout.channels.len());
+    for (f, got) in (first..).zip(rec.iter_frames()) {
+        let start = out.len();
+        out.extend_from_slice(frame(f));
+        was.clear();
+        layout.decode(frame(f), honour, &mut was);
+        for (m, &(k, channel)) in columns.iter().enumerate() {
+            if got[m] != was[k] {
+                let words = point_words(&layout, frame(f), channel, got[m], was[k].is_some());
+                let at = start + 4 * channel * layout.word;
+                out[at..at + words.len()].copy_from_slice(&words);
+            }
+        }
+    }
+    if first == 0 && rec.frames() == n {
+        out.extend_from_slice(&input[at + n * fb..]);
+    }
+    while !out.len().is_multiple_of(512) {
+        out.push(0);
+    }
+    Ok(out)
+}
+
+/// For each of `rec`'s markers, its place among the layout's kept channels and the file's
+/// point channel it is.
+fn columns(layout: &Layout, rec: &Recording, name: &str) -> Result<Vec<(usize, usize)>> {
+    rec.labels
+        .iter()
+        .map(|l| match layout.header.labels.iter().position(|h| h == l) {
+            Some(k) => Ok((k, layout.channels[k])),
+            None => bail!(
+                Format,
+                "{name}: the recording's marker {l} is not a channel of the file"
+            ),
+        })
+        .collect()
+}
+
+/// The four words of point `channel` holding `sample` (mm), in the file's encoding; the
+/// fourth word from `frame` where the sample `measured` was only moved.
+fn point_words(
+    layout: &Layout,
+    frame: &[u8],
+    channel: usize,
+    sample: Option<[f32; 3]>,
+    measured: bool,
+) -> Vec<u8> {
+    let mut o = Out::new(layout.proc);
+    let raw = sample.map(|p| p.map(|c| c / layout.coord_scale));
+    let fits = |r: &[f32; 3]| layout.float || r.iter().all(|c| c.abs() <= 32_767.0);
+    match raw.filter(fits) {
+        Some(xyz) => {
+            let w = layout.word;
+            let fourth_at = 4 * channel * w + 3 * w;
+            xyz.iter().for_each(|&c| o.value(c, layout.float));
+            if measured {
+                o.b.extend_from_slice(&frame[fourth_at..fourth_at + w]);
+            } else {
+                o.value(0.0, layout.float);
+            }
+        }
+        None => {
+            [0.0, 0.0, 0.0, -1.0]
+                .iter()
+                .for_each(|&c| o.value(c, layout.float));
+        }
+    }
+    o.b
+}
+
+/// Sets the frame range of the C3D prefix `out` (header and parameters) to `rec`'s.
+fn frame_range(out: &mut [u8], name: &str, proc: Processor, rec: &Recording) -> Result<()> {
+    let first = rec.first_frame.max(1) as usize;
+    let last = first + rec.frames().saturating_sub(1);
+    let (_, params, _) = c3d::sections(out, name)?;
+    let mut o = Out::new(proc);
+    o.i16(first.min(65_535) as u16 as i16);
+    o.i16(last.min(65_535) as u16 as i16);
+    out[6..10].copy_from_slice(&o.b);
+    let patch = |out: &mut [u8], p: Option<&Param>, words: &[u16]| {
+        let Some(p) = p.filter(|p| p.data.len() >= 2 * words.len()) else {
+            return;
+        };
+        let mut o = Out::new(proc);
+        match p.kind {
+            2 => words.iter().for_each(|&w| o.i16(w as i16)),
+            4 if words.len() == 1 && p.data.len() >= 4 => o.f32(words[0] as f32),
+            _ => return,
+        }
+        out[p.at..p.at + o.b.len()].copy_from_slice(&o.b);
+    };
+    let get = |n: &str| c3d::param(&params, if n == "FRAMES" { "POINT" } else { "TRIAL" }, n);
+    let split = |x: usize| [(x & 0xffff) as u16, (x >> 16) as u16];
+    patch(out, get("FRAMES"), &[rec.frames().min(65_535) as u16]);
+    patch(out, get("ACTUAL_START_FIELD"), &split(first));
+    patch(out, get("ACTUAL_END_FIELD"), &split(last));
+    Ok(())
+}
