@@ -679,12 +679,6 @@ pub fn read_layout(path: &Path) -> Result<Layout> {
     layout(&prefix, len, &name)
 }
 
-/// Analog samples a frame (all channels) the C3D file at `path` holds: what a C3D written by
-/// fbm does not carry over.
-pub fn analog_words(path: &Path) -> Result<usize> {
-    Ok(read_layout(path)?.analog_words)
-}
-
 /// Reads a C3D file, advancing `bar` over its frames.
 pub fn read(path: &Path, bar: &dyn Progress) -> Result<Recording> {
     let b =
