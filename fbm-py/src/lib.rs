@@ -505,18 +505,23 @@ fn smooth<'py>(
     Ok((Recording::from_host(py, rec, r.name.clone()), report))
 }
 
-/// Fills the recording's gaps where it can (as `fbm fill`): each marker carried by its most
-/// rigid partners and the model's joint centres, else Gløersen & Federolf's R2 (`method`:
-/// "auto", "rigid", "r2" or "linear"); gaps longer than `max_gap` seconds stay missing.
-/// Returns the filled recording and the report of every gap.
+/// Repairs the recording's artefacts (unless `repair` is false: samples further than
+/// `artefact_k` × their normal distance from where their rigid partners carry them removed,
+/// swapped labels exchanged back) and fills its gaps where it can (as `fbm fill`): each marker
+/// carried by its most rigid partners and the model's joint centres, else Gløersen &
+/// Federolf's R2 (`method`: "auto", "rigid", "r2" or "linear"); gaps longer than `max_gap`
+/// seconds stay missing. Returns the filled recording and the report of every artefact and
+/// gap.
 #[pyfunction]
-#[pyo3(signature = (recording, model = None, *, method = "auto", max_gap = None))]
+#[pyo3(signature = (recording, model = None, *, method = "auto", max_gap = None, repair = true, artefact_k = fbm::apply::artefacts::K))]
 fn fill<'py>(
     py: Python<'py>,
     recording: &Bound<'py, Recording>,
     model: Option<&Bound<'py, Model>>,
     method: &str,
     max_gap: Option<f64>,
+    repair: bool,
+    artefact_k: f32,
 ) -> PyResult<(Recording, Bound<'py, PyAny>)> {
     let m = fbm::apply::fill::Method::by_key(method).ok_or_else(|| {
         PyValueError::new_err(format!(
@@ -528,16 +533,30 @@ fn fill<'py>(
             "max_gap {s}: give a positive number of seconds"
         )));
     }
+    if !(artefact_k.is_finite() && artefact_k > 0.0) {
+        return Err(PyValueError::new_err(format!(
+            "artefact_k {artefact_k}: give a positive number"
+        )));
+    }
     let r = recording.get();
-    let rec = r.to_host(py)?;
+    let mut rec = r.to_host(py)?;
+    let given = model.is_some();
     let doc = model_or_default(py, &rec, &r.name, model.map(|m| m.get()))?;
     let name = r.name.clone();
     let longest = max_gap.map(|s| (s * f64::from(rec.rate)).floor() as usize);
     let (out, report) = py
         .detach(|| -> fbm::error::Result<_> {
             let core = joints::model_from_json(&doc, &rec, &name)?;
-            let (out, report) =
+            let found = fbm::apply::artefacts::find(
+                &mut rec,
+                given.then_some(&*core),
+                &[],
+                artefact_k,
+                repair,
+            );
+            let (out, mut report) =
                 fbm::apply::fill::fill_recording(&rec, Some(&core), m, longest, &name)?;
+            report.artefacts = found;
             Ok((out, String::from_utf8(json_bytes(&report)?)?))
         })
         .map_err(fbm_error)?;

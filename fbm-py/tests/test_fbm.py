@@ -247,12 +247,19 @@ def test_fill_equals_the_cli(tmp_path):
     filled, report = fbm.fill(rec)
     out, rep = tmp_path / "f.trc", tmp_path / "f.json"
     cli("fill", str(path), "-o", str(out), "--report", str(rep))
-    assert report["gaps"] == json.loads(rep.read_text())["gaps"]
+    cli_report = json.loads(rep.read_text())
+    assert report["gaps"] == cli_report["gaps"]
+    assert report["artefacts"] == cli_report["artefacts"]
     assert report["method"] == "auto"
     np.testing.assert_allclose(filled.points, fbm.read(out).points, atol=6e-4, rtol=0, equal_nan=True)
+    # Without the repair every present sample is kept as read.
+    kept, kept_report = fbm.fill(rec, repair=False)
+    assert all(a["repair"] == "left as recorded" for a in kept_report["artefacts"])
     present = ~np.isnan(rec.points)
-    np.testing.assert_array_equal(filled.points[present], rec.points[present])
-    assert np.isnan(rec.points).sum() > np.isnan(filled.points).sum()
+    np.testing.assert_array_equal(kept.points[present], rec.points[present])
+    assert np.isnan(rec.points).sum() > np.isnan(kept.points).sum()
+    with pytest.raises(ValueError, match="artefact_k"):
+        fbm.fill(rec, artefact_k=0)
     with pytest.raises(ValueError, match="unknown fill method"):
         fbm.fill(rec, method="spline")
 

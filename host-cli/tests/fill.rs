@@ -46,9 +46,32 @@ fn fill_keeps_every_present_sample_and_reports_every_gap() {
         assert!(stdout.contains("gaps,"), "{stdout}");
         let after = read_recording(&out).unwrap();
         assert_eq!(after.labels, before.labels);
+        let r: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+        // The samples of the artefacts found were removed and filled; no other changes.
+        let m = before.markers();
+        let mut repaired = std::collections::BTreeSet::new();
+        for a in r["artefacts"].as_array().unwrap() {
+            let (f0, f1) = (
+                a["first_frame"].as_u64().unwrap(),
+                a["last_frame"].as_u64().unwrap(),
+            );
+            for l in a["markers"].as_array().unwrap() {
+                let i = before
+                    .labels
+                    .iter()
+                    .position(|x| x == l.as_str().unwrap())
+                    .unwrap();
+                let first = u64::from(before.first_frame);
+                repaired.extend((f0..=f1).map(|f| (f - first) as usize * m + i));
+            }
+        }
+        // Measured: one outlier of one frame on this generated recording.
+        assert!(repaired.len() <= 10, "{} samples repaired", repaired.len());
         let (mut missing, mut filled) = (0, 0);
-        for (a, b) in after.samples.iter().zip(&before.samples) {
+        for (k, (a, b)) in after.samples.iter().zip(&before.samples).enumerate() {
             match b {
+                Some(_) if repaired.contains(&k) => {}
                 Some(b) => assert_eq!(a.map(|p| p.map(f32::to_bits)), Some(b.map(f32::to_bits))),
                 None => {
                     missing += 1;
@@ -60,17 +83,22 @@ fn fill_keeps_every_present_sample_and_reports_every_gap() {
         // Measured: 86 % (the rest are long gaps where the marker rode no partners rigidly
         // enough and R2 found no complete frames to learn from).
         assert!(filled * 100 >= missing * 85, "{filled} of {missing} filled");
-        let r: serde_json::Value =
-            serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
         assert_eq!(r["format"], "fbm-fill/1");
         assert_eq!(r["method"], "auto");
         let gaps = r["gaps"].as_array().unwrap();
         let frames: u64 = gaps.iter().map(|g| g["frames"].as_u64().unwrap()).sum();
-        assert_eq!(frames as usize, missing);
+        let removed = repaired
+            .iter()
+            .filter(|&&k| before.samples[k].is_some())
+            .count();
+        assert_eq!(frames as usize, missing + removed);
         let done: u64 = gaps.iter().map(|g| g["filled"].as_u64().unwrap()).sum();
-        assert_eq!(done as usize, filled);
+        let refilled = repaired
+            .iter()
+            .filter(|&&k| before.samples[k].is_some() && after.samples[k].is_some());
+        assert_eq!(done as usize, filled + refilled.count());
     }
-    // --max-gap leaves longer gaps as they were.
+    // --max-gap leaves longer gaps as they were; --no-repair leaves the artefacts.
     let out = tmp("gappy.short.trc");
     let run = fbm(&[
         "fill",
@@ -79,6 +107,7 @@ fn fill_keeps_every_present_sample_and_reports_every_gap() {
         out.to_str().unwrap(),
         "--max-gap",
         "0.001",
+        "--no-repair",
         "-q",
     ]);
     assert!(

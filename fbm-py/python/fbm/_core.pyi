@@ -150,11 +150,16 @@ def fill(
     *,
     method: str = "auto",
     max_gap: Optional[float] = None,
+    repair: bool = True,
+    artefact_k: float = 3.0,
 ) -> tuple[Recording, dict[str, Any]]:
-    """Fills the gaps where it can (as ``fbm fill``): each marker carried by its most rigid
-    partners and the model's joint centres, else Gløersen & Federolf's R2 (``method``:
-    "auto", "rigid", "r2" or "linear"); gaps longer than ``max_gap`` seconds stay missing.
-    The filled recording and the report of every gap."""
+    """Repairs the artefacts (unless ``repair`` is false: samples further than
+    ``artefact_k`` × their normal distance from where their rigid partners carry them are
+    removed, swapped labels exchanged back), then fills the gaps where it can (as ``fbm
+    fill``): each marker carried by its most rigid partners and the model's joint centres,
+    else Gløersen & Federolf's R2 (``method``: "auto", "rigid", "r2" or "linear"); gaps
+    longer than ``max_gap`` seconds stay missing. The filled recording and the report of
+    every artefact and gap."""
 
 def default_params() -> dict[str, Any]:
     """The parameters ``infer`` takes, with their defaults (a model's ``params`` block)."""

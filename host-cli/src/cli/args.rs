@@ -5,8 +5,11 @@
 use super::output::progress;
 use anyhow::Result;
 use clap::Args;
+use fbm::infer::document::ModelJson;
 use fbm::infer::method::Method;
+use fbm::infer::pipeline::HostModel;
 use fbm::infer::settings::{Mode, Settings};
+use fbm::prepare::despike::despike_with_warning;
 use fbm::prepare::Input;
 use fbm::recording::{parse_frames, Frames, Recording, Selection};
 use fbm_nostd::params::{
@@ -267,18 +270,32 @@ impl ModelInput {
 
     /// The recording (selection applied), the model document at `--model` (checked against
     /// the recording's labels) or one inferred now, and the core model it describes.
-    pub(crate) fn load(
-        &self,
-        quiet: bool,
-    ) -> Result<(
-        Recording,
-        fbm::infer::document::ModelJson,
-        Box<fbm::infer::pipeline::HostModel>,
-    )> {
+    pub(crate) fn load(&self, quiet: bool) -> Result<(Recording, ModelJson, Box<HostModel>)> {
         let rec = self.select.load(&self.file, quiet)?;
-        let doc: fbm::infer::document::ModelJson = match &self.model {
-            Some(path) => fbm::infer::document::ModelJson::read(path)?,
-            None => super::infer::infer(&[&self.file], &rec, &Settings::default(), quiet)?.model,
+        let (doc, core) = self.model_for(&rec, quiet)?;
+        Ok((rec, doc, core))
+    }
+
+    /// [`ModelInput::load`], with where the spikes read as missing were (frame, marker; none
+    /// under `--keep-spikes`).
+    pub(crate) fn load_with_spikes(&self, quiet: bool) -> Result<WithSpikes> {
+        let mut input = self.select.input();
+        input.keep_spikes = true;
+        let mut rec = input.load_with(&self.file, &progress(quiet, "reading"))?;
+        let spikes = match self.select.keep_spikes {
+            true => Vec::new(),
+            false => despike_with_warning(&mut rec, &self.file.display().to_string()),
+        };
+        let (doc, core) = self.model_for(&rec, quiet)?;
+        Ok((rec, spikes, doc, core))
+    }
+
+    /// The model document at `--model` (checked against `rec`'s labels) or one inferred now,
+    /// and the core model it describes.
+    fn model_for(&self, rec: &Recording, quiet: bool) -> Result<(ModelJson, Box<HostModel>)> {
+        let doc: ModelJson = match &self.model {
+            Some(path) => ModelJson::read(path)?,
+            None => super::infer::infer(&[&self.file], rec, &Settings::default(), quiet)?.model,
         };
         let name = self
             .model
@@ -286,10 +303,13 @@ impl ModelInput {
             .unwrap_or(&self.file)
             .display()
             .to_string();
-        let core = fbm::apply::joints::model_from_json(&doc, &rec, &name)?;
-        Ok((rec, doc, core))
+        let core = fbm::apply::joints::model_from_json(&doc, rec, &name)?;
+        Ok((doc, core))
     }
 }
+
+/// A recording, where its spikes were, its model document and core model.
+pub(crate) type WithSpikes = (Recording, Vec<(usize, usize)>, ModelJson, Box<HostModel>);
 
 #[cfg(test)]
 mod tests {

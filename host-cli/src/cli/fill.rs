@@ -1,9 +1,11 @@
-//! `fbm fill`: every gap of a recording filled where it can be, present samples kept exactly.
+//! `fbm fill`: the artefacts of a recording repaired, then every gap filled where it can be;
+//! other present samples kept exactly.
 
 use super::args::ModelInput;
 use super::output::{check_recording_outputs, emit_beside, write_recording_and_report};
 use anyhow::{Context, Result};
 use clap::Args;
+use fbm::apply::artefacts;
 use fbm::apply::fill::{self, report::summary, Method};
 use std::path::PathBuf;
 
@@ -22,8 +24,17 @@ pub(crate) struct FillArgs {
     /// Leave gaps longer than this many seconds missing.
     #[arg(long, value_name = "SECONDS")]
     pub(crate) max_gap: Option<f64>,
-    /// Write every gap (marker, frames, how many samples were filled) as JSON here (`-`: to
-    /// stdout).
+    /// Leave the artefacts as recorded (they are still found and reported): by default
+    /// samples off their marker's rigid pattern, and markers that moved on their segment,
+    /// are removed and filled, and swapped labels exchanged back.
+    #[arg(long)]
+    pub(crate) no_repair: bool,
+    /// A sample is an artefact when it is further from where its rigid partners carry it
+    /// than this many times its normal distance from there.
+    #[arg(long, default_value_t = artefacts::K, value_name = "K")]
+    pub(crate) artefact_k: f32,
+    /// Write every artefact and every gap (marker, frames, how many samples were filled) as
+    /// JSON here (`-`: to stdout).
     #[arg(long, help_heading = "Output")]
     pub(crate) report: Option<PathBuf>,
 }
@@ -35,13 +46,20 @@ impl FillArgs {
         if let Some(s) = self.max_gap.filter(|s| !(s.is_finite() && *s > 0.0)) {
             anyhow::bail!("--max-gap {s}: give a positive number of seconds");
         }
-        let (rec, _, model) = self.input.load(quiet)?;
+        if !(self.artefact_k.is_finite() && self.artefact_k > 0.0) {
+            anyhow::bail!("--artefact-k {}: give a positive number", self.artefact_k);
+        }
+        let (mut rec, spikes, _, model) = self.input.load_with_spikes(quiet)?;
         let name = self.input.file.display().to_string();
+        let given = self.input.model.is_some().then_some(&*model);
+        let found = artefacts::find(&mut rec, given, &spikes, self.artefact_k, !self.no_repair);
         let longest = self
             .max_gap
             .map(|s| (s * f64::from(rec.rate)).floor() as usize);
-        let (out, report) = fill::fill_recording(&rec, Some(&model), self.method, longest, &name)
-            .with_context(|| format!("{name}: cannot fill"))?;
+        let (out, mut report) =
+            fill::fill_recording(&rec, Some(&model), self.method, longest, &name)
+                .with_context(|| format!("{name}: cannot fill"))?;
+        report.artefacts = found;
         let report_to = self.report.as_deref().map(|p| (p, &report));
         let piped = write_recording_and_report(
             &out,

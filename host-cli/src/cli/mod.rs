@@ -141,6 +141,12 @@ enum Command {
     ///
     /// Example: fbm fill-bench --docs docs --data ../shared/data
     FillBench(sweep::FillBenchArgs),
+    /// Artefacts (spikes, outliers, label swaps, a re-stuck marker) injected into every
+    /// labelled recording and generated humans, found, repaired and filled: precision,
+    /// recall and the repair's error, docs/artefacts.md.
+    ///
+    /// Example: fbm artefact-bench --docs docs --data ../shared/data
+    ArtefactBench(sweep::ArtefactBenchArgs),
     /// Inference on a generated human with one kind of damage at a time (gaps, noise,
     /// phantoms, a label swap, props, spikes, short recordings, little motion):
     /// docs/robustness.md.
@@ -193,6 +199,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::EvalSuite(a) => a.run(),
         Command::Applications(a) => a.run(),
         Command::FillBench(a) => a.run(),
+        Command::ArtefactBench(a) => a.run(),
         Command::Robustness(a) => a.run(),
         Command::Demo { out } => demo::run(&out),
         Command::Completions { shell } => {

@@ -65,6 +65,29 @@ impl FillBenchArgs {
     }
 }
 
+/// The arguments of `artefact-bench`.
+#[derive(Args, Debug)]
+pub(crate) struct ArtefactBenchArgs {
+    /// Folder of the documents.
+    #[arg(long, default_value = "docs")]
+    docs: PathBuf,
+    /// Folder of real recordings with `<file>.truth.json` label maps.
+    #[arg(long, default_value = "../shared/data")]
+    data: PathBuf,
+    /// The artefact threshold (fbm fill --artefact-k).
+    #[arg(long, default_value_t = fbm::apply::artefacts::K)]
+    k: f32,
+}
+
+impl ArtefactBenchArgs {
+    /// `fbm artefact-bench`.
+    pub(crate) fn run(&self) -> Result<()> {
+        fbm::study::artefacts::artefact_bench(&self.docs, &self.data, self.k)?;
+        eprintln!("wrote {}", self.docs.join("artefacts.md").display());
+        Ok(())
+    }
+}
+
 /// The arguments of `robustness`.
 #[derive(Args, Debug)]
 pub(crate) struct RobustnessArgs {

@@ -38,6 +38,9 @@ pub struct Despiker {
     cur: Option<Vec<Option<[f32; 3]>>>,
     /// Spikes found per marker so far.
     pub found: Vec<usize>,
+    /// Where they were: (frame index from 0, marker), in frame order.
+    pub at: Vec<(usize, usize)>,
+    pushed: usize,
 }
 
 impl Despiker {
@@ -56,6 +59,7 @@ impl Despiker {
                         if is_spike(p, c, q) {
                             *s = None;
                             self.found[k] += 1;
+                            self.at.push((self.pushed - 1, k));
                         }
                     }
                 }
@@ -64,6 +68,7 @@ impl Despiker {
         }
         self.prev = self.cur.take();
         self.cur = Some(next.to_vec());
+        self.pushed += 1;
         Ok(())
     }
 
@@ -81,6 +86,14 @@ impl Despiker {
 
 /// Reads every spike of `rec` as missing; returns the count per marker.
 pub fn despike(rec: &mut Recording) -> Vec<usize> {
+    let mut found = vec![0; rec.markers()];
+    despike_at(rec).iter().for_each(|&(_, k)| found[k] += 1);
+    found
+}
+
+/// Reads every spike of `rec` as missing; returns where they were (frame index, marker), in
+/// frame order.
+pub fn despike_at(rec: &mut Recording) -> Vec<(usize, usize)> {
     let mut d = Despiker::default();
     let mut samples = Vec::with_capacity(rec.samples.len());
     let mut out = |f: &[Option<[f32; 3]>]| -> Result<(), ()> {
@@ -92,8 +105,7 @@ pub fn despike(rec: &mut Recording) -> Vec<usize> {
     }
     let _ = d.finish(&mut out);
     rec.samples = samples;
-    d.found.resize(rec.markers(), 0);
-    d.found
+    d.at
 }
 
 /// The warning naming how many samples of which markers were spikes (`None` if none were).
@@ -126,12 +138,16 @@ pub fn spike_warning(found: &[usize], labels: &[String], name: &str) -> Option<S
     ))
 }
 
-/// [`despike`], with a warning on `rec` naming how many samples of which markers were spikes.
-pub fn despike_with_warning(rec: &mut Recording, name: &str) {
-    let found = despike(rec);
+/// [`despike_at`], with a warning on `rec` naming how many samples of which markers were
+/// spikes; returns where they were.
+pub fn despike_with_warning(rec: &mut Recording, name: &str) -> Vec<(usize, usize)> {
+    let at = despike_at(rec);
+    let mut found = vec![0; rec.markers()];
+    at.iter().for_each(|&(_, k)| found[k] += 1);
     if let Some(w) = spike_warning(&found, &rec.labels, name) {
         rec.warnings.push(w);
     }
+    at
 }
 
 #[cfg(test)]
@@ -162,8 +178,10 @@ mod tests {
             frames.iter().map(|&p| Some(p)).collect(),
             fbm_nostd::params::SignedAxis::Z,
         );
+        let mut again = rec.clone();
         assert_eq!(despike(&mut rec), vec![1]);
         assert_eq!(rec.samples[1], None);
+        assert_eq!(despike_at(&mut again), vec![(1, 0)]);
         assert!(rec.samples[0].is_some() && rec.samples[2].is_some() && rec.samples[3].is_some());
     }
 }

@@ -3,6 +3,7 @@
 
 pub mod accuracy;
 pub mod applications;
+pub mod artefacts;
 pub mod batch;
 pub mod bones;
 pub mod eval;

@@ -221,11 +221,19 @@ fn moments(x: &DMatrix<f64>) -> (Vec<f64>, Vec<f64>) {
     (mean, std)
 }
 
+/// Iterations the SVD may take before the fill gives up on it.
+const SVD_ITERATIONS: usize = 2000;
+
 /// The principal directions of `x` (rows = observations, already centred) as columns,
 /// ordered by decreasing singular value of x / √(rows − 1), with those values.
 fn principal(x: &DMatrix<f64>) -> Option<(DMatrix<f64>, Vec<f64>)> {
     let y = x / ((x.nrows() as f64 - 1.0).max(1.0)).sqrt();
-    let svd = y.svd(false, true);
+    // Bounded: nalgebra's unbounded SVD never returns on some inputs (a non-finite value, or
+    // a matrix it cannot converge on), which hung a fill.
+    if !y.iter().all(|v| v.is_finite()) {
+        return None;
+    }
+    let svd = y.try_svd(false, true, f64::EPSILON, SVD_ITERATIONS)?;
     let v_t = svd.v_t?;
     let mut order: Vec<usize> = (0..svd.singular_values.len()).collect();
     order.sort_by(|&a, &b| svd.singular_values[b].total_cmp(&svd.singular_values[a]));

@@ -2,6 +2,7 @@
 //! and why the rest was not; what `fbm fill --report` writes and `fbm.fill` returns.
 
 use super::{gaps, Gap, Method};
+use crate::apply::artefacts::ArtefactJson;
 use crate::infer::pipeline::HostModel;
 use crate::recording::Recording;
 use serde::{Deserialize, Serialize};
@@ -36,8 +37,11 @@ pub struct FillReport {
     pub source: String,
     /// `auto`, `rigid`, `r2` or `linear`.
     pub method: String,
-    /// Every gap, marker by marker, in frame order.
+    /// Every gap, marker by marker, in frame order (after the artefacts were repaired).
     pub gaps: Vec<GapJson>,
+    /// The artefacts found before filling, in frame order.
+    #[serde(default)]
+    pub artefacts: Vec<ArtefactJson>,
 }
 
 impl Method {
@@ -83,6 +87,7 @@ pub fn fill_recording(
             .iter()
             .map(|g| gap_json(rec, &out, g, long(g), method))
             .collect(),
+        artefacts: Vec::new(),
     };
     Ok((out, report))
 }
@@ -129,11 +134,12 @@ fn reason(method: Method, rec: &Recording, g: &Gap) -> &'static str {
     }
 }
 
-/// The report as text: the totals, then one line per gap not wholly filled.
+/// The report as text: the artefacts, the totals, then one line per gap not wholly filled.
 pub fn summary(r: &FillReport) -> String {
     let all: usize = r.gaps.iter().map(|g| g.frames).sum();
     let done: usize = r.gaps.iter().map(|g| g.filled).sum();
-    let mut t = format!(
+    let mut t = artefact_lines(&r.artefacts);
+    t += &format!(
         "{} gaps, {all} missing samples, {done} filled ({}):\n",
         r.gaps.len(),
         r.method
@@ -151,3 +157,50 @@ pub fn summary(r: &FillReport) -> String {
     }
     t
 }
+
+/// The artefacts as text: counts by kind, then the first [`SHOWN`] of them.
+fn artefact_lines(found: &[ArtefactJson]) -> String {
+    if found.is_empty() {
+        return String::new();
+    }
+    use crate::apply::artefacts::Kind;
+    let plural =
+        |n: usize, one: &str, many: &str| format!("{n} {}", if n == 1 { one } else { many });
+    let kinds: Vec<String> = [
+        (Kind::Spike, "spike", "spikes"),
+        (Kind::Outlier, "outlier", "outliers"),
+        (Kind::Swap, "swap", "swaps"),
+        (Kind::Moved, "moved marker", "moved markers"),
+    ]
+    .iter()
+    .map(|&(k, one, many)| (found.iter().filter(|a| a.kind == k).count(), one, many))
+    .filter(|c| c.0 > 0)
+    .map(|(n, one, many)| plural(n, one, many))
+    .collect();
+    let mut t = format!(
+        "{} ({}):\n",
+        plural(found.len(), "artefact", "artefacts"),
+        kinds.join(", ")
+    );
+    for a in found.iter().filter(|a| a.kind != Kind::Spike).take(SHOWN) {
+        let frames = match a.first_frame == a.last_frame {
+            true => format!("frame {}", a.first_frame),
+            false => format!("frames {}–{}", a.first_frame, a.last_frame),
+        };
+        t += &format!(
+            "  {} {} {frames}, {:.1} mm off its rigid pattern: {}\n",
+            a.kind.name(),
+            a.markers.join(" ↔ "),
+            a.size_mm,
+            a.repair
+        );
+    }
+    let rest = found.iter().filter(|a| a.kind != Kind::Spike).count();
+    if rest > SHOWN {
+        t += &format!("  … {} more in --report\n", rest - SHOWN);
+    }
+    t
+}
+
+/// Artefacts listed by [`summary`], at most.
+const SHOWN: usize = 10;
