@@ -18,6 +18,7 @@ use crate::prepare::despike::{despike_at, dist};
 use crate::recording::Recording;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use std::path::Path;
 
 /// One injected artefact: kind, markers, frames.
 #[derive(Clone, Debug)]
@@ -303,56 +304,87 @@ pub fn outcome(rec: &Recording, seed: u64, k: f32) -> Result<Option<Outcome>> {
     Ok(Some(o))
 }
 
-/// Per-kind recall cells, the precision and the repair's figures of `all`, as table rows.
-fn rows(all: &[Outcome], beyond: bool) -> String {
-    let mut recall = [(0, 0); 4];
-    let (mut p, mut swapped, mut errors) = ((0, 0), (0, 0), Vec::new());
-    for o in all {
-        let r = if beyond { &o.recall_beyond } else { &o.recall };
-        for k in 0..4 {
-            recall[k].0 += r[k].0;
-            recall[k].1 += r[k].1;
+/// The outcomes of several recordings summed.
+#[derive(Clone, Debug, Default)]
+pub struct Totals {
+    /// Per kind (spike, outlier, moved, swap): (injected, found).
+    pub recall: [(usize, usize); 4],
+    /// The same of those beyond k × their marker's normal level.
+    pub recall_beyond: [(usize, usize); 4],
+    /// (detections, right).
+    pub precision: (usize, usize),
+    /// (swapped samples, put back exactly).
+    pub swapped: (usize, usize),
+    /// Every repaired and filled sample's error (mm), sorted.
+    pub errors: Vec<f32>,
+}
+
+impl Totals {
+    /// `all` summed.
+    pub fn of(all: &[Outcome]) -> Self {
+        let mut t = Totals::default();
+        let add = |a: &mut (usize, usize), b: (usize, usize)| *a = (a.0 + b.0, a.1 + b.1);
+        for o in all {
+            for k in 0..4 {
+                add(&mut t.recall[k], o.recall[k]);
+                add(&mut t.recall_beyond[k], o.recall_beyond[k]);
+            }
+            add(&mut t.precision, o.precision);
+            add(&mut t.swapped, o.swapped);
+            t.errors.extend_from_slice(&o.errors);
         }
-        p = (p.0 + o.precision.0, p.1 + o.precision.1);
-        swapped = (swapped.0 + o.swapped.0, swapped.1 + o.swapped.1);
-        errors.extend_from_slice(&o.errors);
+        t.errors.sort_by(f32::total_cmp);
+        t
     }
-    let share = |(n, k): (usize, usize)| {
-        if n == 0 {
-            "–".to_string()
+
+    /// (injected, found) over every kind, of all or of those beyond k × the normal level.
+    pub fn found(&self, beyond: bool) -> (usize, usize) {
+        let r = if beyond {
+            &self.recall_beyond
         } else {
-            format!("{:.2} ({k}/{n})", k as f64 / n as f64)
-        }
-    };
-    let (all_n, all_k) = recall.iter().fold((0, 0), |a, r| (a.0 + r.0, a.1 + r.1));
-    errors.sort_by(f32::total_cmp);
-    let q = |x: f64| {
-        errors
-            .get(((errors.len() as f64 - 1.0) * x).round() as usize)
-            .copied()
-            .unwrap_or(0.0)
-    };
+            &self.recall
+        };
+        r.iter().fold((0, 0), |a, r| (a.0 + r.0, a.1 + r.1))
+    }
+
+    /// The `q` quantile of the repair's errors (mm).
+    pub fn error(&self, q: f64) -> f32 {
+        let at = ((self.errors.len() as f64 - 1.0) * q).round().max(0.0) as usize;
+        self.errors.get(at).copied().unwrap_or(0.0)
+    }
+}
+
+/// `(n, k)` as "k/n" with its share.
+fn share((n, k): (usize, usize)) -> String {
+    match n {
+        0 => "–".to_string(),
+        _ => format!("{:.2} ({k}/{n})", k as f64 / n as f64),
+    }
+}
+
+/// One table row's cells of `t`: recall per kind and in all, precision, repair.
+fn row(t: &Totals, beyond: bool) -> String {
+    let r = if beyond { &t.recall_beyond } else { &t.recall };
     format!(
         "| {} | {} | {} | {} | {} | {} | {:.1} mm, {:.1} mm | {} |",
-        share(recall[0]),
-        share(recall[1]),
-        share(recall[3]),
-        share(recall[2]),
-        share((all_n, all_k)),
-        share(p),
-        q(0.5),
-        q(0.95),
-        share(swapped)
+        share(r[0]),
+        share(r[1]),
+        share(r[3]),
+        share(r[2]),
+        share(t.found(beyond)),
+        share(t.precision),
+        t.error(0.5),
+        t.error(0.95),
+        share(t.swapped)
     )
 }
 
-/// `fbm artefact-bench`: `docs/artefacts.md` from the labelled motion recordings of `data`
-/// and generated humans.
-pub fn artefact_bench(docs: &std::path::Path, data: &std::path::Path, k: f32) -> Result<()> {
+/// The outcomes on the labelled motion recordings of `data` (and those `docs/truth` labels)
+/// and on five generated humans, with threshold `k`.
+pub fn outcomes(docs: &Path, data: &Path, k: f32) -> Result<(Vec<Outcome>, Vec<Outcome>)> {
     use crate::study::applications::motion_trials;
     use crate::study::synth::{generate, SynthOptions};
     use crate::study::truth::{kept_label_maps, labelled_recordings};
-    use std::fmt::Write as _;
     let mut files = labelled_recordings(data);
     files.extend(kept_label_maps(&docs.join("truth"), data));
     let mut real = Vec::new();
@@ -371,7 +403,16 @@ pub fn artefact_bench(docs: &std::path::Path, data: &std::path::Path, k: f32) ->
         };
         generated.extend(outcome(&generate(&o).0, 100 + seed, k)?);
     }
+    Ok((real, generated))
+}
+
+/// `fbm artefact-bench`: `docs/artefacts.md` from [`outcomes`].
+pub fn artefact_bench(docs: &Path, data: &Path, k: f32) -> Result<()> {
+    use std::fmt::Write as _;
+    let (real, generated) = outcomes(docs, data, k)?;
+    let (real_t, generated_t) = (Totals::of(&real), Totals::of(&generated));
     let mut out = std::fs::read_to_string(docs.join("artefacts.head.md")).unwrap_or_default();
+    let _ = writeln!(out, "k = {k}.\n");
     let _ = writeln!(out, "| recordings | spikes found | outliers found | swaps found | re-stuck found | all found (recall) | detections right (precision) | repaired and filled: median, 95th percentile | swapped samples put back |");
     let _ = writeln!(
         out,
@@ -385,13 +426,13 @@ pub fn artefact_bench(docs: &std::path::Path, data: &std::path::Path, k: f32) ->
             out,
             "| {} labelled motion recordings, {what} {}",
             real.len(),
-            rows(&real, beyond)
+            row(&real_t, beyond)
         );
         let _ = writeln!(
             out,
             "| {} generated humans (1 mm noise, soft tissue), {what} {}",
             generated.len(),
-            rows(&generated, beyond)
+            row(&generated_t, beyond)
         );
     }
     crate::formats::write_atomic(&docs.join("artefacts.md"), out.as_bytes())
