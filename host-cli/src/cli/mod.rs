@@ -8,6 +8,7 @@ mod budget;
 mod demo;
 mod eval;
 mod fill;
+mod fill_speed;
 mod infer;
 mod info;
 mod output;
@@ -147,6 +148,11 @@ enum Command {
     ///
     /// Example: fbm artefact-bench --docs docs --data ../shared/data
     ArtefactBench(sweep::ArtefactBenchArgs),
+    /// The filler timed stage by stage on a generated recording (10 000 frames, 60 markers,
+    /// 10 % missing by default), beside R2 and linear interpolation.
+    ///
+    /// Example: fbm fill-speed --frames 10000 --markers 60
+    FillSpeed(fill_speed::FillSpeedArgs),
     /// Inference on a generated human with one kind of damage at a time (gaps, noise,
     /// phantoms, a label swap, props, spikes, short recordings, little motion):
     /// docs/robustness.md.
@@ -200,6 +206,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Applications(a) => a.run(),
         Command::FillBench(a) => a.run(),
         Command::ArtefactBench(a) => a.run(),
+        Command::FillSpeed(a) => a.run(),
         Command::Robustness(a) => a.run(),
         Command::Demo { out } => demo::run(&out),
         Command::Completions { shell } => {

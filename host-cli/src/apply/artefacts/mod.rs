@@ -82,49 +82,61 @@ pub struct Artefact {
 /// back within their patterns, then the others judged again without the blamed ones (not
 /// judged when fewer than three partners are left).
 fn broken(rec: &Recording, p: &[Option<Pattern>], k: f32) -> Vec<Vec<(usize, f32)>> {
+    use rayon::prelude::*;
+    let per_frame: Vec<Vec<(usize, f32)>> = (0..rec.frames())
+        .into_par_iter()
+        .map(|f| blamed_in(rec, p, k, f))
+        .collect();
     let mut out = vec![Vec::new(); rec.markers()];
-    let mut blamed: Vec<u16> = Vec::new();
-    for f in 0..rec.frames() {
-        let frame = rec.frame(f);
-        // The residual (`None`: not judged) and whether it breaks the pattern; `rigid`: only
-        // by the partners' fit (fewer than three left: not judged).
-        let judge = |i: usize, without: &[u16], rigid: bool| -> Option<(f32, bool)> {
-            let q = p[i].as_ref()?;
-            let left = q.partners.iter().filter(|j| !without.contains(j));
-            if rigid && left.filter(|&&j| frame[j as usize].is_some()).count() < 3 {
-                return None;
-            }
-            let r = residual(rec, i, q, frame, frame[i]?, without)?;
-            Some((r, r > k * q.level && r > FLOOR_MM))
-        };
-        let beyond =
-            |i: usize, without: &[u16]| judge(i, without, true).filter(|j| j.1).map(|j| j.0);
-        let mut suspects: Vec<(usize, f32)> = (0..p.len())
-            .filter_map(|i| Some((i, beyond(i, &[])?)))
-            .collect();
-        // (Judged by the partners' fit alone: a distance is no measure of a posture.)
-        blamed.clear();
-        while !suspects.is_empty() {
-            let explains = |c: usize| {
-                let mut without = blamed.clone();
-                without.push(c as u16);
-                suspects
-                    .iter()
-                    .filter(|&&(x, _)| x != c && judge(x, &without, false).is_some_and(|j| !j.1))
-                    .count()
-            };
-            let (c, r) = *suspects
-                .iter()
-                .max_by_key(|&&(c, r)| (explains(c), (r * 1000.0) as u64, usize::MAX - c))
-                .expect("suspects is not empty");
-            out[c].push((f, r));
-            blamed.push(c as u16);
-            suspects = suspects
-                .iter()
-                .filter(|&&(x, _)| x != c)
-                .filter_map(|&(x, _)| Some((x, beyond(x, &blamed)?)))
-                .collect();
+    for (f, blamed) in per_frame.into_iter().enumerate() {
+        for (i, r) in blamed {
+            out[i].push((f, r));
         }
+    }
+    out
+}
+
+/// The markers [`broken`] blames in frame `f`, with their residuals.
+fn blamed_in(rec: &Recording, p: &[Option<Pattern>], k: f32, f: usize) -> Vec<(usize, f32)> {
+    let frame = rec.frame(f);
+    // The residual (`None`: not judged) and whether it breaks the pattern; `rigid`: only by
+    // the partners' fit (fewer than three left: not judged; a distance is no measure of a
+    // posture).
+    let judge = |i: usize, without: &[u16], rigid: bool| -> Option<(f32, bool)> {
+        let q = p[i].as_ref()?;
+        let left = q.partners.iter().filter(|j| !without.contains(j));
+        if rigid && left.filter(|&&j| frame[j as usize].is_some()).count() < 3 {
+            return None;
+        }
+        let r = residual(rec, i, q, frame, frame[i]?, without)?;
+        Some((r, r > k * q.level && r > FLOOR_MM))
+    };
+    let beyond = |i: usize, without: &[u16]| judge(i, without, true).filter(|j| j.1).map(|j| j.0);
+    let mut suspects: Vec<(usize, f32)> = (0..p.len())
+        .filter_map(|i| Some((i, beyond(i, &[])?)))
+        .collect();
+    let mut blamed: Vec<u16> = Vec::new();
+    let mut out = Vec::new();
+    while !suspects.is_empty() {
+        let explains = |c: usize| {
+            let mut without = blamed.clone();
+            without.push(c as u16);
+            suspects
+                .iter()
+                .filter(|&&(x, _)| x != c && judge(x, &without, false).is_some_and(|j| !j.1))
+                .count()
+        };
+        let (c, r) = *suspects
+            .iter()
+            .max_by_key(|&&(c, r)| (explains(c), (r * 1000.0) as u64, usize::MAX - c))
+            .expect("suspects is not empty");
+        out.push((c, r));
+        blamed.push(c as u16);
+        suspects = suspects
+            .iter()
+            .filter(|&&(x, _)| x != c)
+            .filter_map(|&(x, _)| Some((x, beyond(x, &blamed)?)))
+            .collect();
     }
     out
 }
