@@ -116,6 +116,77 @@ fn every_nth_frame_when_asked() {
 }
 
 #[test]
+fn filled_samples_are_marked_against_the_recording_before_the_fill() {
+    // A gappy generated recording, filled: the page marks exactly the samples the fill made.
+    let gappy = tmp("view-gappy.trc");
+    let o = fbm(&[
+        "synth",
+        "--frames",
+        "300",
+        "--gaps",
+        "0.05",
+        "--seed",
+        "3",
+        "-o",
+        gappy.to_str().unwrap(),
+        "-q",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let filled = tmp("view-filled.trc");
+    let o = fbm(&[
+        "fill",
+        gappy.to_str().unwrap(),
+        "-o",
+        filled.to_str().unwrap(),
+        "--no-repair",
+        "-q",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (before, after) = (
+        fbm::formats::read_recording(&gappy).unwrap(),
+        fbm::formats::read_recording(&filled).unwrap(),
+    );
+    let made: Vec<bool> = after
+        .samples
+        .iter()
+        .zip(&before.samples)
+        .map(|(a, b)| a.is_some() && b.is_none())
+        .collect();
+    let count = made.iter().filter(|&&x| x).count();
+    assert!(count > 100, "{count} filled");
+    let out = tmp("view-filled.html");
+    let args = [
+        "view",
+        filled.to_str().unwrap(),
+        "--filled-from",
+        gappy.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "-q",
+    ];
+    let o = fbm(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let d = page_data(&std::fs::read_to_string(&out).unwrap());
+    assert_eq!(d["filled_samples"], count);
+    let bits = unb64(d["filled"].as_str().unwrap());
+    for (k, &m) in made.iter().enumerate() {
+        assert_eq!((bits[k / 8] >> (k % 8)) & 1 == 1, m, "sample {k}");
+    }
+    // Another recording is refused, naming it.
+    let other = fixture("arm.trc");
+    let o = fbm(&[
+        "view",
+        filled.to_str().unwrap(),
+        "--filled-from",
+        other.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("arm.trc"));
+}
+
+#[test]
 fn joints_from_a_skeleton_file_and_its_errors() {
     let f = fixture("human.trc");
     let (sk, out) = (tmp("h.skeleton.json"), tmp("h.sphere.view.html"));

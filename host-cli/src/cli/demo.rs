@@ -45,7 +45,7 @@ pub(crate) fn run(out: &Path) -> Result<()> {
         // The 3-D viewer and the paper's figures.
         let core = fbm::apply::joints::model_from_json(&got.model, &rec, name)?;
         let view = out.join(format!("{name}.view.html"));
-        let page = fbm::report::view::page(&rec, &got.model, &core, MODEL_METHOD, 1);
+        let page = fbm::report::view::page(&rec, &got.model, &core, MODEL_METHOD, 1, None);
         write_atomic(&view, page.html.as_bytes())?;
         let matrices = out.join(format!("{name}.matrices.svg"));
         write_atomic(

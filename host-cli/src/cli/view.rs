@@ -23,6 +23,10 @@ pub(crate) struct ViewArgs {
     /// The HTML page to write (one file: scripts and data inline, no network access).
     #[arg(short, long, help_heading = "Output")]
     pub(crate) output: PathBuf,
+    /// The recording before `fbm fill` (the same markers and frames): the samples it lacks
+    /// are drawn hollow, as filled.
+    #[arg(long, value_name = "RECORDING", help_heading = "Input selection")]
+    pub(crate) filled_from: Option<PathBuf>,
     /// Keep every N-th frame only, for a smaller page (1: every frame).
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..), help_heading = "Output")]
     pub(crate) every: u32,
@@ -31,14 +35,21 @@ pub(crate) struct ViewArgs {
 impl ViewArgs {
     /// `fbm view`.
     pub(crate) fn run(&self, quiet: bool) -> Result<()> {
-        check_output(&self.output, &self.input.inputs())?;
+        let mut inputs = self.input.inputs();
+        inputs.extend(self.filled_from.as_deref());
+        check_output(&self.output, &inputs)?;
         let method = match &self.skeleton {
             Some(p) => skeleton_method(p)?,
             None => MODEL_METHOD,
         };
         let (rec, doc, model) = self.input.load(quiet)?;
+        let filled = match &self.filled_from {
+            Some(p) => Some(self.filled(&rec, p, quiet)?),
+            None => None,
+        };
         let bar = progress(quiet, "joint centres");
-        let page = view::page(&rec, &doc, &model, method, self.every as usize);
+        let every = self.every as usize;
+        let page = view::page(&rec, &doc, &model, method, every, filled.as_deref());
         bar.finish_and_clear();
         write_output(&self.output, page.html.as_bytes())?;
         if let Some(why) = &page.no_joints {
@@ -63,6 +74,32 @@ impl ViewArgs {
             is_stdout(&self.output),
         );
         Ok(())
+    }
+}
+
+impl ViewArgs {
+    /// Per sample of `rec`, whether it is present there and missing in the recording at
+    /// `before` (read with the same selection).
+    fn filled(
+        &self,
+        rec: &fbm::recording::Recording,
+        before: &Path,
+        quiet: bool,
+    ) -> Result<Vec<bool>> {
+        let old = self.input.select.load(before, quiet)?;
+        if old.labels != rec.labels || old.frames() != rec.frames() {
+            anyhow::bail!(
+                "{}: not the recording {} was filled from ({} markers × {} frames against {} × {}); give the file fbm fill read",
+                before.display(),
+                self.input.file.display(),
+                old.markers(),
+                old.frames(),
+                rec.markers(),
+                rec.frames()
+            );
+        }
+        let made = |(a, b): (&Option<[f32; 3]>, &Option<[f32; 3]>)| a.is_some() && b.is_none();
+        Ok(rec.samples.iter().zip(&old.samples).map(made).collect())
     }
 }
 

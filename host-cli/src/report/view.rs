@@ -17,6 +17,23 @@ use crate::report::{hull, palette, tree::short_label};
 use base64::Engine as _;
 use serde_json::json;
 
+/// The bits of `filled` (per sample of `rec`) of the frames kept, one per frame-marker in
+/// the page's order, and how many are set.
+fn filled_bits(filled: &[bool], frames: &[usize], m: usize) -> (Vec<u8>, usize) {
+    let mut bits = vec![0u8; (frames.len() * m).div_ceil(8)];
+    let mut count = 0;
+    for (row, &f) in frames.iter().enumerate() {
+        for i in 0..m {
+            if filled.get(f * m + i).copied().unwrap_or(false) {
+                let k = row * m + i;
+                bits[k / 8] |= 1 << (k % 8);
+                count += 1;
+            }
+        }
+    }
+    (bits, count)
+}
+
 /// The page, with `__FBM_DATA__` where the data goes.
 const TEMPLATE: &str = include_str!("view.html");
 
@@ -36,6 +53,8 @@ pub struct View<'a> {
     pub joints: Option<&'a [Vec<Option<[f32; 3]>>]>,
     /// Keep every `every`-th frame (1: all).
     pub every: usize,
+    /// Per sample of `rec` (frame-major), whether it was filled (drawn hollow); `None`: none.
+    pub filled: Option<&'a [bool]>,
 }
 
 /// The page of `doc` (with `model`, the core model it describes) over `rec`, the tree drawn
@@ -47,6 +66,7 @@ pub fn page(
     model: &HostModel,
     method: fbm_nostd::skeleton::Method,
     every: usize,
+    filled: Option<&[bool]>,
 ) -> Page {
     let motion =
         joints::fit(model, rec, method).and_then(|mut sk| export::play(model, rec, &mut sk));
@@ -55,6 +75,7 @@ pub fn page(
         model: doc,
         joints: motion.as_ref().ok().map(|m| m.joints.as_slice()),
         every,
+        filled,
     });
     page.no_joints = motion.err().map(|e| format!("{e:#}"));
     page
@@ -116,6 +137,7 @@ fn data(v: &View) -> serde_json::Value {
         }
         b64(&out)
     });
+    let filled = v.filled.map(|f| filled_bits(f, &frames, m));
     let pose = pose_at(rec, model.steady_frame as usize);
     let segments: Vec<serde_json::Value> = model
         .segments
@@ -156,6 +178,8 @@ fn data(v: &View) -> serde_json::Value {
         "decimated": every,
         "recording_frames": rec.frames(),
         "outside": outside,
+        "filled": filled.as_ref().filter(|f| f.1 > 0).map(|f| b64(&f.0)),
+        "filled_samples": filled.as_ref().map_or(0, |f| f.1),
     })
 }
 
@@ -337,6 +361,17 @@ mod tests {
         assert!(segment_hull(&[0, 1, 2], &pose).is_empty());
         assert_eq!(segment_ends(&[0, 1, 2, 3], &pose), Some([0, 1]));
         assert_eq!(segment_ends(&[3], &pose), None);
+    }
+
+    #[test]
+    fn filled_samples_are_one_bit_each_in_the_kept_frames() {
+        // 3 frames of 3 markers; filled: frame 0 marker 2, frame 2 marker 0 and 1.
+        let filled = [false, false, true, false, false, false, true, true, false];
+        let (bits, n) = filled_bits(&filled, &[0, 1, 2], 3);
+        assert_eq!((bits, n), (vec![0b1100_0100, 0], 3));
+        // Every second frame kept: frames 0 and 2 are the page's rows 0 and 1.
+        let (bits, n) = filled_bits(&filled, &[0, 2], 3);
+        assert_eq!((bits, n), (vec![0b0001_1100], 3));
     }
 
     #[test]
