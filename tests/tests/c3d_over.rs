@@ -74,6 +74,14 @@ fn check_with_ezc3d(input: &Path, out: &Path, first: usize, n: usize) -> serde_j
     for key in ["analog_same", "parameters_same", "residuals_kept"] {
         assert_eq!(v[key], true, "{name}: {key} ({v})");
     }
+    assert_eq!(v["frames"], n, "{name}");
+    v
+}
+
+/// [`check_with_ezc3d`] of a filled output: present samples unmoved, filled ones marked 0.
+fn check_filled_with_ezc3d(input: &Path, out: &Path, first: usize, n: usize) -> serde_json::Value {
+    let v = check_with_ezc3d(input, out, first, n);
+    let name = input.display();
     assert_eq!(
         v["largest_change"], 0.0,
         "{name}: a present sample moved ({v})"
@@ -83,7 +91,6 @@ fn check_with_ezc3d(input: &Path, out: &Path, first: usize, n: usize) -> serde_j
         serde_json::json!([0.0]),
         "{name}: {v}"
     );
-    assert_eq!(v["frames"], n, "{name}");
     v
 }
 
@@ -113,7 +120,7 @@ fn a_c3d_filled_over_its_input_keeps_every_analog_sample_and_parameter() {
         let filled = fill_over(&input, &rec, &out);
         check_read_back(file, &rec, &filled, &out);
         if ezc3d {
-            let v = check_with_ezc3d(&input, &out, 0, rec.frames());
+            let v = check_filled_with_ezc3d(&input, &out, 0, rec.frames());
             println!("{file}: {v}");
             assert!(
                 v["analog_samples"].as_u64().unwrap() > 0,
@@ -144,8 +151,43 @@ fn a_frame_range_cut_out_keeps_the_analog_samples_of_its_frames() {
     let filled = fill_over(&input, &rec, &out);
     check_read_back(FILES[0], &rec, &filled, &out);
     if ezc3d_available() {
-        let v = check_with_ezc3d(&input, &out, first, n);
+        let v = check_filled_with_ezc3d(&input, &out, first, n);
         assert_eq!(v["first_frame"], first, "{v}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_c3d_smoothed_over_its_input_keeps_its_analog_samples_and_residuals() {
+    let Some(data) = shared_data() else {
+        return;
+    };
+    if !ezc3d_available() {
+        return;
+    }
+    let input = data.join(FILES[0]);
+    let mut rec = read_recording(&input).unwrap();
+    let before = rec.clone();
+    let model = default_model(&rec).unwrap();
+    let c = fbm_nostd::filter::Cutoffs::DEFAULT;
+    fbm::apply::smooth::smooth(&model, &mut rec, c, false).unwrap();
+    let dir = std::env::temp_dir().join(format!("fbm-c3d-smooth-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("smooth.c3d");
+    let (bytes, note) = render_recording_over(&rec, &out, &input).unwrap();
+    assert_eq!(note, None);
+    std::fs::write(&out, bytes).unwrap();
+    // The samples moved (smoothed), their residual words and every analog sample kept.
+    let v = check_with_ezc3d(&input, &out, 0, rec.frames());
+    assert!(v["largest_change"].as_f64().unwrap() > 0.1, "{v}");
+    assert_eq!(v["filled"], 0, "{v}");
+    let back = read_recording(&out).unwrap();
+    let d = |a: [f32; 3], b: [f32; 3]| (0..3).map(|k| (a[k] - b[k]).abs()).fold(0.0, f32::max);
+    for ((b, r), o) in back.samples.iter().zip(&rec.samples).zip(&before.samples) {
+        assert_eq!(b.is_some(), o.is_some(), "gaps stay gaps");
+        if let (Some(b), Some(r)) = (b, r) {
+            assert!(d(*b, *r) < 1e-3, "written as smoothed");
+        }
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
