@@ -276,9 +276,9 @@ impl ModelInput {
         Ok((rec, doc, core))
     }
 
-    /// [`ModelInput::load`], with where the spikes read as missing were (frame, marker; none
-    /// under `--keep-spikes`).
-    pub(crate) fn load_with_spikes(&self, quiet: bool) -> Result<WithSpikes> {
+    /// The recording as [`ModelInput::load`] reads it, with where the spikes read as missing
+    /// were (frame, marker; none under `--keep-spikes`).
+    pub(crate) fn read_with_spikes(&self, quiet: bool) -> Result<(Recording, Vec<(usize, usize)>)> {
         let mut input = self.select.input();
         input.keep_spikes = true;
         let mut rec = input.load_with(&self.file, &progress(quiet, "reading"))?;
@@ -286,13 +286,16 @@ impl ModelInput {
             true => Vec::new(),
             false => despike_with_warning(&mut rec, &self.file.display().to_string()),
         };
-        let (doc, core) = self.model_for(&rec, quiet)?;
-        Ok((rec, spikes, doc, core))
+        Ok((rec, spikes))
     }
 
     /// The model document at `--model` (checked against `rec`'s labels) or one inferred now,
     /// and the core model it describes.
-    fn model_for(&self, rec: &Recording, quiet: bool) -> Result<(ModelJson, Box<HostModel>)> {
+    pub(crate) fn model_for(
+        &self,
+        rec: &Recording,
+        quiet: bool,
+    ) -> Result<(ModelJson, Box<HostModel>)> {
         let doc: ModelJson = match &self.model {
             Some(path) => ModelJson::read(path)?,
             None => super::infer::infer(&[&self.file], rec, &Settings::default(), quiet)?.model,
@@ -307,9 +310,6 @@ impl ModelInput {
         Ok((doc, core))
     }
 }
-
-/// A recording, where its spikes were, its model document and core model.
-pub(crate) type WithSpikes = (Recording, Vec<(usize, usize)>, ModelJson, Box<HostModel>);
 
 #[cfg(test)]
 mod tests {

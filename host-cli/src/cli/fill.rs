@@ -49,15 +49,29 @@ impl FillArgs {
         if !(self.artefact_k.is_finite() && self.artefact_k > 0.0) {
             anyhow::bail!("--artefact-k {}: give a positive number", self.artefact_k);
         }
-        let (mut rec, spikes, _, model) = self.input.load_with_spikes(quiet)?;
+        let (mut rec, spikes) = self.input.read_with_spikes(quiet)?;
         let name = self.input.file.display().to_string();
-        let given = self.input.model.is_some().then_some(&*model);
+        let model = match self.input.model_for(&rec, quiet) {
+            Ok((_, model)) => Some(model),
+            // A recording no structure is inferred from (a static trial) is still filled.
+            Err(e) if self.input.model.is_none() => {
+                eprintln!("note: {name}: filled from the markers alone, without a model (no joint centres; artefacts judged against each marker's most rigid partners): {e:#}");
+                None
+            }
+            Err(e) => return Err(e),
+        };
+        let given = self
+            .input
+            .model
+            .is_some()
+            .then_some(model.as_deref())
+            .flatten();
         let found = artefacts::find(&mut rec, given, &spikes, self.artefact_k, !self.no_repair);
         let longest = self
             .max_gap
             .map(|s| (s * f64::from(rec.rate)).floor() as usize);
         let (out, mut report) =
-            fill::fill_recording(&rec, Some(&model), self.method, longest, &name)
+            fill::fill_recording(&rec, model.as_deref(), self.method, longest, &name)
                 .with_context(|| format!("{name}: cannot fill"))?;
         report.artefacts = found;
         let report_to = self.report.as_deref().map(|p| (p, &report));
