@@ -2,8 +2,9 @@
 //! it, among its segment's markers first), a reference frame where marker and partners stand
 //! as they normally do (their distances nearest the medians), and per frame the **residual**:
 //! how far the marker is from where its partners, fitted to the reference by Kabsch, carry
-//! its reference position. The residual's normal level is its median within stretches of the
-//! recording, the second largest: unmoved by an artefact in one stretch.
+//! its reference position. The residual's normal level is the median over stretches of the
+//! recording of each stretch's 90th percentile: a posture held in part of every stretch (a
+//! gait cycle) is normal, an artefact in a few stretches is not.
 
 use crate::prepare::despike::dist;
 use crate::recording::Recording;
@@ -76,16 +77,10 @@ fn level(rec: &Recording, a: usize, b: usize, stride: usize) -> Option<(f32, f32
     if d.len() < MIN_SEEN {
         return None;
     }
-    let size = d.len().div_ceil(BLOCKS);
-    let mut within: Vec<f32> = d
-        .chunks(size)
-        .filter(|c| c.len() * 2 >= size)
-        .filter_map(|c| {
-            let mut c = c.to_vec();
-            let mid = median(&mut c)?;
-            mad(&c, mid)
-        })
-        .collect();
+    let mut within = per_stretch(&d, |c| {
+        let mid = median(c)?;
+        mad(c, mid)
+    });
     within.sort_by(|x, y| y.total_cmp(x));
     let typical = within.get(1).or(within.first()).copied()?;
     let mid = median(&mut d)?;
@@ -224,19 +219,22 @@ pub fn patterns(rec: &Recording, segment_of: &[Option<usize>]) -> Vec<Option<Pat
         .collect()
 }
 
-/// The second largest of the medians of `r` within [`BLOCKS`] stretches (the largest when
-/// there is one stretch).
+/// The median over [`BLOCKS`] stretches of `r` of each stretch's [`WITHIN`] quantile.
 fn typical(r: &[f32]) -> Option<f32> {
     if r.len() < MIN_SEEN {
         return None;
     }
-    let size = r.len().div_ceil(BLOCKS);
-    let mut within: Vec<f32> = r
-        .chunks(size)
+    median(&mut per_stretch(r, |c| quantile(c, WITHIN)))
+}
+
+/// `of` each of [`BLOCKS`] equal stretches of `v` (a copy; a last stretch under half the
+/// others' length left out).
+fn per_stretch(v: &[f32], of: impl Fn(&mut [f32]) -> Option<f32>) -> Vec<f32> {
+    let size = v.len().div_ceil(BLOCKS).max(1);
+    v.chunks(size)
         .filter(|c| c.len() * 2 >= size)
-        .filter_map(|c| quantile(&mut c.to_vec(), WITHIN))
-        .collect();
-    median(&mut within)
+        .filter_map(|c| of(&mut c.to_vec()))
+        .collect()
 }
 
 #[cfg(test)]
