@@ -56,7 +56,8 @@ fn the_rigid_fill_of_a_generated_human_is_within_two_millimetres() {
 /// Every labelled recording filled (FBM's default) and inferred again: how many keep their
 /// segments, and the ARI against the label map before and after (skipped with a notice when
 /// the shared data are absent, failed under CI). The issue asks for the same segments on
-/// every trial; measured when the filler came, 16 of 22 keep them and the mean ARI falls from
+/// every trial; measured when the filler came, 16 of 22 keep them (17 since the rigid fill
+/// places a marker by the 3 frames nearest a gap) and the mean ARI falls from
 /// 0.709 to 0.688 (Vicon_analysis 1.0 to 0.745, codamotion 0.58 to 0.41, sample14 0.52 to
 /// 0.44: long gaps at a recording's start filled rigidly from one side). Held there, so that it
 /// can only get better.
@@ -99,8 +100,8 @@ fn a_filled_recording_infers_segments_as_good() {
     println!("{same} of {n} score the same once filled; mean ARI {before:.3} -> {after:.3}");
     assert!(n >= 22, "{n} recordings");
     assert!(
-        same >= 16,
-        "{same} of {n} keep their segments, 16 when measured"
+        same >= 17,
+        "{same} of {n} keep their segments, 17 when measured"
     );
     assert!(
         after >= 0.685,

@@ -23,8 +23,15 @@ pub const DONORS: usize = 6;
 /// marker's most rigid partner's (the three most rigid always count).
 pub const RIGID_FACTOR: f32 = 2.0;
 
-/// Frames on each side of a gap over which the marker is placed in its partners' frame.
+/// Frames on each side of a gap over which the marker is seen riding its partners: how
+/// rigidly it does (the side's spread) is measured over them.
 pub const WINDOW: usize = 10;
+
+/// Of those, the frames nearest the gap that place it in its partners' frame (soft tissue
+/// shifts a marker on its partners over a window's length: on the labelled recordings the
+/// mean error of 0.1 s gaps fell from 3.0 to 2.7 mm with 3 against 10, and no protocol's
+/// by more than 0.1 mm).
+pub const NEAR: usize = 3;
 
 /// `rec` with its gaps filled from each marker's most rigid partners, where at least three
 /// of them are present on a side of the gap and through it. The partners include the joint
@@ -178,21 +185,34 @@ fn side(
     if donors.len() < 3 {
         return None;
     }
-    let locals: Vec<Vector3<f64>> = window
+    let locals_at: Vec<(usize, Vector3<f64>)> = window
         .filter_map(|w| {
             let x = rec.frame(w)[g.marker]?;
             let pose = kabsch(&donors, rec.frame(anchor), rec.frame(w))?;
-            Some(pose.invert(&vector(x)))
+            Some((w, pose.invert(&vector(x))))
         })
         .collect();
+    let locals: Vec<Vector3<f64>> = locals_at.iter().map(|x| x.1).collect();
     if locals.is_empty() {
         return None;
     }
     let n = locals.len() as f64;
-    let local = locals.iter().sum::<Vector3<f64>>() / n;
+    let mean = locals.iter().sum::<Vector3<f64>>() / n;
+    // The place: the frames nearest the anchor (soft tissue shifts the marker over a
+    // window's length); the trust: the whole window's spread about its mean.
+    let near: Vec<(usize, &Vector3<f64>)> = {
+        let mut v: Vec<(usize, &Vector3<f64>)> = locals_at
+            .iter()
+            .map(|(w, l)| (w.abs_diff(anchor), l))
+            .collect();
+        v.sort_by_key(|x| x.0);
+        v.truncate(NEAR);
+        v
+    };
+    let local = near.iter().map(|x| *x.1).sum::<Vector3<f64>>() / near.len() as f64;
     let spread = (locals
         .iter()
-        .map(|l| (l - local).norm_squared())
+        .map(|l| (l - mean).norm_squared())
         .sum::<f64>()
         / n)
         .sqrt();
