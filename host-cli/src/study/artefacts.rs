@@ -239,7 +239,7 @@ pub struct Outcome {
     /// The same of those that break their marker's pattern by the definition (further off
     /// than `k` × its normal level on the untouched recording, and [`artefacts::FLOOR_MM`]).
     pub recall_beyond: [(usize, usize); 4],
-    /// Detections not on the untouched recording: (all, right).
+    /// (injected artefacts found + detections of nothing injected, injected artefacts found).
     pub precision: (usize, usize),
     /// Repaired and filled samples of the injected outliers, spikes and moved stretches:
     /// the distance to the sample as it was (mm).
@@ -278,10 +278,14 @@ pub fn outcome(rec: &Recording, seed: u64, k: f32) -> Result<Option<Outcome>> {
             .iter()
             .any(|b| b.markers == d.markers && b.start < d.end && d.start < b.end)
     };
-    for d in found.iter().filter(|d| !known(d)) {
-        o.precision.0 += 1;
-        o.precision.1 += usize::from(injected.iter().any(|i| matches(d, i)));
-    }
+    // Right: each injected artefact found (once, however many pieces it was found in);
+    // wrong: each detection of no injected artefact, the untouched recording's own aside.
+    let wrong = found
+        .iter()
+        .filter(|d| !known(d) && !injected.iter().any(|i| matches(d, i)))
+        .count();
+    let right: usize = o.recall.iter().map(|r| r.1).sum();
+    o.precision = (right + wrong, right);
     artefacts::repair(&mut bad, &found);
     let model = default_model(&bad);
     let filled = fill_with(&bad, model.as_deref(), Method::Auto)?;
@@ -311,7 +315,7 @@ pub struct Totals {
     pub recall: [(usize, usize); 4],
     /// The same of those beyond k × their marker's normal level.
     pub recall_beyond: [(usize, usize); 4],
-    /// (detections, right).
+    /// (artefacts found + wrong detections, artefacts found).
     pub precision: (usize, usize),
     /// (swapped samples, put back exactly).
     pub swapped: (usize, usize),

@@ -130,6 +130,22 @@ fn blamed_in(rec: &Recording, p: &[Option<Pattern>], k: f32, f: usize) -> Vec<(u
             .iter()
             .max_by_key(|&&(c, r)| (explains(c), (r * 1000.0) as u64, usize::MAX - c))
             .expect("suspects is not empty");
+        // A partner of the suspects, itself within its pattern's level (a marker re-stuck
+        // a little away on soft tissue), is blamed instead when it puts back more of them.
+        let partner = suspects
+            .iter()
+            .filter_map(|&(x, _)| p[x].as_ref())
+            .flat_map(|q| q.partners.iter().map(|&j| j as usize))
+            .filter(|&j| frame[j].is_some() && !suspects.iter().any(|s| s.0 == j))
+            .filter(|&j| !blamed.contains(&(j as u16)))
+            .map(|j| (explains(j), usize::MAX - j))
+            .max()
+            .filter(|&(n, _)| n > explains(c) + 1)
+            .map(|(_, j)| usize::MAX - j);
+        let (c, r) = match partner {
+            Some(j) => (j, judge(j, &blamed, false).map_or(0.0, |x| x.0)),
+            None => (c, r),
+        };
         out.push((c, r));
         blamed.push(c as u16);
         suspects = suspects
@@ -161,6 +177,23 @@ fn runs(rec: &Recording, marker: usize, frames: &[(usize, f32)]) -> Vec<Run> {
                 last.2.push(r);
             }
             _ => out.push((f, f + 1, vec![r])),
+        }
+    }
+    out
+}
+
+/// `runs` with neighbours joined where the broken frames fill at least half of what they
+/// span: a marker re-stuck a little away on soft tissue breaks its pattern on most frames,
+/// not all, and is one artefact, not dozens.
+fn dense(runs: Vec<Run>) -> Vec<Run> {
+    let mut out: Vec<Run> = Vec::new();
+    for r in runs {
+        match out.last_mut() {
+            Some(last) if r.0 - last.1 <= last.2.len() + r.2.len() => {
+                last.1 = r.1;
+                last.2.extend(r.2);
+            }
+            _ => out.push(r),
         }
     }
     out
@@ -262,7 +295,7 @@ fn detect_once(
     let mut found: Vec<(usize, Run)> = bad
         .iter()
         .enumerate()
-        .flat_map(|(i, frames)| runs(rec, i, frames).into_iter().map(move |r| (i, r)))
+        .flat_map(|(i, frames)| dense(runs(rec, i, frames)).into_iter().map(move |r| (i, r)))
         .collect();
     found.sort_by_key(|(i, r)| (r.0, *i));
     let mut out: Vec<Artefact> = spikes
