@@ -96,62 +96,90 @@ fn broken(rec: &Recording, p: &[Option<Pattern>], k: f32) -> Vec<Vec<(usize, f32
     out
 }
 
-/// The markers [`broken`] blames in frame `f`, with their residuals.
-fn blamed_in(rec: &Recording, p: &[Option<Pattern>], k: f32, f: usize) -> Vec<(usize, f32)> {
-    let frame = rec.frame(f);
-    // The residual (`None`: not judged) and whether it breaks the pattern; `rigid`: only by
-    // the partners' fit (fewer than three left: not judged; a distance is no measure of a
-    // posture).
-    let judge = |i: usize, without: &[u16], rigid: bool| -> Option<(f32, bool)> {
-        let q = p[i].as_ref()?;
+/// One frame judged against every marker's pattern.
+struct Judge<'a> {
+    rec: &'a Recording,
+    p: &'a [Option<Pattern>],
+    k: f32,
+    frame: &'a [Option<[f32; 3]>],
+}
+
+impl Judge<'_> {
+    /// Marker `i`'s residual without the partners `without` (`None`: not judged) and
+    /// whether it breaks the pattern; `rigid`: by the partners' fit only (fewer than three
+    /// left: not judged; a distance is no measure of a posture).
+    fn judge(&self, i: usize, without: &[u16], rigid: bool) -> Option<(f32, bool)> {
+        let q = self.p[i].as_ref()?;
         let left = q.partners.iter().filter(|j| !without.contains(j));
-        if rigid && left.filter(|&&j| frame[j as usize].is_some()).count() < 3 {
+        if rigid && left.filter(|&&j| self.frame[j as usize].is_some()).count() < 3 {
             return None;
         }
-        let r = residual(rec, i, q, frame, frame[i]?, without)?;
-        Some((r, r > k * q.level && r > FLOOR_MM))
-    };
-    let beyond = |i: usize, without: &[u16]| judge(i, without, true).filter(|j| j.1).map(|j| j.0);
-    let mut suspects: Vec<(usize, f32)> = (0..p.len())
-        .filter_map(|i| Some((i, beyond(i, &[])?)))
-        .collect();
-    let mut blamed: Vec<u16> = Vec::new();
-    let mut out = Vec::new();
-    while !suspects.is_empty() {
-        let explains = |c: usize| {
-            let mut without = blamed.clone();
-            without.push(c as u16);
-            suspects
-                .iter()
-                .filter(|&&(x, _)| x != c && judge(x, &without, false).is_some_and(|j| !j.1))
-                .count()
-        };
+        let r = residual(self.rec, i, q, self.frame, self.frame[i]?, without)?;
+        Some((r, r > self.k * q.level && r > FLOOR_MM))
+    }
+
+    /// Marker `i`'s residual where it breaks its pattern without `without`.
+    fn beyond(&self, i: usize, without: &[u16]) -> Option<f32> {
+        self.judge(i, without, true).filter(|j| j.1).map(|j| j.0)
+    }
+
+    /// How many of `suspects` are back within their patterns without `c` and `blamed`.
+    fn explains(&self, c: usize, blamed: &[u16], suspects: &[(usize, f32)]) -> usize {
+        let mut without = blamed.to_vec();
+        without.push(c as u16);
+        suspects
+            .iter()
+            .filter(|&&(x, _)| x != c && self.judge(x, &without, false).is_some_and(|j| !j.1))
+            .count()
+    }
+
+    /// The marker to blame next, with its residual: the suspect that puts most of the others
+    /// back, unless a partner of the suspects, itself within its pattern's level (a marker
+    /// re-stuck a little away on soft tissue), puts back more.
+    fn culprit(&self, blamed: &[u16], suspects: &[(usize, f32)]) -> (usize, f32) {
+        let explains = |c| self.explains(c, blamed, suspects);
         let (c, r) = *suspects
             .iter()
             .max_by_key(|&&(c, r)| (explains(c), (r * 1000.0) as u64, usize::MAX - c))
             .expect("suspects is not empty");
-        // A partner of the suspects, itself within its pattern's level (a marker re-stuck
-        // a little away on soft tissue), is blamed instead when it puts back more of them.
         let partner = suspects
             .iter()
-            .filter_map(|&(x, _)| p[x].as_ref())
+            .filter_map(|&(x, _)| self.p[x].as_ref())
             .flat_map(|q| q.partners.iter().map(|&j| j as usize))
-            .filter(|&j| frame[j].is_some() && !suspects.iter().any(|s| s.0 == j))
+            .filter(|&j| self.frame[j].is_some() && !suspects.iter().any(|s| s.0 == j))
             .filter(|&j| !blamed.contains(&(j as u16)))
             .map(|j| (explains(j), usize::MAX - j))
             .max()
             .filter(|&(n, _)| n > explains(c) + 1)
             .map(|(_, j)| usize::MAX - j);
-        let (c, r) = match partner {
-            Some(j) => (j, judge(j, &blamed, false).map_or(0.0, |x| x.0)),
+        match partner {
+            Some(j) => (j, self.judge(j, blamed, false).map_or(0.0, |x| x.0)),
             None => (c, r),
-        };
+        }
+    }
+}
+
+/// The markers [`broken`] blames in frame `f`, with their residuals.
+fn blamed_in(rec: &Recording, p: &[Option<Pattern>], k: f32, f: usize) -> Vec<(usize, f32)> {
+    let j = Judge {
+        rec,
+        p,
+        k,
+        frame: rec.frame(f),
+    };
+    let mut suspects: Vec<(usize, f32)> = (0..p.len())
+        .filter_map(|i| Some((i, j.beyond(i, &[])?)))
+        .collect();
+    let mut blamed: Vec<u16> = Vec::new();
+    let mut out = Vec::new();
+    while !suspects.is_empty() {
+        let (c, r) = j.culprit(&blamed, &suspects);
         out.push((c, r));
         blamed.push(c as u16);
         suspects = suspects
             .iter()
             .filter(|&&(x, _)| x != c)
-            .filter_map(|&(x, _)| Some((x, beyond(x, &blamed)?)))
+            .filter_map(|&(x, _)| Some((x, j.beyond(x, &blamed)?)))
             .collect();
     }
     out
