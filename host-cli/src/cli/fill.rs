@@ -55,7 +55,7 @@ impl FillArgs {
             Ok((_, model)) => Some(model),
             // A recording no structure is inferred from (a static trial) is still filled.
             Err(e) if self.input.model.is_none() => {
-                eprintln!("note: {name}: filled from the markers alone, without a model (no joint centres; artefacts judged against each marker's most rigid partners): {e:#}");
+                eprintln!("note: {e:#}\n  so the recording is filled from the markers alone, without a model: no joint centres, artefacts judged against each marker's most rigid partners");
                 None
             }
             Err(e) => return Err(e),
