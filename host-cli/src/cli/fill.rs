@@ -2,11 +2,12 @@
 //! other present samples kept exactly.
 
 use super::args::ModelInput;
-use super::output::{check_recording_outputs, emit_beside, write_recording_and_report};
+use super::output::{check_recording_outputs, emit_beside, progress, write_recording_and_report};
 use anyhow::{Context, Result};
 use clap::Args;
 use fbm::apply::artefacts;
 use fbm::apply::fill::{self, report::summary, Method};
+use fbm::progress::Progress as _;
 use std::path::PathBuf;
 
 /// The arguments of `fill`.
@@ -66,13 +67,18 @@ impl FillArgs {
             .is_some()
             .then_some(model.as_deref())
             .flatten();
+        // Two stages, each about as long: artefacts, then the fill.
+        let bar = progress(quiet, "artefacts and fill");
+        bar.start(2);
         let found = artefacts::find(&mut rec, given, &spikes, self.artefact_k, !self.no_repair);
+        bar.reach(1);
         let longest = self
             .max_gap
             .map(|s| (s * f64::from(rec.rate)).floor() as usize);
         let (out, mut report) =
             fill::fill_recording(&rec, model.as_deref(), self.method, longest, &name)
                 .with_context(|| format!("{name}: cannot fill"))?;
+        bar.finish();
         report.artefacts = found;
         let report_to = self.report.as_deref().map(|p| (p, &report));
         let piped = write_recording_and_report(

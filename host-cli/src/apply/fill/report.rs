@@ -134,7 +134,8 @@ fn reason(method: Method, rec: &Recording, g: &Gap) -> &'static str {
     }
 }
 
-/// The report as text: the artefacts, the totals, then one line per gap not wholly filled.
+/// The report as text: the artefacts, the totals, then one line per gap not wholly filled
+/// (the first [`SHOWN`]).
 pub fn summary(r: &FillReport) -> String {
     let all: usize = r.gaps.iter().map(|g| g.frames).sum();
     let done: usize = r.gaps.iter().map(|g| g.filled).sum();
@@ -144,7 +145,8 @@ pub fn summary(r: &FillReport) -> String {
         r.gaps.len(),
         r.method
     );
-    for g in r.gaps.iter().filter(|g| g.filled < g.frames) {
+    let short: Vec<&GapJson> = r.gaps.iter().filter(|g| g.filled < g.frames).collect();
+    for g in short.iter().take(SHOWN) {
         t += &format!(
             "  {} frames {}–{}: {} of {} filled ({})\n",
             g.marker,
@@ -153,6 +155,12 @@ pub fn summary(r: &FillReport) -> String {
             g.filled,
             g.frames,
             g.left.as_deref().unwrap_or("")
+        );
+    }
+    if short.len() > SHOWN {
+        t += &format!(
+            "  … {} more gaps not wholly filled in --report\n",
+            short.len() - SHOWN
         );
     }
     t
@@ -202,5 +210,42 @@ fn artefact_lines(found: &[ArtefactJson]) -> String {
     t
 }
 
-/// Artefacts listed by [`summary`], at most.
+/// Artefacts and gaps not wholly filled listed by [`summary`], at most.
 const SHOWN: usize = 10;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_summary_lists_the_first_gaps_not_filled_and_counts_the_rest() {
+        let gap = |k: u32| GapJson {
+            marker: format!("M{k}"),
+            first_frame: 10 * k,
+            last_frame: 10 * k + 4,
+            frames: 5,
+            filled: 0,
+            left: Some("why".into()),
+        };
+        let r = FillReport {
+            format: FORMAT.into(),
+            source: "x".into(),
+            method: "auto".into(),
+            gaps: (0..15).map(gap).collect(),
+            artefacts: Vec::new(),
+        };
+        let t = summary(&r);
+        assert!(
+            t.starts_with("15 gaps, 75 missing samples, 0 filled (auto):\n"),
+            "{t}"
+        );
+        assert_eq!(
+            t.lines().filter(|l| l.contains("of 5 filled")).count(),
+            SHOWN
+        );
+        assert!(
+            t.contains("… 5 more gaps not wholly filled in --report"),
+            "{t}"
+        );
+    }
+}
