@@ -135,7 +135,7 @@ fn reason(method: Method, rec: &Recording, g: &Gap) -> &'static str {
 }
 
 /// The report as text: the artefacts, the totals, then one line per gap not wholly filled
-/// (the first [`SHOWN`]).
+/// (the first ten).
 pub fn summary(r: &FillReport) -> String {
     let all: usize = r.gaps.iter().map(|g| g.frames).sum();
     let done: usize = r.gaps.iter().map(|g| g.filled).sum();
