@@ -547,13 +547,8 @@ fn fill<'py>(
     let (out, report) = py
         .detach(|| -> fbm::error::Result<_> {
             let core = joints::model_from_json(&doc, &rec, &name)?;
-            let found = fbm::apply::artefacts::find(
-                &mut rec,
-                given.then_some(&*core),
-                &[],
-                artefact_k,
-                repair,
-            );
+            let found =
+                fbm::apply::artefacts::find(&mut rec, Some(&core), !given, &[], artefact_k, repair);
             let (out, mut report) =
                 fbm::apply::fill::fill_recording(&rec, Some(&core), m, longest, &name)?;
             report.artefacts = found;

@@ -9,7 +9,6 @@ use fbm::infer::document::ModelJson;
 use fbm::infer::method::Method;
 use fbm::infer::pipeline::HostModel;
 use fbm::infer::settings::{Mode, Settings};
-use fbm::prepare::despike::despike_with_warning;
 use fbm::prepare::Input;
 use fbm::recording::{parse_frames, Frames, Recording, Selection};
 use fbm_nostd::params::{
@@ -279,14 +278,8 @@ impl ModelInput {
     /// The recording as [`ModelInput::load`] reads it, with where the spikes read as missing
     /// were (frame, marker; none under `--keep-spikes`).
     pub(crate) fn read_with_spikes(&self, quiet: bool) -> Result<(Recording, Vec<(usize, usize)>)> {
-        let mut input = self.select.input();
-        input.keep_spikes = true;
-        let mut rec = input.load_with(&self.file, &progress(quiet, "reading"))?;
-        let spikes = match self.select.keep_spikes {
-            true => Vec::new(),
-            false => despike_with_warning(&mut rec, &self.file.display().to_string()),
-        };
-        Ok((rec, spikes))
+        let bar = progress(quiet, "reading");
+        Ok(self.select.input().load_with_spikes(&self.file, &bar)?)
     }
 
     /// The model document at `--model` (checked against `rec`'s labels) or one inferred now,

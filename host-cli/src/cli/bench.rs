@@ -33,14 +33,20 @@ impl BenchArgs {
 }
 
 /// Fastest of `repeat` timed runs of `f`, in seconds.
-fn fastest(repeat: usize, mut f: impl FnMut() -> Result<()>) -> Result<f64> {
-    let mut best = f64::INFINITY;
+fn fastest(repeat: usize, f: impl FnMut() -> Result<()>) -> Result<f64> {
+    Ok(fastest_of(repeat, f)?.0)
+}
+
+/// Fastest of `repeat` (at least one) timed runs of `f`, in seconds, and the last run's
+/// result.
+pub(super) fn fastest_of<T>(repeat: usize, mut f: impl FnMut() -> Result<T>) -> Result<(f64, T)> {
+    let mut best = (f64::INFINITY, None);
     for _ in 0..repeat {
         let t = std::time::Instant::now();
-        f()?;
-        best = best.min(t.elapsed().as_secs_f64());
+        let out = f()?;
+        best = (best.0.min(t.elapsed().as_secs_f64()), Some(out));
     }
-    Ok(best)
+    Ok((best.0, best.1.context("no timed run")?))
 }
 
 /// Fastest time of each exact stage: the marker pass, the ranges, the core's stages after

@@ -61,16 +61,13 @@ impl FillArgs {
             }
             Err(e) => return Err(e),
         };
-        let given = self
-            .input
-            .model
-            .is_some()
-            .then_some(model.as_deref())
-            .flatten();
         // Two stages, each about as long: artefacts, then the fill.
         let bar = progress(quiet, "artefacts and fill");
         bar.start(2);
-        let found = artefacts::find(&mut rec, given, &spikes, self.artefact_k, !self.no_repair);
+        // The model inferred now judges the recording; one given is kept after a swap is undone.
+        let reinfer = self.input.model.is_none();
+        let (k, repair) = (self.artefact_k, !self.no_repair);
+        let found = artefacts::find(&mut rec, model.as_deref(), reinfer, &spikes, k, repair);
         bar.reach(1);
         let longest = self
             .max_gap

@@ -3,6 +3,7 @@
 //! baseline and linear interpolation run on the same recording in the same process (figures,
 //! not a test).
 
+use super::bench::fastest_of;
 use anyhow::{Context, Result};
 use clap::Args;
 use fbm::apply::artefacts;
@@ -71,30 +72,19 @@ fn recording(frames: usize, markers: usize, missing: f64) -> Recording {
     Recording::new(labels, human.rate, samples, human.convention_up)
 }
 
-/// Fastest of `repeat` runs of `f` (s), and its last result.
-fn fastest<T>(repeat: usize, mut f: impl FnMut() -> Result<T>) -> Result<(f64, T)> {
-    let mut best = (f64::INFINITY, None);
-    for _ in 0..repeat {
-        let t = std::time::Instant::now();
-        let out = f()?;
-        best = (best.0.min(t.elapsed().as_secs_f64()), Some(out));
-    }
-    Ok((best.0, best.1.context("no run")?))
-}
-
 /// The stages' times as text.
 fn figures(rec: &Recording, repeat: usize) -> Result<String> {
     let missing = rec.samples.iter().filter(|s| s.is_none()).count();
-    let (t_model, model) = fastest(repeat, || default_model(rec).context("no model inferred"))?;
-    let (t_find, repaired) = fastest(repeat, || {
+    let (t_model, model) = fastest_of(repeat, || default_model(rec).context("no model inferred"))?;
+    let (t_find, repaired) = fastest_of(repeat, || {
         let mut r = rec.clone();
-        artefacts::find(&mut r, Some(&model), &[], artefacts::K, true);
+        artefacts::find(&mut r, Some(&model), false, &[], artefacts::K, true);
         Ok(r)
     })?;
     let filled = |r: &Recording| r.samples.iter().filter(|s| s.is_some()).count();
     let present = filled(&repaired);
     let time = |method| -> Result<(f64, usize)> {
-        let (t, out) = fastest(repeat, || Ok(fill_with(&repaired, Some(&model), method)?))?;
+        let (t, out) = fastest_of(repeat, || Ok(fill_with(&repaired, Some(&model), method)?))?;
         Ok((t, filled(&out) - present))
     };
     let (auto, r2, linear) = (

@@ -11,7 +11,7 @@
 //! the recording removed is written missing, (0, 0, 0) with −1.
 
 use super::c3d::{self, Layout, Param, Processor};
-use super::c3d_write::Out;
+use super::c3d_write::{field_words, short_frame, Out};
 use crate::bail;
 use crate::error::Result;
 use crate::recording::Recording;
@@ -115,8 +115,8 @@ fn frame_range(out: &mut [u8], name: &str, proc: Processor, rec: &Recording) -> 
     let last = first + rec.frames().saturating_sub(1);
     let (_, params, _) = c3d::sections(out, name)?;
     let mut o = Out::new(proc);
-    o.i16(first.min(65_535) as u16 as i16);
-    o.i16(last.min(65_535) as u16 as i16);
+    o.i16(short_frame(first) as i16);
+    o.i16(short_frame(last) as i16);
     out[6..10].copy_from_slice(&o.b);
     let patch = |out: &mut [u8], p: Option<&Param>, words: &[u16]| {
         let Some(p) = p.filter(|p| p.data.len() >= 2 * words.len()) else {
@@ -131,9 +131,8 @@ fn frame_range(out: &mut [u8], name: &str, proc: Processor, rec: &Recording) -> 
         out[p.at..p.at + o.b.len()].copy_from_slice(&o.b);
     };
     let get = |n: &str| c3d::param(&params, if n == "FRAMES" { "POINT" } else { "TRIAL" }, n);
-    let split = |x: usize| [(x & 0xffff) as u16, (x >> 16) as u16];
-    patch(out, get("FRAMES"), &[rec.frames().min(65_535) as u16]);
-    patch(out, get("ACTUAL_START_FIELD"), &split(first));
-    patch(out, get("ACTUAL_END_FIELD"), &split(last));
+    patch(out, get("FRAMES"), &[short_frame(rec.frames())]);
+    patch(out, get("ACTUAL_START_FIELD"), &field_words(first));
+    patch(out, get("ACTUAL_END_FIELD"), &field_words(last));
     Ok(())
 }

@@ -77,6 +77,17 @@ impl Out {
     }
 }
 
+/// A frame number or count in a 16-bit word: saturated (`TRIAL:ACTUAL_*_FIELD` hold it in
+/// full, [`field_words`]).
+pub(super) fn short_frame(x: usize) -> u16 {
+    x.min(65_535) as u16
+}
+
+/// A frame number as `TRIAL:ACTUAL_*_FIELD` holds it: low word, high word.
+pub(super) fn field_words(x: usize) -> [u16; 2] {
+    [(x & 0xffff) as u16, (x >> 16) as u16]
+}
+
 /// A parameter value.
 enum Val {
     Int(Vec<i16>),
@@ -167,11 +178,7 @@ fn parameters(rec: &Recording, scale: f32) -> Vec<(i8, String, Val)> {
         (1, "USED".into(), Val::Int(vec![m as i16])),
         (1, "SCALE".into(), Val::Float(scale)),
         (1, "RATE".into(), Val::Float(rec.rate)),
-        (
-            1,
-            "FRAMES".into(),
-            Val::Int(vec![n.min(65_535) as u16 as i16]),
-        ),
+        (1, "FRAMES".into(), Val::Int(vec![short_frame(n) as i16])),
         (1, "UNITS".into(), Val::Strings(vec!["mm".into()])),
     ];
     // The axes drawn right and up on screen, as Vicon and Qualisys write them: up is the
@@ -195,7 +202,7 @@ fn parameters(rec: &Recording, scale: f32) -> Vec<(i8, String, Val)> {
     }
     params.push((2, "USED".into(), Val::Int(vec![0])));
     params.push((2, "RATE".into(), Val::Float(rec.rate)));
-    let split = |x: usize| vec![(x & 0xffff) as u16 as i16, (x >> 16) as u16 as i16];
+    let split = |x: usize| field_words(x).map(|w| w as i16).to_vec();
     let first = rec.first_frame.max(1) as usize;
     params.push((3, "ACTUAL_START_FIELD".into(), Val::Int(split(first))));
     params.push((3, "ACTUAL_END_FIELD".into(), Val::Int(split(first + n - 1))));
@@ -236,8 +243,8 @@ fn header(rec: &Recording, processor: Processor, scale: f32, data_block: usize) 
     h.i16(m as i16);
     h.i16(0);
     // First and last frame numbers (16-bit; TRIAL:ACTUAL_*_FIELD hold them in full).
-    h.i16(first.min(65_535) as u16 as i16);
-    h.i16((first + n - 1).min(65_535) as u16 as i16);
+    h.i16(short_frame(first) as i16);
+    h.i16(short_frame(first + n - 1) as i16);
     h.i16(10);
     h.f32(scale);
     h.i16(data_block as u16 as i16);

@@ -84,13 +84,6 @@ impl Despiker {
     }
 }
 
-/// Reads every spike of `rec` as missing; returns the count per marker.
-pub fn despike(rec: &mut Recording) -> Vec<usize> {
-    let mut found = vec![0; rec.markers()];
-    despike_at(rec).iter().for_each(|&(_, k)| found[k] += 1);
-    found
-}
-
 /// Reads every spike of `rec` as missing; returns where they were (frame index, marker), in
 /// frame order.
 pub fn despike_at(rec: &mut Recording) -> Vec<(usize, usize)> {
@@ -179,7 +172,12 @@ mod tests {
             fbm_nostd::params::SignedAxis::Z,
         );
         let mut again = rec.clone();
-        assert_eq!(despike(&mut rec), vec![1]);
+        assert_eq!(despike_with_warning(&mut rec, "x"), vec![(1, 0)]);
+        assert!(
+            rec.warnings[0].contains("1 sample was a single-frame spike"),
+            "{:?}",
+            rec.warnings
+        );
         assert_eq!(rec.samples[1], None);
         assert_eq!(despike_at(&mut again), vec![(1, 0)]);
         assert!(rec.samples[0].is_some() && rec.samples[2].is_some() && rec.samples[3].is_some());

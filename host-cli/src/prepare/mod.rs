@@ -41,6 +41,16 @@ impl Input {
     /// damage, applies the selection, reads spikes as missing unless asked to keep them, and
     /// warns of label swaps.
     pub fn load_with(&self, path: &Path, bar: &dyn Progress) -> Result<Recording> {
+        Ok(self.load_with_spikes(path, bar)?.0)
+    }
+
+    /// [`Input::load_with`], with where the spikes read as missing were (frame, marker; none
+    /// when they are kept).
+    pub fn load_with_spikes(
+        &self,
+        path: &Path,
+        bar: &dyn Progress,
+    ) -> Result<(Recording, Vec<(usize, usize)>)> {
         let rec = formats::read_recording_with(path, bar)?;
         self.refuse_damage(&rec.warnings)?;
         let name = path.display().to_string();
@@ -49,11 +59,12 @@ impl Input {
             .with_context(|| name.clone())?
             .named(&name);
         let mut rec = rec.take(&plan);
-        if !self.keep_spikes {
-            despike::despike_with_warning(&mut rec, &name);
-        }
+        let spikes = match self.keep_spikes {
+            true => Vec::new(),
+            false => despike::despike_with_warning(&mut rec, &name),
+        };
         swaps::warn_swaps(&mut rec, &name);
-        Ok(rec)
+        Ok((rec, spikes))
     }
 
     /// Reads every file of `files` as [`Input::load_with`] does (each with a fresh progress

@@ -183,12 +183,7 @@ fn bvh_table(out: &mut String, docs: &Path, data: &Path) {
     );
     let _ = writeln!(out, "| --- | --- | --- | --- |");
     let (mut fks, mut pairs, mut within) = (Vec::new(), 0, 0);
-    let mut files = labelled_recordings(data);
-    files.extend(crate::study::truth::kept_label_maps(
-        &docs.join("truth"),
-        data,
-    ));
-    for (name, path, truth) in motion_trials(files) {
+    for (name, path, truth) in labelled_motion_trials(docs, data) {
         let row = crate::study::truth::read_truth(&truth)
             .and_then(|t| crate::study::joints::bvh_on(&path, &t));
         match row {
@@ -235,6 +230,20 @@ fn bvh_table(out: &mut String, docs: &Path, data: &Path) {
         fks.get(fks.len() / 2).copied().unwrap_or(f64::NAN),
         fks.last().copied().unwrap_or(f64::NAN),
     );
+}
+
+/// The labelled motion recordings of `data` and those `docs/truth` labels (static trials
+/// left out), each with its file name and label map.
+pub(crate) fn labelled_motion_trials(
+    docs: &Path,
+    data: &Path,
+) -> Vec<(String, std::path::PathBuf, std::path::PathBuf)> {
+    let mut files = labelled_recordings(data);
+    files.extend(crate::study::truth::kept_label_maps(
+        &docs.join("truth"),
+        data,
+    ));
+    motion_trials(files)
 }
 
 /// The labelled recordings but the static trials, each with its file name.

@@ -72,7 +72,7 @@ fn axes(frame: &[Option<[f32; 3]>], t: [usize; 3]) -> Option<[[f32; 3]; 3]> {
     Some([x, cross(z, x), z])
 }
 
-/// Markers with every neighbour frame present: candidates to damage.
+/// Whether marker `i` is present in frame `f`.
 fn present_at(rec: &Recording, i: usize, f: usize) -> bool {
     rec.frame(f)[i].is_some()
 }
@@ -254,10 +254,12 @@ pub fn outcome(rec: &Recording, seed: u64, k: f32) -> Result<Option<Outcome>> {
         return Ok(None);
     };
     let clean_segments = artefacts::segments(&clean_model);
-    let before = artefacts::detect(rec, &|_| clean_segments.clone(), &[], k);
+    let again = |_: &Recording| clean_segments.clone();
+    let before = artefacts::detect(rec, &clean_segments, &again, &[], k);
     let (mut bad, injected) = inject(rec, &clean_segments, seed);
     let spikes = despike_at(&mut bad);
-    let found = artefacts::detect(&bad, &artefacts::inferred_segments, &spikes, k);
+    let inferred = artefacts::inferred_segments(&bad);
+    let found = artefacts::detect(&bad, &inferred, &artefacts::inferred_segments, &spikes, k);
     let mut o = Outcome::default();
     let normal = artefacts::pattern::patterns(rec, &clean_segments);
     for i in &injected {
@@ -386,13 +388,10 @@ fn row(t: &Totals, beyond: bool) -> String {
 /// The outcomes on the labelled motion recordings of `data` (and those `docs/truth` labels)
 /// and on five generated humans, with threshold `k`.
 pub fn outcomes(docs: &Path, data: &Path, k: f32) -> Result<(Vec<Outcome>, Vec<Outcome>)> {
-    use crate::study::applications::motion_trials;
+    use crate::study::applications::labelled_motion_trials;
     use crate::study::synth::{generate, SynthOptions};
-    use crate::study::truth::{kept_label_maps, labelled_recordings};
-    let mut files = labelled_recordings(data);
-    files.extend(kept_label_maps(&docs.join("truth"), data));
     let mut real = Vec::new();
-    for (r, (_, path, _)) in motion_trials(files).into_iter().enumerate() {
+    for (r, (_, path, _)) in labelled_motion_trials(docs, data).into_iter().enumerate() {
         let rec = crate::prepare::Input::default().load_with(&path, crate::progress::QUIET)?;
         real.extend(outcome(&rec, r as u64, k)?);
         eprintln!("artefact-bench: {}", path.display());

@@ -15,8 +15,7 @@ use crate::error::Result;
 use crate::formats::{read_recording, write_atomic};
 use crate::infer::pipeline::HostModel;
 use crate::recording::Recording;
-use crate::study::applications::motion_trials;
-use crate::study::truth::{kept_label_maps, labelled_recordings};
+use crate::study::applications::labelled_motion_trials;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::fmt::Write as _;
@@ -262,9 +261,7 @@ pub fn bench(paths: &[std::path::PathBuf]) -> Result<(Vec<Vec<Errors>>, Vec<usiz
 /// `fbm fill-bench`: `docs/fill.md` from the labelled motion recordings of `data` (and those
 /// `docs/truth` labels).
 pub fn fill_bench(docs: &Path, data: &Path) -> Result<()> {
-    let mut files = labelled_recordings(data);
-    files.extend(kept_label_maps(&docs.join("truth"), data));
-    let paths: Vec<_> = motion_trials(files)
+    let paths: Vec<_> = labelled_motion_trials(docs, data)
         .into_iter()
         .map(|(_, p, _)| p)
         .collect();

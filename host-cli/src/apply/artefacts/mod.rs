@@ -227,15 +227,6 @@ fn dense(runs: Vec<Run>) -> Vec<Run> {
     out
 }
 
-/// The median of `v` (reordered; 0 when empty).
-fn median(v: &mut [f32]) -> f32 {
-    if v.is_empty() {
-        return 0.0;
-    }
-    let k = v.len() / 2;
-    *v.select_nth_unstable_by(k, f32::total_cmp).1
-}
-
 /// On how many frames of `start..end` where both are present markers `a` and `b`
 /// exchanged fit each other's patterns, of how many.
 fn exchanged_fit(
@@ -287,17 +278,18 @@ fn swapped_with(
 }
 
 /// Every artefact of `rec` (spikes at `spikes`, (frame, marker), already read as missing),
-/// in frame order; `segment_of` gives each marker's segment in a recording's model (`None`
-/// for none; empty without a model), whose markers make its rigid pattern: asked of `rec`,
-/// and again of `rec` with its swaps undone; `k` is the number of normal levels a sample's
-/// residual must exceed ([`K`] by default).
+/// in frame order. A marker's rigid pattern is made of its segment's markers: `segment_of`
+/// gives each marker's segment in `rec`'s model (`None` for none; empty without a model),
+/// `again` those of `rec` with its swaps undone; `k` is the number of normal levels a
+/// sample's residual must exceed ([`K`] by default).
 pub fn detect(
     rec: &Recording,
-    segment_of: &dyn Fn(&Recording) -> Vec<Option<usize>>,
+    segment_of: &[Option<usize>],
+    again: &dyn Fn(&Recording) -> Vec<Option<usize>>,
     spikes: &[(usize, usize)],
     k: f32,
 ) -> Vec<Artefact> {
-    let first = detect_once(rec, &segment_of(rec), spikes, k);
+    let first = detect_once(rec, segment_of, spikes, k);
     if !first.iter().any(|a| a.kind == Kind::Swap) {
         return first;
     }
@@ -305,7 +297,7 @@ pub fn detect(
     let mut undone = rec.clone();
     let swaps: Vec<Artefact> = first.into_iter().filter(|a| a.kind == Kind::Swap).collect();
     repair(&mut undone, &swaps);
-    let mut all = detect_once(&undone, &segment_of(&undone), spikes, k);
+    let mut all = detect_once(&undone, &again(&undone), spikes, k);
     all.extend(swaps);
     all.sort_by_key(|a| (a.start, a.markers.clone()));
     all
@@ -367,7 +359,7 @@ fn detect_once(
             markers,
             start,
             end,
-            size_mm: median(&mut mm),
+            size_mm: pattern::median(&mut mm).unwrap_or(0.0),
         });
     }
     out.sort_by_key(|a| (a.start, a.markers.clone()));
@@ -416,18 +408,24 @@ impl Artefact {
     }
 }
 
-/// The artefacts of `rec` ([`detect`] with the segments of `model` where given, else of its
-/// default model; spikes at `spikes`), repaired in `rec` where `repair_them`, as reported.
+/// The artefacts of `rec` ([`detect`] with the segments of `model`, `rec`'s, none without;
+/// spikes at `spikes`), repaired in `rec` where `repair_them`, as reported. With its swaps
+/// undone the recording is judged by its own default model where `reinfer` (`model` was
+/// inferred from it), else by `model` again (a model the user gave).
 pub fn find(
     rec: &mut Recording,
     model: Option<&HostModel>,
+    reinfer: bool,
     spikes: &[(usize, usize)],
     k: f32,
     repair_them: bool,
 ) -> Vec<ArtefactJson> {
-    let given = model.map(segments);
-    let segment_of = |r: &Recording| given.clone().unwrap_or_else(|| inferred_segments(r));
-    let found = detect(rec, &segment_of, spikes, k);
+    let first = model.map_or_else(Vec::new, segments);
+    let again = |r: &Recording| match reinfer {
+        true => inferred_segments(r),
+        false => first.clone(),
+    };
+    let found = detect(rec, &first, &again, spikes, k);
     if repair_them {
         repair(rec, &found);
     }

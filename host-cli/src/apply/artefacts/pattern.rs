@@ -41,7 +41,7 @@ pub struct Partner {
 }
 
 /// The median of `v` (reordered); `None` when empty.
-fn median(v: &mut [f32]) -> Option<f32> {
+pub(super) fn median(v: &mut [f32]) -> Option<f32> {
     if v.is_empty() {
         return None;
     }

@@ -283,10 +283,7 @@ mod tests {
         let out = fill(&rec);
         for f in 150..200 {
             let (got, want) = (out.frame(f)[2].unwrap(), at(f, 2));
-            let d: f32 = (0..3)
-                .map(|k| (got[k] - want[k]).powi(2))
-                .sum::<f32>()
-                .sqrt();
+            let d = crate::prepare::despike::dist(got, want);
             assert!(d < 0.5, "frame {f}: {d} mm");
         }
         assert_eq!(out.frame(10), rec.frame(10));

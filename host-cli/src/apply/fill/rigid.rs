@@ -257,10 +257,7 @@ mod tests {
         let out = fill_with(&rec, None).unwrap();
         for f in (40..70).chain(110..120) {
             let (got, want) = (out.frame(f)[0].unwrap(), at(f, 0));
-            let d: f32 = (0..3)
-                .map(|k| (got[k] - want[k]).powi(2))
-                .sum::<f32>()
-                .sqrt();
+            let d = crate::prepare::despike::dist(got, want);
             assert!(d < 0.01, "frame {f}: {d} mm");
         }
         assert_eq!(out.frame(10), rec.frame(10));
