@@ -7,4 +7,5 @@ pub mod artefacts;
 pub mod export;
 pub mod fill;
 pub mod joints;
+pub mod label;
 pub mod smooth;

@@ -34,6 +34,11 @@ pub(crate) struct InferArgs {
     /// `json`: the model on stdout (as `-o -`; the tree goes to stderr), besides any `-o` file.
     #[arg(long, value_enum, default_value = "text", help_heading = "Output")]
     pub(crate) format: Format,
+    /// Write the fbm-subject/1 document here: what `fbm label` needs to label this subject's
+    /// other trials (every pair's distance range, each segment's shape, each marker's rigid
+    /// pattern). Give labelled trials; several are pooled.
+    #[arg(long, help_heading = "Output")]
+    pub(crate) subject: Option<PathBuf>,
     #[command(flatten)]
     pub(crate) params: Parameters,
 }
@@ -101,6 +106,7 @@ impl InferArgs {
             .output
             .iter()
             .chain(self.picture.iter().map(|p| &p.path))
+            .chain(self.subject.iter())
         {
             check_output(p, &self.files)?;
         }
@@ -115,6 +121,11 @@ impl InferArgs {
         }
         if let Some(p) = &self.picture {
             write_picture(p, got, rec)?;
+        }
+        if let Some(p) = &self.subject {
+            let files: Vec<String> = self.files.iter().map(|f| f.display().to_string()).collect();
+            let subject = fbm::infer::subject::Subject::learn(rec, &got.model, &files)?;
+            write_output(p, &json_bytes(&subject)?)?;
         }
         let json = self.format == Format::Json;
         if json && !self.output.as_deref().is_some_and(is_stdout) {

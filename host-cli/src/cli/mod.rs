@@ -11,6 +11,7 @@ mod fill;
 mod fill_speed;
 mod infer;
 mod info;
+mod label;
 mod output;
 mod plot;
 mod render;
@@ -79,6 +80,13 @@ enum Command {
     ///
     /// Example: fbm fill walk.c3d -o walk.filled.c3d --report walk.fill.json
     Fill(fill::FillArgs),
+    /// Name a trial's trajectories (unlabelled `*12` channels, broken and swapped ones) with
+    /// a subject's markers, from the subject's own mesh learnt from a labelled trial (`fbm
+    /// infer LABELLED --subject subject.json`): no template, no trained network. Ghosts are
+    /// left unlabelled; every piece has a confidence or a reason.
+    ///
+    /// Example: fbm label trial.c3d --model subject.json -o trial.labelled.c3d --report label.json
+    Label(label::LabelArgs),
     /// Play a recording and its model in 3-D in a browser: one self-contained HTML file
     /// (orbit, zoom, play, scrub; markers coloured by segment, hulls, the tree, labels on
     /// hover).
@@ -192,6 +200,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Skeleton(a) => a.run(quiet),
         Command::Smooth(a) => a.run(quiet),
         Command::Fill(a) => a.run(quiet),
+        Command::Label(a) => a.run(quiet),
         Command::Check(a) => a.run(quiet),
         Command::View(a) => a.run(quiet),
         Command::Plot(a) => a.run(quiet),

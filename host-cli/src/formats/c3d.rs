@@ -203,6 +203,50 @@ pub fn read_channels(path: &Path, wanted: &[&str]) -> Result<Recording> {
     })
 }
 
+/// The C3D file at `path` as [`read`] reads it, but keeping its unlabelled channels (`*NN`,
+/// or no label) beside the labelled ones, in file order: the candidates `fbm label` names.
+/// Computed quantities and model outputs are still left out.
+pub fn read_with_unlabelled(path: &Path, bar: &dyn Progress) -> Result<Recording> {
+    let b =
+        std::fs::read(path).with_context(|| format!("{}: cannot read the file", path.display()))?;
+    let name = path.display().to_string();
+    let mut layout = layout(&b, b.len(), &name)?;
+    let unlabelled = |l: &String| l.is_empty() || l.starts_with('*');
+    let mut keep: Vec<(usize, String)> = layout
+        .channels
+        .iter()
+        .copied()
+        .zip(layout.header.labels.iter().cloned())
+        .collect();
+    for (i, l) in layout.all_labels.iter().enumerate() {
+        if unlabelled(l) && !layout.channels.contains(&i) {
+            let shown = if l.is_empty() { format!("*#{}", i + 1) } else { l.clone() };
+            keep.push((i, shown));
+        }
+    }
+    keep.sort_by_key(|x| x.0);
+    layout.channels = keep.iter().map(|x| x.0).collect();
+    let mut labels: Vec<String> = keep.into_iter().map(|x| x.1).collect();
+    layout.header.renamed = crate::recording::unique_labels(&mut labels);
+    layout.header.labels = labels;
+    layout
+        .header
+        .dropped
+        .retain(|(l, _)| !(l.starts_with('*') || l.starts_with('#')));
+    let (at, fb, n) = (layout.data_at, layout.frame_bytes, layout.frames);
+    let frame = |f: usize| &b[at + f * fb..at + (f + 1) * fb];
+    let honour = layout.settle(|each| (0..n).try_for_each(|f| each(frame(f))))?;
+    bar.start(n as u64);
+    let mut samples = Vec::with_capacity(n * layout.channels.len());
+    for f in 0..n {
+        layout.decode(frame(f), honour, &mut samples);
+    }
+    Ok(Recording {
+        samples,
+        ..layout.header
+    })
+}
+
 /// Parses C3D bytes; `name` is used in messages.
 pub fn parse(b: &[u8], name: &str) -> Result<Recording> {
     parse_with(b, name, crate::progress::QUIET)

@@ -11,3 +11,4 @@ pub mod motion;
 pub mod pipeline;
 pub mod run;
 pub mod settings;
+pub mod subject;

@@ -14,7 +14,7 @@ use fbm_nostd::skeleton::rigid::{kabsch, vector};
 pub const PARTNERS: usize = 6;
 
 /// Frames sampled (evenly) to learn a pair's normal distance and spread, at most.
-const SAMPLED: usize = 2000;
+pub(crate) const SAMPLED: usize = 2000;
 
 /// The residual's level within a stretch: this quantile of it (a posture held for a tenth
 /// of every stretch, as in a gait cycle, is normal).
@@ -41,7 +41,7 @@ pub struct Partner {
 }
 
 /// The median of `v` (reordered); `None` when empty.
-pub(super) fn median(v: &mut [f32]) -> Option<f32> {
+pub(crate) fn median(v: &mut [f32]) -> Option<f32> {
     if v.is_empty() {
         return None;
     }
@@ -56,7 +56,7 @@ fn mad(d: &[f32], mid: f32) -> Option<f32> {
 }
 
 /// The `q` quantile of `v` (reordered); `None` when empty.
-fn quantile(v: &mut [f32], q: f32) -> Option<f32> {
+pub(crate) fn quantile(v: &mut [f32], q: f32) -> Option<f32> {
     if v.is_empty() {
         return None;
     }
@@ -69,7 +69,7 @@ fn quantile(v: &mut [f32], q: f32) -> Option<f32> {
 /// second largest: a pair that moves in any part of the recording is not rigid for being
 /// still in the rest (a subject lying still, then running), and one stretch spoiled by an
 /// artefact (a marker re-stuck: a step) does not decide.
-fn level(rec: &Recording, a: usize, b: usize, stride: usize) -> Option<(f32, f32)> {
+pub(crate) fn level(rec: &Recording, a: usize, b: usize, stride: usize) -> Option<(f32, f32)> {
     let mut d: Vec<f32> = (0..rec.frames())
         .step_by(stride)
         .filter_map(|f| Some(dist(rec.frame(f)[a]?, rec.frame(f)[b]?)))
