@@ -156,6 +156,13 @@ enum Command {
     ///
     /// Example: fbm artefact-bench --docs docs --data ../shared/data
     ArtefactBench(sweep::ArtefactBenchArgs),
+    /// The subject learnt from one labelled trial labels another of the same subject after
+    /// the published fault models (labels stripped, channels shuffled, cuts with occlusions,
+    /// ghosts, swaps, a re-stuck marker), beside a nearest-neighbour tracker started from a
+    /// correctly labelled first frame: docs/label.md.
+    ///
+    /// Example: fbm label-bench --docs docs --data ../shared/data
+    LabelBench(sweep::LabelBenchArgs),
     /// The filler timed stage by stage on a generated recording (10 000 frames, 60 markers,
     /// 10 % missing by default), beside R2 and linear interpolation.
     ///
@@ -215,6 +222,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Applications(a) => a.run(),
         Command::FillBench(a) => a.run(),
         Command::ArtefactBench(a) => a.run(),
+        Command::LabelBench(a) => a.run(),
         Command::FillSpeed(a) => a.run(),
         Command::Robustness(a) => a.run(),
         Command::Demo { out } => demo::run(&out),

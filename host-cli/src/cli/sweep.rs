@@ -88,6 +88,26 @@ impl ArtefactBenchArgs {
     }
 }
 
+/// The arguments of `label-bench`.
+#[derive(Args, Debug)]
+pub(crate) struct LabelBenchArgs {
+    /// Folder of the documents.
+    #[arg(long, default_value = "docs")]
+    docs: PathBuf,
+    /// Folder of the shared recordings.
+    #[arg(long, default_value = "../shared/data")]
+    data: PathBuf,
+}
+
+impl LabelBenchArgs {
+    /// `fbm label-bench`.
+    pub(crate) fn run(&self) -> Result<()> {
+        fbm::study::label::label_bench(&self.docs, &self.data)?;
+        eprintln!("wrote {}", self.docs.join("label.md").display());
+        Ok(())
+    }
+}
+
 /// The arguments of `robustness`.
 #[derive(Args, Debug)]
 pub(crate) struct RobustnessArgs {

@@ -9,6 +9,7 @@ pub mod bones;
 pub mod eval;
 pub mod fill;
 pub mod joints;
+pub mod label;
 pub mod robustness;
 pub mod suite;
 pub mod sweep;

@@ -37,10 +37,11 @@ const HARD: f32 = 1.5;
 /// others only weigh (a posture the learnt trial never took moves them out of range).
 const TIGHT_SPREAD_MM: f32 = 3.0;
 
-/// Weight of the share of pairs across segments out of range (each counted up to one slack²).
-const CROSS: f32 = 8.0;
+/// A pair across segments out of its range costs its excess² (in slacks), at most this: one
+/// pair a posture never learnt moved cannot rule a candidate out, many pairs do.
+const CAP: f32 = 4.0;
 
-/// A candidate with a larger share than this is ruled out.
+/// A candidate with a larger share of its pairs out of range than this is ruled out.
 const MAX_SHARE: f32 = 0.3;
 
 /// … and this when labels are added to those held ([`search_free`]): a ghost must not pass
@@ -256,7 +257,7 @@ fn extend(
     s: f32,
     widen: f32,
 ) -> Option<Partial> {
-    let (mut soft, mut pairs) = (0.0f32, 0usize);
+    let (mut sum, mut out, mut pairs) = (0.0f32, 0usize, 0usize);
     for (&a, q) in g.iter().zip(&c.points) {
         let Some(q) = *q else { continue };
         if p.used[q as usize] {
@@ -270,15 +271,16 @@ fn extend(
             if stats.spread <= TIGHT_SPREAD_MM && e > HARD {
                 return None;
             }
-            soft += (e * e).min(1.0);
+            sum += (e * e).min(CAP);
+            out += usize::from(e > 1.0);
             pairs += 1;
         }
     }
-    let share = soft / pairs.max(1) as f32;
+    let share = out as f32 / pairs.max(1) as f32;
     if share > if keep { KEEP_SHARE } else { MAX_SHARE } {
         return None;
     }
-    let cost = p.cost + c.cost + CROSS * share;
+    let cost = p.cost + c.cost + sum;
     let mut x = p.clone();
     x.cost = cost;
     for (&a, q) in g.iter().zip(&c.points) {
