@@ -88,9 +88,7 @@ impl LabelArgs {
             write_output(r, &json_bytes(&report)?)?;
         }
         let mut text = output::summary(&report);
-        if self.scale == ScaleArg::Same
-            && report.samples_labelled * 2 < report.samples_total
-        {
+        if self.scale == ScaleArg::Same && report.samples_labelled * 2 < report.samples_total {
             text += "  hint: fewer than half the samples were labelled; if the trial is of another subject, give --scale auto\n";
         }
         emit_beside(&text, piped);
@@ -110,7 +108,10 @@ fn read(path: &Path, bar: &dyn fbm::progress::Progress) -> Result<fbm::recording
         fbm::formats::read_recording_with(path, bar)?
     };
     if rec.frames() == 0 || rec.markers() == 0 {
-        bail!("{}: no frames or no point channels to label", path.display());
+        bail!(
+            "{}: no frames or no point channels to label",
+            path.display()
+        );
     }
     Ok(rec)
 }

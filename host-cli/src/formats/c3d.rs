@@ -220,7 +220,11 @@ pub fn read_with_unlabelled(path: &Path, bar: &dyn Progress) -> Result<Recording
         .collect();
     for (i, l) in layout.all_labels.iter().enumerate() {
         if unlabelled(l) && !layout.channels.contains(&i) {
-            let shown = if l.is_empty() { format!("*#{}", i + 1) } else { l.clone() };
+            let shown = if l.is_empty() {
+                format!("*#{}", i + 1)
+            } else {
+                l.clone()
+            };
             keep.push((i, shown));
         }
     }

@@ -275,7 +275,10 @@ pub fn own_frame(points: &[[f32; 3]]) -> (Vec<[f32; 3]>, bool) {
     let eig = SymmetricEigen::new(scatter);
     let mut order = [0usize, 1, 2];
     order.sort_by(|&a, &b| eig.eigenvalues[b].total_cmp(&eig.eigenvalues[a]));
-    let mut axes: Vec<Vector3<f64>> = order.iter().map(|&k| eig.eigenvectors.column(k).into()).collect();
+    let mut axes: Vec<Vector3<f64>> = order
+        .iter()
+        .map(|&k| eig.eigenvectors.column(k).into())
+        .collect();
     if axes[0].cross(&axes[1]).dot(&axes[2]) < 0.0 {
         axes[2] = -axes[2];
     }
@@ -284,7 +287,11 @@ pub fn own_frame(points: &[[f32; 3]]) -> (Vec<[f32; 3]>, bool) {
         .iter()
         .map(|p| {
             let d = p - c;
-            [axes[0].dot(&d) as f32, axes[1].dot(&d) as f32, axes[2].dot(&d) as f32]
+            [
+                axes[0].dot(&d) as f32,
+                axes[1].dot(&d) as f32,
+                axes[2].dot(&d) as f32,
+            ]
         })
         .collect();
     (shape, thinnest >= HANDED_MM)
@@ -296,9 +303,19 @@ mod tests {
 
     #[test]
     fn a_flat_shape_is_not_handed_and_a_tetrahedron_is() {
-        let flat = [[0.0, 0.0, 0.0], [100.0, 0.0, 0.0], [0.0, 60.0, 0.0], [90.0, 70.0, 0.0]];
+        let flat = [
+            [0.0, 0.0, 0.0],
+            [100.0, 0.0, 0.0],
+            [0.0, 60.0, 0.0],
+            [90.0, 70.0, 0.0],
+        ];
         assert!(!own_frame(&flat).1);
-        let tetra = [[0.0, 0.0, 0.0], [100.0, 0.0, 0.0], [0.0, 60.0, 0.0], [30.0, 20.0, 40.0]];
+        let tetra = [
+            [0.0, 0.0, 0.0],
+            [100.0, 0.0, 0.0],
+            [0.0, 60.0, 0.0],
+            [30.0, 20.0, 40.0],
+        ];
         let (shape, handed) = own_frame(&tetra);
         assert!(handed);
         // Distances are kept.

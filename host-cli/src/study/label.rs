@@ -68,7 +68,11 @@ pub fn faults(rec: &Recording, level: Level, seed: u64) -> Faulted {
     let (n, m) = (rec.frames(), rec.markers());
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut ch: Vec<Channel> = (0..m)
-        .map(|i| (0..n).map(|f| rec.frame(f)[i].map(|p| (p, i as u32))).collect())
+        .map(|i| {
+            (0..n)
+                .map(|f| rec.frame(f)[i].map(|p| (p, i as u32)))
+                .collect()
+        })
         .collect();
     let mut swaps = Vec::new();
     if level == Level::Default {
@@ -121,13 +125,24 @@ fn restick(rec: &Recording, ch: &mut [Channel], rng: &mut ChaCha8Rng) {
     else {
         return;
     };
-    let set: Vec<u16> = partners[x].iter().take(3).map(|p| p.marker as u16).collect();
-    let dir = [rng.random_range(-1.0..1.0f64), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)];
-    let norm = (dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]).sqrt().max(1e-9);
+    let set: Vec<u16> = partners[x]
+        .iter()
+        .take(3)
+        .map(|p| p.marker as u16)
+        .collect();
+    let dir = [
+        rng.random_range(-1.0..1.0f64),
+        rng.random_range(-1.0..1.0),
+        rng.random_range(-1.0..1.0),
+    ];
+    let norm = (dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2])
+        .sqrt()
+        .max(1e-9);
     let v = nalgebra::Vector3::new(dir[0], dir[1], dir[2]) * (15.0 / norm);
     for (f, s) in ch[x].iter_mut().enumerate().skip(from) {
         if let Some((p, _)) = s {
-            let r = kabsch(&set, rec.frame(from), rec.frame(f)).map_or(nalgebra::Matrix3::identity(), |q| q.r);
+            let r = kabsch(&set, rec.frame(from), rec.frame(f))
+                .map_or(nalgebra::Matrix3::identity(), |q| q.r);
             let y = vector(*p) + r * v;
             *p = [y.x as f32, y.y as f32, y.z as f32];
         }
@@ -145,7 +160,8 @@ fn swap(ch: &mut [Channel], rng: &mut ChaCha8Rng) -> Vec<(usize, usize, usize)> 
     for a in 0..m {
         for b in a + 1..m {
             for f in 1..n {
-                if let (Some(now), Some(before)) = (d(&ch[a], &ch[b], f), d(&ch[a], &ch[b], f - 1)) {
+                if let (Some(now), Some(before)) = (d(&ch[a], &ch[b], f), d(&ch[a], &ch[b], f - 1))
+                {
                     if now < 50.0 && before >= 50.0 {
                         events.push((a, b, f));
                     }
@@ -156,7 +172,10 @@ fn swap(ch: &mut [Channel], rng: &mut ChaCha8Rng) -> Vec<(usize, usize, usize)> 
     let mut done: Vec<(usize, usize, usize)> = Vec::new();
     while done.len() < 5 && !events.is_empty() {
         let (a, b, f) = events.swap_remove(rng.random_range(0..events.len()));
-        if done.iter().any(|&(x, y, _)| [x, y].contains(&a) || [x, y].contains(&b)) {
+        if done
+            .iter()
+            .any(|&(x, y, _)| [x, y].contains(&a) || [x, y].contains(&b))
+        {
             continue;
         }
         for t in f..n {
@@ -181,7 +200,9 @@ fn cut(ch: &mut [Channel], rng: &mut ChaCha8Rng) {
         let t = rng.random_range(1..n);
         let occ = rng.random_range(10..=60);
         if ch[c][t].is_some() {
-            ch[c][t..(t + occ).min(n)].iter_mut().for_each(|s| *s = None);
+            ch[c][t..(t + occ).min(n)]
+                .iter_mut()
+                .for_each(|s| *s = None);
         }
     }
 }
@@ -196,13 +217,26 @@ fn ghosts(rec: &Recording, ch: &mut Vec<Channel>, rng: &mut ChaCha8Rng) {
             let len = rng.random_range(10..=100usize);
             let host = rng.random_range(0..m);
             let r = rng.random_range(30.0..200.0f32);
-            let dir = [rng.random_range(-1.0..1.0f32), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)];
-            let norm = (dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]).sqrt().max(1e-6);
+            let dir = [
+                rng.random_range(-1.0..1.0f32),
+                rng.random_range(-1.0..1.0),
+                rng.random_range(-1.0..1.0),
+            ];
+            let norm = (dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2])
+                .sqrt()
+                .max(1e-6);
             let mut g: Channel = vec![None; n];
             for (f, s) in g.iter_mut().enumerate().take((t + len).min(n)).skip(t) {
                 *s = rec.frame(f)[host].map(|p| {
                     let mut j = || rng.random_range(-0.5..0.5f32);
-                    ([p[0] + dir[0] * r / norm + j(), p[1] + dir[1] * r / norm + j(), p[2] + dir[2] * r / norm + j()], GHOST)
+                    (
+                        [
+                            p[0] + dir[0] * r / norm + j(),
+                            p[1] + dir[1] * r / norm + j(),
+                            p[2] + dir[2] * r / norm + j(),
+                        ],
+                        GHOST,
+                    )
                 });
             }
             ch.push(g);
@@ -318,7 +352,9 @@ pub fn score(f: &Faulted, given: &[u32], names: &[String]) -> Score {
                         s.right += 1;
                     } else if given[k] != NONE {
                         s.wrong += 1;
-                        s.mirrored += usize::from(mirrored(&names[t as usize], &names[given[k] as usize]));
+
+                        s.mirrored +=
+                            usize::from(mirrored(&names[t as usize], &names[given[k] as usize]));
                     }
                 }
             }
@@ -391,7 +427,8 @@ pub fn nearest_neighbour(f: &Faulted) -> Vec<u32> {
     let (n, w) = (f.rec.frames(), f.rec.markers());
     let mut given = vec![NONE; f.truth.len()];
     // Per label: last position, its frame, velocity per frame.
-    let mut state: std::collections::BTreeMap<u32, ([f32; 3], usize, [f32; 3])> = Default::default();
+    let mut state: std::collections::BTreeMap<u32, ([f32; 3], usize, [f32; 3])> =
+        Default::default();
     for c in 0..w {
         let t = f.truth[c];
         if t != NONE && t != GHOST {
@@ -456,16 +493,40 @@ pub fn cases(data: &Path) -> Vec<Case> {
     let c = data.join("cadop-pyCGM");
     let walk = |i: usize| q.join(format!("Walking_Hybrid_1_{i}.c3d"));
     let mut v = vec![
-        ("aclouthier kneel→prone learns, prone→run labelled", vec![a.join("KneeltoProne01.c3d")], a.join("PronetoRun01.c3d")),
-        ("aclouthier prone→run learns, kneel→prone labelled", vec![a.join("PronetoRun01.c3d")], a.join("KneeltoProne01.c3d")),
-        ("cadop walk learns, its static trial labelled", vec![c.join("Movement_trial.c3d")], c.join("Static_trial.c3d")),
-        ("cadop static learns, its walk labelled", vec![c.join("Static_trial.c3d")], c.join("Movement_trial.c3d")),
+        (
+            "aclouthier kneel→prone learns, prone→run labelled",
+            vec![a.join("KneeltoProne01.c3d")],
+            a.join("PronetoRun01.c3d"),
+        ),
+        (
+            "aclouthier prone→run learns, kneel→prone labelled",
+            vec![a.join("PronetoRun01.c3d")],
+            a.join("KneeltoProne01.c3d"),
+        ),
+        (
+            "cadop walk learns, its static trial labelled",
+            vec![c.join("Movement_trial.c3d")],
+            c.join("Static_trial.c3d"),
+        ),
+        (
+            "cadop static learns, its walk labelled",
+            vec![c.join("Static_trial.c3d")],
+            c.join("Movement_trial.c3d"),
+        ),
     ];
     for i in 2..=5 {
-        v.push(("sample_26 walk 1 learns, walk {i} labelled", vec![walk(1)], walk(i)));
+        v.push((
+            "sample_26 walk 1 learns, walk {i} labelled",
+            vec![walk(1)],
+            walk(i),
+        ));
     }
     for i in 3..=5 {
-        v.push(("sample_26 walks 1+2 pooled learn, walk {i} labelled", vec![walk(1), walk(2)], walk(i)));
+        v.push((
+            "sample_26 walks 1+2 pooled learn, walk {i} labelled",
+            vec![walk(1), walk(2)],
+            walk(i),
+        ));
     }
     v.into_iter()
         .filter(|(_, l, t)| t.exists() && l.iter().all(|p| p.exists()))
@@ -497,9 +558,15 @@ pub fn learn(files: &[PathBuf]) -> Result<Subject> {
     } else {
         crate::prepare::pool::pool(recs, &settings)?
     };
-    let got = crate::infer::run::infer(files, &rec, &settings, crate::progress::QUIET)?;
     let names: Vec<String> = files.iter().map(|p| p.display().to_string()).collect();
-    Subject::learn(&rec, &got.model, &names)
+    learn_recording(&rec, &names)
+}
+
+/// The subject learnt from `rec` (read from `files`), with the default settings.
+pub fn learn_recording(rec: &Recording, files: &[String]) -> Result<Subject> {
+    let settings = crate::infer::settings::Settings::default();
+    let got = crate::infer::run::infer(files, rec, &settings, crate::progress::QUIET)?;
+    Subject::learn(rec, &got.model, files)
 }
 
 /// The case's trial restricted to the subject's markers (a label the subject lacks cannot be
@@ -507,7 +574,12 @@ pub fn learn(files: &[PathBuf]) -> Result<Subject> {
 fn trial_of(case: &Case, subject: &Subject) -> Result<Recording> {
     let rec = crate::formats::read_recording(&case.trial)?;
     let keep: Vec<usize> = (0..rec.markers())
-        .filter(|&i| subject.markers.iter().any(|l| short_label(l) == short_label(&rec.labels[i])))
+        .filter(|&i| {
+            subject
+                .markers
+                .iter()
+                .any(|l| short_label(l) == short_label(&rec.labels[i]))
+        })
         .collect();
     let (n, m) = (rec.frames(), rec.markers());
     Ok(Recording {
@@ -521,14 +593,63 @@ fn trial_of(case: &Case, subject: &Subject) -> Result<Recording> {
 }
 
 /// One case at one level: (FBM's score, the tracker's score, FBM's seconds).
-pub fn run_case(case: &Case, subject: &Subject, level: Level, seed: u64) -> Result<(Score, Score, f64)> {
-    let trial = trial_of(case, subject)?;
-    let f = faults(&trial, level, seed);
+pub fn run_case(
+    case: &Case,
+    subject: &Subject,
+    level: Level,
+    seed: u64,
+) -> Result<(Score, Score, f64)> {
+    Ok(run_on(&trial_of(case, subject)?, subject, level, seed))
+}
+
+/// `trial` (labelled with the subject's markers) faulted at `level` from `seed`, labelled by
+/// FBM and by the tracker: (FBM's score, the tracker's score, FBM's seconds).
+pub fn run_on(
+    trial: &Recording,
+    subject: &Subject,
+    level: Level,
+    seed: u64,
+) -> (Score, Score, f64) {
+    let f = faults(trial, level, seed);
     let t = std::time::Instant::now();
     let ours = fbm_given(&f, subject, &trial.labels, Scale::Same);
     let secs = t.elapsed().as_secs_f64();
     let nn = nearest_neighbour(&f);
-    Ok((score(&f, &ours, &trial.labels), score(&f, &nn, &trial.labels), secs))
+    (
+        score(&f, &ours, &trial.labels),
+        score(&f, &nn, &trial.labels),
+        secs,
+    )
+}
+
+/// The table rows of `trial` labelled by `subject` at every level.
+fn rows(out: &mut String, name: &str, trial: &Recording, subject: &Subject) {
+    use std::fmt::Write as _;
+    let pct = |a: usize, b: usize| 100.0 * a as f64 / b.max(1) as f64;
+    for level in [Level::Clean, Level::Default] {
+        let (s, nn, secs) = run_on(trial, subject, level, 23);
+        let unl = s.samples - s.right - s.wrong;
+        let ghosts = if s.ghosts == 0 {
+            "—".to_string()
+        } else {
+            format!("{:.1} %", pct(s.ghosts_rejected, s.ghosts))
+        };
+        let _ = writeln!(
+            out,
+            "| {name} | {} | {:.2} % | {:.3} % | {:.2} % | {ghosts} | {:.1} % | {:.1} % | {}/{} | {} | {:.1} % | {:.1} % | {secs:.2} |",
+            level.name(),
+            pct(s.right, s.samples),
+            pct(s.wrong, s.samples),
+            pct(unl, s.samples),
+            pct(s.pieces_right, s.pieces),
+            pct(s.frames_right, s.frames),
+            s.swaps_repaired,
+            s.swaps,
+            s.mirrored,
+            pct(nn.right, nn.samples),
+            pct(nn.wrong, nn.samples),
+        );
+    }
 }
 
 /// Writes `docs/label.md`: every case at every level, FBM beside the tracker.
@@ -536,8 +657,10 @@ pub fn label_bench(docs: &Path, data: &Path) -> Result<()> {
     use std::fmt::Write as _;
     let mut out = std::fs::read_to_string(docs.join("label.head.md")).unwrap_or_default();
     let _ = writeln!(out, "| case | faults | FBM right | FBM wrong | FBM unlabelled | ghosts rejected | pieces right | frames right | swaps repaired | L↔R | tracker right | tracker wrong | FBM s |");
-    let _ = writeln!(out, "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |");
-    let pct = |a: usize, b: usize| 100.0 * a as f64 / b.max(1) as f64;
+    let _ = writeln!(
+        out,
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
+    );
     for case in cases(data) {
         let subject = match learn(&case.learn) {
             Ok(s) => s,
@@ -547,27 +670,19 @@ pub fn label_bench(docs: &Path, data: &Path) -> Result<()> {
                 continue;
             }
         };
-        for level in [Level::Clean, Level::Default] {
-            let (s, nn, secs) = run_case(&case, &subject, level, 23)?;
-            let unl = s.samples - s.right - s.wrong;
-            let _ = writeln!(
-                out,
-                "| {} | {} | {:.2} % | {:.3} % | {:.2} % | {} | {:.1} % | {:.1} % | {}/{} | {} | {:.1} % | {:.1} % | {secs:.2} |",
-                case.name,
-                level.name(),
-                pct(s.right, s.samples),
-                pct(s.wrong, s.samples),
-                pct(unl, s.samples),
-                if s.ghosts == 0 { "—".to_string() } else { format!("{:.1} %", pct(s.ghosts_rejected, s.ghosts)) },
-                pct(s.pieces_right, s.pieces),
-                pct(s.frames_right, s.frames),
-                s.swaps_repaired,
-                s.swaps,
-                s.mirrored,
-                pct(nn.right, nn.samples),
-                pct(nn.wrong, nn.samples),
-            );
-        }
+        let trial = trial_of(&case, &subject)?;
+        rows(&mut out, &case.name, &trial, &subject);
     }
+    let generated = |seed| {
+        let o = crate::study::synth::SynthOptions {
+            frames: 2000,
+            noise: 1.0,
+            seed,
+            ..Default::default()
+        };
+        crate::study::synth::generate(&o).0
+    };
+    let subject = learn_recording(&generated(0), &["generated seed 0".to_string()])?;
+    rows(&mut out, "generated human (1 mm noise), seed 0 learns, seed 1 labelled", &generated(1), &subject);
     crate::formats::write_atomic(&docs.join("label.md"), out.as_bytes())
 }

@@ -142,7 +142,11 @@ fn take(scene: &mut Scene, prep: &Prepared, s: f32) -> bool {
         .collect();
     chosen.sort_by(|a, b| {
         b.2.total_cmp(&a.2)
-            .then(scene.fragments[b.0 as usize].len().cmp(&scene.fragments[a.0 as usize].len()))
+            .then(
+                scene.fragments[b.0 as usize]
+                    .len()
+                    .cmp(&scene.fragments[a.0 as usize].len()),
+            )
             .then(a.0.cmp(&b.0))
     });
     let mut any = false;
@@ -318,9 +322,23 @@ fn judge(scene: &Scene, prep: &Prepared, s: f32) -> Judged {
             Some(_) => {
                 let f = offs(scene, prep, k, s);
                 let on = f.iter().filter(|x| !x.1).count();
-                (if f.is_empty() { 0.5 } else { on as f32 / f.len() as f32 }, None)
+                (
+                    if f.is_empty() {
+                        0.5
+                    } else {
+                        on as f32 / f.len() as f32
+                    },
+                    None,
+                )
             }
-            None => (0.0, Some(choice(scene, prep, k, s).err().unwrap_or(Unlabelled::LabelTaken))),
+            None => (
+                0.0,
+                Some(
+                    choice(scene, prep, k, s)
+                        .err()
+                        .unwrap_or(Unlabelled::LabelTaken),
+                ),
+            ),
         })
         .collect();
     Judged {

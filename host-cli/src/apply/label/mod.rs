@@ -17,10 +17,10 @@
 //!    left unlabelled as `*N` channels) and the report: every fragment's label, confidence,
 //!    or why it has none.
 
+pub mod grow;
 pub mod output;
 pub mod predict;
 pub mod seed;
-pub mod grow;
 
 use crate::infer::subject::Subject;
 use crate::recording::Recording;
@@ -74,9 +74,13 @@ impl Unlabelled {
     /// The reason in words.
     pub fn text(self) -> &'static str {
         match self {
-            Unlabelled::FitsNoMarker => "it follows no marker's place: a ghost, or a marker the subject model lacks",
+            Unlabelled::FitsNoMarker => {
+                "it follows no marker's place: a ghost, or a marker the subject model lacks"
+            }
             Unlabelled::Ambiguous => "two labels fit it about as well",
-            Unlabelled::LabelTaken => "the label it fits is held by another trajectory in some of its frames",
+            Unlabelled::LabelTaken => {
+                "the label it fits is held by another trajectory in some of its frames"
+            }
             Unlabelled::Unseen => "too few of its frames had enough labelled partners to judge it",
         }
     }

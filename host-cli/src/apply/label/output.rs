@@ -106,7 +106,13 @@ pub struct LabelReport {
 
 /// The report of `got` on `rec` (read from `file`); with `check`, each fragment whose channel
 /// is labelled with a subject marker says whether its given label disagrees.
-pub fn report(rec: &Recording, subject: &Subject, got: &Labelling, file: &str, check: bool) -> LabelReport {
+pub fn report(
+    rec: &Recording,
+    subject: &Subject,
+    got: &Labelling,
+    file: &str,
+    check: bool,
+) -> LabelReport {
     let number = |f: usize| rec.first_frame + f as u32;
     let mut found = vec![false; subject.markers.len()];
     let fragments: Vec<FragmentJson> = got
@@ -192,9 +198,16 @@ pub fn summary(r: &LabelReport) -> String {
         );
     }
     if left.len() > 10 {
-        s += &format!("  … and {} more pieces left unlabelled (see the report)\n", left.len() - 10);
+        s += &format!(
+            "  … and {} more pieces left unlabelled (see the report)\n",
+            left.len() - 10
+        );
     }
-    let odd: Vec<&FragmentJson> = r.fragments.iter().filter(|f| f.disagrees == Some(true)).collect();
+    let odd: Vec<&FragmentJson> = r
+        .fragments
+        .iter()
+        .filter(|f| f.disagrees == Some(true))
+        .collect();
     for f in odd.iter().take(20) {
         s += &format!(
             "  disagrees: {} frames {}–{} rides where {} should be (confidence {:.2})\n",

@@ -12,6 +12,10 @@ pub const K: f32 = 3.0;
 /// … and never closer than this (mm): camera noise and soft tissue of the best-fixed marker.
 pub const FLOOR_MM: f32 = 8.0;
 
+/// … and never further than this (mm): a marker riding its partners loosely (a hand on the
+/// forearm) is judged no more leniently, so another marker or a ghost is not taken for it.
+pub const CEILING_MM: f32 = 30.0;
+
 /// A pair's distance may leave its learnt range (1st–99th percentile) by this (mm) plus
 /// [`SLACK_SPREADS`] of its normal spread before it counts against a candidate.
 pub const SLACK_MM: f32 = 4.0;
@@ -71,8 +75,10 @@ impl<'s> Prepared<'s> {
 
     /// The on-place threshold of label `l` at scale `s` (mm).
     pub fn threshold(&self, l: usize, s: f32) -> f32 {
-        let level = self.subject.patterns[l].as_ref().map_or(FLOOR_MM, |p| p.level);
-        (K * level * s).max(FLOOR_MM)
+        let level = self.subject.patterns[l]
+            .as_ref()
+            .map_or(FLOOR_MM, |p| p.level);
+        (K * level * s).clamp(FLOOR_MM, CEILING_MM * s)
     }
 }
 

@@ -64,7 +64,10 @@ pub fn seed(scene: &mut Scene, prep: &Prepared, scale: Scale) -> (f32, Vec<usize
     let keys = key_frames(scene);
     let mut s = 1.0;
     if scale == Scale::Auto {
-        if let Some(&f) = keys.iter().max_by_key(|&&f| (scene.at[f].len(), std::cmp::Reverse(f))) {
+        if let Some(&f) = keys
+            .iter()
+            .max_by_key(|&&f| (scene.at[f].len(), std::cmp::Reverse(f)))
+        {
             let found = search(scene, prep, f, 1.0, UNKNOWN_SCALE);
             s = estimate_scale(scene, prep, f, &found).unwrap_or(1.0);
         }
@@ -396,7 +399,11 @@ impl Dfs<'_, '_> {
     /// For a handed segment with four or more points chosen: `None` when its shape fits them
     /// mirrored better than turned, else how badly it fits turned (in its thresholds²).
     fn shape_cost(&self) -> Option<f32> {
-        let Some(seg) = self.g.first().and_then(|&a| self.prep.subject.segment_of[a]) else {
+        let Some(seg) = self
+            .g
+            .first()
+            .and_then(|&a| self.prep.subject.segment_of[a])
+        else {
             return Some(0.0);
         };
         let seg = &self.prep.subject.segments[seg];

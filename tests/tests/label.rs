@@ -1,0 +1,110 @@
+//! Labelling (issue 23): a subject learnt from one trial labels another after the published
+//! fault models (`fbm::study::label`). Measured when the labeller came (`docs/label.md`); the
+//! issue's goal is ≥ 99.5 % right and ≤ 0.1 % wrong on the same subject's next trial at the
+//! default faults, not met yet on the real trials: the floors below hold what was measured
+//! so that it can only get better.
+
+use fbm::study::label::{learn_recording, run_on, Level, Score};
+use fbm::study::synth::{generate, SynthOptions};
+
+fn pct(a: usize, s: &Score) -> f64 {
+    100.0 * a as f64 / s.samples.max(1) as f64
+}
+
+#[test]
+fn a_generated_subject_labels_its_next_trial() {
+    let trial = |seed| {
+        generate(&SynthOptions {
+            frames: 2000,
+            noise: 1.0,
+            seed,
+            ..SynthOptions::default()
+        })
+        .0
+    };
+    let subject = learn_recording(&trial(0), &["generated seed 0".to_string()]).unwrap();
+    let next = trial(1);
+    // (level, right at least, wrong at most, left-right exchanged samples at most). The
+    // exchanged samples at the default faults are injected swaps of a left and a right marker
+    // that were not cut (2 of 5 repaired when measured).
+    for (level, right, wrong, mirrored) in [
+        (Level::Clean, 99.5, 0.1, 0),
+        (Level::Default, 90.5, 0.45, 440),
+    ] {
+        let (s, nn, _) = run_on(&next, &subject, level, 7);
+        println!(
+            "{}: right {:.2} % wrong {:.3} %, mirrored {}, ghosts rejected {}/{}, swaps {}/{}; tracker right {:.2} %",
+            level.name(),
+            pct(s.right, &s),
+            pct(s.wrong, &s),
+            s.mirrored,
+            s.ghosts_rejected,
+            s.ghosts,
+            s.swaps_repaired,
+            s.swaps,
+            pct(nn.right, &nn)
+        );
+        assert!(
+            pct(s.right, &s) >= right,
+            "{}: right {:.2} %",
+            level.name(),
+            pct(s.right, &s)
+        );
+        assert!(
+            pct(s.wrong, &s) <= wrong,
+            "{}: wrong {:.3} %",
+            level.name(),
+            pct(s.wrong, &s)
+        );
+        assert!(
+            s.mirrored <= mirrored,
+            "{}: {} samples left and right exchanged",
+            level.name(),
+            s.mirrored
+        );
+    }
+}
+
+#[test]
+fn the_shared_subject_labels_its_other_trial() {
+    let Some(data) = fbm_e2e::shared_data() else {
+        return;
+    };
+    let d = data.join("aclouthier-auto-marker-label");
+    let read = |f: &str| fbm::formats::read_recording(&d.join(f)).unwrap();
+    let subject =
+        learn_recording(&read("KneeltoProne01.c3d"), &["KneeltoProne01.c3d".into()]).unwrap();
+    let (s, nn, _) = run_on(&read("PronetoRun01.c3d"), &subject, Level::Clean, 23);
+    println!(
+        "clean: right {:.2} % wrong {:.3} % mirrored {}; tracker {:.2} %",
+        pct(s.right, &s),
+        pct(s.wrong, &s),
+        s.mirrored,
+        pct(nn.right, &nn)
+    );
+    assert!(pct(s.right, &s) >= 98.5, "right {:.2} %", pct(s.right, &s));
+    assert!(pct(s.wrong, &s) <= 0.05, "wrong {:.3} %", pct(s.wrong, &s));
+    // Measured: 27 samples of two forearm markers in the trial's last 15 frames, where most
+    // of the body is out of view.
+    assert!(
+        s.mirrored <= 27,
+        "{} samples left and right exchanged",
+        s.mirrored
+    );
+}
+
+#[test]
+fn unlabelled_channels_are_read_for_labelling_only() {
+    let Some(data) = fbm_e2e::shared_data() else {
+        return;
+    };
+    let path = data.join("aclouthier-auto-marker-label/S09_KneeltoRun02.c3d");
+    let all = fbm::formats::c3d::read_with_unlabelled(&path, fbm::progress::QUIET).unwrap();
+    assert_eq!(all.markers(), 75);
+    assert_eq!(all.labels[0], "*0");
+    let usual = fbm::formats::read_recording(&path).unwrap();
+    assert_eq!(
+        usual.samples, all.samples,
+        "a file of unlabelled channels only reads the same"
+    );
+}
