@@ -116,7 +116,7 @@ impl Subject {
                 parent,
                 shape,
                 handed,
-                joint: seg.joint.clone(),
+                joint: seg.joint,
             });
         }
         let patterns = pattern::patterns(rec, &segment_of)

@@ -178,12 +178,9 @@ fn swap(ch: &mut [Channel], rng: &mut ChaCha8Rng) -> Vec<(usize, usize, usize)> 
         {
             continue;
         }
-        for t in f..n {
-            let (x, y) = (ch[a][t], ch[b][t]);
-            ch[a][t] = y;
-            ch[b][t] = x;
-        }
-        // The truth follows the samples: record the markers by what the channels held.
+        // The truth follows the samples.
+        let (lo, hi) = ch.split_at_mut(b);
+        lo[a][f..n].swap_with_slice(&mut hi[0][f..n]);
         done.push((a, b, f));
     }
     done
@@ -429,13 +426,10 @@ pub fn nearest_neighbour(f: &Faulted) -> Vec<u32> {
     // Per label: last position, its frame, velocity per frame.
     let mut state: std::collections::BTreeMap<u32, ([f32; 3], usize, [f32; 3])> =
         Default::default();
-    for c in 0..w {
-        let t = f.truth[c];
-        if t != NONE && t != GHOST {
-            if let Some(p) = f.rec.frame(0)[c] {
-                state.insert(t, (p, 0, [0.0; 3]));
-                given[c] = t;
-            }
+    for (c, (&t, p)) in f.truth[..w].iter().zip(f.rec.frame(0)).enumerate() {
+        if let (true, Some(p)) = (t != NONE && t != GHOST, p) {
+            state.insert(t, (*p, 0, [0.0; 3]));
+            given[c] = t;
         }
     }
     for fr in 1..n {
@@ -683,6 +677,11 @@ pub fn label_bench(docs: &Path, data: &Path) -> Result<()> {
         crate::study::synth::generate(&o).0
     };
     let subject = learn_recording(&generated(0), &["generated seed 0".to_string()])?;
-    rows(&mut out, "generated human (1 mm noise), seed 0 learns, seed 1 labelled", &generated(1), &subject);
+    rows(
+        &mut out,
+        "generated human (1 mm noise), seed 0 learns, seed 1 labelled",
+        &generated(1),
+        &subject,
+    );
     crate::formats::write_atomic(&docs.join("label.md"), out.as_bytes())
 }
