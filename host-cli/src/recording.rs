@@ -67,6 +67,39 @@ pub enum Contradiction {
 }
 
 impl Recording {
+    /// The runs of frames where `channel` is present (`present`) or missing, in order.
+    pub fn runs(&self, channel: usize, present: bool) -> Vec<std::ops::Range<usize>> {
+        let n = self.frames();
+        let mut out = Vec::new();
+        let mut start = None;
+        for f in 0..=n {
+            let here = f < n && self.frame(f)[channel].is_some() == present;
+            match (here, start) {
+                (true, None) => start = Some(f),
+                (false, Some(s)) => {
+                    out.push(s..f);
+                    start = None;
+                }
+                _ => {}
+            }
+        }
+        out
+    }
+
+    /// A recording of these channels (labels and samples) with the rest of `self` (rate,
+    /// axes, units, frame numbers), nothing dropped, renamed or damaged: what a command that
+    /// builds new channels from a recording writes.
+    pub fn with_channels(&self, labels: Vec<String>, samples: Vec<Option<[f32; 3]>>) -> Recording {
+        Recording {
+            labels,
+            samples,
+            dropped: Vec::new(),
+            renamed: Vec::new(),
+            warnings: Vec::new(),
+            ..self.clone()
+        }
+    }
+
     /// A recording in mm of these labels and samples, with nothing dropped, renamed or
     /// damaged, frames numbered from 1 and no up axis stated by the file (what generated and
     /// test recordings are; readers set the rest with `..Recording::new(…)`).

@@ -190,17 +190,7 @@ pub fn read_channels(path: &Path, wanted: &[&str]) -> Result<Recording> {
         .collect();
     layout.channels = found.iter().map(|(i, _)| *i).collect();
     layout.header.labels = found.into_iter().map(|(_, l)| l).collect();
-    let (at, fb, n) = (layout.data_at, layout.frame_bytes, layout.frames);
-    let frame = |f: usize| &b[at + f * fb..at + (f + 1) * fb];
-    let honour = layout.settle(|each| (0..n).try_for_each(|f| each(frame(f))))?;
-    let mut samples = Vec::with_capacity(n * layout.channels.len());
-    for f in 0..n {
-        layout.decode(frame(f), honour, &mut samples);
-    }
-    Ok(Recording {
-        samples,
-        ..layout.header
-    })
+    decode_all(layout, &b, crate::progress::QUIET)
 }
 
 /// The C3D file at `path` as [`read`] reads it, but keeping its unlabelled channels (`*NN`,
@@ -237,12 +227,20 @@ pub fn read_with_unlabelled(path: &Path, bar: &dyn Progress) -> Result<Recording
         .header
         .dropped
         .retain(|(l, _)| !(l.starts_with('*') || l.starts_with('#')));
+    decode_all(layout, &b, bar)
+}
+
+/// Every frame of `b` decoded by `layout` (advancing `bar`): the recording.
+fn decode_all(mut layout: Layout, b: &[u8], bar: &dyn Progress) -> Result<Recording> {
     let (at, fb, n) = (layout.data_at, layout.frame_bytes, layout.frames);
     let frame = |f: usize| &b[at + f * fb..at + (f + 1) * fb];
     let honour = layout.settle(|each| (0..n).try_for_each(|f| each(frame(f))))?;
     bar.start(n as u64);
     let mut samples = Vec::with_capacity(n * layout.channels.len());
     for f in 0..n {
+        if f % 4096 == 0 {
+            bar.reach(f as u64);
+        }
         layout.decode(frame(f), honour, &mut samples);
     }
     Ok(Recording {
@@ -258,22 +256,7 @@ pub fn parse(b: &[u8], name: &str) -> Result<Recording> {
 
 /// [`parse`], advancing `bar` over the frames.
 pub fn parse_with(b: &[u8], name: &str, bar: &dyn Progress) -> Result<Recording> {
-    let mut layout = layout(b, b.len(), name)?;
-    let (at, fb, n) = (layout.data_at, layout.frame_bytes, layout.frames);
-    let frame = |f: usize| &b[at + f * fb..at + (f + 1) * fb];
-    let honour = layout.settle(|each| (0..n).try_for_each(|f| each(frame(f))))?;
-    bar.start(layout.frames as u64);
-    let mut samples = Vec::with_capacity(layout.frames * layout.channels.len());
-    for f in 0..layout.frames {
-        if f % 4096 == 0 {
-            bar.reach(f as u64);
-        }
-        layout.decode(frame(f), honour, &mut samples);
-    }
-    Ok(Recording {
-        samples,
-        ..layout.header
-    })
+    decode_all(layout(b, b.len(), name)?, b, bar)
 }
 
 /// Samples with real coordinates, valid and marked invalid by their fourth word.

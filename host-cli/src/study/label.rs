@@ -100,14 +100,7 @@ pub fn faults(rec: &Recording, level: Level, seed: u64) -> Faulted {
     }
     let labels = (0..w).map(|i| format!("*{i}")).collect();
     Faulted {
-        rec: Recording {
-            labels,
-            samples,
-            dropped: Vec::new(),
-            renamed: Vec::new(),
-            warnings: Vec::new(),
-            ..rec.clone()
-        },
+        rec: rec.with_channels(labels, samples),
         truth,
         swaps,
     }

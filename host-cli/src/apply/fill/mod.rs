@@ -37,27 +37,15 @@ pub struct Gap {
 /// Every gap of `rec`, marker by marker, in frame order (a marker never present has one gap
 /// over the whole recording).
 pub fn gaps(rec: &Recording) -> Vec<Gap> {
-    let (n, m) = (rec.frames(), rec.markers());
-    let mut out = Vec::new();
-    for marker in 0..m {
-        let mut start = None;
-        for f in 0..=n {
-            let missing = f < n && rec.frame(f)[marker].is_none();
-            match (missing, start) {
-                (true, None) => start = Some(f),
-                (false, Some(s)) => {
-                    out.push(Gap {
-                        marker,
-                        start: s,
-                        end: f,
-                    });
-                    start = None;
-                }
-                _ => {}
-            }
-        }
-    }
-    out
+    (0..rec.markers())
+        .flat_map(|marker| {
+            rec.runs(marker, false).into_iter().map(move |r| Gap {
+                marker,
+                start: r.start,
+                end: r.end,
+            })
+        })
+        .collect()
 }
 
 /// How a gap is filled (the help texts of `fbm fill --method`; the modules: [`auto`],

@@ -105,26 +105,16 @@ pub struct Scene<'a> {
 impl<'a> Scene<'a> {
     /// `rec` cut into fragments at its gaps, nothing labelled.
     pub fn new(rec: &'a Recording, labels: usize) -> Scene<'a> {
-        let (n, m) = (rec.frames(), rec.markers());
-        let mut fragments = Vec::new();
-        for channel in 0..m {
-            let mut start = None;
-            for f in 0..=n {
-                let here = f < n && rec.frame(f)[channel].is_some();
-                match (here, start) {
-                    (true, None) => start = Some(f),
-                    (false, Some(s)) => {
-                        fragments.push(Fragment {
-                            channel,
-                            start: s,
-                            end: f,
-                        });
-                        start = None;
-                    }
-                    _ => {}
-                }
-            }
-        }
+        let n = rec.frames();
+        let fragments = (0..rec.markers())
+            .flat_map(|channel| {
+                rec.runs(channel, true).into_iter().map(move |r| Fragment {
+                    channel,
+                    start: r.start,
+                    end: r.end,
+                })
+            })
+            .collect();
         let mut scene = Scene {
             rec,
             fragments: Vec::new(),

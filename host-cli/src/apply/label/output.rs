@@ -47,14 +47,7 @@ pub fn labelled(rec: &Recording, subject: &Subject, got: &Labelling) -> Recordin
             }
         }
     }
-    Recording {
-        labels,
-        samples,
-        dropped: Vec::new(),
-        renamed: Vec::new(),
-        warnings: Vec::new(),
-        ..rec.clone()
-    }
+    rec.with_channels(labels, samples)
 }
 
 /// One fragment in the report.
