@@ -28,6 +28,10 @@ pub const FORMAT: &str = "fbm-subject/1";
 /// this: flatter, its mirror image is the same shape turned over.
 pub const HANDED_MM: f32 = 4.0;
 
+/// Partners of the pattern of a marker whose segment has fewer than three others: the
+/// first three carry it, the rest stand in for those missing.
+pub const PARTNERS: usize = 4;
+
 /// Everything a labeller needs of one subject.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Subject {
@@ -76,6 +80,9 @@ pub struct MarkerPattern {
     pub shape: Vec<[f32; 3]>,
     /// The normal distance (mm) of the marker from where its partners carry it.
     pub level: f32,
+    /// The first this many partners carry the marker (its segment's, or its three most rigid);
+    /// the others only stand in for those missing.
+    pub carriers: usize,
 }
 
 /// Distance statistics of one pair (mm).
@@ -119,7 +126,7 @@ impl Subject {
                 joint: seg.joint,
             });
         }
-        let patterns = pattern::patterns(rec, &segment_of)
+        let patterns = pattern::patterns_at_least(rec, &segment_of, PARTNERS)
             .into_iter()
             .enumerate()
             .map(|(i, p)| {
@@ -133,7 +140,12 @@ impl Subject {
                         shape.push(q);
                     }
                 }
+                let mates = partners
+                    .iter()
+                    .filter(|&&j| segment_of[j].is_some() && segment_of[j] == segment_of[i])
+                    .count();
                 (partners.len() >= 3).then_some(MarkerPattern {
+                    carriers: if mates >= 3 { mates } else { 3 },
                     partners,
                     shape,
                     level: p.level,

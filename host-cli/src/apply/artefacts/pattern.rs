@@ -93,6 +93,16 @@ pub(crate) fn level(rec: &Recording, a: usize, b: usize, stride: usize) -> Optio
 /// pattern is its segment's: a forearm marker that stood still against the upper arm for
 /// most of a tennis serve is no partner of it.
 pub fn partners(rec: &Recording, segment_of: &[Option<usize>]) -> Vec<Vec<Partner>> {
+    partners_at_least(rec, segment_of, 3)
+}
+
+/// [`partners`], with `least` partners (at least 3, at most [`PARTNERS`]) for a marker whose
+/// segment has fewer than three others: its segment's first, then the most rigid others.
+pub fn partners_at_least(
+    rec: &Recording,
+    segment_of: &[Option<usize>],
+    least: usize,
+) -> Vec<Vec<Partner>> {
     let m = rec.markers();
     let stride = rec.frames().div_ceil(SAMPLED).max(1);
     let mut all: Vec<Vec<Partner>> = vec![Vec::new(); m];
@@ -121,7 +131,11 @@ pub fn partners(rec: &Recording, segment_of: &[Option<usize>]) -> Vec<Vec<Partne
                 .unwrap_or(std::cmp::Ordering::Equal)
         });
         let mates = p.iter().filter(|q| own(q)).count();
-        p.truncate(if mates >= 3 { mates.min(PARTNERS) } else { 3 });
+        p.truncate(if mates >= 3 {
+            mates.min(PARTNERS)
+        } else {
+            least.clamp(3, PARTNERS)
+        });
     }
     all
 }
@@ -198,8 +212,17 @@ pub fn residual(
 
 /// Every marker's pattern (`None` for a marker with fewer than three partners).
 pub fn patterns(rec: &Recording, segment_of: &[Option<usize>]) -> Vec<Option<Pattern>> {
+    patterns_at_least(rec, segment_of, 3)
+}
+
+/// [`patterns`] with [`partners_at_least`] `least`.
+pub fn patterns_at_least(
+    rec: &Recording,
+    segment_of: &[Option<usize>],
+    least: usize,
+) -> Vec<Option<Pattern>> {
     let stride = rec.frames().div_ceil(SAMPLED).max(1);
-    partners(rec, segment_of)
+    partners_at_least(rec, segment_of, least)
         .into_iter()
         .enumerate()
         .map(|(i, ps)| {

@@ -27,11 +27,13 @@ const RIVAL: f32 = 0.5;
 /// A labelled fragment off its place for this many judged frames in a row is cut there.
 const RUN: usize = 3;
 
-/// A re-stuck marker: its offset from its place steady within its threshold, at most this
-/// many thresholds away, over at least [`STEADY_FRAMES`] judged frames.
-const STEADY_OFFSET: f32 = 4.0;
+/// A re-stuck marker: its offset from its place steady within half its threshold, at most
+/// this far (mm: a marker re-stuck by hand lands near its old place; a marker of the same
+/// rigid segment, or its mirror on the other side, rides at a steady offset too, but further)
+/// over at least [`STEADY_FRAMES`] judged frames.
+const STEADY_MM: f32 = 20.0;
 
-/// See [`STEADY_OFFSET`].
+/// See [`STEADY_MM`].
 const STEADY_FRAMES: usize = 20;
 
 /// What the labelling settled on each fragment.
@@ -60,10 +62,12 @@ fn judged_frames(scene: &Scene, k: u32) -> impl Iterator<Item = usize> {
 /// Grows the seeds of `scene` to every fragment it can label, the subject sized by `s`.
 pub fn grow(scene: &mut Scene, prep: &Prepared, s: f32) -> Judged {
     for _ in 0..ROUNDS {
+        let split = split_mixed(scene, prep, s);
         let took = take(scene, prep, s);
+        let swapped = super::swaps::repair(scene, prep, s);
         let cut = check(scene, prep, s);
         let found = reseed(scene, prep, s);
-        if !took && !cut && !found {
+        if !split && !took && !swapped && !cut && !found {
             break;
         }
     }
@@ -128,6 +132,51 @@ fn choice(scene: &Scene, prep: &Prepared, k: u32, s: f32) -> Result<(usize, f32)
         return Err(Unlabelled::LabelTaken);
     }
     Ok((l, best.on as f32 / best.judged as f32))
+}
+
+/// An unlabelled fragment on one free label's place in its first frames and another's in
+/// the rest (two markers a tracker swapped, neither labelled yet) is cut where it changes;
+/// whether any was.
+fn split_mixed(scene: &mut Scene, prep: &Prepared, s: f32) -> bool {
+    let open: Vec<u32> = (0..scene.fragments.len() as u32)
+        .filter(|&k| {
+            scene.label[k as usize].is_none() && scene.fragments[k as usize].len() >= 2 * RUN
+        })
+        .collect();
+    let view: &Scene = scene;
+    let cuts: Vec<(u32, usize)> = open
+        .par_iter()
+        .filter_map(|&k| change(view, prep, s, k).map(|f| (k, f)))
+        .collect();
+    for &(k, f) in &cuts {
+        scene.cut(k, f);
+    }
+    !cuts.is_empty()
+}
+
+/// The frame where unlabelled fragment `k` goes from one free label's place to another's
+/// (each held for [`RUN`] frames or more, nothing else in between), if it does.
+fn change(scene: &Scene, prep: &Prepared, s: f32, k: u32) -> Option<usize> {
+    let g = scene.fragments[k as usize];
+    let on: Vec<(usize, usize)> = g
+        .frames()
+        .filter_map(|f| {
+            let x = scene.point(k, f)?;
+            free_places(scene, prep, f, s)
+                .into_iter()
+                .map(|(l, at)| (dist(x, at), l))
+                .filter(|&(d, l)| d <= prep.threshold(l, s))
+                .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)))
+                .map(|(_, l)| (f, l))
+        })
+        .collect();
+    let first = on.first()?.1;
+    let turn = on.iter().position(|x| x.1 != first)?;
+    let second = on[turn].1;
+    let (before, after) = on.split_at(turn);
+    let clean = after.iter().all(|x| x.1 == second);
+    (clean && before.len() >= RUN && after.len() >= RUN && on[turn].0 > g.start)
+        .then_some(on[turn].0)
 }
 
 /// Gives every unlabelled fragment the label it follows (the surest first); whether any.
@@ -250,7 +299,18 @@ fn check(scene: &mut Scene, prep: &Prepared, s: f32) -> bool {
         .map(|&k| (k, cut_at(&offs(view, prep, k, s))))
         .collect();
     let mut any = false;
+    let mut touched = std::collections::BTreeSet::new();
     for (k, v) in verdicts {
+        if touched.contains(&k) {
+            continue;
+        }
+        if let Ok(Some(f)) = v {
+            if let Some(other) = super::swaps::exchange(scene, prep, s, k, f) {
+                touched.extend([k, other]);
+                any = true;
+                continue;
+            }
+        }
         match v {
             Err(()) => {
                 scene.unassign(k);
@@ -299,8 +359,8 @@ fn steady(scene: &mut Scene, prep: &Prepared, s: f32) {
                 continue;
             };
             if n >= STEADY_FRAMES
-                && mid <= STEADY_OFFSET * t
-                && d.iter().all(|x| (x - mid).abs() <= t)
+                && mid <= STEADY_MM * s
+                && d.iter().all(|x| (x - mid).abs() <= t / 2.0)
             {
                 fits.push(*l);
             }

@@ -21,6 +21,7 @@ pub mod grow;
 pub mod output;
 pub mod predict;
 pub mod seed;
+pub mod swaps;
 
 use crate::infer::subject::Subject;
 use crate::recording::Recording;

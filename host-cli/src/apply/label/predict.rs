@@ -16,6 +16,9 @@ pub const FLOOR_MM: f32 = 8.0;
 /// forearm) is judged no more leniently, so another marker or a ghost is not taken for it.
 pub const CEILING_MM: f32 = 30.0;
 
+/// The threshold is at most this share of the distance to the marker's nearest partner.
+pub const NEAREST_SHARE: f32 = 0.4;
+
 /// A pair's distance may leave its learnt range (1st–99th percentile) by this (mm) plus
 /// [`SLACK_SPREADS`] of its normal spread before it counts against a candidate.
 pub const SLACK_MM: f32 = 4.0;
@@ -31,6 +34,8 @@ pub struct Prepared<'s> {
     pub m: usize,
     /// m × m: index into `subject.pairs` (`u32::MAX`: never seen together).
     pair_index: Vec<u32>,
+    /// Per marker, the median distance to its nearest pattern partner (mm).
+    nearest: Vec<f32>,
 }
 
 impl<'s> Prepared<'s> {
@@ -44,11 +49,23 @@ impl<'s> Prepared<'s> {
                 pair_index[p.b * m + p.a] = k as u32;
             }
         }
-        Prepared {
+        let mut prep = Prepared {
             subject,
             m,
             pair_index,
-        }
+            nearest: Vec::new(),
+        };
+        prep.nearest = (0..m)
+            .map(|l| {
+                subject.patterns[l].as_ref().map_or(f32::INFINITY, |p| {
+                    p.partners
+                        .iter()
+                        .filter_map(|&j| prep.pair(l, j).map(|x| x.median))
+                        .fold(f32::INFINITY, f32::min)
+                })
+            })
+            .collect();
+        prep
     }
 
     /// The statistics of pair `a`, `b`.
@@ -93,16 +110,53 @@ pub fn predict(
     s: f32,
     without: u32,
 ) -> Option<[f32; 3]> {
+    predict_by(scene, prep, l, f, s, |j| {
+        scene.held(f, j).filter(|&h| h != without)
+    })
+}
+
+/// [`predict`] with the labels `a` and `b` exchanged in frame `f` (is their exchange better?).
+pub fn predict_exchanged(
+    scene: &Scene,
+    prep: &Prepared,
+    l: usize,
+    f: usize,
+    s: f32,
+    (a, b): (usize, usize),
+) -> Option<[f32; 3]> {
+    predict_by(scene, prep, l, f, s, |j| {
+        let j = if j == a {
+            b
+        } else if j == b {
+            a
+        } else {
+            j
+        };
+        scene.held(f, j)
+    })
+}
+
+/// Label `l`'s predicted position in frame `f`, `holder` giving the fragment that holds each
+/// partner there.
+fn predict_by(
+    scene: &Scene,
+    prep: &Prepared,
+    l: usize,
+    f: usize,
+    s: f32,
+    holder: impl Fn(usize) -> Option<u32>,
+) -> Option<[f32; 3]> {
     let p = prep.subject.patterns[l].as_ref()?;
     // Slot 0 is the label itself; slots 1.. its partners (at most the pattern's six).
     let mut reference = [None; 8];
     let mut frame = [None; 8];
     let mut set: heapless::Vec<u16, 8> = heapless::Vec::new();
     for (k, (&j, q)) in p.partners.iter().zip(&p.shape[1..]).enumerate().take(7) {
-        let Some(h) = scene.held(f, j).filter(|&h| h != without) else {
-            continue;
-        };
-        let Some(x) = scene.point(h, f) else {
+        // Past the carriers, a partner only stands in for a missing one.
+        if k >= p.carriers && set.len() >= 3 {
+            break;
+        }
+        let Some(x) = holder(j).and_then(|h| scene.point(h, f)) else {
             continue;
         };
         reference[k + 1] = Some(q.map(|v| v * s));
