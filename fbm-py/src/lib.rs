@@ -4,6 +4,7 @@
 //! released. `python/fbm/__init__.py` re-exports it; `_core.pyi` types it.
 
 mod convert;
+mod labelling;
 mod params;
 
 use convert::{points_array, recording_from_array, signed_axis};
@@ -251,10 +252,13 @@ impl Model {
 /// numbers it; `Recording.first_frame` is the file's number of the first frame kept);
 /// `strict`: refuse a file the reader found damaged instead of reading the damaged samples
 /// as missing; `keep_spikes`: keep single-frame spikes (≥ 25 mm
-/// off the path and back), which are otherwise read as missing. Raises `FbmError` with the
-/// command's message for a file fbm cannot read.
+/// off the path and back), which are otherwise read as missing; `unlabelled`: keep a C3D
+/// file's unlabelled channels (`*12`) beside the labelled ones, as `label` wants them, and
+/// read every sample as it is (no other option then). Raises `FbmError` with the command's
+/// message for a file fbm cannot read.
 #[pyfunction]
-#[pyo3(signature = (path, *, markers = None, exclude = None, frames = None, strict = false, keep_spikes = false))]
+#[pyo3(signature = (path, *, markers = None, exclude = None, frames = None, strict = false, keep_spikes = false, unlabelled = false))]
+#[allow(clippy::too_many_arguments)]
 fn read(
     py: Python<'_>,
     path: PathBuf,
@@ -263,7 +267,29 @@ fn read(
     frames: Option<(usize, usize)>,
     strict: bool,
     keep_spikes: bool,
+    unlabelled: bool,
 ) -> PyResult<Recording> {
+    if unlabelled {
+        if markers.is_some() || exclude.is_some() || frames.is_some() || strict || keep_spikes {
+            return Err(PyValueError::new_err(
+                "unlabelled=True reads every channel and sample as it is: give no other option",
+            ));
+        }
+        let c3d = path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("c3d"));
+        let rec = py
+            .detach(|| {
+                fbm::formats::check_file(&path)?;
+                if c3d {
+                    fbm::formats::c3d::read_with_unlabelled(&path, fbm::progress::QUIET)
+                } else {
+                    fbm::formats::read_recording(&path)
+                }
+            })
+            .map_err(fbm_error)?;
+        return Ok(Recording::from_host(py, rec, file_name(&path)));
+    }
     let input = Input {
         selection: fbm::recording::Selection {
             markers: markers.map(Patterns::into_vec).unwrap_or_default(),
@@ -587,6 +613,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(skeleton, m)?)?;
     m.add_function(wrap_pyfunction!(smooth, m)?)?;
     m.add_function(wrap_pyfunction!(fill, m)?)?;
+    m.add_function(wrap_pyfunction!(labelling::subject, m)?)?;
+    m.add_function(wrap_pyfunction!(labelling::label, m)?)?;
     m.add_function(wrap_pyfunction!(default_params, m)?)?;
     Ok(())
 }

@@ -264,6 +264,30 @@ def test_fill_equals_the_cli(tmp_path):
         fbm.fill(rec, method="spline")
 
 
+def test_subject_and_label_equal_the_cli(tmp_path):
+    one, two = tmp_path / "one.trc", tmp_path / "two.trc"
+    for seed, path in [("1", one), ("2", two)]:
+        cli("synth", "--frames", "1500", "--seed", seed, "-o", str(path), "--truth", str(tmp_path / "t.json"), "-q")
+    who = fbm.subject(fbm.read(one))
+    cli("infer", str(one), "--subject", str(tmp_path / "s.json"), "-q")
+    from_cli = json.loads((tmp_path / "s.json").read_text())
+    assert who["files"] == ["one.trc"]
+    assert {**who, "files": None} == {**from_cli, "files": None}
+    trial = fbm.read(two)
+    named, report = fbm.label(trial, who)
+    cli("label", str(two), "--model", str(tmp_path / "s.json"), "--report", str(tmp_path / "r.json"), "-q")
+    report_cli = json.loads((tmp_path / "r.json").read_text())
+    assert {**report, "file": None, "subject": None} == {**report_cli, "file": None, "subject": None}
+    # Labelled by the subject, every channel keeps its own label (a generated subject's next trial).
+    right = sum(f["last"] - f["first"] + 1 for f in report["fragments"] if f["label"] == f["channel"])
+    assert right >= 0.99 * report["samples_total"]
+    assert named.labels[: len(who["markers"])] == who["markers"]
+    with pytest.raises(ValueError, match="scale"):
+        fbm.label(trial, who, scale="bigger")
+    with pytest.raises(ValueError, match="subject document"):
+        fbm.label(trial, {"format": "fbm-model/1"})
+
+
 def test_the_ezc3d_example_prints_the_files_tree():
     pytest.importorskip("ezc3d")
     path = FIXTURES / "quadruped.c3d"

@@ -7,6 +7,8 @@ inferred from raw marker trajectories with no template (the Functional Body Mesh
     >>> print(model.tree())
     >>> model.to_json()                         # the fbm-model/1 document `fbm infer -o` writes
     >>> filled, report = fbm.fill(rec)          # gaps filled from the rigid partners and joints
+    >>> who = fbm.subject(rec)                  # what labelling needs of this (labelled) subject
+    >>> named, report = fbm.label(fbm.read("next.c3d", unlabelled=True), who)
 
 Parameters of `infer` and `infer_file` are the model's ``params`` block by name
 (``fbm.default_params()``), e.g. ``mode="streaming"``, ``up="+z"``, ``split_ratio=0``, and
@@ -23,10 +25,12 @@ from ._core import (
     fill,
     infer,
     infer_file,
+    label,
     read,
     replay,
     skeleton,
     smooth,
+    subject,
 )
 
 __all__ = [
@@ -38,8 +42,10 @@ __all__ = [
     "fill",
     "infer",
     "infer_file",
+    "label",
     "read",
     "replay",
     "skeleton",
     "smooth",
+    "subject",
 ]

@@ -95,9 +95,24 @@ def read(
     frames: Optional[tuple[int, int]] = None,
     strict: bool = False,
     keep_spikes: bool = False,
+    unlabelled: bool = False,
 ) -> Recording:
     """Reads a .c3d, .trc or .csv/.tsv recording as ``fbm infer`` does (glob patterns for
-    markers/exclude, 1-based inclusive frames)."""
+    markers/exclude, 1-based inclusive frames); ``unlabelled=True`` keeps a C3D file's
+    unlabelled channels for ``label`` (no other option then)."""
+
+def subject(recording: Recording, model: Optional[Model] = None) -> dict[str, Any]:
+    """The ``fbm-subject/1`` document a labelled recording teaches (``fbm infer --subject``)."""
+
+def label(
+    recording: Recording,
+    subject: dict[str, Any],
+    *,
+    scale: str = "same",
+    check: bool = False,
+) -> tuple[Recording, dict[str, Any]]:
+    """Names the recording's trajectories with the subject's markers (``fbm label``): the
+    labelled recording and the ``fbm-label/1`` report."""
 
 def infer(
     points: Union[_Points, Recording],
