@@ -108,3 +108,73 @@ fn unlabelled_channels_are_read_for_labelling_only() {
         "a file of unlabelled channels only reads the same"
     );
 }
+
+#[test]
+fn a_labelled_trial_is_written_read_back_and_inferred_as_the_original() {
+    let Some(data) = fbm_e2e::shared_data() else {
+        return;
+    };
+    let d = data.join("aclouthier-auto-marker-label");
+    let read = |f: &str| fbm::formats::read_recording(&d.join(f)).unwrap();
+    let subject =
+        learn_recording(&read("KneeltoProne01.c3d"), &["KneeltoProne01.c3d".into()]).unwrap();
+    let original = read("PronetoRun01.c3d");
+    let faulted = fbm::study::label::faults(&original, Level::Clean, 23);
+    let got = fbm::apply::label::label(&faulted.rec, &subject, fbm::apply::label::Scale::Same);
+    let out = fbm::apply::label::output::labelled(&faulted.rec, &subject, &got);
+    assert_eq!(out.labels[..subject.markers.len()], subject.markers[..]);
+    // Written as C3D, read back by fbm and by ezc3d with the labels in order.
+    let path = std::env::temp_dir().join(format!("fbm-labelled-{}.c3d", std::process::id()));
+    std::fs::write(&path, fbm::formats::render_recording(&out, &path).unwrap()).unwrap();
+    let back = fbm::formats::c3d::read_with_unlabelled(&path, fbm::progress::QUIET).unwrap();
+    assert_eq!(back.labels, out.labels);
+    assert_eq!(back.samples, out.samples);
+    let script = "import ezc3d, json, sys; c = ezc3d.c3d(sys.argv[1]); print(json.dumps(c['parameters']['POINT']['LABELS']['value']))";
+    let py = std::process::Command::new("python3")
+        .args(["-c", script])
+        .arg(&path)
+        .output()
+        .unwrap();
+    let _ = std::fs::remove_file(&path);
+    assert!(
+        py.status.success(),
+        "ezc3d: {}",
+        String::from_utf8_lossy(&py.stderr)
+    );
+    let labels: Vec<String> = serde_json::from_slice(&py.stdout).unwrap();
+    assert_eq!(labels, out.labels, "ezc3d reads the labels in order");
+    // The subject's markers of the labelled trial infer the segments the original infers.
+    let m = subject.markers.len();
+    let markers_only = out.with_channels(
+        out.labels[..m].to_vec(),
+        out.iter_frames()
+            .flat_map(|row| row[..m].to_vec())
+            .collect(),
+    );
+    let (a, b) = (
+        fbm::apply::artefacts::inferred_segments(&original),
+        fbm::apply::artefacts::inferred_segments(&markers_only),
+    );
+    let both: Vec<(usize, usize)> = subject
+        .markers
+        .iter()
+        .enumerate()
+        .filter_map(|(i, l)| {
+            let j = original.labels.iter().position(|x| x == l)?;
+            Some((a.get(j).copied().flatten()?, b.get(i).copied().flatten()?))
+        })
+        .collect();
+    let (x, y): (Vec<usize>, Vec<usize>) = both.into_iter().unzip();
+    let ari = fbm::study::eval::adjusted_rand_index(&x, &y);
+    println!(
+        "segments of the labelled trial against the original's: ARI {ari:.3} over {} markers",
+        x.len()
+    );
+    let in_original = a.iter().filter(|s| s.is_some()).count();
+    assert!(
+        x.len() + 1 >= in_original,
+        "{} of the original's {in_original} markers in segments",
+        x.len()
+    );
+    assert!(ari >= 0.95, "ARI {ari:.3}");
+}
