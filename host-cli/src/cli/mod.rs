@@ -12,6 +12,7 @@ mod fill_speed;
 mod infer;
 mod info;
 mod label;
+mod label_speed;
 mod output;
 mod plot;
 mod render;
@@ -163,6 +164,11 @@ enum Command {
     ///
     /// Example: fbm label-bench --docs docs --data ../shared/data
     LabelBench(sweep::LabelBenchArgs),
+    /// The labeller timed on a generated trial of 2 000 frames with the default faults (about
+    /// 75 trajectories at a time), beside the nearest-neighbour tracker.
+    ///
+    /// Example: fbm label-speed
+    LabelSpeed(label_speed::LabelSpeedArgs),
     /// The filler timed stage by stage on a generated recording (10 000 frames, 60 markers,
     /// 10 % missing by default), beside R2 and linear interpolation.
     ///
@@ -223,6 +229,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::FillBench(a) => a.run(),
         Command::ArtefactBench(a) => a.run(),
         Command::LabelBench(a) => a.run(),
+        Command::LabelSpeed(a) => a.run(),
         Command::FillSpeed(a) => a.run(),
         Command::Robustness(a) => a.run(),
         Command::Demo { out } => demo::run(&out),

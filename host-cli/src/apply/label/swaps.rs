@@ -55,11 +55,12 @@ pub fn repair(scene: &mut Scene, prep: &Prepared, s: f32) -> bool {
 }
 
 /// Labelled fragments coming within [`CLOSE_MM`]: (fragment, fragment, first close frame,
-/// last close frame).
+/// last close frame). A pair is taken as apart before it is first seen (only the pairs close
+/// now are followed, so a frame costs its distances and nothing more).
 fn meetings(scene: &Scene, s: f32) -> Vec<(u32, u32, usize, usize)> {
     let (close, apart) = (CLOSE_MM * s, (CLOSE_MM + HYSTERESIS_MM) * s);
-    // Per pair: (seen apart since the last meeting, first and last close frame of this one).
-    let mut open: std::collections::BTreeMap<(u32, u32), (bool, usize, usize)> = Default::default();
+    // The pairs met and not yet apart again: first and last close frame.
+    let mut open: std::collections::BTreeMap<(u32, u32), (usize, usize)> = Default::default();
     let mut out = Vec::new();
     for f in 0..scene.at.len() {
         let here: Vec<(u32, [f32; 3])> = scene.at[f]
@@ -70,27 +71,19 @@ fn meetings(scene: &Scene, s: f32) -> Vec<(u32, u32, usize, usize)> {
         for (i, &(ka, xa)) in here.iter().enumerate() {
             for &(kb, xb) in &here[i + 1..] {
                 let d = dist(xa, xb);
+                if d >= close && d <= apart {
+                    continue;
+                }
                 let key = (ka.min(kb), ka.max(kb));
-                let e = open.entry(key).or_insert((false, usize::MAX, usize::MAX));
-                if d < close && e.0 {
-                    if e.1 == usize::MAX {
-                        e.1 = f;
-                    }
-                    e.2 = f;
-                } else if d > apart {
-                    if e.0 && e.1 != usize::MAX {
-                        out.push((key.0, key.1, e.1, e.2));
-                    }
-                    *e = (true, usize::MAX, usize::MAX);
+                if d < close {
+                    open.entry(key).or_insert((f, f)).1 = f;
+                } else if let Some((a, b)) = open.remove(&key) {
+                    out.push((key.0, key.1, a, b));
                 }
             }
         }
     }
-    out.extend(
-        open.into_iter()
-            .filter(|(_, e)| e.0 && e.1 != usize::MAX)
-            .map(|(k, e)| (k.0, k.1, e.1, e.2)),
-    );
+    out.extend(open.into_iter().map(|(k, (a, b))| (k.0, k.1, a, b)));
     out.sort_by_key(|x| (x.2, x.0, x.1));
     out
 }
