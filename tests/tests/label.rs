@@ -24,12 +24,10 @@ fn a_generated_subject_labels_its_next_trial() {
     };
     let subject = learn_recording(&trial(0), &["generated seed 0".to_string()]).unwrap();
     let next = trial(1);
-    // (level, right at least, wrong at most, left-right exchanged samples at most). At the
-    // default faults of this seed one of the five injected swaps, of a left and a right
-    // marker, is not repaired (437 samples when measured): a floor, not the goal.
+    // (level, right at least, wrong at most, left-right exchanged samples at most).
     for (level, right, wrong, mirrored) in [
         (Level::Clean, 98.5, 0.1, 0),
-        (Level::Default, 93.5, 0.45, 440),
+        (Level::Default, 96.0, 0.1, 0),
     ] {
         let (s, nn, _) = run_on(&next, &subject, level, 7);
         println!(
@@ -82,7 +80,7 @@ fn the_shared_subject_labels_its_other_trial() {
         s.mirrored,
         pct(nn.right, &nn)
     );
-    assert!(pct(s.right, &s) >= 97.0, "right {:.2} %", pct(s.right, &s));
+    assert!(pct(s.right, &s) >= 98.5, "right {:.2} %", pct(s.right, &s));
     assert!(pct(s.wrong, &s) <= 0.05, "wrong {:.3} %", pct(s.wrong, &s));
     // Measured: 27 samples of two forearm markers in the trial's last 15 frames, where most
     // of the body is out of view.
@@ -176,5 +174,5 @@ fn a_labelled_trial_is_written_read_back_and_inferred_as_the_original() {
         "{} of the original's {in_original} markers in segments",
         x.len()
     );
-    assert!(ari >= 0.95, "ARI {ari:.3}");
+    assert!(ari >= 0.97, "ARI {ari:.3}");
 }

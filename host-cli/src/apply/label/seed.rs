@@ -5,7 +5,7 @@
 //! so a left thigh's plate is told from the right's by its distances to the pelvis and the
 //! trunk. The fragments through the key frames take the labels the frames agree on.
 
-use super::predict::Prepared;
+use super::predict::{Prepared, SLACK_MM};
 use super::{Scale, Scene};
 use crate::prepare::despike::dist;
 use fbm_nostd::skeleton::rigid::kabsch;
@@ -40,6 +40,9 @@ const TIGHT_SPREAD_MM: f32 = 3.0;
 /// A pair across segments out of its range costs its excess² (in slacks), at most this: one
 /// pair a posture never learnt moved cannot rule a candidate out, many pairs do.
 const CAP: f32 = 4.0;
+
+/// Weight of a pair's distance from its median (in half its range) across segments.
+const MEDIAN: f32 = 0.1;
 
 /// A candidate with a larger share of its pairs out of range than this is ruled out.
 const MAX_SHARE: f32 = 0.3;
@@ -274,7 +277,12 @@ fn extend(
             if stats.spread <= TIGHT_SPREAD_MM && e > HARD {
                 return None;
             }
-            sum += (e * e).min(CAP);
+            // Within the range, nearer its median is likelier: what tells a flat plate from
+            // its copy turned over, whose distances to the other segments differ by less
+            // than their ranges.
+            let half = s * (stats.high - stats.low) / 2.0 + SLACK_MM * s;
+            let z = (d - s * stats.median) / half;
+            sum += (e * e).min(CAP) + MEDIAN * (z * z).min(1.0);
             out += usize::from(e > 1.0);
             pairs += 1;
         }
