@@ -25,10 +25,9 @@ fn a_generated_subject_labels_its_next_trial() {
     let subject = learn_recording(&trial(0), &["generated seed 0".to_string()]).unwrap();
     let next = trial(1);
     // (level, right at least, wrong at most, left-right exchanged samples at most).
-    for (level, right, wrong, mirrored) in [
-        (Level::Clean, 98.5, 0.1, 0),
-        (Level::Default, 96.0, 0.1, 0),
-    ] {
+    for (level, right, wrong, mirrored) in
+        [(Level::Clean, 98.5, 0.1, 0), (Level::Default, 96.0, 0.1, 0)]
+    {
         let (s, nn, _) = run_on(&next, &subject, level, 7);
         println!(
             "{}: right {:.2} % wrong {:.3} %, mirrored {}, ghosts rejected {}/{}, swaps {}/{}; tracker right {:.2} %",
@@ -175,4 +174,68 @@ fn a_labelled_trial_is_written_read_back_and_inferred_as_the_original() {
         x.len()
     );
     assert!(ari >= 0.97, "ARI {ari:.3}");
+}
+
+#[test]
+fn check_finds_two_labels_exchanged_in_a_labelled_trial() {
+    let Some(data) = fbm_e2e::shared_data() else {
+        return;
+    };
+    let d = data.join("aclouthier-auto-marker-label");
+    let read = |f: &str| fbm::formats::read_recording(&d.join(f)).unwrap();
+    let subject =
+        learn_recording(&read("KneeltoProne01.c3d"), &["KneeltoProne01.c3d".into()]).unwrap();
+    // The trial as labelled, with two markers of the right thigh exchanged from frame 600 on.
+    let mut trial = read("PronetoRun01.c3d");
+    let col = |l: &str| trial.labels.iter().position(|x| x == l).unwrap();
+    let (a, b) = (col("RTHPA"), col("RTHDP"));
+    let m = trial.markers();
+    for f in 600..trial.frames() {
+        trial.samples.swap(f * m + a, f * m + b);
+    }
+    let got = fbm::apply::label::label(&trial, &subject, fbm::apply::label::Scale::Same);
+    let report = fbm::apply::label::output::report(&trial, &subject, &got, "trial", true);
+    let odd: Vec<_> = report
+        .fragments
+        .iter()
+        .filter(|f| f.disagrees == Some(true))
+        .collect();
+    for f in &odd {
+        println!(
+            "{} frames {}–{} rides where {:?} should be",
+            f.channel, f.first, f.last, f.label
+        );
+    }
+    // The two channels after the exchange are found, named as each other, and little else
+    // (when measured: the head of one channel, 600 frames that no prediction could judge,
+    // was given the other's label too, and 12 frames of a forearm marker at the end).
+    let flagged = |ch: &str, as_: &str| {
+        odd.iter()
+            .filter(|f| f.channel == ch && f.label.as_deref() == Some(as_) && f.first >= 590)
+            .map(|f| f.last + 1 - f.first)
+            .sum::<u32>()
+    };
+    let after = (trial.frames() - 600) as u32;
+    assert!(
+        flagged("RTHPA", "RTHDP") * 10 >= after * 9,
+        "{}",
+        flagged("RTHPA", "RTHDP")
+    );
+    assert!(
+        flagged("RTHDP", "RTHPA") * 10 >= after * 9,
+        "{}",
+        flagged("RTHDP", "RTHPA")
+    );
+    let others: u32 = odd
+        .iter()
+        .filter(|f| !["RTHPA", "RTHDP"].contains(&f.channel.as_str()))
+        .map(|f| f.last + 1 - f.first)
+        .sum();
+    assert!(others <= 20, "{others} other samples flagged");
+    let heads: u32 = odd
+        .iter()
+        .filter(|f| ["RTHPA", "RTHDP"].contains(&f.channel.as_str()) && f.last <= 600)
+        .map(|f| f.last + 1 - f.first)
+        .sum();
+    assert!(heads <= 600, "{heads} samples before the exchange flagged");
 }
