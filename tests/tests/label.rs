@@ -11,6 +11,19 @@ fn pct(a: usize, s: &Score) -> f64 {
     100.0 * a as f64 / s.samples.max(1) as f64
 }
 
+/// The shared subject of one person learnt from their kneel-to-prone trial, and a reader of
+/// that person's trials (`None`, with the notice, without the shared data).
+fn aclouthier() -> Option<(
+    fbm::infer::subject::Subject,
+    impl Fn(&str) -> fbm::recording::Recording,
+)> {
+    let d = fbm_e2e::shared_data()?.join("aclouthier-auto-marker-label");
+    let read = move |f: &str| fbm::formats::read_recording(&d.join(f)).unwrap();
+    let subject =
+        learn_recording(&read("KneeltoProne01.c3d"), &["KneeltoProne01.c3d".into()]).unwrap();
+    Some((subject, read))
+}
+
 #[test]
 fn a_generated_subject_labels_its_next_trial() {
     let trial = |seed| {
@@ -64,13 +77,9 @@ fn a_generated_subject_labels_its_next_trial() {
 
 #[test]
 fn the_shared_subject_labels_its_other_trial() {
-    let Some(data) = fbm_e2e::shared_data() else {
+    let Some((subject, read)) = aclouthier() else {
         return;
     };
-    let d = data.join("aclouthier-auto-marker-label");
-    let read = |f: &str| fbm::formats::read_recording(&d.join(f)).unwrap();
-    let subject =
-        learn_recording(&read("KneeltoProne01.c3d"), &["KneeltoProne01.c3d".into()]).unwrap();
     let (s, nn, _) = run_on(&read("PronetoRun01.c3d"), &subject, Level::Clean, 23);
     println!(
         "clean: right {:.2} % wrong {:.3} % mirrored {}; tracker {:.2} %",
@@ -81,10 +90,10 @@ fn the_shared_subject_labels_its_other_trial() {
     );
     assert!(pct(s.right, &s) >= 98.5, "right {:.2} %", pct(s.right, &s));
     assert!(pct(s.wrong, &s) <= 0.05, "wrong {:.3} %", pct(s.wrong, &s));
-    // Measured: 27 samples of two forearm markers in the trial's last 15 frames, where most
-    // of the body is out of view.
+    // Measured: 12 samples of a forearm marker in the trial's last frames, where most of the
+    // body is out of view.
     assert!(
-        s.mirrored <= 27,
+        s.mirrored <= 12,
         "{} samples left and right exchanged",
         s.mirrored
     );
@@ -108,13 +117,9 @@ fn unlabelled_channels_are_read_for_labelling_only() {
 
 #[test]
 fn a_labelled_trial_is_written_read_back_and_inferred_as_the_original() {
-    let Some(data) = fbm_e2e::shared_data() else {
+    let Some((subject, read)) = aclouthier() else {
         return;
     };
-    let d = data.join("aclouthier-auto-marker-label");
-    let read = |f: &str| fbm::formats::read_recording(&d.join(f)).unwrap();
-    let subject =
-        learn_recording(&read("KneeltoProne01.c3d"), &["KneeltoProne01.c3d".into()]).unwrap();
     let original = read("PronetoRun01.c3d");
     let faulted = fbm::study::label::faults(&original, Level::Clean, 23);
     let got = fbm::apply::label::label(&faulted.rec, &subject, fbm::apply::label::Scale::Same);
@@ -178,13 +183,9 @@ fn a_labelled_trial_is_written_read_back_and_inferred_as_the_original() {
 
 #[test]
 fn check_finds_two_labels_exchanged_in_a_labelled_trial() {
-    let Some(data) = fbm_e2e::shared_data() else {
+    let Some((subject, read)) = aclouthier() else {
         return;
     };
-    let d = data.join("aclouthier-auto-marker-label");
-    let read = |f: &str| fbm::formats::read_recording(&d.join(f)).unwrap();
-    let subject =
-        learn_recording(&read("KneeltoProne01.c3d"), &["KneeltoProne01.c3d".into()]).unwrap();
     // The trial as labelled, with two markers of the right thigh exchanged from frame 600 on.
     let mut trial = read("PronetoRun01.c3d");
     let col = |l: &str| trial.labels.iter().position(|x| x == l).unwrap();

@@ -123,15 +123,7 @@ fn restick(rec: &Recording, ch: &mut [Channel], rng: &mut ChaCha8Rng) {
         .take(3)
         .map(|p| p.marker as u16)
         .collect();
-    let dir = [
-        rng.random_range(-1.0..1.0f64),
-        rng.random_range(-1.0..1.0),
-        rng.random_range(-1.0..1.0),
-    ];
-    let norm = (dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2])
-        .sqrt()
-        .max(1e-9);
-    let v = nalgebra::Vector3::new(dir[0], dir[1], dir[2]) * (15.0 / norm);
+    let v = direction(rng) * 15.0;
     for (f, s) in ch[x].iter_mut().enumerate().skip(from) {
         if let Some((p, _)) = s {
             let r = kabsch(&set, rec.frame(from), rec.frame(f))
@@ -207,23 +199,16 @@ fn ghosts(rec: &Recording, ch: &mut Vec<Channel>, rng: &mut ChaCha8Rng) {
             let len = rng.random_range(10..=100usize);
             let host = rng.random_range(0..m);
             let r = rng.random_range(30.0..200.0f32);
-            let dir = [
-                rng.random_range(-1.0..1.0f32),
-                rng.random_range(-1.0..1.0),
-                rng.random_range(-1.0..1.0),
-            ];
-            let norm = (dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2])
-                .sqrt()
-                .max(1e-6);
+            let dir = direction(rng) * f64::from(r);
             let mut g: Channel = vec![None; n];
             for (f, s) in g.iter_mut().enumerate().take((t + len).min(n)).skip(t) {
                 *s = rec.frame(f)[host].map(|p| {
                     let mut j = || rng.random_range(-0.5..0.5f32);
                     (
                         [
-                            p[0] + dir[0] * r / norm + j(),
-                            p[1] + dir[1] * r / norm + j(),
-                            p[2] + dir[2] * r / norm + j(),
+                            p[0] + dir[0] as f32 + j(),
+                            p[1] + dir[1] as f32 + j(),
+                            p[2] + dir[2] as f32 + j(),
                         ],
                         GHOST,
                     )
@@ -233,6 +218,16 @@ fn ghosts(rec: &Recording, ch: &mut Vec<Channel>, rng: &mut ChaCha8Rng) {
             t += len + rng.random_range(20..300usize);
         }
     }
+}
+
+/// A random direction (unit vector; uniform in the cube, then normalised).
+fn direction(rng: &mut ChaCha8Rng) -> nalgebra::Vector3<f64> {
+    let v = nalgebra::Vector3::new(
+        rng.random_range(-1.0..1.0f64),
+        rng.random_range(-1.0..1.0),
+        rng.random_range(-1.0..1.0),
+    );
+    v / v.norm().max(1e-9)
 }
 
 /// A channel split at its gaps: one channel per unbroken piece.
@@ -609,12 +604,22 @@ pub fn run_on(
     )
 }
 
+/// The fault seeds of every case (the scores are summed over them: one draw of faults
+/// decides a few swaps and ghosts, and moves a case's figures by percents).
+pub const SEEDS: [u64; 3] = [23, 24, 25];
+
 /// The table rows of `trial` labelled by `subject` at every level.
 fn rows(out: &mut String, name: &str, trial: &Recording, subject: &Subject) {
     use std::fmt::Write as _;
     let pct = |a: usize, b: usize| 100.0 * a as f64 / b.max(1) as f64;
     for level in [Level::Clean, Level::Default] {
-        let (s, nn, secs) = run_on(trial, subject, level, 23);
+        let (mut s, mut nn, mut secs) = (Score::default(), Score::default(), 0.0);
+        for seed in SEEDS {
+            let (a, b, t) = run_on(trial, subject, level, seed);
+            s.add(&a);
+            nn.add(&b);
+            secs += t / SEEDS.len() as f64;
+        }
         let unl = s.samples - s.right - s.wrong;
         let ghosts = if s.ghosts == 0 {
             "—".to_string()
