@@ -240,3 +240,60 @@ fn check_finds_two_labels_exchanged_in_a_labelled_trial() {
         .sum();
     assert!(heads <= 600, "{heads} samples before the exchange flagged");
 }
+
+#[test]
+fn a_labelled_c3d_that_fits_its_input_keeps_the_analog_data() {
+    let Some(data) = fbm_e2e::shared_data() else {
+        return;
+    };
+    let input = data.join("pyomeca-pyomeca/markers_analogs.c3d");
+    let rec = fbm::formats::c3d::read_with_unlabelled(&input, fbm::progress::QUIET).unwrap();
+    let subject = learn_recording(&rec, &["markers_analogs.c3d".into()]).unwrap();
+    let got = fbm::apply::label::label(&rec, &subject, fbm::apply::label::Scale::Same);
+    let (out, sources) = fbm::apply::label::output::labelled_with_sources(&rec, &subject, &got);
+    // The subject's markers only (the unlabelled pieces need a channel the file lacks).
+    let m = subject.markers.len();
+    let w = out.markers();
+    let named = out.with_channels(out.labels[..m].to_vec(), first_columns(&out.samples, w, m));
+    let bytes = std::fs::read(&input).unwrap();
+    let written = fbm::formats::c3d_rewrite::relabel(
+        &bytes,
+        "markers_analogs.c3d",
+        &named,
+        &first_columns(&sources, w, m),
+    )
+    .unwrap();
+    let path = std::env::temp_dir().join(format!("fbm-relabel-{}.c3d", std::process::id()));
+    std::fs::write(&path, &written).unwrap();
+    let back = fbm::formats::c3d::read_with_unlabelled(&path, fbm::progress::QUIET).unwrap();
+    assert_eq!(back.labels[..m], named.labels[..]);
+    assert_eq!(back.frames(), named.frames());
+    for (f, row) in named.iter_frames().enumerate() {
+        assert_eq!(&back.frame(f)[..m], row, "frame {f}");
+    }
+    let script = "import ezc3d, json, sys, numpy as np; a = ezc3d.c3d(sys.argv[1]); b = ezc3d.c3d(sys.argv[2]); print(json.dumps([b['parameters']['POINT']['LABELS']['value'], bool(np.array_equal(a['data']['analogs'], b['data']['analogs'])))]))";
+    let py = std::process::Command::new("python3")
+        .args(["-c", script])
+        .arg(&input)
+        .arg(&path)
+        .output()
+        .unwrap();
+    let _ = std::fs::remove_file(&path);
+    assert!(
+        py.status.success(),
+        "ezc3d: {}",
+        String::from_utf8_lossy(&py.stderr)
+    );
+    let (labels, analog_same): (Vec<String>, bool) = serde_json::from_slice(&py.stdout).unwrap();
+    assert_eq!(
+        labels[..m],
+        named.labels[..],
+        "ezc3d reads the labels in order"
+    );
+    assert!(analog_same, "every analog sample of the input is kept");
+}
+
+/// The first `m` of every row of `w` values.
+fn first_columns<T: Clone>(v: &[T], w: usize, m: usize) -> Vec<T> {
+    v.chunks(w).flat_map(|r| r[..m].to_vec()).collect()
+}

@@ -74,12 +74,12 @@ impl LabelArgs {
         let report = output::report(&rec, &subject, &got, &name, self.check);
         let mut piped = false;
         if let Some(o) = &self.output {
-            let out = output::labelled(&rec, &subject, &got);
+            let (out, sources) = output::labelled_with_sources(&rec, &subject, &got);
             let bytes = if is_stdout(o) {
                 piped = true;
                 fbm::formats::trc::render(&out, "labelled.trc").into_bytes()
             } else {
-                fbm::formats::render_recording(&out, o)?
+                over_input(&out, &sources, o, &self.file)?
             };
             write_output(o, &bytes)?;
         }
@@ -94,6 +94,28 @@ impl LabelArgs {
         emit_beside(&text, piped);
         Ok(())
     }
+}
+
+/// The labelled recording's bytes for `path`: a C3D from a C3D written over its input (its
+/// analog data, events and parameters kept, each sample its channel's words), else anew.
+fn over_input(
+    out: &fbm::recording::Recording,
+    sources: &[Option<u32>],
+    path: &Path,
+    input: &Path,
+) -> Result<Vec<u8>> {
+    let c3d = |p: &Path| p.extension().is_some_and(|e| e.eq_ignore_ascii_case("c3d"));
+    if c3d(path) && c3d(input) {
+        let bytes = std::fs::read(input)?;
+        match fbm::formats::c3d_rewrite::relabel(&bytes, &input.display().to_string(), out, sources) {
+            Ok(b) => return Ok(b),
+            Err(why) => eprintln!(
+                "note: {}: written as a new C3D of the markers only, without the analog data, events and other parameters of the input ({why:#})",
+                path.display()
+            ),
+        }
+    }
+    Ok(fbm::formats::render_recording(out, path)?)
 }
 
 /// The trial with its unlabelled channels (C3D) or as read (TRC, CSV).

@@ -201,33 +201,45 @@ pub fn read_with_unlabelled(path: &Path, bar: &dyn Progress) -> Result<Recording
         std::fs::read(path).with_context(|| format!("{}: cannot read the file", path.display()))?;
     let name = path.display().to_string();
     let mut layout = layout(&b, b.len(), &name)?;
-    let unlabelled = |l: &String| l.is_empty() || l.starts_with('*');
-    let mut keep: Vec<(usize, String)> = layout
-        .channels
-        .iter()
-        .copied()
-        .zip(layout.header.labels.iter().cloned())
-        .collect();
-    for (i, l) in layout.all_labels.iter().enumerate() {
-        if unlabelled(l) && !layout.channels.contains(&i) {
-            let shown = if l.is_empty() {
-                format!("*#{}", i + 1)
-            } else {
-                l.clone()
-            };
-            keep.push((i, shown));
-        }
-    }
-    keep.sort_by_key(|x| x.0);
-    layout.channels = keep.iter().map(|x| x.0).collect();
-    let mut labels: Vec<String> = keep.into_iter().map(|x| x.1).collect();
-    layout.header.renamed = crate::recording::unique_labels(&mut labels);
-    layout.header.labels = labels;
-    layout
-        .header
-        .dropped
-        .retain(|(l, _)| !(l.starts_with('*') || l.starts_with('#')));
+    layout.keep_unlabelled();
     decode_all(layout, &b, bar)
+}
+
+impl Layout {
+    /// Keeps the unlabelled point channels (`*NN`, or no label) beside the kept ones, in
+    /// file order, as [`read_with_unlabelled`] reads them.
+    pub fn keep_unlabelled(&mut self) {
+        let unlabelled = |l: &String| l.is_empty() || l.starts_with('*');
+        let mut keep: Vec<(usize, String)> = self
+            .channels
+            .iter()
+            .copied()
+            .zip(self.header.labels.iter().cloned())
+            .collect();
+        for (i, l) in self.all_labels.iter().enumerate() {
+            if unlabelled(l) && !self.channels.contains(&i) {
+                let shown = if l.is_empty() {
+                    format!("*#{}", i + 1)
+                } else {
+                    l.clone()
+                };
+                keep.push((i, shown));
+            }
+        }
+        keep.sort_by_key(|x| x.0);
+        self.channels = keep.iter().map(|x| x.0).collect();
+        let mut labels: Vec<String> = keep.into_iter().map(|x| x.1).collect();
+        self.header.renamed = crate::recording::unique_labels(&mut labels);
+        self.header.labels = labels;
+        self.header
+            .dropped
+            .retain(|(l, _)| !(l.starts_with('*') || l.starts_with('#')));
+    }
+
+    /// The file's point channels, all of them (`POINT:USED`).
+    pub fn point_channels(&self) -> usize {
+        self.all_labels.len()
+    }
 }
 
 /// Every frame of `b` decoded by `layout` (advancing `bar`): the recording.

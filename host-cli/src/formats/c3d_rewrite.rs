@@ -136,3 +136,109 @@ fn frame_range(out: &mut [u8], name: &str, proc: Processor, rec: &Recording) -> 
     patch(out, get("ACTUAL_END_FIELD"), &field_words(last));
     Ok(())
 }
+
+/// The bytes of `input` (a C3D file named `name`, read with its unlabelled channels kept:
+/// [`c3d::read_with_unlabelled`]) relabelled: its point channels, in file order, become
+/// `rec`'s columns and then empty channels `*N`, each sample the four words of the input's
+/// channel it came from (`source`: per sample of `rec`, the column of the input recording, so
+/// a measured sample keeps its residual and camera words exactly) or missing, and
+/// `POINT:LABELS` says the new labels. Everything else is kept: analog data, events, every
+/// other parameter. An error when `rec` has more columns than the file has point channels,
+/// covers other frames, or a label is longer than the file's label width.
+pub fn relabel(
+    input: &[u8],
+    name: &str,
+    rec: &Recording,
+    source: &[Option<u32>],
+) -> Result<Vec<u8>> {
+    let mut layout = c3d::layout(input, input.len(), name)?;
+    layout.keep_unlabelled();
+    let (at, fb, n) = (layout.data_at, layout.frame_bytes, layout.frames);
+    let slots = layout.point_channels();
+    if rec.markers() > slots || rec.frames() != n || source.len() != rec.samples.len() {
+        bail!(
+            Format,
+            "{name}: {} labelled channels over {} frames do not fit the file's {slots} point channels over {n} frames",
+            rec.markers(),
+            rec.frames()
+        );
+    }
+    let mut out = input[..at].to_vec();
+    relabel_params(&mut out, name, &rec.labels, slots)?;
+    let w = 4 * layout.word;
+    let missing = point_words(&layout, &input[at..at + fb], 0, None, false);
+    let m = rec.markers();
+    for f in 0..n {
+        let frame = &input[at + f * fb..at + (f + 1) * fb];
+        let start = out.len();
+        out.extend_from_slice(frame);
+        for slot in 0..slots {
+            let from = (slot < m)
+                .then(|| source[f * m + slot])
+                .flatten()
+                .and_then(|c| layout.channels.get(c as usize).copied());
+            let words = match from {
+                Some(c) => &frame[c * w..(c + 1) * w],
+                None => &missing[..],
+            };
+            out[start + slot * w..start + (slot + 1) * w].copy_from_slice(words);
+        }
+    }
+    out.extend_from_slice(&input[at + n * fb..]);
+    while !out.len().is_multiple_of(512) {
+        out.push(0);
+    }
+    Ok(out)
+}
+
+/// `POINT:LABELS` (and `LABELS2` …) of the C3D prefix `out` set to `labels`, then `*N` for the
+/// `slots` left over, each padded to the parameter's width.
+fn relabel_params(out: &mut [u8], name: &str, labels: &[String], slots: usize) -> Result<()> {
+    let (_, params, _) = c3d::sections(out, name)?;
+    let mut all: Vec<String> = labels.to_vec();
+    all.extend(
+        (labels.len()..slots).map(|i| format!("*{}", i - labels.len() + all_unlabelled(labels))),
+    );
+    let mut next = 0;
+    for k in 1.. {
+        let key = if k == 1 {
+            "LABELS".to_string()
+        } else {
+            format!("LABELS{k}")
+        };
+        let Some(p) = c3d::param(&params, "POINT", &key) else {
+            break;
+        };
+        let (width, count) = match p.dims[..] {
+            [w, c] => (w, c),
+            [w] => (w, 1),
+            _ => bail!(Format, "{name}: POINT:{key} is not a list of labels"),
+        };
+        for i in 0..count {
+            let label = all.get(next).map_or("", String::as_str);
+            if label.len() > width {
+                bail!(
+                    Format,
+                    "{name}: the label {label} is longer than the file's {width} characters"
+                );
+            }
+            let at = p.at + i * width;
+            let mut padded = label.as_bytes().to_vec();
+            padded.resize(width, b' ');
+            out[at..at + width].copy_from_slice(&padded);
+            next += 1;
+        }
+    }
+    if next < slots {
+        bail!(
+            Format,
+            "{name}: POINT:LABELS holds {next} labels for {slots} point channels"
+        );
+    }
+    Ok(())
+}
+
+/// How many of `labels` are unlabelled channels `*N` already (the next number for the rest).
+fn all_unlabelled(labels: &[String]) -> usize {
+    labels.iter().filter(|l| l.starts_with('*')).count()
+}

@@ -82,7 +82,13 @@ pub struct MarkerPattern {
     pub level: f32,
     /// The first this many partners carry the marker (its segment's, or its three most rigid);
     /// the others only stand in for those missing.
+    #[serde(default = "three")]
     pub carriers: usize,
+}
+
+/// Three carriers: what a pattern written without the field had.
+fn three() -> usize {
+    3
 }
 
 /// Distance statistics of one pair (mm).

@@ -12,6 +12,16 @@ pub const FORMAT: &str = "fbm-label/1";
 /// holding the label), then every fragment left unlabelled, packed into channels `*0`, `*1`
 /// … (a channel takes fragments that do not overlap in time).
 pub fn labelled(rec: &Recording, subject: &Subject, got: &Labelling) -> Recording {
+    labelled_with_sources(rec, subject, got).0
+}
+
+/// [`labelled`], and per sample of it the column of `rec` it came from (a C3D written over
+/// its input copies that channel's words: [`crate::formats::c3d_rewrite::relabel`]).
+pub fn labelled_with_sources(
+    rec: &Recording,
+    subject: &Subject,
+    got: &Labelling,
+) -> (Recording, Vec<Option<u32>>) {
     let (n, m) = (rec.frames(), subject.markers.len());
     let mut columns: Vec<Vec<usize>> = vec![Vec::new(); m];
     let mut loose: Vec<usize> = Vec::new();
@@ -39,15 +49,17 @@ pub fn labelled(rec: &Recording, subject: &Subject, got: &Labelling) -> Recordin
     columns.extend(packed.into_iter().map(|(_, v)| v));
     let width = columns.len();
     let mut samples = vec![None; n * width];
+    let mut sources = vec![None; n * width];
     for (c, frags) in columns.iter().enumerate() {
         for &k in frags {
             let g = got.fragments[k];
             for f in g.frames() {
                 samples[f * width + c] = rec.frame(f)[g.channel];
+                sources[f * width + c] = Some(g.channel as u32);
             }
         }
     }
-    rec.with_channels(labels, samples)
+    (rec.with_channels(labels, samples), sources)
 }
 
 /// One fragment in the report.
