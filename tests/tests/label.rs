@@ -271,7 +271,7 @@ fn a_labelled_c3d_that_fits_its_input_keeps_the_analog_data() {
     for (f, row) in named.iter_frames().enumerate() {
         assert_eq!(&back.frame(f)[..m], row, "frame {f}");
     }
-    let script = "import ezc3d, json, sys, numpy as np; a = ezc3d.c3d(sys.argv[1]); b = ezc3d.c3d(sys.argv[2]); print(json.dumps([b['parameters']['POINT']['LABELS']['value'], bool(np.array_equal(a['data']['analogs'], b['data']['analogs'])))]))";
+    let script = "import ezc3d, json, sys, numpy as np; a = ezc3d.c3d(sys.argv[1]); b = ezc3d.c3d(sys.argv[2]); print(json.dumps([b['parameters']['POINT']['LABELS']['value'], bool(np.array_equal(a['data']['analogs'], b['data']['analogs']))]))";
     let py = std::process::Command::new("python3")
         .args(["-c", script])
         .arg(&input)
