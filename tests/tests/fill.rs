@@ -108,3 +108,59 @@ fn a_filled_recording_infers_segments_as_good() {
         "mean ARI {before:.3} -> {after:.3}, 0.688 when measured"
     );
 }
+
+/// A marker a trial lacks altogether, carried in from the subject learnt from another trial
+/// of the same person (`fbm fill --subject`): a thigh and a shank cluster marker land within
+/// 2 mm (median) of where they were recorded (measured: 1.1 and 1.0 mm).
+#[test]
+fn a_marker_the_trial_lacks_is_carried_in_from_the_subject() {
+    let Some(data) = fbm_e2e::shared_data() else {
+        return;
+    };
+    let d = data.join("aclouthier-auto-marker-label");
+    let read = |f: &str| fbm::formats::read_recording(&d.join(f)).unwrap();
+    let subject = fbm::study::label::learn_recording(
+        &read("KneeltoProne01.c3d"),
+        &["KneeltoProne01.c3d".into()],
+    )
+    .unwrap();
+    let trial = read("PronetoRun01.c3d");
+    for gone in ["RTHPA", "RSHDA"] {
+        let c = trial.labels.iter().position(|l| l == gone).unwrap();
+        let m = trial.markers();
+        let keep: Vec<usize> = (0..m).filter(|&i| i != c).collect();
+        let without = trial.with_channels(
+            keep.iter().map(|&i| trial.labels[i].clone()).collect(),
+            trial
+                .iter_frames()
+                .flat_map(|row| keep.iter().map(|&i| row[i]).collect::<Vec<_>>())
+                .collect(),
+        );
+        let (with, carried) = fbm::apply::fill::subject::carry_in(&without, &subject);
+        assert_eq!(carried.len(), 1, "{carried:?}");
+        assert!(carried[0].added && carried[0].marker == gone);
+        let back = with.labels.iter().position(|l| l == gone).unwrap();
+        let mut e: Vec<f32> = (0..trial.frames())
+            .filter_map(|f| {
+                let (a, b) = (with.frame(f)[back]?, trial.frame(f)[c]?);
+                Some((0..3).map(|i| (a[i] - b[i]).powi(2)).sum::<f32>().sqrt())
+            })
+            .collect();
+        assert!(
+            e.len() * 10 >= trial.frames() * 9,
+            "{gone}: placed in {} frames",
+            e.len()
+        );
+        e.sort_by(f32::total_cmp);
+        let median = e[e.len() / 2];
+        println!(
+            "{gone}: carried in, median {median:.2} mm over {} frames",
+            e.len()
+        );
+        assert!(median <= 2.0, "{gone}: median {median:.2} mm");
+        // The markers the trial has are untouched.
+        for f in 0..trial.frames() {
+            assert_eq!(&with.frame(f)[..m - 1], without.frame(f));
+        }
+    }
+}

@@ -34,6 +34,10 @@ pub(crate) struct FillArgs {
     /// than this many times its normal distance from there.
     #[arg(long, default_value_t = artefacts::K, value_name = "K")]
     pub(crate) artefact_k: f32,
+    /// A subject learnt from the other trials of a pooled set (`fbm infer OTHERS… --subject
+    /// FILE`): a marker this trial lacks, or never sees, is carried in from its partners.
+    #[arg(long, value_name = "SUBJECT.json")]
+    pub(crate) subject: Option<PathBuf>,
     /// Write every artefact and every gap (marker, frames, how many samples were filled) as
     /// JSON here (`-`: to stdout).
     #[arg(long, help_heading = "Output")]
@@ -50,7 +54,20 @@ impl FillArgs {
         if !(self.artefact_k.is_finite() && self.artefact_k > 0.0) {
             anyhow::bail!("--artefact-k {}: give a positive number", self.artefact_k);
         }
+        let subject = self
+            .subject
+            .as_deref()
+            .map(fbm::infer::subject::Subject::read)
+            .transpose()?;
         let (mut rec, spikes) = self.input.read_with_spikes(quiet)?;
+        let carried = match &subject {
+            Some(s) => {
+                let (with, carried) = fill::subject::carry_in(&rec, s);
+                rec = with;
+                carried
+            }
+            None => Vec::new(),
+        };
         let name = self.input.file.display().to_string();
         let model = match self.input.model_for(&rec, quiet) {
             Ok((_, model)) => Some(model),
@@ -77,6 +94,7 @@ impl FillArgs {
                 .with_context(|| format!("{name}: cannot fill"))?;
         bar.finish();
         report.artefacts = found;
+        report.carried = carried;
         let report_to = self.report.as_deref().map(|p| (p, &report));
         let piped = write_recording_and_report(
             &out,

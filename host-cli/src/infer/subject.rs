@@ -86,6 +86,43 @@ pub struct MarkerPattern {
     pub carriers: usize,
 }
 
+impl MarkerPattern {
+    /// Where its partners at `point_of(partner)` carry the marker (its shape sized by `s`):
+    /// Kabsch on at least three of them, not in a line, the carriers first and the others
+    /// only for those missing; `None` with fewer.
+    pub fn carry(&self, s: f32, point_of: impl Fn(usize) -> Option<[f32; 3]>) -> Option<[f32; 3]> {
+        // Slot 0 is the marker itself; slots 1.. its partners (at most seven).
+        let mut reference = [None; 8];
+        let mut frame = [None; 8];
+        let mut set: heapless::Vec<u16, 8> = heapless::Vec::new();
+        for (k, (&j, q)) in self
+            .partners
+            .iter()
+            .zip(&self.shape[1..])
+            .enumerate()
+            .take(7)
+        {
+            if k >= self.carriers && set.len() >= 3 {
+                break;
+            }
+            let Some(x) = point_of(j) else {
+                continue;
+            };
+            reference[k + 1] = Some(q.map(|v| v * s));
+            frame[k + 1] = Some(x);
+            let _ = set.push((k + 1) as u16);
+        }
+        if set.len() < 3 {
+            return None;
+        }
+        let pose = fbm_nostd::skeleton::rigid::kabsch(&set, &reference, &frame)?;
+        let y = pose.apply(&fbm_nostd::skeleton::rigid::vector(
+            self.shape[0].map(|v| v * s),
+        ));
+        Some([y.x as f32, y.y as f32, y.z as f32])
+    }
+}
+
 /// Three carriers: what a pattern written without the field had.
 fn three() -> usize {
     3

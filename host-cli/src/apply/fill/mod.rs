@@ -18,6 +18,7 @@ pub mod interp;
 pub mod r2;
 pub mod report;
 pub mod rigid;
+pub mod subject;
 
 pub use report::{fill_recording, FillReport};
 

@@ -42,6 +42,10 @@ pub struct FillReport {
     /// The artefacts found before filling, in frame order.
     #[serde(default)]
     pub artefacts: Vec<ArtefactJson>,
+    /// Markers the trial lacks or never sees, carried in from a subject learnt from the other
+    /// trials of a pooled set (`fbm fill --subject`).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub carried: Vec<super::subject::CarriedJson>,
 }
 
 impl Method {
@@ -88,6 +92,7 @@ pub fn fill_recording(
             .map(|g| gap_json(rec, &out, g, long(g), method))
             .collect(),
         artefacts: Vec::new(),
+        carried: Vec::new(),
     };
     Ok((out, report))
 }
@@ -140,6 +145,16 @@ pub fn summary(r: &FillReport) -> String {
     let all: usize = r.gaps.iter().map(|g| g.frames).sum();
     let done: usize = r.gaps.iter().map(|g| g.filled).sum();
     let mut t = artefact_lines(&r.artefacts);
+    for c in &r.carried {
+        t += &format!(
+            "{} {} carried in from the subject by {}: placed in {} frames, {} left to the fill\n",
+            c.marker,
+            if c.added { "(not in the trial)" } else { "(never seen in the trial)" },
+            crate::recording::some_labels(&c.partners, 4),
+            c.frames,
+            c.missing
+        );
+    }
     t += &format!(
         "{} gaps, {all} missing samples, {done} filled ({}):\n",
         r.gaps.len(),
@@ -233,6 +248,7 @@ mod tests {
             method: "auto".into(),
             gaps: (0..15).map(gap).collect(),
             artefacts: Vec::new(),
+            carried: Vec::new(),
         };
         let t = summary(&r);
         assert!(

@@ -4,7 +4,6 @@
 
 use super::Scene;
 use crate::infer::subject::{PairStats, Subject};
-use fbm_nostd::skeleton::rigid::{kabsch, vector};
 
 /// A point is on its label's place within this many times the label's normal residual.
 pub const K: f32 = 3.0;
@@ -147,27 +146,5 @@ fn predict_by(
     holder: impl Fn(usize) -> Option<u32>,
 ) -> Option<[f32; 3]> {
     let p = prep.subject.patterns[l].as_ref()?;
-    // Slot 0 is the label itself; slots 1.. its partners (at most the pattern's six).
-    let mut reference = [None; 8];
-    let mut frame = [None; 8];
-    let mut set: heapless::Vec<u16, 8> = heapless::Vec::new();
-    for (k, (&j, q)) in p.partners.iter().zip(&p.shape[1..]).enumerate().take(7) {
-        // Past the carriers, a partner only stands in for a missing one.
-        if k >= p.carriers && set.len() >= 3 {
-            break;
-        }
-        let Some(x) = holder(j).and_then(|h| scene.point(h, f)) else {
-            continue;
-        };
-        reference[k + 1] = Some(q.map(|v| v * s));
-        frame[k + 1] = Some(x);
-        let _ = set.push((k + 1) as u16);
-    }
-    if set.len() < 3 {
-        return None;
-    }
-    let pose = kabsch(&set, &reference, &frame)?;
-    let own = vector(p.shape[0].map(|v| v * s));
-    let y = pose.apply(&own);
-    Some([y.x as f32, y.y as f32, y.z as f32])
+    p.carry(s, |j| holder(j).and_then(|h| scene.point(h, f)))
 }
