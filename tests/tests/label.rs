@@ -132,18 +132,8 @@ fn a_labelled_trial_is_written_read_back_and_inferred_as_the_original() {
     assert_eq!(back.labels, out.labels);
     assert_eq!(back.samples, out.samples);
     let script = "import ezc3d, json, sys; c = ezc3d.c3d(sys.argv[1]); print(json.dumps(c['parameters']['POINT']['LABELS']['value']))";
-    let py = std::process::Command::new("python3")
-        .args(["-c", script])
-        .arg(&path)
-        .output()
-        .unwrap();
+    let labels: Vec<String> = serde_json::from_slice(&python(script, &[&path])).unwrap();
     let _ = std::fs::remove_file(&path);
-    assert!(
-        py.status.success(),
-        "ezc3d: {}",
-        String::from_utf8_lossy(&py.stderr)
-    );
-    let labels: Vec<String> = serde_json::from_slice(&py.stdout).unwrap();
     assert_eq!(labels, out.labels, "ezc3d reads the labels in order");
     // The subject's markers of the labelled trial infer the segments the original infers.
     let m = subject.markers.len();
@@ -272,19 +262,9 @@ fn a_labelled_c3d_that_fits_its_input_keeps_the_analog_data() {
         assert_eq!(&back.frame(f)[..m], row, "frame {f}");
     }
     let script = "import ezc3d, json, sys, numpy as np; a = ezc3d.c3d(sys.argv[1]); b = ezc3d.c3d(sys.argv[2]); print(json.dumps([b['parameters']['POINT']['LABELS']['value'], bool(np.array_equal(a['data']['analogs'], b['data']['analogs']))]))";
-    let py = std::process::Command::new("python3")
-        .args(["-c", script])
-        .arg(&input)
-        .arg(&path)
-        .output()
-        .unwrap();
+    let (labels, analog_same): (Vec<String>, bool) =
+        serde_json::from_slice(&python(script, &[&input, &path])).unwrap();
     let _ = std::fs::remove_file(&path);
-    assert!(
-        py.status.success(),
-        "ezc3d: {}",
-        String::from_utf8_lossy(&py.stderr)
-    );
-    let (labels, analog_same): (Vec<String>, bool) = serde_json::from_slice(&py.stdout).unwrap();
     assert_eq!(
         labels[..m],
         named.labels[..],
@@ -296,4 +276,19 @@ fn a_labelled_c3d_that_fits_its_input_keeps_the_analog_data() {
 /// The first `m` of every row of `w` values.
 fn first_columns<T: Clone>(v: &[T], w: usize, m: usize) -> Vec<T> {
     v.chunks(w).flat_map(|r| r[..m].to_vec()).collect()
+}
+
+/// What the Python `script` (ezc3d, an independent reader) prints for the files `args`.
+fn python(script: &str, args: &[&std::path::Path]) -> Vec<u8> {
+    let py = std::process::Command::new("python3")
+        .args(["-c", script])
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(
+        py.status.success(),
+        "ezc3d: {}",
+        String::from_utf8_lossy(&py.stderr)
+    );
+    py.stdout
 }

@@ -146,7 +146,8 @@ pub fn summary(r: &FillReport) -> String {
     let done: usize = r.gaps.iter().map(|g| g.filled).sum();
     let mut t = artefact_lines(&r.artefacts);
     for c in &r.carried {
-        t += &format!(
+        t +=
+            &format!(
             "{} {} carried in from the subject by {}: placed in {} frames, {} left to the fill\n",
             c.marker,
             if c.added { "(not in the trial)" } else { "(never seen in the trial)" },
