@@ -8,7 +8,7 @@ use super::bench::fastest_of;
 use anyhow::Result;
 use clap::Args;
 use fbm::apply::label::{self, Scale};
-use fbm::study::label::{faults, learn_recording, nearest_neighbour, Level};
+use fbm::study::label::{faults, learn_recording, nearest_neighbour, Level, Told};
 use fbm::study::synth::{generate, SynthOptions};
 
 /// The arguments of `label-speed`.
@@ -41,7 +41,7 @@ impl LabelSpeedArgs {
         let f = faults(&trial(1), Level::Default, 23);
         let (t_label, got) =
             fastest_of(repeat, || Ok(label::label(&f.rec, &subject, Scale::Same)))?;
-        let (t_nn, _) = fastest_of(repeat, || Ok(nearest_neighbour(&f)))?;
+        let (t_nn, _) = fastest_of(repeat, || Ok(nearest_neighbour(&f, Told::FirstFrame)))?;
         let at_once = (0..f.rec.frames())
             .map(|fr| f.rec.frame(fr).iter().filter(|s| s.is_some()).count())
             .max()

@@ -404,30 +404,48 @@ pub fn fbm_given(f: &Faulted, subject: &Subject, names: &[String], scale: Scale)
     given
 }
 
-/// The nearest-neighbour tracker: every marker labelled right in the first frame, then in
-/// each frame every label takes the nearest free point within its gate (20 mm, 10 mm more
-/// per frame unseen, at most 100 mm) from where its last velocity carries it, nearest pairs
+/// What the nearest-neighbour tracker is told.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Told {
+    /// Every marker of the first frame (the baseline).
+    FirstFrame,
+    /// Every marker where it is first seen in the trial (a stronger baseline, for trials
+    /// that start with markers out of view).
+    FirstSeen,
+}
+
+/// The nearest-neighbour tracker: the markers it is `told` labelled right, then in each
+/// frame every label takes the nearest free point within its gate (20 mm, 10 mm more per
+/// frame unseen, at most 100 mm) from where its last velocity carries it, nearest pairs
 /// first.
-pub fn nearest_neighbour(f: &Faulted) -> Vec<u32> {
+pub fn nearest_neighbour(f: &Faulted, told: Told) -> Vec<u32> {
     let (n, w) = (f.rec.frames(), f.rec.markers());
     let mut given = vec![NONE; f.truth.len()];
     // Per label: last position, its frame, velocity per frame.
     let mut state: std::collections::BTreeMap<u32, ([f32; 3], usize, [f32; 3])> =
         Default::default();
-    for (c, (&t, p)) in f.truth[..w].iter().zip(f.rec.frame(0)).enumerate() {
-        if let (true, Some(p)) = (t != NONE && t != GHOST, p) {
-            state.insert(t, (*p, 0, [0.0; 3]));
-            given[c] = t;
+    for fr in 0..n {
+        let row = f.rec.frame(fr);
+        let mut taken = vec![false; w];
+        let mut done = std::collections::BTreeSet::new();
+        if fr == 0 || told == Told::FirstSeen {
+            for (c, p) in row.iter().enumerate() {
+                let t = f.truth[fr * w + c];
+                if let (true, Some(p)) = (t != NONE && t != GHOST && !state.contains_key(&t), p) {
+                    state.insert(t, (*p, fr, [0.0; 3]));
+                    given[fr * w + c] = t;
+                    taken[c] = true;
+                    done.insert(t);
+                }
+            }
         }
-    }
-    for fr in 1..n {
         let mut pairs: Vec<(f32, u32, usize)> = Vec::new();
-        for (&l, &(p, at, v)) in &state {
+        for (&l, &(p, at, v)) in state.iter().filter(|(l, _)| !done.contains(*l)) {
             let dt = (fr - at) as f32;
             let guess = [p[0] + v[0] * dt, p[1] + v[1] * dt, p[2] + v[2] * dt];
             let gate = (20.0 + 10.0 * (dt - 1.0)).min(100.0);
-            for c in 0..w {
-                if let Some(q) = f.rec.frame(fr)[c] {
+            for (c, q) in row.iter().enumerate() {
+                if let Some(q) = q.filter(|_| !taken[c]) {
                     let d = crate::prepare::despike::dist(guess, q);
                     if d <= gate {
                         pairs.push((d, l, c));
@@ -436,17 +454,16 @@ pub fn nearest_neighbour(f: &Faulted) -> Vec<u32> {
             }
         }
         pairs.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
-        let mut taken = vec![false; w];
-        let mut done = std::collections::BTreeSet::new();
         for (_, l, c) in pairs {
             if taken[c] || done.contains(&l) {
                 continue;
             }
+            let (Some(q), Some(e)) = (row[c], state.get_mut(&l)) else {
+                continue;
+            };
             taken[c] = true;
             done.insert(l);
             given[fr * w + c] = l;
-            let q = f.rec.frame(fr)[c].unwrap_or([0.0; 3]);
-            let e = state.get_mut(&l).expect("a label of the state");
             let v = if e.1 + 1 == fr {
                 [q[0] - e.0[0], q[1] - e.0[1], q[2] - e.0[2]]
             } else {
@@ -585,21 +602,35 @@ pub fn run_case(
 }
 
 /// `trial` (labelled with the subject's markers) faulted at `level` from `seed`, labelled by
-/// FBM and by the tracker: (FBM's score, the tracker's score, FBM's seconds).
+/// FBM and by the tracker told the first frame: (FBM's score, the tracker's score, FBM's
+/// seconds).
 pub fn run_on(
     trial: &Recording,
     subject: &Subject,
     level: Level,
     seed: u64,
 ) -> (Score, Score, f64) {
+    let (a, b, _, t) = run_all(trial, subject, level, seed);
+    (a, b, t)
+}
+
+/// [`run_on`], and the score of the tracker told every marker where it is first seen.
+pub fn run_all(
+    trial: &Recording,
+    subject: &Subject,
+    level: Level,
+    seed: u64,
+) -> (Score, Score, Score, f64) {
     let f = faults(trial, level, seed);
     let t = std::time::Instant::now();
     let ours = fbm_given(&f, subject, &trial.labels, Scale::Same);
     let secs = t.elapsed().as_secs_f64();
-    let nn = nearest_neighbour(&f);
+    let nn = nearest_neighbour(&f, Told::FirstFrame);
+    let seen = nearest_neighbour(&f, Told::FirstSeen);
     (
         score(&f, &ours, &trial.labels),
         score(&f, &nn, &trial.labels),
+        score(&f, &seen, &trial.labels),
         secs,
     )
 }
@@ -613,11 +644,13 @@ fn rows(out: &mut String, name: &str, trial: &Recording, subject: &Subject) {
     use std::fmt::Write as _;
     let pct = |a: usize, b: usize| 100.0 * a as f64 / b.max(1) as f64;
     for level in [Level::Clean, Level::Default] {
-        let (mut s, mut nn, mut secs) = (Score::default(), Score::default(), 0.0);
+        let (mut s, mut nn, mut seen, mut secs) =
+            (Score::default(), Score::default(), Score::default(), 0.0);
         for seed in SEEDS {
-            let (a, b, t) = run_on(trial, subject, level, seed);
+            let (a, b, c, t) = run_all(trial, subject, level, seed);
             s.add(&a);
             nn.add(&b);
+            seen.add(&c);
             secs += t / SEEDS.len() as f64;
         }
         let unl = s.samples - s.right - s.wrong;
@@ -628,7 +661,7 @@ fn rows(out: &mut String, name: &str, trial: &Recording, subject: &Subject) {
         };
         let _ = writeln!(
             out,
-            "| {name} | {} | {:.2} % | {:.3} % | {:.2} % | {ghosts} | {:.1} % | {:.1} % | {}/{} | {} | {:.1} % | {:.1} % | {secs:.2} |",
+            "| {name} | {} | {:.2} % | {:.3} % | {:.2} % | {ghosts} | {:.1} % | {:.1} % | {}/{} | {} | {:.1} % | {:.1} % | {:.1} % | {:.1} % | {secs:.2} |",
             level.name(),
             pct(s.right, s.samples),
             pct(s.wrong, s.samples),
@@ -640,6 +673,8 @@ fn rows(out: &mut String, name: &str, trial: &Recording, subject: &Subject) {
             s.mirrored,
             pct(nn.right, nn.samples),
             pct(nn.wrong, nn.samples),
+            pct(seen.right, seen.samples),
+            pct(seen.wrong, seen.samples),
         );
     }
 }
@@ -648,17 +683,17 @@ fn rows(out: &mut String, name: &str, trial: &Recording, subject: &Subject) {
 pub fn label_bench(docs: &Path, data: &Path) -> Result<()> {
     use std::fmt::Write as _;
     let mut out = std::fs::read_to_string(docs.join("label.head.md")).unwrap_or_default();
-    let _ = writeln!(out, "| case | faults | FBM right | FBM wrong | FBM unlabelled | ghosts rejected | pieces right | frames right | swaps repaired | L↔R | tracker right | tracker wrong | FBM s |");
+    let _ = writeln!(out, "| case | faults | FBM right | FBM wrong | FBM unlabelled | ghosts rejected | pieces right | frames right | swaps repaired | L↔R | tracker right | tracker wrong | tracker (first seen) right | tracker (first seen) wrong | FBM s |");
     let _ = writeln!(
         out,
-        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
     );
     for case in cases(data) {
         let subject = match learn(&case.learn) {
             Ok(s) => s,
             Err(e) => {
                 let why = format!("{e:#}").replace('|', "/");
-                let _ = writeln!(out, "| {} | — | no subject: {why} |||||||||||", case.name);
+                let _ = writeln!(out, "| {} | — | no subject: {why} |||||||||||||", case.name);
                 continue;
             }
         };
