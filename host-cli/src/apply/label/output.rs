@@ -171,6 +171,51 @@ pub fn report(
     }
 }
 
+/// The pieces left unlabelled, channel by channel (most samples first, at most ten
+/// channels): how many pieces and samples, their frames and their commonest reason.
+fn left_unlabelled(r: &LabelReport) -> String {
+    use std::collections::BTreeMap;
+    let mut by: BTreeMap<&str, (usize, u32, u32, u32, BTreeMap<&'static str, u32>)> =
+        BTreeMap::new();
+    for f in r.fragments.iter().filter(|f| f.label.is_none()) {
+        let e = by
+            .entry(&f.channel)
+            .or_insert((0, 0, u32::MAX, 0, BTreeMap::new()));
+        let n = f.last + 1 - f.first;
+        e.0 += 1;
+        e.1 += n;
+        e.2 = e.2.min(f.first);
+        e.3 = e.3.max(f.last);
+        *e.4.entry(f.why.map_or("", Unlabelled::text)).or_default() += n;
+    }
+    let mut rows: Vec<_> = by.into_iter().collect();
+    rows.sort_by_key(|(c, e)| (std::cmp::Reverse(e.1), *c));
+    let mut s = String::new();
+    for (channel, (pieces, samples, first, last, why)) in rows.iter().take(SHOWN) {
+        let reason = why
+            .iter()
+            .max_by_key(|x| (*x.1, std::cmp::Reverse(*x.0)))
+            .map_or("", |x| *x.0);
+        let pieces = if *pieces == 1 {
+            String::new()
+        } else {
+            format!("{pieces} pieces, ")
+        };
+        s += &format!("  left unlabelled: {channel} ({pieces}{samples} samples in frames {first}–{last}): {reason}\n");
+    }
+    if rows.len() > SHOWN {
+        let rest: u32 = rows[SHOWN..].iter().map(|x| x.1 .1).sum();
+        s += &format!(
+            "  … and {} more channels with {rest} samples left unlabelled (see the report)\n",
+            rows.len() - SHOWN
+        );
+    }
+    s
+}
+
+/// Channels the summary lists at most.
+const SHOWN: usize = 10;
+
 /// The report in a few lines for a person.
 pub fn summary(r: &LabelReport) -> String {
     let pct = |a: usize, b: usize| 100.0 * a as f64 / b.max(1) as f64;
@@ -192,22 +237,7 @@ pub fn summary(r: &LabelReport) -> String {
             crate::recording::some_labels(&r.markers_never_found, 12)
         );
     }
-    let left: Vec<&FragmentJson> = r.fragments.iter().filter(|f| f.label.is_none()).collect();
-    for f in left.iter().take(10) {
-        s += &format!(
-            "  left unlabelled: {} frames {}–{}: {}\n",
-            f.channel,
-            f.first,
-            f.last,
-            f.why.map_or("", Unlabelled::text)
-        );
-    }
-    if left.len() > 10 {
-        s += &format!(
-            "  … and {} more pieces left unlabelled (see the report)\n",
-            left.len() - 10
-        );
-    }
+    s += &left_unlabelled(r);
     let odd: Vec<&FragmentJson> = r
         .fragments
         .iter()
