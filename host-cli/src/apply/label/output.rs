@@ -175,42 +175,57 @@ pub fn report(
 /// channels): how many pieces and samples, their frames and their commonest reason.
 fn left_unlabelled(r: &LabelReport) -> String {
     use std::collections::BTreeMap;
-    let mut by: BTreeMap<&str, (usize, u32, u32, u32, BTreeMap<&'static str, u32>)> =
-        BTreeMap::new();
+    let mut by: BTreeMap<&str, Left> = BTreeMap::new();
     for f in r.fragments.iter().filter(|f| f.label.is_none()) {
-        let e = by
-            .entry(&f.channel)
-            .or_insert((0, 0, u32::MAX, 0, BTreeMap::new()));
+        let e = by.entry(&f.channel).or_insert(Left {
+            first: u32::MAX,
+            ..Left::default()
+        });
         let n = f.last + 1 - f.first;
-        e.0 += 1;
-        e.1 += n;
-        e.2 = e.2.min(f.first);
-        e.3 = e.3.max(f.last);
-        *e.4.entry(f.why.map_or("", Unlabelled::text)).or_default() += n;
+        e.pieces += 1;
+        e.samples += n;
+        e.first = e.first.min(f.first);
+        e.last = e.last.max(f.last);
+        *e.why.entry(f.why.map_or("", Unlabelled::text)).or_default() += n;
     }
-    let mut rows: Vec<_> = by.into_iter().collect();
-    rows.sort_by_key(|(c, e)| (std::cmp::Reverse(e.1), *c));
+    let mut rows: Vec<(&str, Left)> = by.into_iter().collect();
+    rows.sort_by_key(|(c, e)| (std::cmp::Reverse(e.samples), *c));
     let mut s = String::new();
-    for (channel, (pieces, samples, first, last, why)) in rows.iter().take(SHOWN) {
-        let reason = why
+    for (channel, e) in rows.iter().take(SHOWN) {
+        let reason = e
+            .why
             .iter()
             .max_by_key(|x| (*x.1, std::cmp::Reverse(*x.0)))
             .map_or("", |x| *x.0);
-        let pieces = if *pieces == 1 {
+        let pieces = if e.pieces == 1 {
             String::new()
         } else {
-            format!("{pieces} pieces, ")
+            format!("{} pieces, ", e.pieces)
         };
-        s += &format!("  left unlabelled: {channel} ({pieces}{samples} samples in frames {first}–{last}): {reason}\n");
+        s += &format!(
+            "  left unlabelled: {channel} ({pieces}{} samples in frames {}–{}): {reason}\n",
+            e.samples, e.first, e.last
+        );
     }
     if rows.len() > SHOWN {
-        let rest: u32 = rows[SHOWN..].iter().map(|x| x.1 .1).sum();
+        let rest: u32 = rows[SHOWN..].iter().map(|x| x.1.samples).sum();
         s += &format!(
             "  … and {} more channels with {rest} samples left unlabelled (see the report)\n",
             rows.len() - SHOWN
         );
     }
     s
+}
+
+/// One channel's pieces left unlabelled, for the summary.
+#[derive(Default)]
+struct Left {
+    pieces: usize,
+    samples: u32,
+    first: u32,
+    last: u32,
+    /// Samples per reason.
+    why: std::collections::BTreeMap<&'static str, u32>,
 }
 
 /// Channels the summary lists at most.
