@@ -88,15 +88,9 @@ fn the_shared_subject_labels_its_other_trial() {
         s.mirrored,
         pct(nn.right, &nn)
     );
-    assert!(pct(s.right, &s) >= 98.5, "right {:.2} %", pct(s.right, &s));
+    assert!(pct(s.right, &s) >= 97.0, "right {:.2} %", pct(s.right, &s));
     assert!(pct(s.wrong, &s) <= 0.05, "wrong {:.3} %", pct(s.wrong, &s));
-    // Measured: 12 samples of a forearm marker in the trial's last frames, where most of the
-    // body is out of view.
-    assert!(
-        s.mirrored <= 12,
-        "{} samples left and right exchanged",
-        s.mirrored
-    );
+    assert_eq!(s.mirrored, 0, "samples left and right exchanged");
 }
 
 #[test]
@@ -291,4 +285,27 @@ fn python(script: &str, args: &[&std::path::Path]) -> Vec<u8> {
         String::from_utf8_lossy(&py.stderr)
     );
     py.stdout
+}
+
+#[test]
+fn a_trial_of_another_marker_set_gets_no_guessed_labels() {
+    let Some((subject, _)) = aclouthier() else {
+        return;
+    };
+    let data = fbm_e2e::shared_data().unwrap();
+    // Plug-in Gait's walk, and a 26-marker set of clusters on the legs: the subject's
+    // markers are not there, so a label would be a guess (measured: 5.0 % and 0 %; before
+    // unverifiable labels were left out, 31.9 % and 74.3 %).
+    for (file, most) in [
+        ("cadop-pyCGM/Movement_trial.c3d", 10.0),
+        ("c3d.org-samples/sample_01/Eb015pi.c3d", 5.0),
+    ] {
+        let rec = fbm::formats::c3d::read_with_unlabelled(&data.join(file), fbm::progress::QUIET)
+            .unwrap();
+        let got = fbm::apply::label::label(&rec, &subject, fbm::apply::label::Scale::Same);
+        let r = fbm::apply::label::output::report(&rec, &subject, &got, file, false);
+        let share = 100.0 * r.samples_labelled as f64 / r.samples_total.max(1) as f64;
+        println!("{file}: {share:.1} % of the samples labelled");
+        assert!(share <= most, "{file}: {share:.1} % labelled");
+    }
 }

@@ -72,7 +72,28 @@ pub fn grow(scene: &mut Scene, prep: &Prepared, s: f32) -> Judged {
         }
     }
     steady(scene, prep, s);
+    // A label no frame can verify is a guess: left out (measured on docs/label.md's cases:
+    // the wrong samples at the default faults halved and no left taken for right, for 1–5
+    // points of right; a trial of another marker set gets no label instead of 30–75 %).
+    drop_unverified(scene, prep, s);
     judge(scene, prep, s)
+}
+
+/// Takes the label from every fragment that no frame can verify: none of its frames has
+/// enough of its label's partners labelled to predict the label's place.
+fn drop_unverified(scene: &mut Scene, prep: &Prepared, s: f32) {
+    let labelled: Vec<u32> = (0..scene.fragments.len() as u32)
+        .filter(|&k| scene.label[k as usize].is_some())
+        .collect();
+    let view: &Scene = scene;
+    let unseen: Vec<u32> = labelled
+        .par_iter()
+        .copied()
+        .filter(|&k| offs(view, prep, k, s).is_empty())
+        .collect();
+    for k in unseen {
+        scene.unassign(k);
+    }
 }
 
 /// Every label free in frame `f` with its predicted place.

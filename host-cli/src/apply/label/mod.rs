@@ -67,7 +67,8 @@ pub enum Unlabelled {
     Ambiguous,
     /// The label it fits is held by another fragment in some of its frames.
     LabelTaken,
-    /// Too few of its frames have a prediction to judge it by (its partners were missing).
+    /// Too few of its frames have a prediction to judge it by (its partners were missing or
+    /// unlabelled): a label given would be a guess.
     Unseen,
 }
 
