@@ -275,18 +275,8 @@ fn read(
                 "unlabelled=True reads every channel and sample as it is: give no other option",
             ));
         }
-        let c3d = path
-            .extension()
-            .is_some_and(|e| e.eq_ignore_ascii_case("c3d"));
         let rec = py
-            .detach(|| {
-                fbm::formats::check_file(&path)?;
-                if c3d {
-                    fbm::formats::c3d::read_with_unlabelled(&path, fbm::progress::QUIET)
-                } else {
-                    fbm::formats::read_recording(&path)
-                }
-            })
+            .detach(|| fbm::formats::read_candidates(&path, fbm::progress::QUIET))
             .map_err(fbm_error)?;
         return Ok(Recording::from_host(py, rec, file_name(&path)));
     }

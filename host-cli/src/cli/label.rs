@@ -6,7 +6,7 @@ use clap::Args;
 use fbm::apply::label::{self, output, Scale};
 use fbm::infer::subject::Subject;
 use fbm::progress::Progress as _;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// How the subject is sized to the trial.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -54,7 +54,13 @@ impl LabelArgs {
         }
         let subject = Subject::read(&self.model)?;
         let bar = progress(quiet, "reading");
-        let rec = read(&self.file, &bar)?;
+        let rec = fbm::formats::read_candidates(&self.file, &bar)?;
+        if rec.frames() == 0 || rec.markers() == 0 {
+            bail!(
+                "{}: no frames or no point channels to label",
+                self.file.display()
+            );
+        }
         bar.finish();
         let name = self.file.display().to_string();
         if (rec.rate - subject.rate).abs() > 0.01 * subject.rate {
@@ -79,7 +85,10 @@ impl LabelArgs {
                 piped = true;
                 fbm::formats::trc::render(&out, "labelled.trc").into_bytes()
             } else {
-                over_input(&out, &sources, o, &self.file)?
+                let (bytes, note) =
+                    fbm::formats::render_relabelled_over(&out, &sources, o, &self.file)?;
+                note.into_iter().for_each(|n| eprintln!("{n}"));
+                bytes
             };
             write_output(o, &bytes)?;
         }
@@ -94,46 +103,4 @@ impl LabelArgs {
         emit_beside(&text, piped);
         Ok(())
     }
-}
-
-/// The labelled recording's bytes for `path`: a C3D from a C3D written over its input (its
-/// analog data, events and parameters kept, each sample its channel's words), else anew.
-fn over_input(
-    out: &fbm::recording::Recording,
-    sources: &[Option<u32>],
-    path: &Path,
-    input: &Path,
-) -> Result<Vec<u8>> {
-    let c3d = |p: &Path| p.extension().is_some_and(|e| e.eq_ignore_ascii_case("c3d"));
-    if c3d(path) && c3d(input) {
-        let bytes = std::fs::read(input)?;
-        match fbm::formats::c3d_rewrite::relabel(&bytes, &input.display().to_string(), out, sources) {
-            Ok(b) => return Ok(b),
-            Err(why) => eprintln!(
-                "note: {}: written as a new C3D of the markers only, without the analog data, events and other parameters of the input ({why:#})",
-                path.display()
-            ),
-        }
-    }
-    Ok(fbm::formats::render_recording(out, path)?)
-}
-
-/// The trial with its unlabelled channels (C3D) or as read (TRC, CSV).
-fn read(path: &Path, bar: &dyn fbm::progress::Progress) -> Result<fbm::recording::Recording> {
-    fbm::formats::check_file(path)?;
-    let c3d = path
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("c3d"));
-    let rec = if c3d {
-        fbm::formats::c3d::read_with_unlabelled(path, bar)?
-    } else {
-        fbm::formats::read_recording_with(path, bar)?
-    };
-    if rec.frames() == 0 || rec.markers() == 0 {
-        bail!(
-            "{}: no frames or no point channels to label",
-            path.display()
-        );
-    }
-    Ok(rec)
 }

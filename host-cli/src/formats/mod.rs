@@ -156,13 +156,40 @@ pub fn render_recording_over(
     path: &Path,
     source: &Path,
 ) -> Result<(Vec<u8>, Option<String>)> {
+    over_source(rec, path, source, |input, name| {
+        c3d_rewrite::rewrite(input, name, rec)
+    })
+}
+
+/// [`render_recording_over`] for a labelled recording (`fbm label`): written over `source`
+/// by [`c3d_rewrite::relabel`], each sample from its `sources` column of the recording read
+/// from it.
+pub fn render_relabelled_over(
+    rec: &Recording,
+    sources: &[Option<u32>],
+    path: &Path,
+    source: &Path,
+) -> Result<(Vec<u8>, Option<String>)> {
+    over_source(rec, path, source, |input, name| {
+        c3d_rewrite::relabel(input, name, rec, sources)
+    })
+}
+
+/// `rec`'s bytes for `path`: `over(source bytes, source name)` when both are C3D and it
+/// succeeds, else [`render_recording`] with a note that says why and what is left out.
+fn over_source(
+    rec: &Recording,
+    path: &Path,
+    source: &Path,
+    over: impl FnOnce(&[u8], &str) -> Result<Vec<u8>>,
+) -> Result<(Vec<u8>, Option<String>)> {
     let is_c3d = |p: &Path| p.extension().is_some_and(|e| e.eq_ignore_ascii_case("c3d"));
     if !(is_c3d(path) && is_c3d(source)) {
         return Ok((render_recording(rec, path)?, None));
     }
     let input = std::fs::read(source)
         .with_context(|| format!("{}: cannot read the file", source.display()))?;
-    match c3d_rewrite::rewrite(&input, &source.display().to_string(), rec) {
+    match over(&input, &source.display().to_string()) {
         Ok(bytes) => Ok((bytes, None)),
         Err(why) => {
             let note = format!(
@@ -171,6 +198,20 @@ pub fn render_recording_over(
             );
             Ok((render_recording(rec, path)?, Some(note)))
         }
+    }
+}
+
+/// A recording to label (`fbm label`, `fbm.read(unlabelled=True)`): a C3D file with its
+/// unlabelled channels kept ([`c3d::read_with_unlabelled`]), another file as read.
+pub fn read_candidates(path: &Path, bar: &dyn Progress) -> Result<Recording> {
+    check_file(path)?;
+    let is_c3d = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("c3d"));
+    if is_c3d {
+        c3d::read_with_unlabelled(path, bar)
+    } else {
+        read_recording_with(path, bar)
     }
 }
 

@@ -82,9 +82,7 @@ pub fn grow(scene: &mut Scene, prep: &Prepared, s: f32) -> Judged {
 /// Takes the label from every fragment that no frame can verify: none of its frames has
 /// enough of its label's partners labelled to predict the label's place.
 fn drop_unverified(scene: &mut Scene, prep: &Prepared, s: f32) {
-    let labelled: Vec<u32> = (0..scene.fragments.len() as u32)
-        .filter(|&k| scene.label[k as usize].is_some())
-        .collect();
+    let labelled = scene.pieces(true);
     let view: &Scene = scene;
     let unseen: Vec<u32> = labelled
         .par_iter()
@@ -159,11 +157,8 @@ fn choice(scene: &Scene, prep: &Prepared, k: u32, s: f32) -> Result<(usize, f32)
 /// the rest (two markers a tracker swapped, neither labelled yet) is cut where it changes;
 /// whether any was.
 fn split_mixed(scene: &mut Scene, prep: &Prepared, s: f32) -> bool {
-    let open: Vec<u32> = (0..scene.fragments.len() as u32)
-        .filter(|&k| {
-            scene.label[k as usize].is_none() && scene.fragments[k as usize].len() >= 2 * RUN
-        })
-        .collect();
+    let mut open = scene.pieces(false);
+    open.retain(|&k| scene.fragments[k as usize].len() >= 2 * RUN);
     let view: &Scene = scene;
     let cuts: Vec<(u32, usize)> = open
         .par_iter()
@@ -202,9 +197,7 @@ fn change(scene: &Scene, prep: &Prepared, s: f32, k: u32) -> Option<usize> {
 
 /// Gives every unlabelled fragment the label it follows (the surest first); whether any.
 fn take(scene: &mut Scene, prep: &Prepared, s: f32) -> bool {
-    let open: Vec<u32> = (0..scene.fragments.len() as u32)
-        .filter(|&k| scene.label[k as usize].is_none())
-        .collect();
+    let open = scene.pieces(false);
     let view: &Scene = scene;
     let mut chosen: Vec<(u32, usize, f32)> = open
         .par_iter()
@@ -311,9 +304,7 @@ fn cut_at(flags: &[(usize, bool)]) -> Result<Option<usize>, ()> {
 
 /// Cuts every labelled fragment where it leaves its label's place; whether any was.
 fn check(scene: &mut Scene, prep: &Prepared, s: f32) -> bool {
-    let labelled: Vec<u32> = (0..scene.fragments.len() as u32)
-        .filter(|&k| scene.label[k as usize].is_some())
-        .collect();
+    let labelled = scene.pieces(true);
     let view: &Scene = scene;
     let verdicts: Vec<(u32, Result<Option<usize>, ()>)> = labelled
         .par_iter()
@@ -342,8 +333,8 @@ fn check(scene: &mut Scene, prep: &Prepared, s: f32) -> bool {
                 let tail = scene.cut(k, f);
                 // The piece that was off loses the label: the head when the fragment came on
                 // only at `f`.
-                let head_off = offs(scene, prep, k, s).iter().filter(|x| x.1).count() * 2
-                    > offs(scene, prep, k, s).len();
+                let head = offs(scene, prep, k, s);
+                let head_off = head.iter().filter(|x| x.1).count() * 2 > head.len();
                 if head_off {
                     scene.unassign(k);
                     if let Some(l) = l.filter(|&l| scene.free_over(tail, l)) {
@@ -361,9 +352,7 @@ fn check(scene: &mut Scene, prep: &Prepared, s: f32) -> bool {
 /// Gives an unlabelled fragment the free label whose place it follows at a steady offset
 /// (a marker re-stuck a little away from where it was when the subject was learnt).
 fn steady(scene: &mut Scene, prep: &Prepared, s: f32) {
-    let open: Vec<u32> = (0..scene.fragments.len() as u32)
-        .filter(|&k| scene.label[k as usize].is_none())
-        .collect();
+    let open = scene.pieces(false);
     for k in open {
         let mut by_label: std::collections::BTreeMap<usize, Vec<f32>> = Default::default();
         for f in judged_frames(scene, k) {

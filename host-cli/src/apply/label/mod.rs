@@ -144,6 +144,13 @@ impl<'a> Scene<'a> {
         self.holder.iter_mut().for_each(|h| *h = FREE);
     }
 
+    /// The fragments labelled (`true`) or not, in order.
+    pub fn pieces(&self, labelled: bool) -> Vec<u32> {
+        (0..self.fragments.len() as u32)
+            .filter(|&k| self.label[k as usize].is_some() == labelled)
+            .collect()
+    }
+
     /// The position of fragment `k` in frame `f` (which it spans).
     pub fn point(&self, k: u32, f: usize) -> Option<[f32; 3]> {
         let g = self.fragments.get(k as usize)?;
